@@ -1,0 +1,243 @@
+//! Exact discretisation of a linear model for inputs held (or ramped) over a step.
+//!
+//! For dx/dt = A x + B u with u(t_k + s) = u_k + s du_k (0 <= s <= h), the state at the end of
+//! the step is exactly x_{k+1} = A_d x_k + B_hold u_k + B_ramp du_k with
+//! A_d = e^{A h}, B_hold = int_0^h e^{A (h - s)} B ds, B_ramp = int_0^h e^{A (h - s)} B s ds.
+//! All three are blocks of one matrix exponential (Van Loan, 1978):
+//! exp([[A, B, 0], [0, 0, 1], [0, 0, 0]] h) = [[A_d, B_hold, B_ramp], [0, 1, h], [0, 0, 1]].
+//!
+//! # Why not a plain double-precision `expm`
+//! Scaling and squaring computes e^{M} as (e^{M / 2^s})^{2^s} with 2^s ~ ||M||. Rounding in the
+//! first factor is relative to ||M / 2^s|| ~ 1, so a slow mode whose share of M / 2^s is only
+//! |lambda_slow| / ||M|| keeps about 16 - log10(||M|| / |lambda_slow|) digits. ROM 3 of the
+//! paper design has eigenvalues from -8e12 to -4e-2 rad/s: with h = 1 ms, ||M h|| ~ 1e10 and a
+//! double-precision Pade (nalgebra's `exp`, scipy's `expm`) keeps only about 8 digits.
+//!
+//! # What is done instead
+//! 1. M is balanced by an exact diagonal similarity of powers of two (Parlett-Reinsch), which
+//!    removes the spread caused by units (e.g. K_a ~ 1e9 N/m beside a_3 ~ 2e-5 m/rad) and
+//!    leaves only the intrinsic spread of the eigenvalues.
+//! 2. Scaling, a Taylor series and the squarings are computed in double-double arithmetic
+//!    (about 32 significant digits, the `twofloat` crate), with the Taylor degree chosen so
+//!    that the truncation error is below 2^-110 of the scaled norm. Losing even 14 digits to
+//!    the stiffness leaves about 18, more than the 16 that the f64 result can hold.
+//! 3. The result is rounded once to f64.
+//!
+//! The tests compare against an independent 300-bit computation (`tests/accuracy.rs`).
+
+use nalgebra::{DMatrix, DVector};
+use std::fmt;
+use twofloat::TwoFloat;
+
+/// The exact step matrices for one step size.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Discretization {
+    /// The step size h [s].
+    pub h: f64,
+    /// e^{A h}
+    pub a_d: DMatrix<f64>,
+    /// int_0^h e^{A (h - s)} B ds: the response to an input held over the step.
+    pub b_hold: DVector<f64>,
+    /// int_0^h e^{A (h - s)} B s ds: the response to an input ramp of unit slope.
+    pub b_ramp: DVector<f64>,
+}
+
+/// Why a discretisation could not be computed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DiscretizeError {
+    /// h is not a finite positive number.
+    BadStep(f64),
+    /// A or B holds a NaN or infinity.
+    NonFiniteModel,
+    /// The exact step overflows double precision (an unstable design over a long step).
+    Overflow { h: f64 },
+}
+
+impl fmt::Display for DiscretizeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DiscretizeError::BadStep(h) => {
+                write!(
+                    f,
+                    "step size h = {h:e} s is not allowed: it must be finite and > 0"
+                )
+            }
+            DiscretizeError::NonFiniteModel => f.write_str("the model matrices are not finite"),
+            DiscretizeError::Overflow { h } => write!(
+                f,
+                "the state transition over h = {h:e} s overflows double precision \
+                 (the design is unstable; take shorter steps)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for DiscretizeError {}
+
+/// A dense square matrix of double-doubles, row-major.
+struct DdMatrix {
+    n: usize,
+    v: Vec<TwoFloat>,
+}
+
+impl DdMatrix {
+    fn identity(n: usize) -> Self {
+        let mut v = vec![TwoFloat::from(0.0); n * n];
+        for i in 0..n {
+            v[i * n + i] = TwoFloat::from(1.0);
+        }
+        DdMatrix { n, v }
+    }
+
+    fn mul(&self, other: &DdMatrix) -> DdMatrix {
+        let n = self.n;
+        let mut v = vec![TwoFloat::from(0.0); n * n];
+        for i in 0..n {
+            for k in 0..n {
+                let a = self.v[i * n + k];
+                if a == 0.0 {
+                    continue;
+                }
+                for j in 0..n {
+                    v[i * n + j] += a * other.v[k * n + j];
+                }
+            }
+        }
+        DdMatrix { n, v }
+    }
+}
+
+/// The step matrices of dx/dt = A x + B u for the step size h.
+pub fn discretize(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    h: f64,
+) -> Result<Discretization, DiscretizeError> {
+    if !(h.is_finite() && h > 0.0) {
+        return Err(DiscretizeError::BadStep(h));
+    }
+    if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
+        return Err(DiscretizeError::NonFiniteModel);
+    }
+    let n = a.nrows();
+    let k = n + 2;
+    let mut m = DMatrix::<f64>::zeros(k, k);
+    m.view_mut((0, 0), (n, n)).copy_from(a);
+    m.view_mut((0, n), (n, 1)).copy_from(b);
+    m[(n, n + 1)] = 1.0;
+
+    // 1. Exact balancing: m <- D^-1 m D with D diagonal, powers of two.
+    let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
+
+    // 2. M h in double-double (each product is exact), then scaled by 2^-s (exact).
+    let hd = TwoFloat::from(h);
+    let norm = (0..k)
+        .map(|j| m.column(j).iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+        * h;
+    // Scale to a norm of at most 1/2.
+    let s = if norm > 0.5 {
+        (norm / 0.5).log2().ceil() as i32
+    } else {
+        0
+    };
+    let scale = TwoFloat::from(2f64.powi(-s));
+    let theta = norm * 2f64.powi(-s);
+    let mut t = DdMatrix {
+        n: k,
+        v: vec![TwoFloat::from(0.0); k * k],
+    };
+    for i in 0..k {
+        for j in 0..k {
+            t.v[i * k + j] = TwoFloat::from(m[(i, j)]) * hd * scale;
+        }
+    }
+
+    // Taylor degree: the remainder sum_{j > q} theta^j / j! < 2^-110 (theta <= 1/2).
+    let mut q = 1usize;
+    let mut term = theta;
+    while term > 2f64.powi(-110) * (1.0 - theta) && q < 60 {
+        q += 1;
+        term *= theta / q as f64;
+    }
+
+    // Horner: e^T ~ I + T (I + T/2 (I + ... (I + T/q))).
+    let mut e = DdMatrix::identity(k);
+    for j in (1..=q).rev() {
+        // twofloat's TwoFloat / TwoFloat is only as accurate as f64 (it forms 1 - b t
+        // without a fused multiply-add); new_div is accurate to double-double.
+        let inv = TwoFloat::new_div(1.0, j as f64);
+        let mut te = t.mul(&e);
+        for (i, x) in te.v.iter_mut().enumerate() {
+            *x = *x * inv + if i % (k + 1) == 0 { 1.0 } else { 0.0 };
+        }
+        e = te;
+    }
+    for _ in 0..s {
+        e = e.mul(&e);
+    }
+
+    // 3. Undo the balancing (exact) and round to f64.
+    let entry = |i: usize, j: usize| -> f64 { f64::from(e.v[i * k + j]) * (d[i] / d[j]) };
+    let a_d = DMatrix::from_fn(n, n, entry);
+    let b_hold = DVector::from_fn(n, |i, _| entry(i, n));
+    let b_ramp = DVector::from_fn(n, |i, _| entry(i, n + 1));
+    if a_d
+        .iter()
+        .chain(&b_hold)
+        .chain(&b_ramp)
+        .any(|v| !v.is_finite())
+    {
+        return Err(DiscretizeError::Overflow { h });
+    }
+    Ok(Discretization {
+        h,
+        a_d,
+        b_hold,
+        b_ramp,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scalar_decay_and_integrator() {
+        // dx/dt = -2 x + u: A_d = e^{-2h}, B_hold = (1 - e^{-2h})/2,
+        // B_ramp = int_0^h e^{-2(h-s)} s ds = h/2 - (1 - e^{-2h})/4.
+        let h = 0.3;
+        let r = discretize(
+            &DMatrix::from_element(1, 1, -2.0),
+            &DVector::from_element(1, 1.0),
+            h,
+        )
+        .unwrap();
+        let e = (-2.0 * h).exp();
+        assert!((r.a_d[0] - e).abs() <= 1e-16);
+        assert!((r.b_hold[0] - (1.0 - e) / 2.0).abs() <= 1e-16);
+        assert!((r.b_ramp[0] - (h / 2.0 - (1.0 - e) / 4.0)).abs() <= 1e-16);
+    }
+
+    #[test]
+    fn bad_steps_and_models_are_errors() {
+        let a = DMatrix::from_element(1, 1, -1.0);
+        let b = DVector::from_element(1, 1.0);
+        for h in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                discretize(&a, &b, h),
+                Err(DiscretizeError::BadStep(_))
+            ));
+        }
+        let bad = DMatrix::from_element(1, 1, f64::NAN);
+        assert_eq!(
+            discretize(&bad, &b, 1.0),
+            Err(DiscretizeError::NonFiniteModel)
+        );
+        let unstable = DMatrix::from_element(1, 1, 1e3);
+        assert_eq!(
+            discretize(&unstable, &b, 10.0),
+            Err(DiscretizeError::Overflow { h: 10.0 })
+        );
+    }
+}

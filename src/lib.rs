@@ -1,0 +1,20 @@
+//! The electronic wedge brake (EWB) of Che Hasan et al., "Simplifying the electronic wedge
+//! brake system model through model order reduction techniques", Bulletin of Electrical
+//! Engineering and Informatics 12(6), 2023: its 5th-order benchmark model and six
+//! reduced-order models, stepped exactly.
+//!
+//! - [`parameters`]: the design, its validation and design files;
+//! - [`models`]: the seven models' continuous matrices, derived from the paper's equations;
+//! - [`discretize`]: the exact step matrices, accurate to double precision even for ROM 3's
+//!   14 decades of eigenvalues;
+//! - [`stepper`]: a model's state stepped with cached discretisations.
+
+pub mod discretize;
+pub mod models;
+pub mod parameters;
+pub mod stepper;
+
+pub use discretize::{Discretization, DiscretizeError, discretize};
+pub use models::{Model, ModelId, OUTPUTS, Realization, StateSpace};
+pub use parameters::{Actuation, Parameters};
+pub use stepper::Stepper;

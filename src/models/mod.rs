@@ -1,0 +1,275 @@
+//! The benchmark model of the EWB and its six reduced-order models (ROMs).
+//!
+//! Every model is a linear time-invariant system with the single input V_m (motor voltage)
+//! and the common output vector [`OUTPUTS`]: what a ROM eliminated from its state is computed
+//! from the relations its reduction used, so that every model can stand in for any other.
+//! The matrices are derived from the paper's equations (1)-(12); the printed matrices of
+//! eqs. (15), (18), (21), (23), (27), (29) contain typos and are not used.
+
+mod benchmark;
+mod rom1;
+mod rom2;
+mod rom3;
+mod rom4;
+mod rom5;
+mod rom6;
+
+pub use benchmark::Benchmark;
+pub use rom1::Rom1;
+pub use rom2::Rom2;
+pub use rom3::Rom3;
+pub use rom4::Rom4;
+pub use rom5::Rom5;
+pub use rom6::Rom6;
+
+use crate::parameters::{ParameterError, Parameters, Warning};
+use nalgebra::{DMatrix, DVector};
+use std::fmt;
+
+/// Names of the common outputs, in the order of the rows of every model's C and D.
+pub const OUTPUTS: [&str; 6] = ["F_c", "X_w", "V_w", "theta_m", "omega_m", "I_m"];
+/// Units of [`OUTPUTS`].
+pub const OUTPUT_UNITS: [&str; 6] = ["N", "m", "m/s", "rad", "rad/s", "A"];
+/// Index of the clamping force in [`OUTPUTS`].
+pub const F_C: usize = 0;
+/// The largest state dimension of the seven models (the benchmark's).
+pub const MAX_ORDER: usize = 5;
+
+/// The name of the single input.
+pub const INPUT: &str = "V_m";
+
+/// A continuous-time model dx/dt = A x + B V_m, y = C x + D V_m.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateSpace {
+    pub a: DMatrix<f64>,
+    pub b: DVector<f64>,
+    pub c: DMatrix<f64>,
+    pub d: DVector<f64>,
+}
+
+impl StateSpace {
+    pub fn order(&self) -> usize {
+        self.a.nrows()
+    }
+
+    /// The steady-state output per volt, -C A^-1 B + D (None if A is singular).
+    pub fn dc_gain(&self) -> Option<DVector<f64>> {
+        let x = self.a.clone().lu().solve(&self.b)?;
+        Some(&self.d - &self.c * x)
+    }
+}
+
+/// The coordinates z in which a model is stepped, with x = P z its own state.
+///
+/// Usually z = x. A model whose outputs would lose digits to cancellation in its own
+/// coordinates (ROM 3's V_w) is stepped in coordinates where every output is a sum of terms
+/// of like size.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Realization {
+    /// The model in the stepping coordinates: dz/dt = A z + B u, y = C z + D u.
+    pub ss: StateSpace,
+    /// P in x = P z; `None` when z = x.
+    pub to_state: Option<DMatrix<f64>>,
+}
+
+/// What a reduced-order model neglects (the paper's three assumptions, section 2.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Neglected {
+    /// L_m = 0: eq. (8), the current follows the voltage at once.
+    MotorInductance,
+    /// D_a = 0: eqs. (10), (11).
+    AxialDamping,
+    /// M_w = 0: eq. (12), the wedge is in quasi-static equilibrium.
+    WedgeMass,
+}
+
+impl Neglected {
+    /// The parameter that the assumption removes from the model.
+    pub fn parameter(self) -> &'static str {
+        match self {
+            Neglected::MotorInductance => "L_m",
+            Neglected::AxialDamping => "D_a",
+            Neglected::WedgeMass => "M_w",
+        }
+    }
+
+    pub fn describe(self) -> &'static str {
+        match self {
+            Neglected::MotorInductance => "motor inductance",
+            Neglected::AxialDamping => "lead-screw axial damping",
+            Neglected::WedgeMass => "wedge mass",
+        }
+    }
+}
+
+/// One of the seven EWB models.
+pub trait Model {
+    /// The FMI modelIdentifier and command-line ID.
+    const ID: ModelId;
+    /// Names of the state variables, in the order of A's rows.
+    const STATES: &'static [&'static str];
+    /// What the model neglects (empty for the benchmark).
+    const NEGLECTS: &'static [Neglected];
+
+    /// Continuous-time matrices for a design. The design must have passed
+    /// [`Model::validate`]; otherwise entries may be infinite or NaN.
+    fn state_space(p: &Parameters) -> StateSpace;
+
+    /// The coordinates to step the model in; by default its own state.
+    fn realization(p: &Parameters) -> Realization {
+        Realization {
+            ss: Self::state_space(p),
+            to_state: None,
+        }
+    }
+
+    /// Checks the design for this model (the general rules plus this model's own).
+    fn validate(p: &Parameters) -> Result<Vec<Warning>, ParameterError> {
+        p.validate()
+    }
+}
+
+/// Identifies a model at run time (command line, FMU export).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ModelId {
+    Benchmark,
+    Rom1,
+    Rom2,
+    Rom3,
+    Rom4,
+    Rom5,
+    Rom6,
+}
+
+impl ModelId {
+    pub const ALL: [ModelId; 7] = [
+        ModelId::Benchmark,
+        ModelId::Rom1,
+        ModelId::Rom2,
+        ModelId::Rom3,
+        ModelId::Rom4,
+        ModelId::Rom5,
+        ModelId::Rom6,
+    ];
+
+    /// The modelIdentifier: EwbBenchmark, EwbRom1 ... EwbRom6.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelId::Benchmark => "EwbBenchmark",
+            ModelId::Rom1 => "EwbRom1",
+            ModelId::Rom2 => "EwbRom2",
+            ModelId::Rom3 => "EwbRom3",
+            ModelId::Rom4 => "EwbRom4",
+            ModelId::Rom5 => "EwbRom5",
+            ModelId::Rom6 => "EwbRom6",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<ModelId> {
+        ModelId::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    pub fn states(self) -> &'static [&'static str] {
+        self.dispatch().states
+    }
+
+    pub fn neglects(self) -> &'static [Neglected] {
+        self.dispatch().neglects
+    }
+
+    pub fn order(self) -> usize {
+        self.states().len()
+    }
+
+    pub fn state_space(self, p: &Parameters) -> StateSpace {
+        (self.dispatch().state_space)(p)
+    }
+
+    pub fn realization(self, p: &Parameters) -> Realization {
+        (self.dispatch().realization)(p)
+    }
+
+    pub fn validate(self, p: &Parameters) -> Result<Vec<Warning>, ParameterError> {
+        (self.dispatch().validate)(p)
+    }
+
+    /// A one-line description: order and what is neglected.
+    pub fn description(self) -> String {
+        let order = self.order();
+        match self.neglects() {
+            [] => format!(
+                "EWB benchmark model (order {order}, eqs. 1-7 of Che Hasan et al. 2023): \
+                 motor, lead screw and wedge dynamics, nothing neglected"
+            ),
+            n => {
+                let what: Vec<_> = n
+                    .iter()
+                    .map(|n| format!("{} ({})", n.describe(), n.parameter()))
+                    .collect();
+                format!(
+                    "EWB reduced-order model, case {} of Che Hasan et al. 2023 (order {order}): \
+                     neglects {}",
+                    &self.name()[6..],
+                    what.join(" and ")
+                )
+            }
+        }
+    }
+
+    fn dispatch(self) -> Dispatch {
+        match self {
+            ModelId::Benchmark => Dispatch::of::<Benchmark>(),
+            ModelId::Rom1 => Dispatch::of::<Rom1>(),
+            ModelId::Rom2 => Dispatch::of::<Rom2>(),
+            ModelId::Rom3 => Dispatch::of::<Rom3>(),
+            ModelId::Rom4 => Dispatch::of::<Rom4>(),
+            ModelId::Rom5 => Dispatch::of::<Rom5>(),
+            ModelId::Rom6 => Dispatch::of::<Rom6>(),
+        }
+    }
+}
+
+impl fmt::Display for ModelId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A model's items as values, so that `ModelId` can reach them.
+struct Dispatch {
+    states: &'static [&'static str],
+    neglects: &'static [Neglected],
+    state_space: fn(&Parameters) -> StateSpace,
+    realization: fn(&Parameters) -> Realization,
+    validate: fn(&Parameters) -> Result<Vec<Warning>, ParameterError>,
+}
+
+impl Dispatch {
+    fn of<M: Model>() -> Dispatch {
+        Dispatch {
+            states: M::STATES,
+            neglects: M::NEGLECTS,
+            state_space: M::state_space,
+            realization: M::realization,
+            validate: M::validate,
+        }
+    }
+}
+
+/// Builds the 6 x n output matrix from (output index, row) pairs; other rows are zero.
+fn output_matrix(n: usize, rows: &[(usize, &[f64])]) -> DMatrix<f64> {
+    let mut c = DMatrix::zeros(OUTPUTS.len(), n);
+    for &(i, row) in rows {
+        for (j, &v) in row.iter().enumerate() {
+            c[(i, j)] = v;
+        }
+    }
+    c
+}
+
+/// The output rows for a state that is itself an output: a unit row.
+fn unit(n: usize, j: usize) -> Vec<f64> {
+    let mut r = vec![0.0; n];
+    r[j] = 1.0;
+    r
+}

@@ -1,0 +1,252 @@
+//! Exact stepping of a model, with its discretisations cached per step size.
+
+use crate::discretize::{Discretization, DiscretizeError, discretize};
+use crate::models::{MAX_ORDER, OUTPUTS, Realization, StateSpace};
+use nalgebra::DVector;
+
+/// How many step sizes are kept. A co-simulation master uses one or two step sizes (the
+/// regular one and a shorter last step); a few more cover event-driven steps.
+const CACHE_SIZE: usize = 8;
+
+/// A cached discretisation may serve a step size h that differs from its own h_c by at most
+/// this relative amount.
+///
+/// Masters compute h as t_next - t, so the same nominal step differs in its last bits from
+/// step to step (by up to one ulp of t, i.e. 2.2e-16 t). The step over h is then taken as
+/// the exact step over h_c followed by the exact first-order correction
+/// x(h) = x(h_c) + (h - h_c) (A x(h_c) + B u(h_c)), whose error is
+/// O(((h - h_c) |lambda|)^2) for each mode still alive at the end of the step. With
+/// |h - h_c| <= 1e-9 h and h |lambda| large only for modes that have decayed within the
+/// step, that error stays below 1e-16 relative for every model here; the tests check it.
+pub const STEP_TOLERANCE: f64 = 1e-9;
+
+/// The step matrices in fixed-size arrays, so that a step allocates nothing.
+#[derive(Clone, Debug, PartialEq)]
+struct Step {
+    h: f64,
+    a_d: [[f64; MAX_ORDER]; MAX_ORDER],
+    b_hold: [f64; MAX_ORDER],
+    b_ramp: [f64; MAX_ORDER],
+    last_use: u64,
+}
+
+impl Step {
+    fn new(d: &Discretization, last_use: u64) -> Step {
+        let n = d.a_d.nrows();
+        let mut s = Step {
+            h: d.h,
+            a_d: [[0.0; MAX_ORDER]; MAX_ORDER],
+            b_hold: [0.0; MAX_ORDER],
+            b_ramp: [0.0; MAX_ORDER],
+            last_use,
+        };
+        for i in 0..n {
+            for j in 0..n {
+                s.a_d[i][j] = d.a_d[(i, j)];
+            }
+            s.b_hold[i] = d.b_hold[i];
+            s.b_ramp[i] = d.b_ramp[i];
+        }
+        s
+    }
+}
+
+/// The continuous matrices in fixed-size arrays.
+#[derive(Clone, Debug, PartialEq)]
+struct Continuous {
+    a: [[f64; MAX_ORDER]; MAX_ORDER],
+    b: [f64; MAX_ORDER],
+    c: [[f64; MAX_ORDER]; OUTPUTS.len()],
+    d: [f64; OUTPUTS.len()],
+}
+
+/// A model's state, stepped exactly for inputs held (or ramped) over each step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stepper {
+    model: StateSpace,
+    to_state: Option<nalgebra::DMatrix<f64>>,
+    continuous: Continuous,
+    n: usize,
+    x: [f64; MAX_ORDER],
+    cache: Vec<Step>,
+    uses: u64,
+    discretizations: u64,
+}
+
+impl Stepper {
+    /// Starts at x = 0 (the brake released and at rest).
+    pub fn new(realization: Realization) -> Stepper {
+        let Realization {
+            ss: model,
+            to_state,
+        } = realization;
+        let n = model.order();
+        assert!(n <= MAX_ORDER, "model order {n} exceeds {MAX_ORDER}");
+        let mut c = Continuous {
+            a: [[0.0; MAX_ORDER]; MAX_ORDER],
+            b: [0.0; MAX_ORDER],
+            c: [[0.0; MAX_ORDER]; OUTPUTS.len()],
+            d: [0.0; OUTPUTS.len()],
+        };
+        for i in 0..n {
+            for j in 0..n {
+                c.a[i][j] = model.a[(i, j)];
+            }
+            c.b[i] = model.b[i];
+        }
+        for (i, row) in c.c.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate().take(n) {
+                *v = model.c[(i, j)];
+            }
+            c.d[i] = model.d[i];
+        }
+        Stepper {
+            model,
+            to_state,
+            continuous: c,
+            n,
+            x: [0.0; MAX_ORDER],
+            cache: Vec::with_capacity(CACHE_SIZE),
+            uses: 0,
+            discretizations: 0,
+        }
+    }
+
+    /// The model in its stepping coordinates.
+    pub fn model(&self) -> &StateSpace {
+        &self.model
+    }
+
+    /// The model's own state x (the paper's state vector).
+    pub fn state(&self) -> Vec<f64> {
+        let z = DVector::from_row_slice(self.stepping_state());
+        match &self.to_state {
+            None => z.as_slice().to_vec(),
+            Some(p) => (p * z).as_slice().to_vec(),
+        }
+    }
+
+    /// The state in the stepping coordinates (equal to `state` for most models): what to
+    /// save and restore to continue bit for bit.
+    pub fn stepping_state(&self) -> &[f64] {
+        &self.x[..self.n]
+    }
+
+    /// Restores a state saved with `stepping_state`; `z` must have the model's order.
+    pub fn set_stepping_state(&mut self, z: &[f64]) {
+        self.x[..self.n].copy_from_slice(z);
+    }
+
+    /// How many discretisations have been computed (cache misses).
+    pub fn discretizations(&self) -> u64 {
+        self.discretizations
+    }
+
+    /// Makes sure the step matrices for h are cached, computing them if needed, and returns
+    /// the index of the cached entry. Nothing changes on error.
+    fn prepare(&mut self, h: f64) -> Result<usize, DiscretizeError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(DiscretizeError::BadStep(h));
+        }
+        self.uses += 1;
+        if let Some(i) = self
+            .cache
+            .iter()
+            .position(|s| (h - s.h).abs() <= STEP_TOLERANCE * s.h)
+        {
+            self.cache[i].last_use = self.uses;
+            return Ok(i);
+        }
+        let d = discretize(&self.model.a, &self.model.b, h)?;
+        self.discretizations += 1;
+        let step = Step::new(&d, self.uses);
+        if self.cache.len() < CACHE_SIZE {
+            self.cache.push(step);
+            Ok(self.cache.len() - 1)
+        } else {
+            let (i, _) = self
+                .cache
+                .iter()
+                .enumerate()
+                .min_by_key(|(_, s)| s.last_use)
+                .expect("the cache is full, so not empty");
+            self.cache[i] = step;
+            Ok(i)
+        }
+    }
+
+    /// Advances the state over h for the input u + du (t - t_k): a zero-order hold when
+    /// du = 0, a first-order hold otherwise. On error the state is unchanged.
+    pub fn step(&mut self, u: f64, du: f64, h: f64) -> Result<(), DiscretizeError> {
+        let i = self.prepare(h)?;
+        let s = &self.cache[i];
+        let n = self.n;
+        let mut next = [0.0; MAX_ORDER];
+        for (r, out) in next.iter_mut().enumerate().take(n) {
+            let mut acc = s.b_hold[r] * u + s.b_ramp[r] * du;
+            for (j, x) in self.x.iter().enumerate().take(n) {
+                acc += s.a_d[r][j] * x;
+            }
+            *out = acc;
+        }
+        let dh = h - s.h;
+        if dh != 0.0 {
+            // Exact first-order correction for the small difference in step size: the
+            // derivative of the exact step with respect to h is dx/dt at the step's end.
+            let u_end = u + du * s.h;
+            let c = &self.continuous;
+            let mut dx = [0.0; MAX_ORDER];
+            for (r, out) in dx.iter_mut().enumerate().take(n) {
+                let mut acc = c.b[r] * u_end;
+                for (j, x) in next.iter().enumerate().take(n) {
+                    acc += c.a[r][j] * x;
+                }
+                *out = acc;
+            }
+            for (x, v) in next.iter_mut().zip(dx).take(n) {
+                *x += dh * v;
+            }
+        }
+        if next[..n].iter().any(|v| !v.is_finite()) {
+            return Err(DiscretizeError::Overflow { h });
+        }
+        self.x = next;
+        Ok(())
+    }
+
+    /// The outputs y = C x + D u for the current state and input u.
+    pub fn outputs(&self, u: f64) -> [f64; OUTPUTS.len()] {
+        let c = &self.continuous;
+        let mut y = [0.0; OUTPUTS.len()];
+        for (i, out) in y.iter_mut().enumerate() {
+            let mut acc = c.d[i] * u;
+            for j in 0..self.n {
+                acc += c.c[i][j] * self.x[j];
+            }
+            *out = acc;
+        }
+        y
+    }
+
+    /// The time derivatives dy/dt = C (A x + B u) + D du of the outputs.
+    pub fn output_derivatives(&self, u: f64, du: f64) -> [f64; OUTPUTS.len()] {
+        let c = &self.continuous;
+        let mut dx = [0.0; MAX_ORDER];
+        for (r, out) in dx.iter_mut().enumerate().take(self.n) {
+            let mut acc = c.b[r] * u;
+            for j in 0..self.n {
+                acc += c.a[r][j] * self.x[j];
+            }
+            *out = acc;
+        }
+        let mut dy = [0.0; OUTPUTS.len()];
+        for (i, out) in dy.iter_mut().enumerate() {
+            let mut acc = c.d[i] * du;
+            for (j, v) in dx.iter().enumerate().take(self.n) {
+                acc += c.c[i][j] * v;
+            }
+            *out = acc;
+        }
+        dy
+    }
+}

@@ -1,0 +1,155 @@
+//! The `ewb` command line.
+use ewb::{ModelId, Parameters};
+use std::process::Command;
+
+fn ewb(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_ewb"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
+}
+
+fn check(json: &str, id: ModelId, p: &Parameters) {
+    let v: serde_json::Value = serde_json::from_str(json).unwrap();
+    let ss = id.state_space(p);
+    assert_eq!(v["model"], id.name());
+    assert_eq!(v["states"], serde_json::json!(id.states()));
+    assert_eq!(v["inputs"], serde_json::json!(["V_m"]));
+    assert_eq!(v["outputs"], serde_json::json!(ewb::OUTPUTS));
+    let rows = |m: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
+        m.row_iter().map(|r| r.iter().copied().collect()).collect()
+    };
+    let column =
+        |v: &nalgebra::DVector<f64>| -> Vec<Vec<f64>> { v.iter().map(|x| vec![*x]).collect() };
+    assert_eq!(matrix(&v["A"]), rows(&ss.a));
+    assert_eq!(matrix(&v["B"]), column(&ss.b));
+    assert_eq!(matrix(&v["C"]), rows(&ss.c));
+    assert_eq!(matrix(&v["D"]), column(&ss.d));
+}
+
+#[test]
+fn matrices_for_all_seven_models() {
+    for id in ModelId::ALL {
+        let (code, out, err) = ewb(&["matrices", "--model", id.name()]);
+        assert_eq!(code, 0, "{err}");
+        check(&out, id, &Parameters::default());
+    }
+}
+
+#[test]
+fn design_files_and_overrides() {
+    let dir = std::env::temp_dir().join(format!("ewb-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("design.toml");
+    std::fs::write(&file, "K_a = 5e8\nactuation = \"tangential\"\nmu = 0.3\n").unwrap();
+    let (code, out, err) = ewb(&[
+        "matrices",
+        "--model",
+        "EwbRom3",
+        "--design",
+        file.to_str().unwrap(),
+        "--set",
+        "mu=0.25",
+        "--set",
+        "D_a=10",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let p = Parameters {
+        k_a: 5e8,
+        actuation: ewb::Actuation::Tangential,
+        mu: 0.25,
+        d_a: 10.0,
+        ..Parameters::default()
+    };
+    check(&out, ModelId::Rom3, &p);
+    std::fs::write(&file, "K_q = 1\n").unwrap();
+    let (code, _, err) = ewb(&[
+        "matrices",
+        "--model",
+        "EwbRom3",
+        "--design",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("K_q"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_input_is_named_and_fails() {
+    let cases: [(&[&str], i32, &str); 9] = [
+        (&["matrices", "--model", "EwbRom7"], 1, "EwbRom7"),
+        (
+            &["matrices", "--model", "EwbRom1", "--set", "R_m=-1"],
+            1,
+            "R_m = -1.0",
+        ),
+        (
+            &["matrices", "--model", "EwbRom1", "--set", "eta=1.5"],
+            1,
+            "eta",
+        ),
+        (
+            &[
+                "matrices",
+                "--model",
+                "EwbRom1",
+                "--set",
+                "actuation=diagonal",
+            ],
+            1,
+            "diagonal",
+        ),
+        (
+            &["matrices", "--model", "EwbRom1", "--set", "Q=1"],
+            1,
+            "unknown parameter \"Q\"",
+        ),
+        (
+            &["matrices", "--model", "EwbRom3", "--set", "D_a=0"],
+            1,
+            "D_a",
+        ),
+        (
+            &["matrices", "--model", "EwbRom1", "--set", "mu"],
+            2,
+            "NAME=VALUE",
+        ),
+        (&["matrices"], 2, "--model is required"),
+        (&["simulate"], 2, "unknown command"),
+    ];
+    for (args, code, text) in cases {
+        let (c, out, err) = ewb(args);
+        assert_eq!(c, code, "{args:?}: {err}");
+        assert!(out.is_empty());
+        assert!(err.contains(text), "{args:?}: {err}");
+    }
+    // Self-locking is a warning: the matrices are still printed.
+    let (c, out, err) = ewb(&["matrices", "--model", "EwbRom6", "--set", "mu=0.5"]);
+    assert_eq!(c, 0);
+    assert!(err.contains("self-locking"), "{err}");
+    let p = Parameters {
+        mu: 0.5,
+        ..Parameters::default()
+    };
+    check(&out, ModelId::Rom6, &p);
+}

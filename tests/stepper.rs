@@ -1,0 +1,111 @@
+//! Stepping: the step-size cache, its tolerance, and errors that leave the state alone.
+mod common;
+
+use common::test_designs;
+use ewb::stepper::STEP_TOLERANCE;
+use ewb::{DiscretizeError, ModelId, Stepper, discretize};
+use std::collections::HashMap;
+
+/// A master that computes h = t_{k+1} - t_k far from t = 0 gives step sizes that differ in
+/// their last bits. The cached step with its first-order correction must equal the exact
+/// step for each h, without a new discretisation per step.
+#[test]
+fn jittered_step_sizes_reuse_one_discretisation_exactly() {
+    for (design, p) in test_designs() {
+        for id in ModelId::ALL {
+            let r = id.realization(&p);
+            let (a, b) = (r.ss.a.clone(), r.ss.b.clone());
+            let mut s = Stepper::new(r);
+            let mut exact = vec![0.0; a.nrows()];
+            let mut cache: HashMap<u64, ewb::Discretization> = HashMap::new();
+            let t0 = 1000.0;
+            let mut worst = 0f64;
+            let mut peak = 0f64;
+            for k in 0..2000u32 {
+                let t = t0 + f64::from(k) * 1e-3;
+                let h = (t0 + f64::from(k + 1) * 1e-3) - t;
+                let u = if k % 300 < 150 { 12.0 } else { -5.0 };
+                assert!((h - 1e-3).abs() <= STEP_TOLERANCE * 1e-3);
+                s.step(u, 0.0, h).unwrap();
+                let d = cache
+                    .entry(h.to_bits())
+                    .or_insert_with(|| discretize(&a, &b, h).unwrap());
+                exact = (0..exact.len())
+                    .map(|i| {
+                        d.b_hold[i] * u
+                            + (0..exact.len())
+                                .map(|j| d.a_d[(i, j)] * exact[j])
+                                .sum::<f64>()
+                    })
+                    .collect();
+                for (x, e) in s.stepping_state().iter().zip(&exact) {
+                    worst = worst.max((x - e).abs());
+                    peak = peak.max(e.abs());
+                }
+            }
+            assert!(cache.len() > 1, "the test must jitter h");
+            assert_eq!(s.discretizations(), 1, "{design} {id}");
+            // The state with the largest magnitude sets the scale of the rounding.
+            assert!(worst <= 1e-13 * peak, "{design} {id}: {:e}", worst / peak);
+        }
+    }
+}
+
+#[test]
+fn a_failed_step_leaves_the_state_as_it_was() {
+    let p = ewb::Parameters::default();
+    let mut s = Stepper::new(ModelId::Benchmark.realization(&p));
+    s.step(12.0, 0.0, 1e-3).unwrap();
+    let before = s.stepping_state().to_vec();
+    for h in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            s.step(12.0, 0.0, h),
+            Err(DiscretizeError::BadStep(_))
+        ));
+        assert_eq!(s.stepping_state(), &before[..]);
+    }
+    // A self-locking design grows without bound: a long step overflows and is refused.
+    let locking = ewb::Parameters { mu: 0.6, ..p };
+    let mut s = Stepper::new(ModelId::Rom6.realization(&locking));
+    s.step(12.0, 0.0, 1e-3).unwrap();
+    let before = s.stepping_state().to_vec();
+    assert!(matches!(
+        s.step(12.0, 0.0, 1e4),
+        Err(DiscretizeError::Overflow { .. })
+    ));
+    assert_eq!(s.stepping_state(), &before[..]);
+}
+
+#[test]
+fn the_cache_keeps_recent_step_sizes() {
+    let p = ewb::Parameters::default();
+    let mut s = Stepper::new(ModelId::Rom5.realization(&p));
+    for _ in 0..3 {
+        s.step(1.0, 0.0, 1e-3).unwrap();
+        s.step(1.0, 0.0, 2.5e-4).unwrap();
+    }
+    assert_eq!(s.discretizations(), 2);
+    for k in 1..=20 {
+        s.step(1.0, 0.0, 1e-5 * f64::from(k)).unwrap();
+    }
+    assert_eq!(s.discretizations(), 22);
+    // The eight most recent sizes are kept: 2e-4 is among them, 1e-3 is not.
+    s.step(1.0, 0.0, 2e-4).unwrap();
+    assert_eq!(s.discretizations(), 22);
+    s.step(1.0, 0.0, 1e-3).unwrap();
+    assert_eq!(s.discretizations(), 23);
+}
+
+#[test]
+fn every_step_size_from_10_ns_to_10_s_works() {
+    for (design, p) in test_designs() {
+        for id in ModelId::ALL {
+            let mut s = Stepper::new(id.realization(&p));
+            for h in [1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0] {
+                s.step(12.0, 0.0, h)
+                    .unwrap_or_else(|e| panic!("{design} {id} h = {h}: {e}"));
+                assert!(s.outputs(12.0).iter().all(|y| y.is_finite()));
+            }
+        }
+    }
+}
