@@ -9,7 +9,9 @@
 //!   14 decades of eigenvalues;
 //! - [`stepper`]: a model's state stepped with cached discretisations.
 
+pub mod brake_fmu;
 pub mod discretize;
+pub mod fmi;
 pub mod models;
 pub mod parameters;
 pub mod stepper;

@@ -172,7 +172,7 @@ pub struct RealParameter {
 
 macro_rules! real_parameters {
     ($($field:ident: $name:literal, $unit:literal, $range:ident, $desc:literal;)*) => {
-        /// The 15 real parameters, in the paper's order.
+        /// The 15 real parameters, in the paper's order (section 2.1).
         pub const REAL_PARAMETERS: [RealParameter; 15] = [$(RealParameter {
             name: $name,
             unit: $unit,
@@ -198,8 +198,8 @@ real_parameters! {
     eta: "eta", "1", Fraction, "Lead-screw efficiency";
     m_w: "M_w", "kg", Positive, "Wedge mass";
     alpha: "alpha", "rad", AcuteAngle, "Wedge angle";
-    mu: "mu", "1", NonNegative, "Pad friction coefficient";
     k_cal: "K_cal", "N/m", Positive, "Caliper stiffness";
+    mu: "mu", "1", NonNegative, "Pad friction coefficient";
 }
 
 /// A parameter value the models cannot use.

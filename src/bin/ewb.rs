@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 const USAGE: &str = "\
 usage: ewb matrices --model ID [--design FILE.toml] [--set NAME=VALUE]...
+       ewb model-description [--model ID] [--out DIR]
 
 Prints the continuous-time state-space matrices of one model as JSON:
 {\"model\", \"states\", \"inputs\", \"outputs\", \"A\", \"B\", \"C\", \"D\"} (row-major).
@@ -15,6 +16,9 @@ Prints the continuous-time state-space matrices of one model as JSON:
                      rad, actuation = \"tangential\" | \"optimised\"); the others keep the
                      paper design's values
   --set NAME=VALUE   overrides one parameter (after --design); repeatable
+
+model-description prints one FMU's modelDescription.xml, or with --out writes DIR/ID.xml
+for the given model or, without --model, for all seven.
 ";
 
 fn main() -> ExitCode {
@@ -48,10 +52,51 @@ fn run(args: &[String]) -> Result<String, Failure> {
         .ok_or_else(|| Failure::Usage("no command given".into()))?;
     match command.as_str() {
         "matrices" => matrices(rest),
+        "model-description" => model_description(rest),
         "-h" | "--help" | "help" => Ok(USAGE.trim_end().to_string()),
         other => Err(Failure::Usage(format!(
             "unknown command {other:?}: the command is matrices"
         ))),
+    }
+}
+
+fn parse_model(name: &str) -> Result<ModelId, Failure> {
+    ModelId::from_name(name).ok_or_else(|| {
+        let ids: Vec<_> = ModelId::ALL.iter().map(|m| m.name()).collect();
+        Failure::Input(format!("unknown model {name:?}: the models are {}", ids.join(", ")))
+    })
+}
+
+fn model_description(args: &[String]) -> Result<String, Failure> {
+    let (mut model, mut out) = (None, None);
+    let mut it = args.iter();
+    while let Some(arg) = it.next() {
+        let value = it
+            .next()
+            .cloned()
+            .ok_or_else(|| Failure::Usage(format!("{arg} needs a value")));
+        match arg.as_str() {
+            "--model" => model = Some(parse_model(&value?)?),
+            "--out" => out = Some(value?),
+            other => return Err(Failure::Usage(format!("unknown option {other:?}"))),
+        }
+    }
+    match (model, out) {
+        (Some(id), None) => Ok(ewb::brake_fmu::model_description(id).trim_end().to_string()),
+        (None, None) => Err(Failure::Usage("give --model, --out or both".into())),
+        (model, Some(dir)) => {
+            let ids = model.map(|m| vec![m]).unwrap_or(ModelId::ALL.to_vec());
+            std::fs::create_dir_all(&dir)
+                .map_err(|e| Failure::Input(format!("cannot create {dir}: {e}")))?;
+            let mut written = Vec::new();
+            for id in ids {
+                let path = format!("{dir}/{}.xml", id.name());
+                std::fs::write(&path, ewb::brake_fmu::model_description(id))
+                    .map_err(|e| Failure::Input(format!("cannot write {path}: {e}")))?;
+                written.push(path);
+            }
+            Ok(format!("wrote {}", written.join(", ")))
+        }
     }
 }
 

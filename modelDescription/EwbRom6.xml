@@ -1,0 +1,182 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="EwbRom6" guid="{9712a7b2-0b9d-3889-1eb7-e64b4aec8260}" description="EWB reduced-order model, case 6 of Che Hasan et al. 2023 (order 2): neglects motor inductance (L_m) and lead-screw axial damping (D_a) and wedge mass (M_w)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="EwbRom6" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="V">
+      <BaseUnit kg="1" m="2" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+      <DisplayUnit name="kN" factor="0.001"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1000"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="rpm" factor="9.549296585513721"/>
+    </Unit>
+    <Unit name="A">
+      <BaseUnit A="1"/>
+    </Unit>
+    <Unit name="Ohm">
+      <BaseUnit kg="1" m="2" s="-3" A="-2"/>
+    </Unit>
+    <Unit name="H">
+      <BaseUnit kg="1" m="2" s="-2" A="-2"/>
+      <DisplayUnit name="mH" factor="1000"/>
+    </Unit>
+    <Unit name="V.s/rad">
+      <BaseUnit kg="1" m="2" s="-2" A="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N.m/A">
+      <BaseUnit kg="1" m="2" s="-2" A="-1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Actuation">
+      <Enumeration>
+        <Item name="tangential" value="1" description="beta = 0: the screw acts parallel to the disc"/>
+        <Item name="optimised" value="2" description="beta = alpha: the screw acts along the wedge"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings: the call succeeded, but the user should know why"/>
+    <Category name="logStatusDiscard" description="Discards: the call could not answer, the instance is unchanged"/>
+    <Category name="logStatusError" description="Errors: the call failed; the message says why"/>
+    <Category name="logStatusFatal" description="Fatal errors: the instance cannot be used any more"/>
+    <Category name="logAll" description="Every call and what it changed"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="2" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="V_m" valueReference="0" description="Motor voltage, held over each communication step" causality="input" variability="continuous">
+      <Real unit="V" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_c" valueReference="1" description="Clamping force, eq. (7)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_b" valueReference="2" description="Brake torque n_faces * mu * r_eff * F_c" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="X_w" valueReference="3" description="Wedge displacement (computed from this model's states by the relations its reduction used)" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="V_w" valueReference="4" description="Wedge speed (computed from this model's states by the relations its reduction used)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_m" valueReference="5" description="Motor angle (a state of this model)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_m" valueReference="6" description="Motor speed (a state of this model)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="I_m" valueReference="7" description="Motor current (computed from this model's states by the relations its reduction used)" causality="output" variability="continuous">
+      <Real unit="A"/>
+    </ScalarVariable>
+    <ScalarVariable name="R_m" valueReference="8" description="Motor resistance" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Ohm" min="0" start="0.4781"/>
+    </ScalarVariable>
+    <ScalarVariable name="L_m" valueReference="9" description="Motor inductance (ignored by this model, which neglects the motor inductance)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="H" min="0" start="0.023"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_e" valueReference="10" description="Motor back-EMF constant" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s/rad" min="0" start="0.0158"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_t" valueReference="11" description="Motor torque constant" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/A" min="0" start="0.0156"/>
+    </ScalarVariable>
+    <ScalarVariable name="J_m" valueReference="12" description="Motor (and reflected) inertia" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" start="0.007094"/>
+    </ScalarVariable>
+    <ScalarVariable name="D_m" valueReference="13" description="Motor viscous friction" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="0.000019175"/>
+    </ScalarVariable>
+    <ScalarVariable name="N_a" valueReference="14" description="Reduction gear ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" start="0.041666666666666664"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_a" valueReference="15" description="Lead-screw axial stiffness" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="750000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="D_a" valueReference="16" description="Lead-screw axial damping (ignored by this model, which neglects the lead-screw axial damping)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" start="0.000093279"/>
+    </ScalarVariable>
+    <ScalarVariable name="L_a" valueReference="17" description="Lead-screw lead (per revolution)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.003"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta" valueReference="18" description="Lead-screw efficiency" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.63"/>
+    </ScalarVariable>
+    <ScalarVariable name="M_w" valueReference="19" description="Wedge mass (ignored by this model, which neglects the wedge mass)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="0.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha" valueReference="20" description="Wedge angle" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.4276056667386107"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_cal" valueReference="21" description="Caliper stiffness" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="44838500"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu" valueReference="22" description="Pad friction coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" start="0.35"/>
+    </ScalarVariable>
+    <ScalarVariable name="r_eff" valueReference="23" description="Effective friction radius of the disc, for T_b. The paper gives none: the default 0.12 m assumes a typical passenger-car disc of 300 mm diameter" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.12"/>
+    </ScalarVariable>
+    <ScalarVariable name="n_faces" valueReference="24" description="Number of friction faces (pads) acting on the disc, for T_b" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="16" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuation" valueReference="25" description="Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Actuation" start="2"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="2" dependencies=""/>
+      <Unknown index="3" dependencies=""/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies="1"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="2" dependencies=""/>
+      <Unknown index="3" dependencies=""/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies="1 9"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

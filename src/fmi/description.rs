@@ -1,0 +1,399 @@
+//! modelDescription.xml, written from the same table the FMU's get and set use.
+
+use super::variables::{Causality, FmuInfo, Kind, Variability};
+use serde::Serialize;
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct ModelDescription<'a> {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'a str,
+    #[serde(rename = "@modelName")]
+    model_name: &'a str,
+    #[serde(rename = "@guid")]
+    guid: &'a str,
+    #[serde(rename = "@description")]
+    description: &'a str,
+    #[serde(rename = "@version")]
+    version: &'a str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: String,
+    #[serde(rename = "@variableNamingConvention")]
+    naming: &'a str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    event_indicators: u32,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulation<'a>,
+    #[serde(rename = "UnitDefinitions")]
+    units: UnitDefinitions<'a>,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "TypeDefinitions::is_empty")]
+    types: TypeDefinitions<'a>,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories<'a>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    variables: ModelVariables<'a>,
+    #[serde(rename = "ModelStructure")]
+    structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct CoSimulation<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    variable_step: bool,
+    #[serde(rename = "@canInterpolateInputs")]
+    interpolate_inputs: bool,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    #[serde(rename = "@canRunAsynchronuously")]
+    asynchronous: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    no_memory_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    serialize: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct UnitDefinitions<'a> {
+    #[serde(rename = "Unit")]
+    units: Vec<UnitXml<'a>>,
+}
+
+#[derive(Serialize)]
+struct UnitXml<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "BaseUnit")]
+    base: BaseUnit,
+    #[serde(rename = "DisplayUnit")]
+    display: Vec<DisplayUnit<'a>>,
+}
+
+#[derive(Serialize, Default)]
+struct BaseUnit {
+    #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
+    kg: i8,
+    #[serde(rename = "@m", skip_serializing_if = "is_zero")]
+    m: i8,
+    #[serde(rename = "@s", skip_serializing_if = "is_zero")]
+    s: i8,
+    #[serde(rename = "@A", skip_serializing_if = "is_zero")]
+    a: i8,
+    #[serde(rename = "@K", skip_serializing_if = "is_zero")]
+    k: i8,
+    #[serde(rename = "@mol", skip_serializing_if = "is_zero")]
+    mol: i8,
+    #[serde(rename = "@cd", skip_serializing_if = "is_zero")]
+    cd: i8,
+    #[serde(rename = "@rad", skip_serializing_if = "is_zero")]
+    rad: i8,
+}
+
+fn is_zero(v: &i8) -> bool {
+    *v == 0
+}
+
+#[derive(Serialize)]
+struct DisplayUnit<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@factor")]
+    factor: f64,
+}
+
+#[derive(Serialize)]
+struct TypeDefinitions<'a> {
+    #[serde(rename = "SimpleType")]
+    types: Vec<SimpleType<'a>>,
+}
+
+impl TypeDefinitions<'_> {
+    fn is_empty(&self) -> bool {
+        self.types.is_empty()
+    }
+}
+
+#[derive(Serialize)]
+struct SimpleType<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "Enumeration")]
+    enumeration: EnumerationXml<'a>,
+}
+
+#[derive(Serialize)]
+struct EnumerationXml<'a> {
+    #[serde(rename = "Item")]
+    items: Vec<Item<'a>>,
+}
+
+#[derive(Serialize)]
+struct Item<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@value")]
+    value: i32,
+    #[serde(rename = "@description")]
+    description: &'a str,
+}
+
+#[derive(Serialize)]
+struct LogCategories<'a> {
+    #[serde(rename = "Category")]
+    categories: Vec<Category<'a>>,
+}
+
+#[derive(Serialize)]
+struct Category<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@description")]
+    description: &'a str,
+}
+
+#[derive(Serialize)]
+struct DefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start: f64,
+    #[serde(rename = "@stopTime")]
+    stop: f64,
+    #[serde(rename = "@stepSize")]
+    step: f64,
+}
+
+#[derive(Serialize)]
+struct ModelVariables<'a> {
+    #[serde(rename = "ScalarVariable")]
+    variables: Vec<ScalarVariable<'a>>,
+}
+
+#[derive(Serialize)]
+struct ScalarVariable<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@valueReference")]
+    value_reference: usize,
+    #[serde(rename = "@description")]
+    description: &'a str,
+    #[serde(rename = "@causality")]
+    causality: &'a str,
+    #[serde(rename = "@variability")]
+    variability: &'a str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'a str>,
+    #[serde(rename = "$value")]
+    kind: KindXml<'a>,
+}
+
+#[derive(Serialize)]
+enum KindXml<'a> {
+    Real {
+        #[serde(rename = "@unit")]
+        unit: &'a str,
+        #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
+        display_unit: Option<&'a str>,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<f64>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<f64>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<f64>,
+    },
+    Integer {
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<i32>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<i32>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
+    },
+    Enumeration {
+        #[serde(rename = "@declaredType")]
+        declared_type: &'a str,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
+    },
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "Outputs")]
+    outputs: Unknowns,
+    #[serde(rename = "InitialUnknowns")]
+    initial_unknowns: Unknowns,
+}
+
+#[derive(Serialize)]
+struct Unknowns {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<Unknown>,
+}
+
+#[derive(Serialize)]
+struct Unknown {
+    #[serde(rename = "@index")]
+    index: usize,
+    #[serde(rename = "@dependencies")]
+    dependencies: String,
+}
+
+/// ModelStructure refers to variables by their 1-based position in ModelVariables.
+fn unknowns(list: &[(usize, Vec<usize>)]) -> Unknowns {
+    Unknowns {
+        unknowns: list
+            .iter()
+            .map(|(vr, deps)| Unknown {
+                index: vr + 1,
+                dependencies: deps
+                    .iter()
+                    .map(|d| (d + 1).to_string())
+                    .collect::<Vec<_>>()
+                    .join(" "),
+            })
+            .collect(),
+    }
+}
+
+/// The modelDescription.xml of an FMU, with its XML declaration.
+pub fn model_description(info: &FmuInfo) -> String {
+    let variables = info
+        .variables
+        .iter()
+        .enumerate()
+        .map(|(vr, v)| ScalarVariable {
+            name: v.name,
+            value_reference: vr,
+            description: &v.description,
+            causality: v.causality.name(),
+            variability: v.variability.name(),
+            // Parameters are exact start values; outputs (initial="calculated", the default
+            // for outputs) and inputs need no initial attribute.
+            initial: (v.causality == Causality::Parameter && v.variability != Variability::Continuous)
+                .then_some("exact"),
+            kind: match v.kind {
+                Kind::Real {
+                    unit,
+                    display_unit,
+                    min,
+                    max,
+                } => KindXml::Real {
+                    unit,
+                    display_unit,
+                    min,
+                    max,
+                    start: v.start,
+                },
+                Kind::Integer { min, max } => KindXml::Integer {
+                    min,
+                    max,
+                    start: v.start.map(|s| s as i32),
+                },
+                Kind::Enumeration { declared_type } => KindXml::Enumeration {
+                    declared_type,
+                    start: v.start.map(|s| s as i32),
+                },
+            },
+        })
+        .collect();
+    let md = ModelDescription {
+        fmi_version: "2.0",
+        model_name: &info.model_name,
+        guid: &info.guid,
+        description: &info.description,
+        version: info.version,
+        generation_tool: format!("ewb {}", info.version),
+        naming: "flat",
+        event_indicators: 0,
+        co_simulation: CoSimulation {
+            model_identifier: info.model_identifier,
+            needs_execution_tool: false,
+            variable_step: true,
+            interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            asynchronous: false,
+            once_per_process: false,
+            no_memory_functions: true,
+            fmu_state: false,
+            serialize: false,
+            directional_derivative: false,
+        },
+        units: UnitDefinitions {
+            units: info
+                .units
+                .iter()
+                .map(|u| UnitXml {
+                    name: u.name,
+                    base: BaseUnit {
+                        kg: u.base[0],
+                        m: u.base[1],
+                        s: u.base[2],
+                        a: u.base[3],
+                        k: u.base[4],
+                        mol: u.base[5],
+                        cd: u.base[6],
+                        rad: u.base[7],
+                    },
+                    display: u
+                        .display
+                        .iter()
+                        .map(|&(name, factor)| DisplayUnit { name, factor })
+                        .collect(),
+                })
+                .collect(),
+        },
+        types: TypeDefinitions {
+            types: info
+                .enumerations
+                .iter()
+                .map(|e| SimpleType {
+                    name: e.name,
+                    enumeration: EnumerationXml {
+                        items: e
+                            .items
+                            .iter()
+                            .map(|&(name, value, description)| Item {
+                                name,
+                                value,
+                                description,
+                            })
+                            .collect(),
+                    },
+                })
+                .collect(),
+        },
+        log_categories: LogCategories {
+            categories: info
+                .log_categories
+                .iter()
+                .map(|&(name, description)| Category { name, description })
+                .collect(),
+        },
+        default_experiment: DefaultExperiment {
+            start: info.default_experiment.0,
+            stop: info.default_experiment.1,
+            step: info.default_experiment.2,
+        },
+        variables: ModelVariables { variables },
+        structure: ModelStructure {
+            outputs: unknowns(&info.output_dependencies),
+            initial_unknowns: unknowns(&info.initial_dependencies),
+        },
+    };
+    let mut body = String::new();
+    let mut ser = quick_xml::se::Serializer::new(&mut body);
+    ser.indent(' ', 2);
+    md.serialize(ser)
+        .expect("the model description holds only strings and numbers");
+    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
+}

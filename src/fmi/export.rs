@@ -1,0 +1,706 @@
+//! The C ABI: every FMI 2.0 Co-Simulation function, for any [`Slave`].
+//!
+//! This is the trust boundary. Each function checks every pointer, catches panics (a panic
+//! is answered with fmi2Fatal and never crosses `extern "C"`), passes the call to the safe
+//! [`Instance`] and hands the instance's log to the importer's logger. The unprefixed symbols
+//! themselves are defined by [`export_fmu!`](crate::export_fmu) in the crate that builds the
+//! shared library, so that each FMU's binary serves exactly one model.
+
+use super::instance::{Call, Instance, LogRecord, Slave, Status};
+use super::variables::BaseType;
+use fmi_sys::fmi2::*;
+use std::ffi::{CStr, CString, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// Marks a live component, so that a pointer that is not one is refused.
+const MAGIC: u64 = 0x4557_425f_464d_5532; // "EWB_FMU2"
+
+/// What an fmi2Component points to.
+pub struct Component<S: Slave> {
+    magic: u64,
+    logger: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    name: CString,
+    instance: Instance<S>,
+}
+
+fn to_c(status: Status) -> fmi2Status {
+    status as fmi2Status
+}
+
+fn c_text(text: &str) -> CString {
+    CString::new(text.replace('\0', "\\0")).expect("NUL bytes were replaced")
+}
+
+/// Sends log records to the importer's logger. The message is passed as the argument of a
+/// "%s" format, so a '%' in it is never read as a directive.
+fn send(
+    logger: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    name: &CStr,
+    records: Vec<LogRecord>,
+) {
+    let Some(logger) = logger else { return };
+    for r in records {
+        let category = c_text(r.category);
+        let message = c_text(&r.message);
+        // SAFETY: the logger is the importer's function of the fmi2CallbackLogger type; all
+        // strings are NUL-terminated and live until it returns.
+        unsafe {
+            logger(
+                environment,
+                name.as_ptr(),
+                to_c(r.status),
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            )
+        };
+    }
+}
+
+/// Runs `f` on the component behind `c`: refuses NULL and foreign pointers, turns a panic
+/// into fmi2Fatal and flushes the log.
+///
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`instantiate`] for the same `S` and not yet
+/// freed (a freed or foreign pointer is detected by its marker on a best-effort basis).
+unsafe fn with<S: Slave>(
+    c: fmi2Component,
+    call: &'static str,
+    f: impl FnOnce(&mut Instance<S>) -> Status,
+) -> fmi2Status {
+    if c.is_null() {
+        return fmi2Status_fmi2Error;
+    }
+    // SAFETY: c is non-NULL and, by the contract above, points to a Component<S>; the magic
+    // check refuses pointers that do not.
+    let component = unsafe { &mut *(c as *mut Component<S>) };
+    if component.magic != MAGIC {
+        return fmi2Status_fmi2Error;
+    }
+    let result = catch_unwind(AssertUnwindSafe(|| f(&mut component.instance)));
+    let status = match result {
+        Ok(s) => s,
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "panic".to_string());
+            component.instance.fatal(call, &what);
+            Status::Fatal
+        }
+    };
+    let records = component.instance.take_log();
+    send(component.logger, component.environment, &component.name, records);
+    to_c(status)
+}
+
+/// Reads a C string that may be NULL.
+///
+/// # Safety
+/// `s` must be NULL or point to a NUL-terminated string.
+unsafe fn text<'a>(s: fmi2String) -> Option<&'a str> {
+    if s.is_null() {
+        None
+    } else {
+        // SAFETY: non-NULL and NUL-terminated by the contract above.
+        Some(unsafe { CStr::from_ptr(s) }.to_str().unwrap_or("<invalid UTF-8>"))
+    }
+}
+
+/// Makes a slice from a C array; `None` when the pointer is NULL and n > 0.
+///
+/// # Safety
+/// `p` must be NULL or point to at least `n` valid elements.
+unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if p.is_null() {
+        None
+    } else {
+        // SAFETY: non-NULL with n elements by the contract above.
+        Some(unsafe { std::slice::from_raw_parts(p, n) })
+    }
+}
+
+/// Like [`slice`], for an output array.
+///
+/// # Safety
+/// `p` must be NULL or point to at least `n` writable elements.
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if p.is_null() {
+        None
+    } else {
+        // SAFETY: non-NULL with n writable elements by the contract above.
+        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
+    }
+}
+
+fn null(instance: &mut Instance<impl Slave>, call: Call, what: &str) -> Status {
+    instance.fail(call, format!("{what} is NULL"))
+}
+
+/// fmi2Instantiate.
+///
+/// # Safety
+/// Strings must be NULL or NUL-terminated; `functions` NULL or a valid pointer.
+pub unsafe fn instantiate<S: Slave>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    _resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: by this function's contract.
+        let (name, guid) = unsafe { (text(instance_name), text(guid)) };
+        // SAFETY: non-NULL pointers to the importer's callbacks, copied at once.
+        let callbacks = unsafe { functions.as_ref() }.copied();
+        let (logger, environment) = callbacks
+            .map(|f| (f.logger, f.componentEnvironment))
+            .unwrap_or((None, std::ptr::null_mut()));
+        let info = S::info();
+        let refuse = |why: String| {
+            let records = vec![LogRecord {
+                status: Status::Error,
+                category: "logStatusError",
+                message: format!("fmi2Instantiate: {why}"),
+            }];
+            send(logger, environment, &c_text(name.unwrap_or("")), records);
+            std::ptr::null_mut()
+        };
+        if callbacks.is_none() {
+            return refuse("functions is NULL".into());
+        }
+        let name = match name {
+            Some(n) if !n.is_empty() => n,
+            _ => return refuse("instanceName must be a non-empty string".into()),
+        };
+        if fmu_type != fmi2Type_fmi2CoSimulation {
+            return refuse(format!(
+                "fmuType = {fmu_type} is not supported: {} is a Co-Simulation FMU (fmi2CoSimulation = 1)",
+                info.model_identifier
+            ));
+        }
+        match guid {
+            Some(g) if g == info.guid => {}
+            other => {
+                return refuse(format!(
+                    "fmuGUID {:?} does not match {} of {} {} (is the modelDescription from another build?)",
+                    other.unwrap_or("NULL"),
+                    info.guid,
+                    info.model_identifier,
+                    info.version
+                ));
+            }
+        }
+        let mut instance = Instance::<S>::new(name, logging_on != 0);
+        let records = instance.take_log();
+        let component = Box::new(Component {
+            magic: MAGIC,
+            logger,
+            environment,
+            name: c_text(name),
+            instance,
+        });
+        send(logger, environment, &component.name, records);
+        Box::into_raw(component) as fmi2Component
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// fmi2FreeInstance.
+///
+/// # Safety
+/// As for [`with`].
+pub unsafe fn free_instance<S: Slave>(c: fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    // SAFETY: by this function's contract; the marker check refuses foreign pointers.
+    let status = unsafe { with::<S>(c, "fmi2FreeInstance", |i| i.free()) };
+    if status == fmi2Status_fmi2Error {
+        return;
+    }
+    // SAFETY: a live component made by Box::into_raw in instantiate (with() has checked its
+    // marker); the marker is cleared before it is dropped so that a second free is refused.
+    unsafe {
+        let mut component = Box::from_raw(c as *mut Component<S>);
+        component.magic = 0;
+        drop(component);
+    }
+}
+
+macro_rules! forward {
+    ($fn:ident, $name:literal ($($arg:ident: $ty:ty),*) => |$i:ident| $body:expr) => {
+        #[doc = $name]
+        ///
+        /// # Safety
+        /// As for `with`.
+        pub unsafe fn $fn<S: Slave>(c: fmi2Component $(, $arg: $ty)*) -> fmi2Status {
+            // SAFETY: by this function's contract.
+            unsafe { with::<S>(c, $name, |$i| $body) }
+        }
+    };
+}
+
+/// fmi2SetDebugLogging.
+///
+/// # Safety
+/// As for [`with`]; `categories` NULL or `n` valid strings.
+pub unsafe fn set_debug_logging<S: Slave>(
+    c: fmi2Component,
+    on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: by this function's contract.
+    unsafe {
+        with::<S>(c, "fmi2SetDebugLogging", |i| {
+            let Some(list) = slice(categories, n) else {
+                return null(i, Call::SetDebugLogging, "categories");
+            };
+            let mut names = Vec::with_capacity(n);
+            for &p in list {
+                match text(p) {
+                    Some(s) => names.push(s),
+                    None => return null(i, Call::SetDebugLogging, "a category"),
+                }
+            }
+            i.set_debug_logging(on != 0, &names)
+        })
+    }
+}
+
+forward!(setup_experiment, "fmi2SetupExperiment"(_tolerance_defined: fmi2Boolean,
+    _tolerance: fmi2Real, start: fmi2Real, stop_defined: fmi2Boolean, stop: fmi2Real)
+    => |i| i.setup_experiment(start, (stop_defined != 0).then_some(stop)));
+forward!(enter_initialization_mode, "fmi2EnterInitializationMode"()
+    => |i| i.enter_initialization_mode());
+forward!(exit_initialization_mode, "fmi2ExitInitializationMode"()
+    => |i| i.exit_initialization_mode());
+forward!(terminate, "fmi2Terminate"() => |i| i.terminate());
+forward!(reset, "fmi2Reset"() => |i| i.reset());
+forward!(do_step, "fmi2DoStep"(t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean)
+    => |i| i.do_step(t, h));
+
+/// fmi2GetReal.
+///
+/// # Safety
+/// As for [`with`]; `vr` and `value` NULL or valid for `n` elements.
+pub unsafe fn get_real<S: Slave>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    let call = Call::GetValues("fmi2GetReal");
+    // SAFETY: by this function's contract.
+    unsafe {
+        with::<S>(c, call.name(), |i| {
+            let Some(vrs) = slice(vr, n) else { return null(i, call, "vr[]") };
+            let Some(out) = slice_mut(value, n) else { return null(i, call, "value[]") };
+            i.get(call, BaseType::Real, vrs, out)
+        })
+    }
+}
+
+/// fmi2GetInteger.
+///
+/// # Safety
+/// As for [`get_real`].
+pub unsafe fn get_integer<S: Slave>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    let call = Call::GetValues("fmi2GetInteger");
+    // SAFETY: by this function's contract.
+    unsafe {
+        with::<S>(c, call.name(), |i| {
+            let Some(vrs) = slice(vr, n) else { return null(i, call, "vr[]") };
+            let Some(out) = slice_mut(value, n) else { return null(i, call, "value[]") };
+            let mut real = vec![0.0; n];
+            let status = i.get(call, BaseType::Integer, vrs, &mut real);
+            if status <= Status::Warning {
+                for (o, r) in out.iter_mut().zip(real) {
+                    *o = r as fmi2Integer;
+                }
+            }
+            status
+        })
+    }
+}
+
+/// fmi2SetReal.
+///
+/// # Safety
+/// As for [`get_real`].
+pub unsafe fn set_real<S: Slave>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    let call = Call::SetValues("fmi2SetReal");
+    // SAFETY: by this function's contract.
+    unsafe {
+        with::<S>(c, call.name(), |i| {
+            let Some(vrs) = slice(vr, n) else { return null(i, call, "vr[]") };
+            let Some(values) = slice(value, n) else { return null(i, call, "value[]") };
+            i.set(call, BaseType::Real, vrs, values)
+        })
+    }
+}
+
+/// fmi2SetInteger.
+///
+/// # Safety
+/// As for [`get_real`].
+pub unsafe fn set_integer<S: Slave>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    let call = Call::SetValues("fmi2SetInteger");
+    // SAFETY: by this function's contract.
+    unsafe {
+        with::<S>(c, call.name(), |i| {
+            let Some(vrs) = slice(vr, n) else { return null(i, call, "vr[]") };
+            let Some(values) = slice(value, n) else { return null(i, call, "value[]") };
+            let real: Vec<f64> = values.iter().map(|&v| f64::from(v)).collect();
+            i.set(call, BaseType::Integer, vrs, &real)
+        })
+    }
+}
+
+/// fmi2GetBoolean, fmi2GetString, fmi2SetBoolean, fmi2SetString: there are no such
+/// variables, so only an empty list succeeds.
+///
+/// # Safety
+/// As for [`with`]; `vr` NULL or valid for `n` elements; `values` NULL or valid.
+pub unsafe fn no_such_variables<S: Slave>(
+    c: fmi2Component,
+    call: Call,
+    type_name: &'static str,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *const std::ffi::c_void,
+) -> fmi2Status {
+    // SAFETY: by this function's contract.
+    unsafe {
+        with::<S>(c, call.name(), |i| {
+            let Some(vrs) = slice(vr, n) else { return null(i, call, "vr[]") };
+            if n > 0 && values.is_null() {
+                return null(i, call, "value[]");
+            }
+            i.no_variables_of_type(call, type_name, vrs)
+        })
+    }
+}
+
+/// An optional function that this FMU does not provide.
+///
+/// # Safety
+/// As for [`with`].
+pub unsafe fn unsupported<S: Slave>(c: fmi2Component, call: Call, flag: &'static str) -> fmi2Status {
+    // SAFETY: by this function's contract.
+    unsafe { with::<S>(c, call.name(), |i| i.unsupported(call, flag)) }
+}
+
+/// The fmi2Get*Status functions: this FMU never computes asynchronously, so the only
+/// answers are the last successful time and "not terminated".
+///
+/// # Safety
+/// As for [`with`]; `value` NULL or valid.
+pub unsafe fn get_status<S: Slave, T>(
+    c: fmi2Component,
+    call: &'static str,
+    kind: fmi2StatusKind,
+    value: *mut T,
+    answer: impl FnOnce(fmi2StatusKind, f64) -> Option<T>,
+) -> fmi2Status {
+    let call = Call::GetStatus(call);
+    // SAFETY: by this function's contract.
+    unsafe {
+        with::<S>(c, call.name(), |i| {
+            if let Err(s) = i.enter(call) {
+                return s;
+            }
+            if value.is_null() {
+                return null(i, call, "value");
+            }
+            match answer(kind, i.time()) {
+                Some(v) => {
+                    // SAFETY: non-NULL, provided by the caller for one value.
+                    *value = v;
+                    Status::Ok
+                }
+                None => i.discard(
+                    call,
+                    format!("status kind {kind} is not available: this FMU never returns fmi2Pending"),
+                ),
+            }
+        })
+    }
+}
+
+/// The platform and version strings.
+pub fn types_platform() -> *const c_char {
+    fmi2TypesPlatform.as_ptr() as *const c_char
+}
+
+pub fn version() -> *const c_char {
+    fmi2Version.as_ptr() as *const c_char
+}
+
+/// Defines the unprefixed FMI 2.0 Co-Simulation functions for one [`Slave`] type. Use it
+/// once, in the crate that builds the FMU's shared library.
+#[macro_export]
+macro_rules! export_fmu {
+    ($slave:ty) => {
+        mod fmi2_exports {
+            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            use $crate::fmi::export as x;
+            use $crate::fmi::instance::Call;
+            use $crate::fmi::sys::*;
+            type S = $slave;
+
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const std::ffi::c_char {
+                x::types_platform()
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetVersion() -> *const std::ffi::c_char {
+                x::version()
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: fmi2String, ty: fmi2Type, guid: fmi2String, resources: fmi2String,
+                functions: *const fmi2CallbackFunctions, visible: fmi2Boolean, logging: fmi2Boolean,
+            ) -> fmi2Component {
+                // SAFETY: the importer passes what fmi2Instantiate's contract asks for.
+                unsafe { x::instantiate::<S>(name, ty, guid, resources, functions, visible, logging) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                // SAFETY: c is what fmi2Instantiate returned, or is refused.
+                unsafe { x::free_instance::<S>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::set_debug_logging::<S>(c, on, n, categories) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: fmi2Component, td: fmi2Boolean, tol: fmi2Real, start: fmi2Real,
+                sd: fmi2Boolean, stop: fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: c is checked inside.
+                unsafe { x::setup_experiment::<S>(c, td, tol, start, sd, stop) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: c is checked inside.
+                unsafe { x::enter_initialization_mode::<S>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: c is checked inside.
+                unsafe { x::exit_initialization_mode::<S>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+                // SAFETY: c is checked inside.
+                unsafe { x::terminate::<S>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+                // SAFETY: c is checked inside.
+                unsafe { x::reset::<S>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::get_real::<S>(c, vr, n, v) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::get_integer::<S>(c, vr, n, v) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::no_such_variables::<S>(c, Call::GetValues("fmi2GetBoolean"), "Boolean", vr, n, v as *const _) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetString(
+                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2String,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::no_such_variables::<S>(c, Call::GetValues("fmi2GetString"), "String", vr, n, v as *const _) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::set_real::<S>(c, vr, n, v) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::set_integer::<S>(c, vr, n, v) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::no_such_variables::<S>(c, Call::SetValues("fmi2SetBoolean"), "Boolean", vr, n, v as *const _) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetString(
+                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::no_such_variables::<S>(c, Call::SetValues("fmi2SetString"), "String", vr, n, v as *const _) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, _s: *mut fmi2FMUstate) -> fmi2Status {
+                // SAFETY: c is checked inside; nothing else is read.
+                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2GetFMUstate"), "canGetAndSetFMUstate = false") }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, _s: fmi2FMUstate) -> fmi2Status {
+                // SAFETY: c is checked inside; nothing else is read.
+                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2SetFMUstate"), "canGetAndSetFMUstate = false") }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, _s: *mut fmi2FMUstate) -> fmi2Status {
+                // SAFETY: c is checked inside; nothing else is read.
+                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2FreeFMUstate"), "canGetAndSetFMUstate = false") }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: fmi2Component, _s: fmi2FMUstate, _n: *mut usize,
+            ) -> fmi2Status {
+                // SAFETY: c is checked inside; nothing else is read.
+                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2SerializedFMUstateSize"), "canSerializeFMUstate = false") }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: fmi2Component, _s: fmi2FMUstate, _b: *mut fmi2Byte, _n: usize,
+            ) -> fmi2Status {
+                // SAFETY: c is checked inside; nothing else is read.
+                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2SerializeFMUstate"), "canSerializeFMUstate = false") }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: fmi2Component, _b: *const fmi2Byte, _n: usize, _s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                // SAFETY: c is checked inside; nothing else is read.
+                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2DeSerializeFMUstate"), "canSerializeFMUstate = false") }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: fmi2Component, _u: *const fmi2ValueReference, _nu: usize,
+                _k: *const fmi2ValueReference, _nk: usize, _dk: *const fmi2Real, _du: *mut fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: c is checked inside; nothing else is read.
+                unsafe { x::unsupported::<S>(c, Call::GetDirectionalDerivative, "providesDirectionalDerivative = false") }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize,
+                _o: *const fmi2Integer, _v: *const fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: c is checked inside; nothing else is read.
+                unsafe { x::unsupported::<S>(c, Call::SetRealInputDerivatives, "canInterpolateInputs = false") }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize,
+                _o: *const fmi2Integer, _v: *mut fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: c is checked inside; nothing else is read.
+                unsafe { x::unsupported::<S>(c, Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder = 0") }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: fmi2Component, t: fmi2Real, h: fmi2Real, no_prior: fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: c is checked inside.
+                unsafe { x::do_step::<S>(c, t, h, no_prior) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+                // SAFETY: c is checked inside.
+                unsafe { x::unsupported::<S>(c, Call::CancelStep, "canRunAsynchronuously = false") }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Status,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::get_status::<S, fmi2Status>(c, "fmi2GetStatus", k, v, |_, _| None) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe {
+                    x::get_status::<S, fmi2Real>(c, "fmi2GetRealStatus", k, v, |k, t| {
+                        (k == fmi2StatusKind_fmi2LastSuccessfulTime).then_some(t)
+                    })
+                }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Integer,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::get_status::<S, fmi2Integer>(c, "fmi2GetIntegerStatus", k, v, |_, _| None) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe {
+                    x::get_status::<S, fmi2Boolean>(c, "fmi2GetBooleanStatus", k, v, |k, _| {
+                        (k == fmi2StatusKind_fmi2Terminated).then_some(fmi2False as fmi2Boolean)
+                    })
+                }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2String,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::get_status::<S, fmi2String>(c, "fmi2GetStringStatus", k, v, |_, _| None) }
+            }
+        }
+    };
+}

@@ -1,0 +1,579 @@
+//! One FMU instance: the FMI 2.0 Co-Simulation state machine, the variable values and the
+//! log, in safe Rust. The C functions in `export` only translate pointers to and from it.
+
+use super::variables::{BaseType, Causality, FmuInfo, Kind, Variability};
+
+/// What a model must provide to be served as an FMI 2.0 Co-Simulation slave. The model sees
+/// plain values indexed by value reference, never FMI calls or pointers.
+pub trait Slave: Sized {
+    /// The FMU's fixed facts and table of variables.
+    fn info() -> FmuInfo;
+    /// Checks a complete set of values (parameters and inputs) as a whole. Returns warnings
+    /// for a usable set, or an error that names the offending variable.
+    fn check(values: &[f64]) -> Result<Vec<String>, String>;
+    /// The model at the start time, for a set of values that passed `check`.
+    fn new(values: &[f64]) -> Result<Self, String>;
+    /// Advances the model over h with the inputs in `values`. On error nothing changes.
+    fn do_step(&mut self, values: &[f64], h: f64) -> Result<(), String>;
+    /// Writes the outputs for the current state and inputs into `values`.
+    fn update_outputs(&self, values: &mut [f64]);
+}
+
+/// fmi2Status, as this layer returns it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+/// The states of the FMI 2.0 Co-Simulation state machine (section 4.2.4) after instantiation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl State {
+    pub fn name(self) -> &'static str {
+        match self {
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "InitializationMode",
+            State::StepComplete => "StepComplete",
+            State::StepFailed => "StepFailed",
+            State::Terminated => "Terminated",
+            State::Error => "Error",
+            State::Fatal => "Fatal",
+        }
+    }
+}
+
+/// The FMI functions whose calls depend on the state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Call {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetValues(&'static str),
+    SetValues(&'static str),
+    FmuState(&'static str),
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus(&'static str),
+}
+
+impl Call {
+    pub fn name(self) -> &'static str {
+        match self {
+            Call::SetDebugLogging => "fmi2SetDebugLogging",
+            Call::FreeInstance => "fmi2FreeInstance",
+            Call::SetupExperiment => "fmi2SetupExperiment",
+            Call::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Call::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Call::Terminate => "fmi2Terminate",
+            Call::Reset => "fmi2Reset",
+            Call::GetValues(f)
+            | Call::SetValues(f)
+            | Call::FmuState(f)
+            | Call::GetStatus(f) => f,
+            Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            Call::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Call::DoStep => "fmi2DoStep",
+            Call::CancelStep => "fmi2CancelStep",
+        }
+    }
+
+    /// Whether the standard allows the call in `state` (the table of section 4.2.4).
+    pub fn allowed_in(self, state: State) -> bool {
+        use State::*;
+        let any_but_fatal = state != Fatal;
+        match self {
+            Call::FreeInstance => true,
+            Call::SetDebugLogging | Call::Reset | Call::FmuState(_) => any_but_fatal,
+            Call::SetupExperiment | Call::EnterInitializationMode => state == Instantiated,
+            Call::ExitInitializationMode => state == InitializationMode,
+            Call::Terminate => matches!(state, StepComplete | StepFailed),
+            Call::GetValues(_) | Call::GetDirectionalDerivative => {
+                matches!(state, InitializationMode | StepComplete | StepFailed | Terminated | Error)
+            }
+            Call::SetValues(_) | Call::SetRealInputDerivatives => {
+                matches!(state, Instantiated | InitializationMode | StepComplete)
+            }
+            Call::GetRealOutputDerivatives => {
+                matches!(state, StepComplete | StepFailed | Terminated | Error)
+            }
+            Call::DoStep => state == StepComplete,
+            Call::CancelStep => false,
+            Call::GetStatus(_) => matches!(state, StepComplete | StepFailed | Terminated),
+        }
+    }
+}
+
+/// A message for the importer's logger.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LogRecord {
+    pub status: Status,
+    pub category: &'static str,
+    pub message: String,
+}
+
+/// The log categories every FMU of this layer declares.
+pub const LOG_CATEGORIES: [(&str, &str); 5] = [
+    ("logStatusWarning", "Warnings: the call succeeded, but the user should know why"),
+    ("logStatusDiscard", "Discards: the call could not answer, the instance is unchanged"),
+    ("logStatusError", "Errors: the call failed; the message says why"),
+    ("logStatusFatal", "Fatal errors: the instance cannot be used any more"),
+    ("logAll", "Every call and what it changed"),
+];
+
+/// The instance's time may differ from the master's communication point by this many
+/// rounding units of the time (plus 1e-9 of the step) and still be taken as the same point.
+pub const TIME_ULPS: f64 = 16.0;
+
+pub struct Instance<S: Slave> {
+    pub name: String,
+    info: FmuInfo,
+    state: State,
+    values: Vec<f64>,
+    slave: Option<S>,
+    outputs_current: bool,
+    time: f64,
+    logging_on: bool,
+    /// Which debug categories are enabled (index in `LOG_CATEGORIES`).
+    categories: [bool; LOG_CATEGORIES.len()],
+    log: Vec<LogRecord>,
+}
+
+impl<S: Slave> Instance<S> {
+    pub fn new(name: &str, logging_on: bool) -> Self {
+        let info = S::info();
+        let values = info.start_values();
+        let mut instance = Instance {
+            name: name.to_string(),
+            info,
+            state: State::Instantiated,
+            values,
+            slave: None,
+            outputs_current: false,
+            time: 0.0,
+            logging_on,
+            categories: [true; LOG_CATEGORIES.len()],
+            log: Vec::new(),
+        };
+        instance.debug(|| "fmi2Instantiate: instantiated".to_string());
+        instance
+    }
+
+    pub fn info(&self) -> &FmuInfo {
+        &self.info
+    }
+
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Takes the messages queued since the last call.
+    pub fn take_log(&mut self) -> Vec<LogRecord> {
+        std::mem::take(&mut self.log)
+    }
+
+    fn debug(&mut self, message: impl FnOnce() -> String) {
+        if self.logging_on && self.categories[LOG_CATEGORIES.len() - 1] {
+            self.log.push(LogRecord {
+                status: Status::Ok,
+                category: "logAll",
+                message: message(),
+            });
+        }
+    }
+
+    fn warn(&mut self, message: String) {
+        self.log.push(LogRecord {
+            status: Status::Warning,
+            category: "logStatusWarning",
+            message,
+        });
+    }
+
+    /// Logs an error, puts the instance into the Error state and returns fmi2Error.
+    pub fn fail(&mut self, call: Call, message: impl std::fmt::Display) -> Status {
+        self.log.push(LogRecord {
+            status: Status::Error,
+            category: "logStatusError",
+            message: format!("{}: {message}", call.name()),
+        });
+        if self.state != State::Fatal {
+            self.state = State::Error;
+        }
+        Status::Error
+    }
+
+    /// Logs why a call could not answer, without an error state, and returns fmi2Discard.
+    pub fn discard(&mut self, call: Call, message: impl std::fmt::Display) -> Status {
+        self.log.push(LogRecord {
+            status: Status::Discard,
+            category: "logStatusDiscard",
+            message: format!("{}: {message}", call.name()),
+        });
+        Status::Discard
+    }
+
+    /// Marks the instance unusable after a panic inside a call.
+    pub fn fatal(&mut self, call: &str, message: &str) {
+        self.state = State::Fatal;
+        self.log.push(LogRecord {
+            status: Status::Fatal,
+            category: "logStatusFatal",
+            message: format!("{call}: internal error: {message}"),
+        });
+    }
+
+    /// Checks that `call` is allowed now; logs and fails otherwise.
+    pub fn enter(&mut self, call: Call) -> Result<(), Status> {
+        if call.allowed_in(self.state) {
+            Ok(())
+        } else if self.state == State::Fatal {
+            // No state change out of Fatal, and no new error state.
+            self.log.push(LogRecord {
+                status: Status::Error,
+                category: "logStatusError",
+                message: format!("{}: illegal call in state Fatal", call.name()),
+            });
+            Err(Status::Error)
+        } else {
+            let state = self.state.name();
+            Err(self.fail(call, format!("illegal call in state {state}")))
+        }
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
+        if let Err(s) = self.enter(Call::SetDebugLogging) {
+            return s;
+        }
+        let mut enabled = [categories.is_empty(); LOG_CATEGORIES.len()];
+        for c in categories {
+            match LOG_CATEGORIES.iter().position(|(n, _)| n == c) {
+                Some(i) => enabled[i] = true,
+                None => {
+                    let names: Vec<_> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+                    return self.fail(
+                        Call::SetDebugLogging,
+                        format!("unknown log category {c:?}: the categories are {}", names.join(", ")),
+                    );
+                }
+            }
+        }
+        self.logging_on = on;
+        self.categories = enabled;
+        self.debug(|| format!("fmi2SetDebugLogging: logging {}", if on { "on" } else { "off" }));
+        Status::Ok
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Status {
+        if let Err(s) = self.enter(Call::SetupExperiment) {
+            return s;
+        }
+        if !start.is_finite() {
+            return self.fail(Call::SetupExperiment, format!("startTime = {start} is not finite"));
+        }
+        if let Some(stop) = stop {
+            if !(stop >= start) {
+                return self.fail(
+                    Call::SetupExperiment,
+                    format!("stopTime = {stop} must be a number >= startTime = {start}"),
+                );
+            }
+        }
+        self.time = start;
+        self.debug(|| format!("fmi2SetupExperiment: startTime = {start}"));
+        Status::Ok
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        if let Err(s) = self.enter(Call::EnterInitializationMode) {
+            return s;
+        }
+        self.state = State::InitializationMode;
+        self.debug(|| "fmi2EnterInitializationMode".to_string());
+        Status::Ok
+    }
+
+    /// Builds the model from the current values if they changed since it was built.
+    fn ensure_slave(&mut self, call: Call) -> Result<(), Status> {
+        if self.slave.is_none() {
+            match S::new(&self.values) {
+                Ok(s) => {
+                    self.slave = Some(s);
+                    self.outputs_current = false;
+                }
+                Err(e) => return Err(self.fail(call, e)),
+            }
+        }
+        if !self.outputs_current {
+            if let Some(s) = &self.slave {
+                s.update_outputs(&mut self.values);
+            }
+            self.outputs_current = true;
+        }
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        if let Err(s) = self.enter(Call::ExitInitializationMode) {
+            return s;
+        }
+        if let Err(s) = self.ensure_slave(Call::ExitInitializationMode) {
+            return s;
+        }
+        self.state = State::StepComplete;
+        self.debug(|| "fmi2ExitInitializationMode".to_string());
+        Status::Ok
+    }
+
+    /// fmi2FreeInstance: allowed in every state.
+    pub fn free(&mut self) -> Status {
+        if let Err(s) = self.enter(Call::FreeInstance) {
+            return s;
+        }
+        self.debug(|| "fmi2FreeInstance".to_string());
+        Status::Ok
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        if let Err(s) = self.enter(Call::Terminate) {
+            return s;
+        }
+        self.state = State::Terminated;
+        self.debug(|| "fmi2Terminate".to_string());
+        Status::Ok
+    }
+
+    pub fn reset(&mut self) -> Status {
+        if let Err(s) = self.enter(Call::Reset) {
+            return s;
+        }
+        self.values = self.info.start_values();
+        self.slave = None;
+        self.outputs_current = false;
+        self.time = 0.0;
+        self.state = State::Instantiated;
+        self.debug(|| "fmi2Reset: start values restored".to_string());
+        Status::Ok
+    }
+
+    /// Checks value references against the table and the base type of the call.
+    fn lookup(&mut self, call: Call, vrs: &[u32], base: BaseType) -> Result<(), Status> {
+        for &vr in vrs {
+            match self.info.variables.get(vr as usize) {
+                None => {
+                    let n = self.info.variables.len();
+                    return Err(self.fail(
+                        call,
+                        format!("unknown value reference {vr}: this FMU has 0 ... {}", n - 1),
+                    ));
+                }
+                Some(v) if v.kind.base_type() != base => {
+                    let msg = format!(
+                        "value reference {vr} ({}) is of type {}, not {}",
+                        v.name,
+                        v.kind.base_type().name(),
+                        base.name()
+                    );
+                    return Err(self.fail(call, msg));
+                }
+                Some(_) => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// fmi2GetReal and fmi2GetInteger: values in the table's order of `vrs`.
+    pub fn get(&mut self, call: Call, base: BaseType, vrs: &[u32], out: &mut [f64]) -> Status {
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        if let Err(s) = self.lookup(call, vrs, base) {
+            return s;
+        }
+        if !vrs.is_empty() {
+            let needs_model = vrs
+                .iter()
+                .any(|&vr| self.info.variables[vr as usize].causality == Causality::Output);
+            if needs_model {
+                if let Err(s) = self.ensure_slave(call) {
+                    return s;
+                }
+            }
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.values[vr as usize];
+        }
+        Status::Ok
+    }
+
+    /// fmi2SetReal and fmi2SetInteger: all values are checked before any is taken, so that
+    /// a refused call changes nothing.
+    pub fn set(&mut self, call: Call, base: BaseType, vrs: &[u32], new: &[f64]) -> Status {
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        if let Err(s) = self.lookup(call, vrs, base) {
+            return s;
+        }
+        let mut tentative = self.values.clone();
+        let mut parameters_changed = false;
+        for (&vr, &value) in vrs.iter().zip(new) {
+            let v = &self.info.variables[vr as usize];
+            let settable = match (v.causality, v.variability) {
+                (Causality::Output, _) => Err("it is an output"),
+                (Causality::Input, _) => Ok(()),
+                (Causality::Parameter, Variability::Tunable) => Ok(()),
+                (Causality::Parameter, _) if self.state == State::StepComplete => {
+                    Err("it is a fixed parameter, which can only be set before initialization ends")
+                }
+                (Causality::Parameter, _) => Ok(()),
+            };
+            if let Err(why) = settable {
+                let msg = format!("cannot set {} (value reference {vr}): {why}", v.name);
+                return self.fail(call, msg);
+            }
+            if !value.is_finite() {
+                let msg = format!("{} = {value} is not allowed: it must be finite", v.name);
+                return self.fail(call, msg);
+            }
+            let allowed = match v.kind {
+                Kind::Enumeration { declared_type } => self
+                    .info
+                    .enumerations
+                    .iter()
+                    .filter(|e| e.name == declared_type)
+                    .flat_map(|e| &e.items)
+                    .any(|&(_, item, _)| f64::from(item) == value),
+                _ => v.in_bounds(value),
+            };
+            if !allowed {
+                let msg = format!("{} = {value} is not allowed: {}", v.name, self.bounds_text(vr as usize));
+                return self.fail(call, msg);
+            }
+            parameters_changed |= v.causality == Causality::Parameter;
+            tentative[vr as usize] = value;
+        }
+        let warnings = match S::check(&tentative) {
+            Ok(w) => w,
+            Err(e) => return self.fail(call, e),
+        };
+        self.values = tentative;
+        self.outputs_current = false;
+        if parameters_changed {
+            self.slave = None;
+        }
+        self.debug(|| format!("{}: {} value(s) set", call.name(), vrs.len()));
+        if warnings.is_empty() {
+            Status::Ok
+        } else {
+            for w in warnings {
+                self.warn(format!("{}: {w}", call.name()));
+            }
+            Status::Warning
+        }
+    }
+
+    fn bounds_text(&self, vr: usize) -> String {
+        let v = &self.info.variables[vr];
+        match v.kind {
+            Kind::Real { min, max, unit, .. } => match (min, max) {
+                (Some(a), Some(b)) => format!("it must lie in [{a}, {b}] {unit}"),
+                (Some(a), None) => format!("it must be >= {a} {unit}"),
+                (None, Some(b)) => format!("it must be <= {b} {unit}"),
+                (None, None) => "it must be finite".to_string(),
+            },
+            Kind::Integer { min, max } => format!(
+                "it must be an integer in [{}, {}]",
+                min.unwrap_or(i32::MIN),
+                max.unwrap_or(i32::MAX)
+            ),
+            Kind::Enumeration { declared_type } => {
+                let items: Vec<String> = self
+                    .info
+                    .enumerations
+                    .iter()
+                    .filter(|e| e.name == declared_type)
+                    .flat_map(|e| e.items.iter().map(|(n, i, _)| format!("{i} ({n})")))
+                    .collect();
+                format!("it must be one of {}", items.join(", "))
+            }
+        }
+    }
+
+    /// Boolean and String calls: this layer declares no such variables, so any value
+    /// reference is unknown.
+    pub fn no_variables_of_type(&mut self, call: Call, type_name: &str, vrs: &[u32]) -> Status {
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        match vrs.first() {
+            None => Status::Ok,
+            Some(vr) => self.fail(call, format!("unknown value reference {vr}: this FMU has no {type_name} variables")),
+        }
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        let call = Call::DoStep;
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return self.fail(call, format!("communicationStepSize = {h} is not allowed: it must be finite and > 0"));
+        }
+        let tolerance = TIME_ULPS * f64::EPSILON * t.abs().max(self.time.abs()) + 1e-9 * h;
+        if !t.is_finite() || (t - self.time).abs() > tolerance {
+            let now = self.time;
+            return self.fail(
+                call,
+                format!(
+                    "currentCommunicationPoint = {t} is not this FMU's time {now} \
+                     (it can neither skip nor repeat time)"
+                ),
+            );
+        }
+        if let Err(s) = self.ensure_slave(call) {
+            return s;
+        }
+        let slave = self.slave.as_mut().expect("ensure_slave built it");
+        if let Err(e) = slave.do_step(&self.values, h) {
+            return self.fail(call, e);
+        }
+        // The master's clock is the reference: the new time is its point plus the step.
+        self.time = t + h;
+        self.outputs_current = false;
+        self.debug(|| format!("fmi2DoStep: {t} + {h} s"));
+        Status::Ok
+    }
+
+    /// An optional function this FMU does not provide (its capability flag is false).
+    pub fn unsupported(&mut self, call: Call, flag: &str) -> Status {
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        self.fail(call, format!("not supported by this FMU ({flag})"))
+    }
+}

@@ -1,0 +1,15 @@
+//! A generic FMI 2.0 Co-Simulation layer: it knows FMI, not brakes.
+//!
+//! - [`variables`]: the table of variables and the FMU's fixed facts;
+//! - [`description`]: modelDescription.xml from that table;
+//! - [`instance`]: the state machine, values and log of one instance, in safe Rust;
+//! - [`export`]: the C functions, the only `unsafe` code of the crate, and
+//!   [`export_fmu!`](crate::export_fmu), which defines the unprefixed symbols.
+
+pub mod description;
+pub mod export;
+pub mod instance;
+pub mod variables;
+
+/// The FMI 2.0 C types (from the standard's headers, by fmi-sys).
+pub use fmi_sys::fmi2 as sys;
