@@ -1,5 +1,21 @@
 #!/usr/bin/env bash
-# Runs every test of the project. Installs what it needs on a fresh machine.
+# Runs every test of the project: builds the FMUs, then the Rust tests (library, CLI, the
+# FMUs through the C ABI and the `fmi` crate) and the Python tests (fmpy).
+# On a fresh machine it installs what it needs: libclang (build_fmu.sh does, with apt-get)
+# and a Python virtual environment in .venv with the packages of scripts/requirements.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+./build_fmu.sh
+
+if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, numpy, scipy, mpmath, pytest, matplotlib" 2>/dev/null; then
+    echo "test.sh: creating .venv with scripts/requirements.txt"
+    python3 -m venv .venv
+    .venv/bin/pip install --quiet --disable-pip-version-check -r scripts/requirements.txt
+fi
+
+echo "test.sh: Rust tests"
 cargo test --release
+
+echo "test.sh: Python tests"
+.venv/bin/python -m pytest -q tests/python

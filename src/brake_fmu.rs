@@ -48,15 +48,27 @@ pub fn parameters_from(values: &[f64]) -> Parameters {
 
 fn units() -> Vec<Unit> {
     // Exponents of kg, m, s, A, K, mol, cd, rad.
-    let u = |name, base, display: Vec<(&'static str, f64)>| Unit { name, base, display };
+    let u = |name, base, display: Vec<(&'static str, f64)>| Unit {
+        name,
+        base,
+        display,
+    };
     vec![
         u("V", [1, 2, -3, -1, 0, 0, 0, 0], vec![]),
         u("N", [1, 1, -2, 0, 0, 0, 0, 0], vec![("kN", 1e-3)]),
         u("N.m", [1, 2, -2, 0, 0, 0, 0, 0], vec![]),
         u("m", [0, 1, 0, 0, 0, 0, 0, 0], vec![("mm", 1e3)]),
         u("m/s", [0, 1, -1, 0, 0, 0, 0, 0], vec![("mm/s", 1e3)]),
-        u("rad", [0, 0, 0, 0, 0, 0, 0, 1], vec![("deg", 180.0 / std::f64::consts::PI)]),
-        u("rad/s", [0, 0, -1, 0, 0, 0, 0, 1], vec![("rpm", 30.0 / std::f64::consts::PI)]),
+        u(
+            "rad",
+            [0, 0, 0, 0, 0, 0, 0, 1],
+            vec![("deg", 180.0 / std::f64::consts::PI)],
+        ),
+        u(
+            "rad/s",
+            [0, 0, -1, 0, 0, 0, 0, 1],
+            vec![("rpm", 30.0 / std::f64::consts::PI)],
+        ),
         u("A", [0, 0, 0, 1, 0, 0, 0, 0], vec![]),
         u("Ohm", [1, 2, -3, -2, 0, 0, 0, 0], vec![]),
         u("H", [1, 2, -2, -2, 0, 0, 0, 0], vec![("mH", 1e3)]),
@@ -98,7 +110,11 @@ fn variables<M: Model>() -> Vec<Variable> {
         start: None,
     };
     v.push(output("F_c", "N", "Clamping force, eq. (7)"));
-    v.push(output("T_b", "N.m", "Brake torque n_faces * mu * r_eff * F_c"));
+    v.push(output(
+        "T_b",
+        "N.m",
+        "Brake torque n_faces * mu * r_eff * F_c",
+    ));
     let meaning = [
         "",
         "Wedge displacement",
@@ -113,7 +129,11 @@ fn variables<M: Model>() -> Vec<Variable> {
         } else {
             "computed from this model's states by the relations its reduction used"
         };
-        v.push(output(OUTPUTS[i], OUTPUT_UNITS[i], &format!("{} ({how})", meaning[i])));
+        v.push(output(
+            OUTPUTS[i],
+            OUTPUT_UNITS[i],
+            &format!("{} ({how})", meaning[i]),
+        ));
     }
     for rp in &REAL_PARAMETERS {
         let neglected = M::NEGLECTS.iter().find(|n| n.parameter() == rp.name);
@@ -195,7 +215,14 @@ impl<M: Model> Slave for BrakeSlave<M> {
             let vr = output_vr(i);
             let through = feeds.contains(&i);
             outputs.push((vr, if through { vec![VR_V_M] } else { vec![] }));
-            initial.push((vr, if through { vec![VR_V_M, VR_PARAMETERS] } else { vec![] }));
+            initial.push((
+                vr,
+                if through {
+                    vec![VR_V_M, VR_PARAMETERS]
+                } else {
+                    vec![]
+                },
+            ));
             if i == 0 {
                 outputs.push((VR_T_B, vec![]));
                 initial.push((VR_T_B, vec![]));
@@ -212,8 +239,16 @@ impl<M: Model> Slave for BrakeSlave<M> {
             enumerations: vec![EnumerationType {
                 name: "Actuation",
                 items: vec![
-                    ("tangential", 1, "beta = 0: the screw acts parallel to the disc"),
-                    ("optimised", 2, "beta = alpha: the screw acts along the wedge"),
+                    (
+                        "tangential",
+                        1,
+                        "beta = 0: the screw acts parallel to the disc",
+                    ),
+                    (
+                        "optimised",
+                        2,
+                        "beta = alpha: the screw acts along the wedge",
+                    ),
                 ],
             }],
             log_categories: crate::fmi::instance::LOG_CATEGORIES.to_vec(),

@@ -63,7 +63,10 @@ fn run(args: &[String]) -> Result<String, Failure> {
 fn parse_model(name: &str) -> Result<ModelId, Failure> {
     ModelId::from_name(name).ok_or_else(|| {
         let ids: Vec<_> = ModelId::ALL.iter().map(|m| m.name()).collect();
-        Failure::Input(format!("unknown model {name:?}: the models are {}", ids.join(", ")))
+        Failure::Input(format!(
+            "unknown model {name:?}: the models are {}",
+            ids.join(", ")
+        ))
     })
 }
 

@@ -26,7 +26,10 @@ struct ModelDescription<'a> {
     co_simulation: CoSimulation<'a>,
     #[serde(rename = "UnitDefinitions")]
     units: UnitDefinitions<'a>,
-    #[serde(rename = "TypeDefinitions", skip_serializing_if = "TypeDefinitions::is_empty")]
+    #[serde(
+        rename = "TypeDefinitions",
+        skip_serializing_if = "TypeDefinitions::is_empty"
+    )]
     types: TypeDefinitions<'a>,
     #[serde(rename = "LogCategories")]
     log_categories: LogCategories<'a>,
@@ -279,7 +282,8 @@ pub fn model_description(info: &FmuInfo) -> String {
             variability: v.variability.name(),
             // Parameters are exact start values; outputs (initial="calculated", the default
             // for outputs) and inputs need no initial attribute.
-            initial: (v.causality == Causality::Parameter && v.variability != Variability::Continuous)
+            initial: (v.causality == Causality::Parameter
+                && v.variability != Variability::Continuous)
                 .then_some("exact"),
             kind: match v.kind {
                 Kind::Real {

@@ -93,7 +93,12 @@ unsafe fn with<S: Slave>(
         }
     };
     let records = component.instance.take_log();
-    send(component.logger, component.environment, &component.name, records);
+    send(
+        component.logger,
+        component.environment,
+        &component.name,
+        records,
+    );
     to_c(status)
 }
 
@@ -106,7 +111,11 @@ unsafe fn text<'a>(s: fmi2String) -> Option<&'a str> {
         None
     } else {
         // SAFETY: non-NULL and NUL-terminated by the contract above.
-        Some(unsafe { CStr::from_ptr(s) }.to_str().unwrap_or("<invalid UTF-8>"))
+        Some(
+            unsafe { CStr::from_ptr(s) }
+                .to_str()
+                .unwrap_or("<invalid UTF-8>"),
+        )
     }
 }
 
@@ -304,8 +313,12 @@ pub unsafe fn get_real<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         with::<S>(c, call.name(), |i| {
-            let Some(vrs) = slice(vr, n) else { return null(i, call, "vr[]") };
-            let Some(out) = slice_mut(value, n) else { return null(i, call, "value[]") };
+            let Some(vrs) = slice(vr, n) else {
+                return null(i, call, "vr[]");
+            };
+            let Some(out) = slice_mut(value, n) else {
+                return null(i, call, "value[]");
+            };
             i.get(call, BaseType::Real, vrs, out)
         })
     }
@@ -325,8 +338,12 @@ pub unsafe fn get_integer<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         with::<S>(c, call.name(), |i| {
-            let Some(vrs) = slice(vr, n) else { return null(i, call, "vr[]") };
-            let Some(out) = slice_mut(value, n) else { return null(i, call, "value[]") };
+            let Some(vrs) = slice(vr, n) else {
+                return null(i, call, "vr[]");
+            };
+            let Some(out) = slice_mut(value, n) else {
+                return null(i, call, "value[]");
+            };
             let mut real = vec![0.0; n];
             let status = i.get(call, BaseType::Integer, vrs, &mut real);
             if status <= Status::Warning {
@@ -353,8 +370,12 @@ pub unsafe fn set_real<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         with::<S>(c, call.name(), |i| {
-            let Some(vrs) = slice(vr, n) else { return null(i, call, "vr[]") };
-            let Some(values) = slice(value, n) else { return null(i, call, "value[]") };
+            let Some(vrs) = slice(vr, n) else {
+                return null(i, call, "vr[]");
+            };
+            let Some(values) = slice(value, n) else {
+                return null(i, call, "value[]");
+            };
             i.set(call, BaseType::Real, vrs, values)
         })
     }
@@ -374,8 +395,12 @@ pub unsafe fn set_integer<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         with::<S>(c, call.name(), |i| {
-            let Some(vrs) = slice(vr, n) else { return null(i, call, "vr[]") };
-            let Some(values) = slice(value, n) else { return null(i, call, "value[]") };
+            let Some(vrs) = slice(vr, n) else {
+                return null(i, call, "vr[]");
+            };
+            let Some(values) = slice(value, n) else {
+                return null(i, call, "value[]");
+            };
             let real: Vec<f64> = values.iter().map(|&v| f64::from(v)).collect();
             i.set(call, BaseType::Integer, vrs, &real)
         })
@@ -398,7 +423,9 @@ pub unsafe fn no_such_variables<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         with::<S>(c, call.name(), |i| {
-            let Some(vrs) = slice(vr, n) else { return null(i, call, "vr[]") };
+            let Some(vrs) = slice(vr, n) else {
+                return null(i, call, "vr[]");
+            };
             if n > 0 && values.is_null() {
                 return null(i, call, "value[]");
             }
@@ -411,7 +438,11 @@ pub unsafe fn no_such_variables<S: Slave>(
 ///
 /// # Safety
 /// As for [`with`].
-pub unsafe fn unsupported<S: Slave>(c: fmi2Component, call: Call, flag: &'static str) -> fmi2Status {
+pub unsafe fn unsupported<S: Slave>(
+    c: fmi2Component,
+    call: Call,
+    flag: &'static str,
+) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe { with::<S>(c, call.name(), |i| i.unsupported(call, flag)) }
 }
@@ -446,7 +477,9 @@ pub unsafe fn get_status<S: Slave, T>(
                 }
                 None => i.discard(
                     call,
-                    format!("status kind {kind} is not available: this FMU never returns fmi2Pending"),
+                    format!(
+                        "status kind {kind} is not available: this FMU never returns fmi2Pending"
+                    ),
                 ),
             }
         })
@@ -484,11 +517,18 @@ macro_rules! export_fmu {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Instantiate(
-                name: fmi2String, ty: fmi2Type, guid: fmi2String, resources: fmi2String,
-                functions: *const fmi2CallbackFunctions, visible: fmi2Boolean, logging: fmi2Boolean,
+                name: fmi2String,
+                ty: fmi2Type,
+                guid: fmi2String,
+                resources: fmi2String,
+                functions: *const fmi2CallbackFunctions,
+                visible: fmi2Boolean,
+                logging: fmi2Boolean,
             ) -> fmi2Component {
                 // SAFETY: the importer passes what fmi2Instantiate's contract asks for.
-                unsafe { x::instantiate::<S>(name, ty, guid, resources, functions, visible, logging) }
+                unsafe {
+                    x::instantiate::<S>(name, ty, guid, resources, functions, visible, logging)
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
@@ -497,15 +537,22 @@ macro_rules! export_fmu {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String,
+                c: fmi2Component,
+                on: fmi2Boolean,
+                n: usize,
+                categories: *const fmi2String,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
                 unsafe { x::set_debug_logging::<S>(c, on, n, categories) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: fmi2Component, td: fmi2Boolean, tol: fmi2Real, start: fmi2Real,
-                sd: fmi2Boolean, stop: fmi2Real,
+                c: fmi2Component,
+                td: fmi2Boolean,
+                tol: fmi2Real,
+                start: fmi2Real,
+                sd: fmi2Boolean,
+                stop: fmi2Real,
             ) -> fmi2Status {
                 // SAFETY: c is checked inside.
                 unsafe { x::setup_experiment::<S>(c, td, tol, start, sd, stop) }
@@ -532,123 +579,268 @@ macro_rules! export_fmu {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetReal(
-                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Real,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
                 unsafe { x::get_real::<S>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetInteger(
-                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Integer,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
                 unsafe { x::get_integer::<S>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBoolean(
-                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Boolean,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Boolean,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
-                unsafe { x::no_such_variables::<S>(c, Call::GetValues("fmi2GetBoolean"), "Boolean", vr, n, v as *const _) }
+                unsafe {
+                    x::no_such_variables::<S>(
+                        c,
+                        Call::GetValues("fmi2GetBoolean"),
+                        "Boolean",
+                        vr,
+                        n,
+                        v as *const _,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetString(
-                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2String,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2String,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
-                unsafe { x::no_such_variables::<S>(c, Call::GetValues("fmi2GetString"), "String", vr, n, v as *const _) }
+                unsafe {
+                    x::no_such_variables::<S>(
+                        c,
+                        Call::GetValues("fmi2GetString"),
+                        "String",
+                        vr,
+                        n,
+                        v as *const _,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetReal(
-                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Real,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
                 unsafe { x::set_real::<S>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetInteger(
-                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Integer,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
                 unsafe { x::set_integer::<S>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetBoolean(
-                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Boolean,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
-                unsafe { x::no_such_variables::<S>(c, Call::SetValues("fmi2SetBoolean"), "Boolean", vr, n, v as *const _) }
+                unsafe {
+                    x::no_such_variables::<S>(
+                        c,
+                        Call::SetValues("fmi2SetBoolean"),
+                        "Boolean",
+                        vr,
+                        n,
+                        v as *const _,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetString(
-                c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2String,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
-                unsafe { x::no_such_variables::<S>(c, Call::SetValues("fmi2SetString"), "String", vr, n, v as *const _) }
+                unsafe {
+                    x::no_such_variables::<S>(
+                        c,
+                        Call::SetValues("fmi2SetString"),
+                        "String",
+                        vr,
+                        n,
+                        v as *const _,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, _s: *mut fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: fmi2Component,
+                _s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 // SAFETY: c is checked inside; nothing else is read.
-                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2GetFMUstate"), "canGetAndSetFMUstate = false") }
+                unsafe {
+                    x::unsupported::<S>(
+                        c,
+                        Call::FmuState("fmi2GetFMUstate"),
+                        "canGetAndSetFMUstate = false",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, _s: fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: fmi2Component,
+                _s: fmi2FMUstate,
+            ) -> fmi2Status {
                 // SAFETY: c is checked inside; nothing else is read.
-                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2SetFMUstate"), "canGetAndSetFMUstate = false") }
+                unsafe {
+                    x::unsupported::<S>(
+                        c,
+                        Call::FmuState("fmi2SetFMUstate"),
+                        "canGetAndSetFMUstate = false",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, _s: *mut fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: fmi2Component,
+                _s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 // SAFETY: c is checked inside; nothing else is read.
-                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2FreeFMUstate"), "canGetAndSetFMUstate = false") }
+                unsafe {
+                    x::unsupported::<S>(
+                        c,
+                        Call::FmuState("fmi2FreeFMUstate"),
+                        "canGetAndSetFMUstate = false",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: fmi2Component, _s: fmi2FMUstate, _n: *mut usize,
+                c: fmi2Component,
+                _s: fmi2FMUstate,
+                _n: *mut usize,
             ) -> fmi2Status {
                 // SAFETY: c is checked inside; nothing else is read.
-                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2SerializedFMUstateSize"), "canSerializeFMUstate = false") }
+                unsafe {
+                    x::unsupported::<S>(
+                        c,
+                        Call::FmuState("fmi2SerializedFMUstateSize"),
+                        "canSerializeFMUstate = false",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: fmi2Component, _s: fmi2FMUstate, _b: *mut fmi2Byte, _n: usize,
+                c: fmi2Component,
+                _s: fmi2FMUstate,
+                _b: *mut fmi2Byte,
+                _n: usize,
             ) -> fmi2Status {
                 // SAFETY: c is checked inside; nothing else is read.
-                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2SerializeFMUstate"), "canSerializeFMUstate = false") }
+                unsafe {
+                    x::unsupported::<S>(
+                        c,
+                        Call::FmuState("fmi2SerializeFMUstate"),
+                        "canSerializeFMUstate = false",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: fmi2Component, _b: *const fmi2Byte, _n: usize, _s: *mut fmi2FMUstate,
+                c: fmi2Component,
+                _b: *const fmi2Byte,
+                _n: usize,
+                _s: *mut fmi2FMUstate,
             ) -> fmi2Status {
                 // SAFETY: c is checked inside; nothing else is read.
-                unsafe { x::unsupported::<S>(c, Call::FmuState("fmi2DeSerializeFMUstate"), "canSerializeFMUstate = false") }
+                unsafe {
+                    x::unsupported::<S>(
+                        c,
+                        Call::FmuState("fmi2DeSerializeFMUstate"),
+                        "canSerializeFMUstate = false",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-                c: fmi2Component, _u: *const fmi2ValueReference, _nu: usize,
-                _k: *const fmi2ValueReference, _nk: usize, _dk: *const fmi2Real, _du: *mut fmi2Real,
+                c: fmi2Component,
+                _u: *const fmi2ValueReference,
+                _nu: usize,
+                _k: *const fmi2ValueReference,
+                _nk: usize,
+                _dk: *const fmi2Real,
+                _du: *mut fmi2Real,
             ) -> fmi2Status {
                 // SAFETY: c is checked inside; nothing else is read.
-                unsafe { x::unsupported::<S>(c, Call::GetDirectionalDerivative, "providesDirectionalDerivative = false") }
+                unsafe {
+                    x::unsupported::<S>(
+                        c,
+                        Call::GetDirectionalDerivative,
+                        "providesDirectionalDerivative = false",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-                c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize,
-                _o: *const fmi2Integer, _v: *const fmi2Real,
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
+                _n: usize,
+                _o: *const fmi2Integer,
+                _v: *const fmi2Real,
             ) -> fmi2Status {
                 // SAFETY: c is checked inside; nothing else is read.
-                unsafe { x::unsupported::<S>(c, Call::SetRealInputDerivatives, "canInterpolateInputs = false") }
+                unsafe {
+                    x::unsupported::<S>(
+                        c,
+                        Call::SetRealInputDerivatives,
+                        "canInterpolateInputs = false",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-                c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize,
-                _o: *const fmi2Integer, _v: *mut fmi2Real,
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
+                _n: usize,
+                _o: *const fmi2Integer,
+                _v: *mut fmi2Real,
             ) -> fmi2Status {
                 // SAFETY: c is checked inside; nothing else is read.
-                unsafe { x::unsupported::<S>(c, Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder = 0") }
+                unsafe {
+                    x::unsupported::<S>(
+                        c,
+                        Call::GetRealOutputDerivatives,
+                        "maxOutputDerivativeOrder = 0",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DoStep(
-                c: fmi2Component, t: fmi2Real, h: fmi2Real, no_prior: fmi2Boolean,
+                c: fmi2Component,
+                t: fmi2Real,
+                h: fmi2Real,
+                no_prior: fmi2Boolean,
             ) -> fmi2Status {
                 // SAFETY: c is checked inside.
                 unsafe { x::do_step::<S>(c, t, h, no_prior) }
@@ -660,14 +852,18 @@ macro_rules! export_fmu {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStatus(
-                c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Status,
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Status,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
                 unsafe { x::get_status::<S, fmi2Status>(c, "fmi2GetStatus", k, v, |_, _| None) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Real,
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Real,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
                 unsafe {
@@ -678,14 +874,20 @@ macro_rules! export_fmu {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Integer,
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Integer,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
-                unsafe { x::get_status::<S, fmi2Integer>(c, "fmi2GetIntegerStatus", k, v, |_, _| None) }
+                unsafe {
+                    x::get_status::<S, fmi2Integer>(c, "fmi2GetIntegerStatus", k, v, |_, _| None)
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Boolean,
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Boolean,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
                 unsafe {
@@ -696,11 +898,98 @@ macro_rules! export_fmu {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2String,
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2String,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
-                unsafe { x::get_status::<S, fmi2String>(c, "fmi2GetStringStatus", k, v, |_, _| None) }
+                unsafe {
+                    x::get_status::<S, fmi2String>(c, "fmi2GetStringStatus", k, v, |_, _| None)
+                }
             }
         }
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::variables::{Causality, FmuInfo, Kind, Variability, Variable};
+
+    /// A slave that panics when asked to step with the input 13.
+    struct Panicky;
+
+    impl Slave for Panicky {
+        fn info() -> FmuInfo {
+            let var = |name, causality, start| Variable {
+                name,
+                description: String::new(),
+                causality,
+                variability: Variability::Continuous,
+                kind: Kind::Real { unit: "1", display_unit: None, min: None, max: None },
+                start,
+            };
+            FmuInfo {
+                model_identifier: "Panicky",
+                model_name: "Panicky".into(),
+                description: String::new(),
+                version: "0",
+                guid: "{panicky}".into(),
+                variables: vec![var("u", Causality::Input, Some(0.0)), var("y", Causality::Output, None)],
+                units: vec![],
+                enumerations: vec![],
+                log_categories: vec![],
+                default_experiment: (0.0, 1.0, 0.1),
+                output_dependencies: vec![],
+                initial_dependencies: vec![],
+            }
+        }
+        fn check(_: &[f64]) -> Result<Vec<String>, String> {
+            Ok(vec![])
+        }
+        fn new(_: &[f64]) -> Result<Self, String> {
+            Ok(Panicky)
+        }
+        fn do_step(&mut self, values: &[f64], _: f64) -> Result<(), String> {
+            assert!(values[0] != 13.0, "unlucky input");
+            Ok(())
+        }
+        fn update_outputs(&self, values: &mut [f64]) {
+            values[1] = values[0];
+        }
+    }
+
+    #[test]
+    fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
+        let callbacks = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        // SAFETY: valid strings and callbacks; the component is used until it is freed.
+        unsafe {
+            let c = instantiate::<Panicky>(
+                c"p".as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                c"{panicky}".as_ptr(),
+                std::ptr::null(),
+                &callbacks,
+                0,
+                0,
+            );
+            assert!(!c.is_null());
+            assert_eq!(setup_experiment::<Panicky>(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+            assert_eq!(enter_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
+            assert_eq!(exit_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
+            assert_eq!(set_real::<Panicky>(c, [0].as_ptr(), 1, [13.0].as_ptr()), fmi2Status_fmi2OK);
+            assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 1), fmi2Status_fmi2Fatal);
+            let component = &*(c as *const Component<Panicky>);
+            assert_eq!(component.instance.state(), super::super::instance::State::Fatal);
+            // After fmi2Fatal only fmi2FreeInstance is allowed.
+            assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2Error);
+            free_instance::<Panicky>(c);
+        }
+    }
 }

@@ -86,10 +86,7 @@ impl Call {
             Call::ExitInitializationMode => "fmi2ExitInitializationMode",
             Call::Terminate => "fmi2Terminate",
             Call::Reset => "fmi2Reset",
-            Call::GetValues(f)
-            | Call::SetValues(f)
-            | Call::FmuState(f)
-            | Call::GetStatus(f) => f,
+            Call::GetValues(f) | Call::SetValues(f) | Call::FmuState(f) | Call::GetStatus(f) => f,
             Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
             Call::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
             Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
@@ -109,7 +106,10 @@ impl Call {
             Call::ExitInitializationMode => state == InitializationMode,
             Call::Terminate => matches!(state, StepComplete | StepFailed),
             Call::GetValues(_) | Call::GetDirectionalDerivative => {
-                matches!(state, InitializationMode | StepComplete | StepFailed | Terminated | Error)
+                matches!(
+                    state,
+                    InitializationMode | StepComplete | StepFailed | Terminated | Error
+                )
             }
             Call::SetValues(_) | Call::SetRealInputDerivatives => {
                 matches!(state, Instantiated | InitializationMode | StepComplete)
@@ -134,10 +134,22 @@ pub struct LogRecord {
 
 /// The log categories every FMU of this layer declares.
 pub const LOG_CATEGORIES: [(&str, &str); 5] = [
-    ("logStatusWarning", "Warnings: the call succeeded, but the user should know why"),
-    ("logStatusDiscard", "Discards: the call could not answer, the instance is unchanged"),
-    ("logStatusError", "Errors: the call failed; the message says why"),
-    ("logStatusFatal", "Fatal errors: the instance cannot be used any more"),
+    (
+        "logStatusWarning",
+        "Warnings: the call succeeded, but the user should know why",
+    ),
+    (
+        "logStatusDiscard",
+        "Discards: the call could not answer, the instance is unchanged",
+    ),
+    (
+        "logStatusError",
+        "Errors: the call failed; the message says why",
+    ),
+    (
+        "logStatusFatal",
+        "Fatal errors: the instance cannot be used any more",
+    ),
     ("logAll", "Every call and what it changed"),
 ];
 
@@ -277,14 +289,22 @@ impl<S: Slave> Instance<S> {
                     let names: Vec<_> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
                     return self.fail(
                         Call::SetDebugLogging,
-                        format!("unknown log category {c:?}: the categories are {}", names.join(", ")),
+                        format!(
+                            "unknown log category {c:?}: the categories are {}",
+                            names.join(", ")
+                        ),
                     );
                 }
             }
         }
         self.logging_on = on;
         self.categories = enabled;
-        self.debug(|| format!("fmi2SetDebugLogging: logging {}", if on { "on" } else { "off" }));
+        self.debug(|| {
+            format!(
+                "fmi2SetDebugLogging: logging {}",
+                if on { "on" } else { "off" }
+            )
+        });
         Status::Ok
     }
 
@@ -293,15 +313,16 @@ impl<S: Slave> Instance<S> {
             return s;
         }
         if !start.is_finite() {
-            return self.fail(Call::SetupExperiment, format!("startTime = {start} is not finite"));
+            return self.fail(
+                Call::SetupExperiment,
+                format!("startTime = {start} is not finite"),
+            );
         }
-        if let Some(stop) = stop {
-            if !(stop >= start) {
-                return self.fail(
-                    Call::SetupExperiment,
-                    format!("stopTime = {stop} must be a number >= startTime = {start}"),
-                );
-            }
+        if let Some(stop) = stop.filter(|stop| stop.is_nan() || *stop < start) {
+            return self.fail(
+                Call::SetupExperiment,
+                format!("stopTime = {stop} must be a number >= startTime = {start}"),
+            );
         }
         self.time = start;
         self.debug(|| format!("fmi2SetupExperiment: startTime = {start}"));
@@ -418,10 +439,8 @@ impl<S: Slave> Instance<S> {
             let needs_model = vrs
                 .iter()
                 .any(|&vr| self.info.variables[vr as usize].causality == Causality::Output);
-            if needs_model {
-                if let Err(s) = self.ensure_slave(call) {
-                    return s;
-                }
+            if needs_model && let Err(s) = self.ensure_slave(call) {
+                return s;
             }
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
@@ -471,7 +490,11 @@ impl<S: Slave> Instance<S> {
                 _ => v.in_bounds(value),
             };
             if !allowed {
-                let msg = format!("{} = {value} is not allowed: {}", v.name, self.bounds_text(vr as usize));
+                let msg = format!(
+                    "{} = {value} is not allowed: {}",
+                    v.name,
+                    self.bounds_text(vr as usize)
+                );
                 return self.fail(call, msg);
             }
             parameters_changed |= v.causality == Causality::Parameter;
@@ -532,7 +555,10 @@ impl<S: Slave> Instance<S> {
         }
         match vrs.first() {
             None => Status::Ok,
-            Some(vr) => self.fail(call, format!("unknown value reference {vr}: this FMU has no {type_name} variables")),
+            Some(vr) => self.fail(
+                call,
+                format!("unknown value reference {vr}: this FMU has no {type_name} variables"),
+            ),
         }
     }
 
@@ -542,7 +568,10 @@ impl<S: Slave> Instance<S> {
             return s;
         }
         if !(h.is_finite() && h > 0.0) {
-            return self.fail(call, format!("communicationStepSize = {h} is not allowed: it must be finite and > 0"));
+            return self.fail(
+                call,
+                format!("communicationStepSize = {h} is not allowed: it must be finite and > 0"),
+            );
         }
         let tolerance = TIME_ULPS * f64::EPSILON * t.abs().max(self.time.abs()) + 1e-9 * h;
         if !t.is_finite() || (t - self.time).abs() > tolerance {

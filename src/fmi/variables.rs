@@ -50,7 +50,9 @@ pub enum Kind {
         max: Option<i32>,
     },
     /// An enumeration of the given declared type; values are accessed as Integer.
-    Enumeration { declared_type: &'static str },
+    Enumeration {
+        declared_type: &'static str,
+    },
 }
 
 impl Kind {
@@ -97,10 +99,13 @@ impl Variable {
     pub fn in_bounds(&self, value: f64) -> bool {
         match self.kind {
             Kind::Real { min, max, .. } => {
-                value.is_finite() && min.is_none_or(|m| value >= m) && max.is_none_or(|m| value <= m)
+                value.is_finite()
+                    && min.is_none_or(|m| value >= m)
+                    && max.is_none_or(|m| value <= m)
             }
             Kind::Integer { min, max } => {
-                min.is_none_or(|m| value >= f64::from(m)) && max.is_none_or(|m| value <= f64::from(m))
+                min.is_none_or(|m| value >= f64::from(m))
+                    && max.is_none_or(|m| value <= f64::from(m))
             }
             Kind::Enumeration { .. } => true,
         }
@@ -154,7 +159,10 @@ impl FmuInfo {
 
     /// The start values of all variables, indexed by value reference (0 where none).
     pub fn start_values(&self) -> Vec<f64> {
-        self.variables.iter().map(|v| v.start.unwrap_or(0.0)).collect()
+        self.variables
+            .iter()
+            .map(|v| v.start.unwrap_or(0.0))
+            .collect()
     }
 }
 

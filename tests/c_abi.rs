@@ -1,0 +1,583 @@
+//! The raw C ABI of the FMU libraries, through libloading: call orders, NULL pointers,
+//! bad values, logging, threads. Each misuse must be answered with an error and a message,
+//! and must leave the values as they were.
+#![allow(clippy::missing_safety_doc)]
+
+use ewb::brake_fmu::{VR_ACTUATION, VR_F_C, VR_N_FACES, VR_PARAMETERS, VR_V_M, info};
+use ewb::fmi::sys::*;
+use ewb::{ModelId, Parameters};
+use libloading::Library;
+use std::ffi::{CString, c_char, c_void};
+use std::sync::{Mutex, Once};
+
+const OK: fmi2Status = fmi2Status_fmi2OK;
+const WARNING: fmi2Status = fmi2Status_fmi2Warning;
+const ERROR: fmi2Status = fmi2Status_fmi2Error;
+const K_A: u32 = (VR_PARAMETERS + 7) as u32;
+const MU: u32 = (VR_PARAMETERS + 14) as u32;
+
+// ---- capturing the FMU's log (fmi-sys's C logger formats, then calls the `log` crate) ----
+
+static LOG: Mutex<Vec<(String, log::Level, String)>> = Mutex::new(Vec::new());
+static INIT: Once = Once::new();
+
+struct Capture;
+impl log::Log for Capture {
+    fn enabled(&self, _: &log::Metadata) -> bool {
+        true
+    }
+    fn log(&self, r: &log::Record) {
+        LOG.lock()
+            .unwrap()
+            .push((r.target().to_string(), r.level(), r.args().to_string()));
+    }
+    fn flush(&self) {}
+}
+
+/// The messages logged so far for one instance name.
+fn messages(name: &str) -> Vec<String> {
+    LOG.lock()
+        .unwrap()
+        .iter()
+        .filter(|(n, _, _)| n == name)
+        .map(|(_, _, m)| m.clone())
+        .collect()
+}
+
+fn callbacks() -> fmi2CallbackFunctions {
+    INIT.call_once(|| {
+        log::set_logger(&Capture).unwrap();
+        log::set_max_level(log::LevelFilter::Trace);
+    });
+    fmi2CallbackFunctions {
+        logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    }
+}
+
+// ---- the library ----
+
+struct Fmu {
+    lib: Library,
+    id: ModelId,
+}
+
+type Get = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;
+type Set = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
+type SetI = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status;
+type One = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
+
+impl Fmu {
+    fn load(id: ModelId) -> Fmu {
+        let exe = std::env::current_exe().unwrap();
+        let dir = exe.parent().unwrap().parent().unwrap().join("examples");
+        let path = dir.join(format!("lib{}.so", id.name()));
+        // SAFETY: our own FMU library; its initialisers do nothing.
+        let lib =
+            unsafe { Library::new(&path) }.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        Fmu { lib, id }
+    }
+
+    fn sym<T: Copy>(&self, name: &str) -> T {
+        // SAFETY: the caller names the function with its FMI type.
+        unsafe {
+            *self
+                .lib
+                .get::<T>(name.as_bytes())
+                .unwrap_or_else(|e| panic!("{name}: {e}"))
+        }
+    }
+
+    fn instantiate_with(
+        &self,
+        name: Option<&str>,
+        ty: fmi2Type,
+        guid: &str,
+        cb: Option<&fmi2CallbackFunctions>,
+    ) -> fmi2Component {
+        let f: unsafe extern "C" fn(
+            fmi2String,
+            fmi2Type,
+            fmi2String,
+            fmi2String,
+            *const fmi2CallbackFunctions,
+            i32,
+            i32,
+        ) -> fmi2Component = self.sym("fmi2Instantiate");
+        let name = name.map(|n| CString::new(n).unwrap());
+        let guid = CString::new(guid).unwrap();
+        // SAFETY: valid strings or NULL, callbacks valid or NULL.
+        unsafe {
+            f(
+                name.as_ref().map_or(std::ptr::null(), |n| n.as_ptr()),
+                ty,
+                guid.as_ptr(),
+                c"file:///nowhere".as_ptr(),
+                cb.map_or(std::ptr::null(), |c| c as *const _),
+                0,
+                0,
+            )
+        }
+    }
+
+    fn instantiate(&self, name: &str) -> fmi2Component {
+        let c = self.instantiate_with(
+            Some(name),
+            fmi2Type_fmi2CoSimulation,
+            &info(self.id).guid,
+            Some(&callbacks()),
+        );
+        assert!(!c.is_null(), "{:?}", messages(name));
+        c
+    }
+
+    fn one(&self, f: &str, c: fmi2Component) -> fmi2Status {
+        // SAFETY: an FMI function of one component argument.
+        unsafe { self.sym::<One>(f)(c) }
+    }
+
+    fn setup(&self, c: fmi2Component) -> fmi2Status {
+        let f: unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status =
+            self.sym("fmi2SetupExperiment");
+        // SAFETY: a live component.
+        unsafe { f(c, 0, 0.0, 0.0, 0, 0.0) }
+    }
+
+    fn initialize(&self, c: fmi2Component) {
+        assert_eq!(self.setup(c), OK);
+        assert_eq!(self.one("fmi2EnterInitializationMode", c), OK);
+        assert_eq!(self.one("fmi2ExitInitializationMode", c), OK);
+    }
+
+    fn get(&self, c: fmi2Component, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
+        let mut v = vec![f64::NAN; vrs.len()];
+        // SAFETY: arrays of the given length.
+        let s =
+            unsafe { self.sym::<Get>("fmi2GetReal")(c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
+        (s, v)
+    }
+
+    fn set(&self, c: fmi2Component, vrs: &[u32], v: &[f64]) -> fmi2Status {
+        // SAFETY: arrays of the given length.
+        unsafe { self.sym::<Set>("fmi2SetReal")(c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+    }
+
+    fn set_int(&self, c: fmi2Component, vrs: &[u32], v: &[i32]) -> fmi2Status {
+        // SAFETY: arrays of the given length.
+        unsafe { self.sym::<SetI>("fmi2SetInteger")(c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+    }
+
+    fn step(&self, c: fmi2Component, t: f64, h: f64) -> fmi2Status {
+        let f: unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status =
+            self.sym("fmi2DoStep");
+        // SAFETY: a live component.
+        unsafe { f(c, t, h, 1) }
+    }
+
+    fn free(&self, c: fmi2Component) {
+        let f: unsafe extern "C" fn(fmi2Component) = self.sym("fmi2FreeInstance");
+        // SAFETY: a component from fmi2Instantiate, or NULL.
+        unsafe { f(c) }
+    }
+
+    /// F_c after n steps of 1 ms at 12 V, then -4 V.
+    fn run(&self, c: fmi2Component, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|k| {
+                let u = if k < n / 2 { 12.0 } else { -4.0 };
+                assert_eq!(self.set(c, &[VR_V_M as u32], &[u]), OK);
+                assert_eq!(self.step(c, k as f64 * 1e-3, 1e-3), OK);
+                self.get(c, &[VR_F_C as u32]).1[0]
+            })
+            .collect()
+    }
+}
+
+fn logged(name: &str, text: &str) -> bool {
+    messages(name).iter().any(|m| m.contains(text))
+}
+
+#[test]
+fn only_fmi2_functions_are_exported() {
+    let fmu = Fmu::load(ModelId::Rom3);
+    // SAFETY: looking symbols up, not calling them.
+    unsafe {
+        assert!(fmu.lib.get::<*const c_void>(b"callback_log").is_err());
+        assert!(fmu.lib.get::<*const c_void>(b"fmi2DoStep").is_ok());
+    }
+    let v: unsafe extern "C" fn() -> *const c_char = fmu.sym("fmi2GetVersion");
+    // SAFETY: returns a static string.
+    assert_eq!(
+        unsafe { std::ffi::CStr::from_ptr(v()) }.to_str().unwrap(),
+        "2.0"
+    );
+}
+
+#[test]
+fn instantiate_checks_its_arguments() {
+    let fmu = Fmu::load(ModelId::Rom1);
+    let guid = info(ModelId::Rom1).guid;
+    let cb = callbacks();
+    let wrong_guid = info(ModelId::Rom2).guid;
+    assert!(
+        fmu.instantiate_with(
+            Some("bad-guid"),
+            fmi2Type_fmi2CoSimulation,
+            &wrong_guid,
+            Some(&cb)
+        )
+        .is_null()
+    );
+    assert!(logged("bad-guid", "fmuGUID"));
+    assert!(
+        fmu.instantiate_with(Some("me"), fmi2Type_fmi2ModelExchange, &guid, Some(&cb))
+            .is_null()
+    );
+    assert!(logged("me", "fmuType = 0 is not supported"));
+    assert!(
+        fmu.instantiate_with(Some(""), fmi2Type_fmi2CoSimulation, &guid, Some(&cb))
+            .is_null()
+    );
+    assert!(
+        fmu.instantiate_with(None, fmi2Type_fmi2CoSimulation, &guid, Some(&cb))
+            .is_null()
+    );
+    assert!(
+        fmu.instantiate_with(Some("no-callbacks"), fmi2Type_fmi2CoSimulation, &guid, None)
+            .is_null()
+    );
+    let c = fmu.instantiate("fine");
+    fmu.free(c);
+}
+
+#[test]
+fn illegal_call_orders_are_refused_until_reset() {
+    let fmu = Fmu::load(ModelId::Benchmark);
+    let name = "order";
+    let c = fmu.instantiate(name);
+    assert_eq!(fmu.step(c, 0.0, 1e-3), ERROR);
+    assert!(logged(
+        name,
+        "fmi2DoStep: illegal call in state Instantiated"
+    ));
+    // After an error only what the standard allows: Get, Reset, FreeInstance...
+    assert_eq!(fmu.set(c, &[VR_V_M as u32], &[1.0]), ERROR);
+    assert!(logged(name, "fmi2SetReal: illegal call in state Error"));
+    assert_eq!(fmu.get(c, &[VR_V_M as u32]).0, OK);
+    assert_eq!(fmu.one("fmi2Reset", c), OK);
+    fmu.initialize(c);
+    assert_eq!(fmu.one("fmi2EnterInitializationMode", c), ERROR);
+    assert!(logged(
+        name,
+        "fmi2EnterInitializationMode: illegal call in state StepComplete"
+    ));
+    fmu.free(c);
+
+    // A clean run after fmi2Reset equals a fresh instance's, bit for bit.
+    let c = fmu.instantiate("fresh");
+    fmu.initialize(c);
+    let fresh = fmu.run(c, 300);
+    assert_eq!(fmu.one("fmi2Terminate", c), OK);
+    assert_eq!(fmu.one("fmi2Reset", c), OK);
+    fmu.initialize(c);
+    assert_eq!(fmu.run(c, 300), fresh);
+    fmu.free(c);
+}
+
+#[test]
+fn null_pointers_are_errors() {
+    let fmu = Fmu::load(ModelId::Rom4);
+    let name = "nulls";
+    let c = fmu.instantiate(name);
+    assert_eq!(fmu.one("fmi2Reset", std::ptr::null_mut()), ERROR);
+    fmu.free(std::ptr::null_mut());
+    fmu.initialize(c);
+    let mut v = [0.0];
+    // SAFETY: deliberately NULL arrays with n > 0.
+    unsafe {
+        assert_eq!(
+            fmu.sym::<Get>("fmi2GetReal")(c, std::ptr::null(), 1, v.as_mut_ptr()),
+            ERROR
+        );
+    }
+    assert!(logged(name, "fmi2GetReal: vr[] is NULL"));
+    assert_eq!(fmu.one("fmi2Reset", c), OK);
+    fmu.initialize(c);
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(
+            fmu.sym::<Get>("fmi2GetReal")(c, [1u32].as_ptr(), 1, std::ptr::null_mut()),
+            ERROR
+        );
+    }
+    assert!(logged(name, "fmi2GetReal: value[] is NULL"));
+    assert_eq!(fmu.one("fmi2Reset", c), OK);
+    // n = 0 with NULL arrays is a valid empty call.
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(
+            fmu.sym::<Set>("fmi2SetReal")(c, std::ptr::null(), 0, std::ptr::null()),
+            OK
+        );
+    }
+    fmu.free(c);
+}
+
+#[test]
+fn bad_values_are_refused_and_change_nothing() {
+    let fmu = Fmu::load(ModelId::Rom3);
+    let k_a = Parameters::default().k_a;
+    type Misuse<'a> = Box<dyn Fn(fmi2Component) -> fmi2Status + 'a>;
+    let cases: Vec<(&str, Misuse, &str)> = vec![
+        (
+            "unknown-vr",
+            Box::new(|c| fmu.set(c, &[VR_V_M as u32, 99], &[5.0, 1.0])),
+            "unknown value reference 99",
+        ),
+        (
+            "wrong-type",
+            Box::new(|c| fmu.set(c, &[VR_V_M as u32, VR_N_FACES as u32], &[5.0, 1.0])),
+            "is of type Integer, not Real",
+        ),
+        (
+            "nan-input",
+            Box::new(|c| fmu.set(c, &[VR_V_M as u32], &[f64::NAN])),
+            "V_m = NaN is not allowed",
+        ),
+        (
+            "negative-k-a",
+            Box::new(|c| fmu.set(c, &[VR_V_M as u32, K_A], &[5.0, -1.0])),
+            "K_a = -1 is not allowed",
+        ),
+        (
+            "zero-k-a",
+            Box::new(|c| fmu.set(c, &[K_A], &[0.0])),
+            "parameter K_a = 0.0 is not allowed",
+        ),
+        (
+            "zero-d-a",
+            Box::new(|c| fmu.set(c, &[(VR_PARAMETERS + 8) as u32], &[0.0])),
+            "D_a = 0.0 is not allowed: it must be > 0 for EwbRom3",
+        ),
+        (
+            "eta",
+            Box::new(|c| fmu.set(c, &[(VR_PARAMETERS + 10) as u32], &[1.5])),
+            "eta = 1.5 is not allowed",
+        ),
+        (
+            "set-output",
+            Box::new(|c| fmu.set(c, &[VR_F_C as u32], &[1.0])),
+            "cannot set F_c",
+        ),
+        (
+            "actuation",
+            Box::new(|c| fmu.set_int(c, &[VR_ACTUATION as u32], &[3])),
+            "actuation = 3 is not allowed: it must be one of 1 (tangential), 2 (optimised)",
+        ),
+        (
+            "n-faces",
+            Box::new(|c| fmu.set_int(c, &[VR_N_FACES as u32], &[0])),
+            "n_faces = 0 is not allowed",
+        ),
+    ];
+    for (name, call, message) in cases {
+        let c = fmu.instantiate(name);
+        assert_eq!(call(c), ERROR, "{name}");
+        assert!(logged(name, message), "{name}: {:?}", messages(name));
+        // Nothing of the refused call was taken.
+        assert_eq!(fmu.get(c, &[VR_V_M as u32, K_A]).1, [0.0, k_a], "{name}");
+        fmu.free(c);
+    }
+}
+
+#[test]
+fn bad_steps_are_refused() {
+    let fmu = Fmu::load(ModelId::Rom5);
+    for (name, t, h, message) in [
+        (
+            "h-zero",
+            0.0,
+            0.0,
+            "communicationStepSize = 0 is not allowed",
+        ),
+        (
+            "h-negative",
+            0.0,
+            -1e-3,
+            "communicationStepSize = -0.001 is not allowed",
+        ),
+        ("h-nan", 0.0, f64::NAN, "communicationStepSize = NaN"),
+        (
+            "t-wrong",
+            1e-6,
+            1e-3,
+            "currentCommunicationPoint = 0.000001 is not this FMU's time 0",
+        ),
+        ("t-nan", f64::NAN, 1e-3, "currentCommunicationPoint = NaN"),
+    ] {
+        let c = fmu.instantiate(name);
+        fmu.initialize(c);
+        assert_eq!(fmu.step(c, t, h), ERROR, "{name}");
+        assert!(logged(name, message), "{name}: {:?}", messages(name));
+        fmu.free(c);
+    }
+    // The master's time may differ from the FMU's in its last bits.
+    let c = fmu.instantiate("t-jitter");
+    fmu.initialize(c);
+    assert_eq!(fmu.step(c, 0.0, 0.1), OK);
+    assert_eq!(fmu.step(c, 0.1 + 2.0 * f64::EPSILON * 0.1, 0.1), OK);
+    fmu.free(c);
+}
+
+#[test]
+fn fixed_parameters_cannot_change_after_initialization() {
+    let fmu = Fmu::load(ModelId::Rom2);
+    let c = fmu.instantiate("fixed");
+    fmu.initialize(c);
+    assert_eq!(fmu.set(c, &[K_A], &[5e8]), ERROR);
+    assert!(logged(
+        "fixed",
+        "cannot set K_a (value reference 15): it is a fixed parameter"
+    ));
+    fmu.free(c);
+}
+
+#[test]
+fn self_locking_design_is_a_warning() {
+    let fmu = Fmu::load(ModelId::Rom6);
+    let c = fmu.instantiate("locking");
+    assert_eq!(fmu.set(c, &[MU], &[0.6]), WARNING);
+    assert!(logged("locking", "self-locking"));
+    assert_eq!(fmu.setup(c), OK);
+    assert_eq!(fmu.one("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.get(c, &[MU]).1, [0.6]);
+    fmu.free(c);
+}
+
+#[test]
+fn reset_restores_start_values() {
+    let fmu = Fmu::load(ModelId::Rom1);
+    let c = fmu.instantiate("reset");
+    assert_eq!(fmu.set(c, &[K_A, VR_V_M as u32], &[5e8, 3.0]), OK);
+    fmu.initialize(c);
+    fmu.run(c, 10);
+    assert_eq!(fmu.one("fmi2Reset", c), OK);
+    assert_eq!(fmu.setup(c), OK);
+    assert_eq!(fmu.one("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(
+        fmu.get(c, &[K_A, VR_V_M as u32, VR_F_C as u32]).1,
+        [Parameters::default().k_a, 0.0, 0.0]
+    );
+    fmu.free(c);
+}
+
+#[test]
+fn logging_honours_set_debug_logging_and_never_formats_messages() {
+    let fmu = Fmu::load(ModelId::Rom2);
+    let f: unsafe extern "C" fn(fmi2Component, i32, usize, *const fmi2String) -> fmi2Status =
+        fmu.sym("fmi2SetDebugLogging");
+    let name = "logging";
+    let c = fmu.instantiate(name);
+    // SAFETY: valid arrays.
+    unsafe {
+        assert_eq!(f(c, 1, 1, [c"logAll".as_ptr()].as_ptr()), OK);
+    }
+    assert_eq!(fmu.setup(c), OK);
+    assert!(logged(name, "fmi2SetupExperiment: startTime = 0"));
+    // SAFETY: valid arrays.
+    unsafe {
+        assert_eq!(f(c, 0, 0, std::ptr::null()), OK);
+    }
+    let before = messages(name).len();
+    assert_eq!(fmu.one("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(
+        messages(name).len(),
+        before,
+        "logging off: no debug messages"
+    );
+    // An unknown category with printf directives: refused, and logged verbatim.
+    // SAFETY: valid arrays.
+    unsafe {
+        assert_eq!(f(c, 1, 1, [c"log%s%n%s".as_ptr()].as_ptr()), ERROR);
+    }
+    assert!(
+        logged(name, "unknown log category \"log%s%n%s\""),
+        "{:?}",
+        messages(name)
+    );
+    fmu.free(c);
+}
+
+#[test]
+fn unsupported_functions_say_so() {
+    let fmu = Fmu::load(ModelId::Benchmark);
+    let c = fmu.instantiate("unsupported");
+    fmu.initialize(c);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    let f: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
+        fmu.sym("fmi2GetFMUstate");
+    // SAFETY: valid pointer.
+    assert_eq!(unsafe { f(c, &mut state) }, ERROR);
+    assert!(logged(
+        "unsupported",
+        "fmi2GetFMUstate: not supported by this FMU (canGetAndSetFMUstate = false)"
+    ));
+    fmu.free(c);
+    let c = fmu.instantiate("cancel");
+    fmu.initialize(c);
+    assert_eq!(fmu.one("fmi2CancelStep", c), ERROR);
+    fmu.free(c);
+}
+
+#[test]
+fn last_successful_time_is_the_fmu_time() {
+    let fmu = Fmu::load(ModelId::Rom5);
+    let c = fmu.instantiate("status");
+    fmu.initialize(c);
+    fmu.run(c, 7);
+    let f: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut f64) -> fmi2Status =
+        fmu.sym("fmi2GetRealStatus");
+    let mut t = 0.0;
+    // SAFETY: valid pointer.
+    assert_eq!(
+        unsafe { f(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t) },
+        OK
+    );
+    assert_eq!(t, 6.0 * 1e-3 + 1e-3);
+    fmu.free(c);
+}
+
+#[test]
+fn instances_on_threads_equal_serial_runs() {
+    for id in ModelId::ALL {
+        let fmu = Fmu::load(id);
+        let serial: Vec<Vec<f64>> = (0..2)
+            .map(|k| {
+                let c = fmu.instantiate(&format!("serial-{k}"));
+                fmu.initialize(c);
+                let y = fmu.run(c, 1000);
+                fmu.free(c);
+                y
+            })
+            .collect();
+        let parallel: Vec<Vec<f64>> = std::thread::scope(|s| {
+            let handles: Vec<_> = (0..2)
+                .map(|k| {
+                    let fmu = &fmu;
+                    s.spawn(move || {
+                        let c = fmu.instantiate(&format!("thread-{k}"));
+                        fmu.initialize(c);
+                        let y = fmu.run(c, 1000);
+                        fmu.free(c);
+                        y
+                    })
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        assert_eq!(serial, parallel, "{id}");
+    }
+}

@@ -1,0 +1,136 @@
+"""An independent reference for the seven EWB models: the paper's equations (1)-(12) derived
+again here, in mpmath at 40 significant digits, stepped exactly by eigendecomposition
+(a different algorithm from the FMUs' double-double Taylor series)."""
+import mpmath as mp
+
+mp.mp.dps = 40
+
+PAPER = dict(R_m=0.4781, L_m=0.0230, K_e=0.0158, K_t=0.0156, J_m=7.094e-3, D_m=1.9175e-5,
+             N_a=1 / 24, K_a=750e6, D_a=9.3279e-5, L_a=3e-3, eta=0.63, M_w=0.3,
+             alpha=24.5 * 3.141592653589793 / 180, K_cal=44.8385e6, mu=0.35,
+             r_eff=0.12, n_faces=2, actuation=2)
+
+MODELS = ["EwbBenchmark", "EwbRom1", "EwbRom2", "EwbRom3", "EwbRom4", "EwbRom5", "EwbRom6"]
+OUTPUTS = ["F_c", "X_w", "V_w", "theta_m", "omega_m", "I_m"]
+
+
+def matrices(model, design):
+    """Continuous A, B, C (rows: OUTPUTS), D of a model, as mpmath matrices."""
+    p = {k: mp.mpf(v) for k, v in design.items()}
+    ta = mp.tan(p["alpha"])
+    beta = mp.mpf(0) if int(design["actuation"]) == 1 else p["alpha"]
+    a1 = p["K_cal"] * ta * (ta - p["mu"])
+    a2 = p["M_w"] * (ta ** 2 + 1)
+    a3 = p["L_a"] * p["N_a"] / (2 * mp.pi)
+    a4 = mp.cos(beta)
+    Ka, Da, Jm, eta = p["K_a"], p["D_a"], p["J_m"], p["eta"]
+    Rm, Lm, Ke, Kt, Dm = p["R_m"], p["L_m"], p["K_e"], p["K_t"], p["D_m"]
+    kc = p["K_cal"] * ta
+    L_m_neglected = model in ("EwbRom1", "EwbRom4", "EwbRom6")
+    D_a = mp.mpf(0) if model in ("EwbRom2", "EwbRom4", "EwbRom5", "EwbRom6") else Da
+    massless = model in ("EwbRom3", "EwbRom5", "EwbRom6")
+
+    # Motor current: eq. (1), or eq. (8) without inductance.
+    # Screw force, eq. (3): F_m = Ka (a3 th - Xw/a4) + Da (a3 w - Vw/a4); torque eq. (4).
+    # Wedge, eq. (6): a2 dVw = -a1 Xw + F_m/a4, or with M_w = 0, eq. (12): F_m = a1 a4 Xw.
+    if not massless:
+        states = ["X_w", "V_w", "theta_m", "omega_m"] + ([] if L_m_neglected else ["I_m"])
+    elif D_a != 0:
+        states = ["X_w", "theta_m", "omega_m", "I_m"]
+    else:
+        states = ["theta_m", "omega_m"] + ([] if L_m_neglected else ["I_m"])
+    n = len(states)
+    ix = {s: i for i, s in enumerate(states)}
+    A = mp.zeros(n, n)
+    B = mp.zeros(n, 1)
+    # Each state variable, and each eliminated one, as a linear form over (states, V_m):
+    # a row of n + 1 coefficients.
+    def var(name):
+        r = [mp.mpf(0)] * (n + 1)
+        r[ix[name]] = mp.mpf(1)
+        return r
+    def lin(*terms):
+        r = [mp.mpf(0)] * (n + 1)
+        for c, v in terms:
+            for j in range(n + 1):
+                r[j] += c * v[j]
+        return r
+    u = [mp.mpf(0)] * n + [mp.mpf(1)]
+    th, w = var("theta_m"), var("omega_m")
+    I = lin((-Ke / Rm, w), (1 / Rm, u)) if L_m_neglected else var("I_m")
+    if massless:
+        if D_a != 0:
+            Xw = var("X_w")
+            # eq. (12) = eq. (3) solved for Vw: Vw = a4/Da (Ka a3 th + Da a3 w - (Ka/a4 + a1 a4) Xw)
+            Vw = lin((a4 / Da * Ka * a3, th), (a4 * a3, w), (-(a4 / Da) * (Ka / a4 + a1 * a4), Xw))
+        else:
+            g = Ka * a3 * a4 / (Ka + a1 * a4 ** 2)     # eq. (24)
+            Xw, Vw = lin((g, th)), lin((g, w))
+        Fm = lin((a1 * a4, Xw))
+    else:
+        Xw, Vw = var("X_w"), var("V_w")
+        Fm = lin((Ka * a3, th), (-Ka / a4, Xw), (D_a * a3, w), (-D_a / a4, Vw))
+    Tscrew = lin((a3 / eta, Fm))
+    dw = lin((-Dm / Jm, w), (Kt / Jm, I), (-1 / Jm, Tscrew))        # eq. (2)
+    deriv = {"theta_m": w, "omega_m": dw}
+    if "X_w" in ix:
+        deriv["X_w"] = Vw
+    if "V_w" in ix:
+        deriv["V_w"] = lin((-a1 / a2, Xw), (1 / (a2 * a4), Fm))     # eq. (6)
+    if "I_m" in ix:
+        deriv["I_m"] = lin((-Ke / Lm, w), (-Rm / Lm, I), (1 / Lm, u))  # eq. (1)
+    for s, r in deriv.items():
+        for j in range(n):
+            A[ix[s], j] = r[j]
+        B[ix[s], 0] = r[n]
+    out = {"F_c": lin((kc, Xw)), "X_w": Xw, "V_w": Vw, "theta_m": th, "omega_m": w, "I_m": I}
+    C = mp.zeros(len(OUTPUTS), n)
+    D = mp.zeros(len(OUTPUTS), 1)
+    for i, name in enumerate(OUTPUTS):
+        for j in range(n):
+            C[i, j] = out[name][j]
+        D[i, 0] = out[name][n]
+    return A, B, C, D
+
+
+class ExactStep:
+    """x <- Ad(h) x + Bd(h) u by the eigendecomposition A = V diag(l) V^-1."""
+
+    def __init__(self, A, B):
+        self.l, self.V = mp.eig(A)
+        self.Vi = mp.inverse(self.V)
+        self.VB = self.Vi * B
+        self.cache = {}
+
+    def matrices(self, h):
+        if h not in self.cache:
+            h_ = mp.mpf(h)
+            n = len(self.l)
+            E = mp.diag([mp.exp(l * h_) for l in self.l])
+            G = mp.diag([mp.expm1(l * h_) / l for l in self.l])
+            Ad = (self.V * E * self.Vi).apply(mp.re)
+            Bd = (self.V * G * self.VB).apply(mp.re)
+            self.cache[h] = (Ad, Bd)
+        return self.cache[h]
+
+
+def simulate(model, design, times, inputs):
+    """Outputs (dict name -> list of floats, with T_b) at `times` for the input inputs[k]
+    held over [times[k], times[k+1]] from x = 0; the sample at times[k + 1] uses inputs[k],
+    as a co-simulation master reads it after the step."""
+    A, B, C, D = matrices(model, design)
+    step = ExactStep(A, B)
+    x = mp.zeros(A.rows, 1)
+    ys = []
+    def sample(u):
+        y = C * x + D * mp.mpf(u)
+        ys.append([float(y[i, 0]) for i in range(len(OUTPUTS))])
+    sample(inputs[0])
+    for k in range(len(times) - 1):
+        Ad, Bd = step.matrices(float(times[k + 1]) - float(times[k]))
+        x = Ad * x + Bd * mp.mpf(inputs[k])
+        sample(inputs[k])
+    result = {name: [y[i] for y in ys] for i, name in enumerate(OUTPUTS)}
+    torque = float(design["n_faces"]) * design["mu"] * design["r_eff"]
+    result["T_b"] = [torque * f for f in result["F_c"]]
+    return result
