@@ -36,6 +36,9 @@ pub struct Discretization {
     pub h: f64,
     /// e^{A h}
     pub a_d: DMatrix<f64>,
+    /// e^{A h} - I, rounded once from the extended-precision result: for the slow modes
+    /// e^{A h} is close to I, and this keeps the full relative precision of the difference.
+    pub a_d_minus_identity: DMatrix<f64>,
     /// int_0^h e^{A (h - s)} B ds: the response to an input held over the step.
     pub b_hold: DVector<f64>,
     /// int_0^h e^{A (h - s)} B s ds: the response to an input ramp of unit slope.
@@ -180,6 +183,10 @@ pub fn discretize(
     // 3. Undo the balancing (exact) and round to f64.
     let entry = |i: usize, j: usize| -> f64 { f64::from(e.v[i * k + j]) * (d[i] / d[j]) };
     let a_d = DMatrix::from_fn(n, n, entry);
+    let a_d_minus_identity = DMatrix::from_fn(n, n, |i, j| {
+        let x = e.v[i * k + j] - if i == j { 1.0 } else { 0.0 };
+        f64::from(x) * (d[i] / d[j])
+    });
     let b_hold = DVector::from_fn(n, |i, _| entry(i, n));
     let b_ramp = DVector::from_fn(n, |i, _| entry(i, n + 1));
     if a_d
@@ -193,6 +200,7 @@ pub fn discretize(
     Ok(Discretization {
         h,
         a_d,
+        a_d_minus_identity,
         b_hold,
         b_ramp,
     })

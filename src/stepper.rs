@@ -1,4 +1,13 @@
 //! Exact stepping of a model, with its discretisations cached per step size.
+//!
+//! # Rounding
+//! The slow modes of the brake move little in one step: e^{Ah} is close to I, and a plain
+//! recurrence x <- A_d x + B_d u rounds A_d's entries (relative 1e-16 of 1, which is a
+//! relative 1e-16 / (h |lambda|) of the step's change) and adds a rounding of x at every
+//! step; over 2000 steps of the paper design that leaves about 4e-14 of F_c's peak. The
+//! stepper instead adds the increment (e^{Ah} - I) x + B_d u, computed from e^{Ah} - I as
+//! rounded once from extended precision, to a state kept in double-double (x = hi + lo).
+//! What remains is the rounding of each increment, about 1e-16 of the change it makes.
 
 use crate::discretize::{Discretization, DiscretizeError, discretize};
 use crate::models::{MAX_ORDER, OUTPUTS, Realization, StateSpace};
@@ -24,7 +33,8 @@ pub const STEP_TOLERANCE: f64 = 1e-9;
 #[derive(Clone, Debug, PartialEq)]
 struct Step {
     h: f64,
-    a_d: [[f64; MAX_ORDER]; MAX_ORDER],
+    /// e^{Ah} - I
+    a_d_minus_identity: [[f64; MAX_ORDER]; MAX_ORDER],
     b_hold: [f64; MAX_ORDER],
     b_ramp: [f64; MAX_ORDER],
     last_use: u64,
@@ -35,14 +45,14 @@ impl Step {
         let n = d.a_d.nrows();
         let mut s = Step {
             h: d.h,
-            a_d: [[0.0; MAX_ORDER]; MAX_ORDER],
+            a_d_minus_identity: [[0.0; MAX_ORDER]; MAX_ORDER],
             b_hold: [0.0; MAX_ORDER],
             b_ramp: [0.0; MAX_ORDER],
             last_use,
         };
         for i in 0..n {
             for j in 0..n {
-                s.a_d[i][j] = d.a_d[(i, j)];
+                s.a_d_minus_identity[i][j] = d.a_d_minus_identity[(i, j)];
             }
             s.b_hold[i] = d.b_hold[i];
             s.b_ramp[i] = d.b_ramp[i];
@@ -67,7 +77,9 @@ pub struct Stepper {
     to_state: Option<nalgebra::DMatrix<f64>>,
     continuous: Continuous,
     n: usize,
+    /// The state in double-double: x = x + x_lo, |x_lo| <= ulp(x) / 2.
     x: [f64; MAX_ORDER],
+    x_lo: [f64; MAX_ORDER],
     cache: Vec<Step>,
     uses: u64,
     discretizations: u64,
@@ -106,6 +118,7 @@ impl Stepper {
             continuous: c,
             n,
             x: [0.0; MAX_ORDER],
+            x_lo: [0.0; MAX_ORDER],
             cache: Vec::with_capacity(CACHE_SIZE),
             uses: 0,
             discretizations: 0,
@@ -126,15 +139,11 @@ impl Stepper {
         }
     }
 
-    /// The state in the stepping coordinates (equal to `state` for most models): what to
-    /// save and restore to continue bit for bit.
+    /// The state in the stepping coordinates (equal to `state` for most models), rounded to
+    /// f64 from the double-double the stepper keeps.
     pub fn stepping_state(&self) -> &[f64] {
+        // |x_lo| <= ulp(x) / 2 after every step: x alone is the correctly rounded state.
         &self.x[..self.n]
-    }
-
-    /// Restores a state saved with `stepping_state`; `z` must have the model's order.
-    pub fn set_stepping_state(&mut self, z: &[f64]) {
-        self.x[..self.n].copy_from_slice(z);
     }
 
     /// How many discretisations have been computed (cache misses).
@@ -181,11 +190,13 @@ impl Stepper {
         let i = self.prepare(h)?;
         let s = &self.cache[i];
         let n = self.n;
-        let mut next = [0.0; MAX_ORDER];
-        for (r, out) in next.iter_mut().enumerate().take(n) {
+        // The increment over the cached step h_c: (e^{A h_c} - I) x + B_hold u + B_ramp du.
+        let mut delta = [0.0; MAX_ORDER];
+        for (r, out) in delta.iter_mut().enumerate().take(n) {
             let mut acc = s.b_hold[r] * u + s.b_ramp[r] * du;
-            for (j, x) in self.x.iter().enumerate().take(n) {
-                acc += s.a_d[r][j] * x;
+            for j in 0..n {
+                let m = s.a_d_minus_identity[r][j];
+                acc += m * self.x[j] + m * self.x_lo[j];
             }
             *out = acc;
         }
@@ -198,19 +209,31 @@ impl Stepper {
             let mut dx = [0.0; MAX_ORDER];
             for (r, out) in dx.iter_mut().enumerate().take(n) {
                 let mut acc = c.b[r] * u_end;
-                for (j, x) in next.iter().enumerate().take(n) {
-                    acc += c.a[r][j] * x;
+                for (a, (x, d)) in c.a[r].iter().zip(self.x.iter().zip(&delta)).take(n) {
+                    acc += a * (x + d);
                 }
                 *out = acc;
             }
-            for (x, v) in next.iter_mut().zip(dx).take(n) {
-                *x += dh * v;
+            for (d, v) in delta.iter_mut().zip(dx).take(n) {
+                *d += dh * v;
             }
         }
-        if next[..n].iter().any(|v| !v.is_finite()) {
+        let mut hi = self.x;
+        let mut lo = self.x_lo;
+        for r in 0..n {
+            // (hi, lo) + delta in double-double: two-sum, then renormalise.
+            let s = hi[r] + delta[r];
+            let b = s - hi[r];
+            let err = (hi[r] - (s - b)) + (delta[r] - b);
+            let l = lo[r] + err;
+            hi[r] = s + l;
+            lo[r] = l - (hi[r] - s);
+        }
+        if hi[..n].iter().chain(&lo[..n]).any(|v| !v.is_finite()) {
             return Err(DiscretizeError::Overflow { h });
         }
-        self.x = next;
+        self.x = hi;
+        self.x_lo = lo;
         Ok(())
     }
 
@@ -221,7 +244,7 @@ impl Stepper {
         for (i, out) in y.iter_mut().enumerate() {
             let mut acc = c.d[i] * u;
             for j in 0..self.n {
-                acc += c.c[i][j] * self.x[j];
+                acc += c.c[i][j] * self.x[j] + c.c[i][j] * self.x_lo[j];
             }
             *out = acc;
         }

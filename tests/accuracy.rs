@@ -81,6 +81,10 @@ fn every_output_of_a_12_v_step_is_exact() {
                     "{design} {id} {name}: worst error {:e} of peak",
                     worst / peak
                 );
+                // The double-double state keeps the force to a few units of its last digit.
+                if out == F_C {
+                    assert!(worst <= 1e-14 * peak, "{design} {id}: {:e}", worst / peak);
+                }
             }
         }
     }

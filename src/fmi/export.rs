@@ -926,7 +926,12 @@ mod tests {
                 description: String::new(),
                 causality,
                 variability: Variability::Continuous,
-                kind: Kind::Real { unit: "1", display_unit: None, min: None, max: None },
+                kind: Kind::Real {
+                    unit: "1",
+                    display_unit: None,
+                    min: None,
+                    max: None,
+                },
                 start,
             };
             FmuInfo {
@@ -935,7 +940,10 @@ mod tests {
                 description: String::new(),
                 version: "0",
                 guid: "{panicky}".into(),
-                variables: vec![var("u", Causality::Input, Some(0.0)), var("y", Causality::Output, None)],
+                variables: vec![
+                    var("u", Causality::Input, Some(0.0)),
+                    var("y", Causality::Output, None),
+                ],
                 units: vec![],
                 enumerations: vec![],
                 log_categories: vec![],
@@ -980,13 +988,22 @@ mod tests {
                 0,
             );
             assert!(!c.is_null());
-            assert_eq!(setup_experiment::<Panicky>(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+            assert_eq!(
+                setup_experiment::<Panicky>(c, 0, 0.0, 0.0, 0, 0.0),
+                fmi2Status_fmi2OK
+            );
             assert_eq!(enter_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
             assert_eq!(exit_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
-            assert_eq!(set_real::<Panicky>(c, [0].as_ptr(), 1, [13.0].as_ptr()), fmi2Status_fmi2OK);
+            assert_eq!(
+                set_real::<Panicky>(c, [0].as_ptr(), 1, [13.0].as_ptr()),
+                fmi2Status_fmi2OK
+            );
             assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 1), fmi2Status_fmi2Fatal);
             let component = &*(c as *const Component<Panicky>);
-            assert_eq!(component.instance.state(), super::super::instance::State::Fatal);
+            assert_eq!(
+                component.instance.state(),
+                super::super::instance::State::Fatal
+            );
             // After fmi2Fatal only fmi2FreeInstance is allowed.
             assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2Error);
             free_instance::<Panicky>(c);
