@@ -8,11 +8,7 @@ cd "$(dirname "$0")/.."
 
 ./build_fmu.sh
 
-if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, numpy, scipy, mpmath, pytest, matplotlib" 2>/dev/null; then
-    echo "test.sh: creating .venv with scripts/requirements.txt"
-    python3 -m venv .venv
-    .venv/bin/pip install --quiet --disable-pip-version-check -r scripts/requirements.txt
-fi
+source scripts/venv.sh
 
 echo "test.sh: Rust tests"
 cargo test --release

@@ -1,0 +1,435 @@
+#!/usr/bin/env python3
+"""ROM accuracy report: the paper's time- and frequency-domain comparison (its Figs. 2-5 and
+Table 2) for any design, run on the seven FMUs themselves.
+
+Steps all seven FMUs with fmpy under the same input, compares each ROM's clamping force with
+the benchmark's (RMSE over every output sample, t = 0 included), computes each model's exact
+frequency response F_c/V_m = C (jwI - A)^-1 B + D from `ewb matrices`, and recommends the
+lowest-order ROM that is accurate enough. Writes report.json, report.csv and three PNG plots.
+
+Run it with the project's .venv Python after ./build_fmu.sh, e.g.
+    .venv/bin/python scripts/compare_roms.py --out target/report --set mu=0.3
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+import tomllib
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MODELS = ["EwbBenchmark", "EwbRom1", "EwbRom2", "EwbRom3", "EwbRom4", "EwbRom5", "EwbRom6"]
+NEGLECTS = {
+    "EwbBenchmark": [], "EwbRom1": ["L_m"], "EwbRom2": ["D_a"], "EwbRom3": ["M_w"],
+    "EwbRom4": ["L_m", "D_a"], "EwbRom5": ["D_a", "M_w"], "EwbRom6": ["L_m", "D_a", "M_w"],
+}
+ACTUATION = {"tangential": 1, "optimised": 2}
+# The FMUs' F_c is exact to within 5e-15 of its peak (tests/accuracy.rs, test_fmus.py); the
+# difference of two models is resolved to twice that. A smaller RMSE cannot be told from 0.
+RESOLUTION = 1e-14
+
+
+class UsageError(Exception):
+    pass
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default=os.path.join(ROOT, "target", "report"),
+                    help="output folder (default target/report)")
+    ap.add_argument("--design", help="TOML design file: parameters by their FMU names")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                    help="override one parameter (after --design); repeatable; "
+                         "actuation=tangential|optimised")
+    ap.add_argument("--voltage", type=float, default=12.0, help="input amplitude [V] (12)")
+    ap.add_argument("--duration", type=float, default=2.0, help="simulated time [s] (2)")
+    ap.add_argument("--step", type=float, default=1e-3, help="communication step [s] (1e-3)")
+    ap.add_argument("--input", choices=["step", "chirp", "random"], default="step",
+                    help="step: V from t = 0; chirp: V sin, 0.1 to 20 Hz; "
+                         "random: levels in [-V, V] held 0.1 s each (seeded)")
+    ap.add_argument("--seed", type=int, default=1, help="seed of the random input (1)")
+    ap.add_argument("--tolerance-pct", type=float, default=1.0,
+                    help="largest acceptable RMSE of F_c, in %% of the benchmark's peak (1)")
+    ap.add_argument("--bandwidth", type=float, default=1e3,
+                    help="frequency [rad/s] up to which the Bode magnitude must stay "
+                         "within 1 dB of the benchmark's (1e3)")
+    ap.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"),
+                    help="where the FMUs are (target/fmu)")
+    ap.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    a = ap.parse_args(argv)
+    for name in ("voltage", "duration", "step", "tolerance_pct", "bandwidth"):
+        v = getattr(a, name)
+        if not math.isfinite(v) or (v <= 0 and name != "voltage"):
+            ap.error(f"--{name.replace('_', '-')} = {v} is not allowed: it must be a finite "
+                     f"number{'' if name == 'voltage' else ' > 0'}")
+    if a.step > a.duration:
+        ap.error(f"--step = {a.step} s is longer than --duration = {a.duration} s")
+    if a.duration / a.step > 1e7:
+        ap.error(f"--duration / --step = {a.duration / a.step:.3g} steps: at most 1e7")
+    return a
+
+
+def fmu_path(fmu_dir, model):
+    path = os.path.join(fmu_dir, model + ".fmu")
+    if not os.path.exists(path):
+        raise UsageError(f"{path} is missing: build the FMUs with ./build_fmu.sh")
+    return path
+
+
+def read_design(args, variables):
+    """The design as {FMU parameter name: value}, from --design and --set, checked against the
+    FMU's parameters."""
+    parameters = {v.name: v for v in variables if v.causality == "parameter"}
+    raw = {}
+    if args.design:
+        try:
+            with open(args.design, "rb") as f:
+                raw.update(tomllib.load(f))
+        except OSError as e:
+            raise UsageError(f"cannot read design file {args.design}: {e.strerror}")
+        except tomllib.TOMLDecodeError as e:
+            raise UsageError(f"design file {args.design} is not valid TOML: {e}")
+    for s in args.set:
+        if "=" not in s:
+            raise UsageError(f"--set takes NAME=VALUE, got {s!r}")
+        k, v = (x.strip() for x in s.split("=", 1))
+        raw[k] = v
+    design = {}
+    for k, v in raw.items():
+        if k not in parameters:
+            raise UsageError(f"unknown parameter {k!r}: the parameters are "
+                             f"{', '.join(parameters)}")
+        if k == "actuation":
+            if isinstance(v, str) and v in ACTUATION:
+                design[k] = ACTUATION[v]
+            elif v in (1, 2):
+                design[k] = int(v)
+            else:
+                raise UsageError(f"actuation = {v!r} is not allowed: it must be tangential or "
+                                 "optimised")
+            continue
+        try:
+            x = float(v) if parameters[k].type == "Real" else int(v)
+        except (TypeError, ValueError):
+            raise UsageError(f"{k} = {v!r} is not a number")
+        if isinstance(v, bool):
+            raise UsageError(f"{k} = {v!r} is not a number")
+        design[k] = x
+    full = {}
+    for name, var in parameters.items():
+        start = design.get(name, var.start)
+        full[name] = start if not isinstance(start, str) else (
+            int(start) if var.type != "Real" else float(start))
+    return design, full
+
+
+def input_signal(args):
+    """The input as (times, values) for fmpy, and a function giving the value held over the
+    step that starts at t."""
+    t_end = args.duration
+    if args.input == "step":
+        times, values = [0.0, t_end], [args.voltage, args.voltage]
+    elif args.input == "chirp":
+        n = int(round(t_end / args.step))
+        times = [k * args.step for k in range(n + 1)]
+        f0, f1 = 0.1, 20.0
+        values = [args.voltage * math.sin(2 * math.pi * (f0 * t + (f1 - f0) * t * t / (2 * t_end)))
+                  for t in times]
+    else:
+        rng = np.random.default_rng(args.seed)
+        edges = np.arange(0.0, t_end, 0.1)
+        levels = rng.uniform(-abs(args.voltage), abs(args.voltage), len(edges))
+        times, values = [], []
+        for k, (t, v) in enumerate(zip(edges, levels)):
+            if k > 0:
+                times.append(float(t))
+                values.append(float(levels[k - 1]))
+            times.append(float(t))
+            values.append(float(v))
+        times.append(t_end)
+        values.append(float(levels[-1]))
+    signal = np.array(list(zip(times, values)), dtype=[("time", np.float64), ("V_m", np.float64)])
+    return signal
+
+
+class LogCapture:
+    def __init__(self):
+        self.messages = []
+
+    def __call__(self, component, instance, status, category, message):
+        self.messages.append((status, message.decode("utf-8", "replace")))
+
+
+def simulate(path, args, signal, start_values, progress):
+    from fmpy import simulate_fmu
+    log = LogCapture()
+    n = int(round(args.duration / args.step))
+    marks = {int(n * k / 10) for k in range(1, 10)}
+    steps = [0]
+
+    def step_finished(t, recorder):
+        steps[0] += 1
+        if steps[0] in marks:
+            progress(steps[0] / n)
+        return True
+
+    try:
+        result = simulate_fmu(path, stop_time=args.duration, output_interval=args.step,
+                              input=signal, output=["F_c"], start_values=start_values,
+                              logger=log, step_finished=step_finished)
+    except Exception as e:
+        why = "; ".join(m for s, m in log.messages if s >= 3) or str(e)
+        raise UsageError(f"{os.path.basename(path)} refused the run: {why}")
+    warnings = sorted({m for s, m in log.messages if s == 1})
+    return result["time"], result["F_c"], warnings
+
+
+def ewb_matrices(model, full_design):
+    exe = os.path.join(ROOT, "target", "release", "ewb")
+    if not os.path.exists(exe):
+        raise UsageError(f"{exe} is missing: build it with ./build_fmu.sh")
+    cmd = [exe, "matrices", "--model", model]
+    for k, v in full_design.items():
+        if k in ("r_eff", "n_faces"):
+            continue  # they scale T_b only
+        value = {1: "tangential", 2: "optimised"}[v] if k == "actuation" else repr(float(v))
+        cmd += ["--set", f"{k}={value}"]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise UsageError(p.stderr.strip())
+    m = json.loads(p.stdout)
+    return tuple(np.array(m[k], dtype=float) for k in ("A", "B", "C", "D"))
+
+
+def frequency_response(abcd, w):
+    """F_c / V_m at the frequencies w [rad/s]: C (jwI - A)^-1 B + D, first output row.
+
+    Solved in 30-digit arithmetic (mpmath): above 1e4 rad/s |F_c / V_m| falls like w^-4 or
+    faster while the motor current's share of the solution does not, and a double-precision
+    solve loses F_c there (up to 50 % error for the benchmark at 3e4 rad/s)."""
+    import mpmath as mp
+    A, B, C, D = abcd
+    with mp.workdps(30):
+        Am, Bm, Cm = mp.matrix(A.tolist()), mp.matrix(B.tolist()), mp.matrix(C[:1].tolist())
+        eye = mp.eye(A.shape[0])
+        return np.array([complex((Cm * mp.lu_solve(mp.mpc(0, x) * eye - Am, Bm))[0, 0])
+                         + D[0, 0] for x in w])
+
+
+def order(model):
+    return {"EwbBenchmark": 5, "EwbRom1": 4, "EwbRom2": 5, "EwbRom3": 4, "EwbRom4": 4,
+            "EwbRom5": 3, "EwbRom6": 2}[model]
+
+
+def recommend(rows, tolerance_pct, bandwidth):
+    ok = [r for r in rows[1:]
+          if r["rmse_pct"] <= tolerance_pct and r["bode_max_dev_dB"] <= 1.0]
+    if not ok:
+        worst = ", ".join(f"{r['id']} ({r['rmse_pct']:.3g} %, {r['bode_max_dev_dB']:.3g} dB)"
+                          for r in rows[1:])
+        return "EwbBenchmark", (f"no ROM keeps its F_c RMSE within {tolerance_pct} % and its "
+                                f"Bode magnitude within 1 dB up to {bandwidth:g} rad/s: {worst}")
+    best = min(ok, key=lambda r: (r["order"], r["rmse_pct"]))
+    simpler = [r for r in rows[1:] if r["order"] < best["order"]]
+    why_not = "; ".join(
+        f"{r['id']} (order {r['order']}) fails: "
+        + ", ".join(x for x in [
+            f"RMSE {r['rmse_pct']:.3g} % > {tolerance_pct} %" if r["rmse_pct"] > tolerance_pct else "",
+            f"Bode deviation {r['bode_max_dev_dB']:.3g} dB > 1 dB" if r["bode_max_dev_dB"] > 1 else "",
+        ] if x)
+        for r in sorted(simpler, key=lambda r: r["order"]))
+    reason = (f"{best['id']} is the lowest-order model (order {best['order']}, neglecting "
+              f"{' and '.join(best['neglects'])}) whose F_c RMSE ({best['rmse_pct']:.3g} % of the "
+              f"benchmark's peak) is within {tolerance_pct} % and whose Bode magnitude stays within "
+              f"{best['bode_max_dev_dB']:.2g} dB (<= 1 dB) of the benchmark's up to {bandwidth:g} rad/s"
+              + (f". Simpler: {why_not}" if why_not else ""))
+    return best["id"], reason
+
+
+def fmt(x, resolved=True):
+    return f"{x:.4g}" if resolved else f"< {x:.1g}"
+
+
+def main(argv=None):
+    args = parse_args(argv if argv is not None else sys.argv[1:])
+    from fmpy import read_model_description
+    paths = {m: fmu_path(args.fmu_dir, m) for m in MODELS}
+    md = read_model_description(paths["EwbBenchmark"])
+    changes, full = read_design(args, md.modelVariables)
+    signal = input_signal(args)
+    os.makedirs(args.out, exist_ok=True)
+
+    print(f"compare_roms: {len(MODELS)} FMUs, {args.input} input {args.voltage:g} V, "
+          f"{args.duration:g} s at {args.step:g} s")
+    runs, warnings = {}, set()
+    for k, model in enumerate(MODELS, 1):
+        t0 = time.perf_counter()
+        label = f"  [{k}/{len(MODELS)}] {model:13}"
+        def progress(frac, label=label):
+            if sys.stdout.isatty():
+                print(f"\r{label} {100 * frac:3.0f} %", end="", flush=True)
+        times, f_c, w = simulate(paths[model], args, signal, changes, progress)
+        warnings.update(w)
+        runs[model] = (np.asarray(times), np.asarray(f_c))
+        print(f"\r{label} done in {time.perf_counter() - t0:.2f} s", flush=True)
+    for w in sorted(warnings):
+        print(f"compare_roms: warning from the FMUs: {w}")
+
+    t, bench = runs["EwbBenchmark"]
+    peak = float(np.max(np.abs(bench)))
+    w = np.logspace(-2, 6, 641)
+    print("compare_roms: frequency responses (30-digit solves)", flush=True)
+    responses = {m: frequency_response(ewb_matrices(m, full), w) for m in MODELS}
+    in_band = w <= args.bandwidth
+    rows = []
+    for model in MODELS:
+        err = runs[model][1] - bench
+        rmse = float(np.sqrt(np.mean(err ** 2)))
+        dev = 20 * np.log10(np.abs(responses[model] / responses["EwbBenchmark"]))
+        phase = np.degrees(np.angle(responses[model] / responses["EwbBenchmark"]))
+        departs = w[np.abs(dev) > 1.0]
+        rows.append({
+            "id": model,
+            "order": order(model),
+            "neglects": NEGLECTS[model],
+            "rmse_N": rmse,
+            "rmse_pct": 100 * rmse / peak,
+            "rmse_resolved": rmse > 10 * RESOLUTION * peak,
+            "max_abs_err_N": float(np.max(np.abs(err))),
+            "bode_max_dev_dB": float(np.max(np.abs(dev[in_band]))),
+            "bode_max_phase_dev_deg": float(np.max(np.abs(phase[in_band]))),
+            "bode_departs_1dB_rad_s": float(departs[0]) if len(departs) else None,
+            "dc_gain_N_per_V": float(np.abs(responses[model][0])),
+        })
+    recommended, reason = recommend(rows, args.tolerance_pct, args.bandwidth)
+    report = {
+        "design": full,
+        "input": {"kind": args.input, "voltage_V": args.voltage, "duration_s": args.duration,
+                  "step_s": args.step, "samples": len(t),
+                  **({"seed": args.seed} if args.input == "random" else {})},
+        "benchmark_peak_F_c_N": peak,
+        "rmse_resolution_N": RESOLUTION * peak,
+        "tolerance_pct": args.tolerance_pct,
+        "bandwidth_rad_s": args.bandwidth,
+        "models": rows,
+        "recommended": recommended,
+        "reason": reason,
+    }
+    with open(os.path.join(args.out, "report.json"), "w") as f:
+        json.dump(report, f, indent=2)
+    columns = ["id", "order", "neglects", "rmse_N", "rmse_pct", "max_abs_err_N",
+               "bode_max_dev_dB", "bode_departs_1dB_rad_s"]
+    with open(os.path.join(args.out, "report.csv"), "w", newline="") as f:
+        wr = csv.writer(f)
+        wr.writerow(columns)
+        for r in rows:
+            wr.writerow([" ".join(r[c]) if c == "neglects" else r[c] for c in columns])
+
+    print()
+    print(f"{'model':13} {'order':>5} {'neglects':12} {'RMSE [N]':>10} {'RMSE [%]':>10} "
+          f"{'max err [N]':>11} {'Bode dev [dB]':>13} {'departs at [rad/s]':>18}")
+    for r in rows:
+        res = r["rmse_resolved"] or r["id"] == "EwbBenchmark"
+        res_n = RESOLUTION * peak * 10
+        dep = r["bode_departs_1dB_rad_s"]
+        print(f"{r['id']:13} {r['order']:5d} {','.join(r['neglects']) or '-':12} "
+              f"{fmt(r['rmse_N'] if res else res_n, res):>10} "
+              f"{fmt(r['rmse_pct'] if res else 100 * res_n / peak, res):>10} "
+              f"{r['max_abs_err_N']:11.4g} {r['bode_max_dev_dB']:13.3g} "
+              f"{(f'{dep:.3g}' if dep else '-'):>18}")
+    print(f"\nbenchmark peak F_c {peak:.6g} N; RMSE below {10 * RESOLUTION * peak:.1g} N is below "
+          "double-precision resolution")
+    print(f"recommended: {recommended}\n  {reason}")
+    if not args.no_plots:
+        plot(args, runs, rows, w, responses, peak)
+    print(f"compare_roms: wrote report.json, report.csv"
+          f"{'' if args.no_plots else ', step_responses.png, errors.png, bode.png'} in {args.out}")
+    return report
+
+
+STYLE = {"EwbBenchmark": dict(color="black", lw=2.5),
+         "EwbRom1": dict(color="tab:red", ls="--"), "EwbRom2": dict(color="tab:blue", ls=":"),
+         "EwbRom3": dict(color="tab:green", ls="-."), "EwbRom4": dict(color="tab:orange", ls="--"),
+         "EwbRom5": dict(color="tab:purple", ls="-."), "EwbRom6": dict(color="tab:brown", ls=":")}
+
+
+def label(model):
+    n = NEGLECTS[model]
+    return f"{model} (order {order(model)}{', no ' + ', '.join(n) if n else ''})"
+
+
+def phase_deg(h):
+    """Continuous phase [deg]. A lightly damped pole pair (the wedge/screw mode, Q ~ 1e8) turns
+    the phase by -180 deg between two grid points, which plain unwrapping cannot tell from
+    +180 deg: such a jump is taken as the pole pair's -180 deg."""
+    step = np.angle(h[1:] / h[:-1])
+    step = np.where(np.abs(step) > 0.99 * np.pi, -np.pi, step)
+    return np.degrees(np.concatenate([[np.angle(h[0])], np.angle(h[0]) + np.cumsum(step)]))
+
+
+def plot(args, runs, rows, w, responses, peak):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    title = f"{args.input} input, {args.voltage:g} V"
+    fig, ax = plt.subplots(figsize=(9, 5.5))
+    for m in MODELS:
+        t, f = runs[m]
+        ax.plot(t, f / 1e3, label=label(m), **STYLE[m])
+    ax.set(xlabel="time [s]", ylabel="clamping force F_c [kN]",
+           title=f"Clamping force of the seven models ({title})")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, "step_responses.png"), dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(9, 5.5))
+    floor = RESOLUTION * peak
+    t, bench = runs["EwbBenchmark"]
+    for m in MODELS[1:]:
+        err = np.maximum(np.abs(runs[m][1] - bench), floor)
+        ax.semilogy(t, err, label=label(m), **STYLE[m])
+    ax.axhline(floor, color="gray", lw=0.8)
+    ax.text(t[-1], floor * 1.5, "double-precision resolution", ha="right", va="bottom",
+            fontsize=8, color="gray")
+    ax.set(xlabel="time [s]", ylabel="|F_c - F_c of the benchmark| [N]",
+           title=f"Error of each ROM against the benchmark ({title})")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="center right")
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, "errors.png"), dpi=120)
+    plt.close(fig)
+
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 8), sharex=True)
+    for m in MODELS:
+        h = responses[m]
+        a1.semilogx(w, 20 * np.log10(np.abs(h)), label=label(m), **STYLE[m])
+        a2.semilogx(w, phase_deg(h), **STYLE[m])
+    for a in (a1, a2):
+        a.axvline(args.bandwidth, color="gray", lw=0.8)
+        a.grid(True, which="both", alpha=0.3)
+    a1.text(args.bandwidth * 1.1, a1.get_ylim()[0], f"bandwidth {args.bandwidth:g} rad/s",
+            fontsize=8, color="gray", va="bottom")
+    a1.set(ylabel="|F_c / V_m| [dB re 1 N/V]",
+           title="Frequency response F_c / V_m = C (jwI - A)^-1 B + D")
+    a2.set(xlabel="angular frequency w [rad/s]", ylabel="phase [deg]")
+    a1.legend(fontsize=8, loc="lower left")
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, "bode.png"), dpi=120)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except UsageError as e:
+        print(f"compare_roms: {e}", file=sys.stderr)
+        sys.exit(2)
