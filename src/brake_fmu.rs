@@ -27,7 +27,8 @@ pub const VR_ACTUATION: usize = VR_N_FACES + 1;
 /// disc of about 300 mm diameter with the pads' centre of pressure at 0.8 of its radius.
 pub const DEFAULT_R_EFF: f64 = 0.12;
 
-/// The model outputs' value references in the order of `OUTPUTS` (F_c, X_w, ... I_m).
+/// The model outputs' value references in the order of `OUTPUTS` (F_c, X_w, ... I_m); the
+/// inverse of the mapping in `BrakeSlave::output`.
 fn output_vr(i: usize) -> usize {
     if i == 0 { VR_F_C } else { VR_T_B + i }
 }
@@ -287,12 +288,13 @@ impl<M: Model> Slave for BrakeSlave<M> {
             .map_err(|e| e.to_string())
     }
 
-    fn update_outputs(&self, values: &mut [f64]) {
-        let y = self.stepper.outputs(values[VR_V_M]);
-        for (i, v) in y.iter().enumerate() {
-            values[output_vr(i)] = *v;
+    fn output(&self, vr: usize, values: &[f64]) -> f64 {
+        let u = values[VR_V_M];
+        match vr {
+            VR_T_B => self.torque_per_force * self.stepper.output(0, u),
+            VR_F_C => self.stepper.output(0, u),
+            _ => self.stepper.output(vr - VR_T_B, u),
         }
-        values[VR_T_B] = self.torque_per_force * y[0];
     }
 }
 

@@ -17,13 +17,14 @@
 //! 1. M is balanced by an exact diagonal similarity of powers of two (Parlett-Reinsch), which
 //!    removes the spread caused by units (e.g. K_a ~ 1e9 N/m beside a_3 ~ 2e-5 m/rad) and
 //!    leaves only the intrinsic spread of the eigenvalues.
-//! 2. Scaling, a Taylor series and the squarings are computed in double-double arithmetic
-//!    (about 32 significant digits, the `twofloat` crate), with the Taylor degree chosen so
+//! 2. Scaling, a Taylor series (evaluated by Paterson-Stockmeyer) and the squarings are
+//!    computed in double-double arithmetic (about 32 significant digits, the `twofloat`
+//!    crate), with the Taylor degree chosen so
 //!    that the truncation error is below 2^-110 of the scaled norm. Losing even 14 digits to
 //!    the stiffness leaves about 18, more than the 16 that the f64 result can hold.
 //! 3. The result is rounded once to f64.
 //!
-//! The tests compare against an independent 300-bit computation (`tests/accuracy.rs`).
+//! The tests compare against an independent 320-bit computation (`tests/accuracy.rs`).
 
 use nalgebra::{DMatrix, DVector};
 use std::fmt;
@@ -164,17 +165,41 @@ pub fn discretize(
         term *= theta / q as f64;
     }
 
-    // Horner: e^T ~ I + T (I + T/2 (I + ... (I + T/q))).
-    let mut e = DdMatrix::identity(k);
-    for j in (1..=q).rev() {
-        // twofloat's TwoFloat / TwoFloat is only as accurate as f64 (it forms 1 - b t
-        // without a fused multiply-add); new_div is accurate to double-double.
-        let inv = TwoFloat::new_div(1.0, j as f64);
-        let mut te = t.mul(&e);
-        for (i, x) in te.v.iter_mut().enumerate() {
-            *x = *x * inv + if i % (k + 1) == 0 { 1.0 } else { 0.0 };
+    // sum_{i <= q} T^i / i! by Paterson-Stockmeyer: with the powers T^0 ... T^b at hand, Horner
+    // in T^b over blocks of b terms needs about q/b + b products instead of q.
+    // twofloat's TwoFloat / TwoFloat is only as accurate as f64 (it forms 1 - b t without a
+    // fused multiply-add); new_div is accurate to double-double.
+    let mut coefficients = vec![TwoFloat::from(1.0)];
+    for i in 1..=q {
+        let c = coefficients[i - 1] * TwoFloat::new_div(1.0, i as f64);
+        coefficients.push(c);
+    }
+    let b = ((q + 1) as f64).sqrt().ceil() as usize;
+    let mut powers = vec![DdMatrix::identity(k), t];
+    for i in 2..=b {
+        let next = powers[i - 1].mul(&powers[1]);
+        powers.push(next);
+    }
+    // B_j(T) = sum_{i < b} c_{jb + i} T^i (the last block may be shorter).
+    let block = |j: usize| -> DdMatrix {
+        let mut m = DdMatrix {
+            n: k,
+            v: vec![TwoFloat::from(0.0); k * k],
+        };
+        for (i, c) in coefficients.iter().enumerate().skip(j * b).take(b) {
+            for (x, p) in m.v.iter_mut().zip(&powers[i - j * b].v) {
+                *x += *c * *p;
+            }
         }
-        e = te;
+        m
+    };
+    let blocks = q / b;
+    let mut e = block(blocks);
+    for j in (0..blocks).rev() {
+        e = e.mul(&powers[b]);
+        for (x, y) in e.v.iter_mut().zip(block(j).v) {
+            *x += y;
+        }
     }
     for _ in 0..s {
         e = e.mul(&e);

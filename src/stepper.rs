@@ -195,8 +195,8 @@ impl Stepper {
         for (r, out) in delta.iter_mut().enumerate().take(n) {
             let mut acc = s.b_hold[r] * u + s.b_ramp[r] * du;
             for j in 0..n {
-                let m = s.a_d_minus_identity[r][j];
-                acc += m * self.x[j] + m * self.x_lo[j];
+                // x_lo's share (below half an ulp of x) is below this sum's own rounding.
+                acc += s.a_d_minus_identity[r][j] * self.x[j];
             }
             *out = acc;
         }
@@ -237,18 +237,19 @@ impl Stepper {
         Ok(())
     }
 
+    /// Output `i` (in the order of `OUTPUTS`) for the current state and input u.
+    pub fn output(&self, i: usize, u: f64) -> f64 {
+        let c = &self.continuous;
+        let mut acc = c.d[i] * u;
+        for j in 0..self.n {
+            acc += c.c[i][j] * self.x[j] + c.c[i][j] * self.x_lo[j];
+        }
+        acc
+    }
+
     /// The outputs y = C x + D u for the current state and input u.
     pub fn outputs(&self, u: f64) -> [f64; OUTPUTS.len()] {
-        let c = &self.continuous;
-        let mut y = [0.0; OUTPUTS.len()];
-        for (i, out) in y.iter_mut().enumerate() {
-            let mut acc = c.d[i] * u;
-            for j in 0..self.n {
-                acc += c.c[i][j] * self.x[j] + c.c[i][j] * self.x_lo[j];
-            }
-            *out = acc;
-        }
-        y
+        std::array::from_fn(|i| self.output(i, u))
     }
 
     /// The time derivatives dy/dt = C (A x + B u) + D du of the outputs.

@@ -962,8 +962,8 @@ mod tests {
             assert!(values[0] != 13.0, "unlucky input");
             Ok(())
         }
-        fn update_outputs(&self, values: &mut [f64]) {
-            values[1] = values[0];
+        fn output(&self, _: usize, values: &[f64]) -> f64 {
+            values[0]
         }
     }
 

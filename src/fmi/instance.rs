@@ -15,8 +15,9 @@ pub trait Slave: Sized {
     fn new(values: &[f64]) -> Result<Self, String>;
     /// Advances the model over h with the inputs in `values`. On error nothing changes.
     fn do_step(&mut self, values: &[f64], h: f64) -> Result<(), String>;
-    /// Writes the outputs for the current state and inputs into `values`.
-    fn update_outputs(&self, values: &mut [f64]);
+    /// The output with value reference `vr` for the current state and the inputs in
+    /// `values` (computed on request, so that a master pays only for what it reads).
+    fn output(&self, vr: usize, values: &[f64]) -> f64;
 }
 
 /// fmi2Status, as this layer returns it.
@@ -163,7 +164,6 @@ pub struct Instance<S: Slave> {
     state: State,
     values: Vec<f64>,
     slave: Option<S>,
-    outputs_current: bool,
     time: f64,
     logging_on: bool,
     /// Which debug categories are enabled (index in `LOG_CATEGORIES`).
@@ -181,7 +181,6 @@ impl<S: Slave> Instance<S> {
             state: State::Instantiated,
             values,
             slave: None,
-            outputs_current: false,
             time: 0.0,
             logging_on,
             categories: [true; LOG_CATEGORIES.len()],
@@ -342,18 +341,9 @@ impl<S: Slave> Instance<S> {
     fn ensure_slave(&mut self, call: Call) -> Result<(), Status> {
         if self.slave.is_none() {
             match S::new(&self.values) {
-                Ok(s) => {
-                    self.slave = Some(s);
-                    self.outputs_current = false;
-                }
+                Ok(s) => self.slave = Some(s),
                 Err(e) => return Err(self.fail(call, e)),
             }
-        }
-        if !self.outputs_current {
-            if let Some(s) = &self.slave {
-                s.update_outputs(&mut self.values);
-            }
-            self.outputs_current = true;
         }
         Ok(())
     }
@@ -394,7 +384,6 @@ impl<S: Slave> Instance<S> {
         }
         self.values = self.info.start_values();
         self.slave = None;
-        self.outputs_current = false;
         self.time = 0.0;
         self.state = State::Instantiated;
         self.debug(|| "fmi2Reset: start values restored".to_string());
@@ -444,7 +433,11 @@ impl<S: Slave> Instance<S> {
             }
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.values[vr as usize];
+            let vr = vr as usize;
+            *o = match (&self.slave, self.info.variables[vr].causality) {
+                (Some(slave), Causality::Output) => slave.output(vr, &self.values),
+                _ => self.values[vr],
+            };
         }
         Status::Ok
     }
@@ -458,7 +451,7 @@ impl<S: Slave> Instance<S> {
         if let Err(s) = self.lookup(call, vrs, base) {
             return s;
         }
-        let mut tentative = self.values.clone();
+        // First every value on its own; nothing is taken yet.
         let mut parameters_changed = false;
         for (&vr, &value) in vrs.iter().zip(new) {
             let v = &self.info.variables[vr as usize];
@@ -498,16 +491,25 @@ impl<S: Slave> Instance<S> {
                 return self.fail(call, msg);
             }
             parameters_changed |= v.causality == Causality::Parameter;
-            tentative[vr as usize] = value;
         }
-        let warnings = match S::check(&tentative) {
-            Ok(w) => w,
-            Err(e) => return self.fail(call, e),
-        };
-        self.values = tentative;
-        self.outputs_current = false;
+        // Then, where parameters change, the design as a whole (inputs alone cannot make it
+        // invalid, so the per-step fmi2SetReal of an input costs no check of the design).
+        let mut warnings = Vec::new();
         if parameters_changed {
+            let mut tentative = self.values.clone();
+            for (&vr, &value) in vrs.iter().zip(new) {
+                tentative[vr as usize] = value;
+            }
+            match S::check(&tentative) {
+                Ok(w) => warnings = w,
+                Err(e) => return self.fail(call, e),
+            }
+            self.values = tentative;
             self.slave = None;
+        } else {
+            for (&vr, &value) in vrs.iter().zip(new) {
+                self.values[vr as usize] = value;
+            }
         }
         self.debug(|| format!("{}: {} value(s) set", call.name(), vrs.len()));
         if warnings.is_empty() {
@@ -593,7 +595,6 @@ impl<S: Slave> Instance<S> {
         }
         // The master's clock is the reference: the new time is its point plus the step.
         self.time = t + h;
-        self.outputs_current = false;
         self.debug(|| format!("fmi2DoStep: {t} + {h} s"));
         Status::Ok
     }

@@ -1,0 +1,508 @@
+//! The cost of a step: each built FMU through its C ABI, against the bare recurrence on the
+//! same matrices and against a fixed-step RK4 integration at equal accuracy.
+//!
+//!     ./build_fmu.sh && cargo bench --bench step_cost
+//!
+//! Prints the tables and writes them to BENCHMARKS.md. Times are the best of 5 repetitions
+//! (wall clock, one core unless stated).
+
+// Dense fixed-size matrix arithmetic reads best with index loops.
+#![allow(clippy::needless_range_loop)]
+
+use ewb::fmi::sys::*;
+use ewb::{ModelId, Parameters, Stepper, discretize};
+use libloading::Library;
+use std::ffi::CString;
+use std::fmt::Write as _;
+use std::hint::black_box;
+use std::time::Instant;
+
+type SetupFn = unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status;
+type OneFn = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
+type RealFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
+type GetFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;
+type StepFn = unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status;
+type InstFn = unsafe extern "C" fn(
+    fmi2String,
+    fmi2Type,
+    fmi2String,
+    fmi2String,
+    *const fmi2CallbackFunctions,
+    i32,
+    i32,
+) -> fmi2Component;
+type FreeFn = unsafe extern "C" fn(fmi2Component);
+
+/// One FMU library's functions.
+struct Api {
+    _lib: Library,
+    instantiate: InstFn,
+    setup: SetupFn,
+    enter: OneFn,
+    exit: OneFn,
+    set_real: RealFn,
+    get_real: GetFn,
+    do_step: StepFn,
+    free: FreeFn,
+    guid: CString,
+    callbacks: fmi2CallbackFunctions,
+}
+
+// SAFETY: the callbacks hold no logger and a NULL environment; the FMU's functions may be
+// called from any thread for distinct instances (canBeInstantiatedOnlyOncePerProcess = false,
+// no global state), and each thread here uses its own instance.
+unsafe impl Sync for Api {}
+
+impl Api {
+    fn load(id: ModelId) -> Api {
+        let path = format!(
+            "{}/target/release/examples/lib{}.so",
+            env!("CARGO_MANIFEST_DIR"),
+            id.name()
+        );
+        // SAFETY: our own FMU library, built by build_fmu.sh; symbols of their FMI types.
+        unsafe {
+            let lib =
+                Library::new(&path).unwrap_or_else(|e| panic!("{path}: {e} (run ./build_fmu.sh)"));
+            macro_rules! sym {
+                ($n:literal) => {
+                    *lib.get($n).unwrap()
+                };
+            }
+            Api {
+                instantiate: sym!(b"fmi2Instantiate"),
+                setup: sym!(b"fmi2SetupExperiment"),
+                enter: sym!(b"fmi2EnterInitializationMode"),
+                exit: sym!(b"fmi2ExitInitializationMode"),
+                set_real: sym!(b"fmi2SetReal"),
+                get_real: sym!(b"fmi2GetReal"),
+                do_step: sym!(b"fmi2DoStep"),
+                free: sym!(b"fmi2FreeInstance"),
+                guid: CString::new(ewb::brake_fmu::info(id).guid).unwrap(),
+                callbacks: fmi2CallbackFunctions {
+                    logger: None,
+                    allocateMemory: None,
+                    freeMemory: None,
+                    stepFinished: None,
+                    componentEnvironment: std::ptr::null_mut(),
+                },
+                _lib: lib,
+            }
+        }
+    }
+
+    /// An instance in StepComplete at t = 0.
+    fn start(&self) -> fmi2Component {
+        // SAFETY: valid strings and callbacks; FMI calls in the standard's order.
+        unsafe {
+            let c = (self.instantiate)(
+                c"bench".as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                self.guid.as_ptr(),
+                std::ptr::null(),
+                &self.callbacks,
+                0,
+                0,
+            );
+            assert!(!c.is_null());
+            assert_eq!((self.setup)(c, 0, 0.0, 0.0, 0, 0.0), 0);
+            assert_eq!((self.enter)(c), 0);
+            assert_eq!((self.exit)(c), 0);
+            c
+        }
+    }
+
+    /// SetReal(V_m) + DoStep + GetReal(F_c).
+    #[inline]
+    fn step(&self, c: fmi2Component, t: f64, h: f64, u: f64) -> f64 {
+        let mut y = 0.0;
+        // SAFETY: a live component; one-element arrays.
+        unsafe {
+            (self.set_real)(c, &0, 1, &u);
+            (self.do_step)(c, t, h, 1);
+            (self.get_real)(c, &1, 1, &mut y);
+        }
+        y
+    }
+}
+
+/// Best of 5 of `f`, which does `n` operations; ns per operation.
+fn ns_per(n: usize, mut f: impl FnMut()) -> f64 {
+    (0..5)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64() * 1e9 / n as f64
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn input(k: usize) -> f64 {
+    if k % 2000 < 1000 { 12.0 } else { -6.0 }
+}
+
+/// glibc's heap statistics (mallinfo2), which count the FMU library's allocations too.
+#[repr(C)]
+struct MallInfo2 {
+    arena: usize,
+    ordblks: usize,
+    smblks: usize,
+    hblks: usize,
+    hblkhd: usize,
+    usmblks: usize,
+    fsmblks: usize,
+    uordblks: usize,
+    fordblks: usize,
+    keepcost: usize,
+}
+
+unsafe extern "C" {
+    fn mallinfo2() -> MallInfo2;
+}
+
+/// Bytes of heap in use (allocated and not freed).
+fn heap_in_use() -> f64 {
+    // SAFETY: glibc's mallinfo2 takes no arguments and returns a struct by value.
+    let m = unsafe { mallinfo2() };
+    (m.uordblks + m.hblkhd) as f64
+}
+
+/// The library stepper alone, without the FMI layer: step + outputs.
+fn library_ns(id: ModelId) -> f64 {
+    let mut s = Stepper::new(id.realization(&Parameters::default()));
+    let steps = 2_000_000;
+    ns_per(steps, || {
+        let mut y = 0.0;
+        for k in 0..steps {
+            let u = input(k);
+            s.step(u, 0.0, 1e-3).unwrap();
+            y = s.outputs(u)[0];
+        }
+        black_box(y);
+    })
+}
+
+/// The bare recurrence x <- A_d x + B_d u, y = C x + D u on fixed arrays.
+fn bare_ns(id: ModelId) -> f64 {
+    let r = id.realization(&Parameters::default());
+    let d = discretize(&r.ss.a, &r.ss.b, 1e-3).unwrap();
+    let n = r.ss.order();
+    let mut a = [[0.0; 5]; 5];
+    let mut b = [0.0; 5];
+    let mut c = [0.0; 5];
+    for i in 0..n {
+        for j in 0..n {
+            a[i][j] = d.a_d[(i, j)];
+        }
+        b[i] = d.b_hold[i];
+        c[i] = r.ss.c[(0, i)];
+    }
+    let steps = 2_000_000;
+    ns_per(steps, || {
+        let mut x = [0.0; 5];
+        let mut y = 0.0;
+        for k in 0..steps {
+            let u = input(k);
+            let mut next = [0.0; 5];
+            for i in 0..n {
+                let mut acc = b[i] * u;
+                for j in 0..n {
+                    acc += a[i][j] * x[j];
+                }
+                next[i] = acc;
+            }
+            x = next;
+            y = (0..n).map(|j| c[j] * x[j]).sum::<f64>() + r.ss.d[0] * u;
+        }
+        black_box(y);
+    })
+}
+
+/// Fixed-step RK4 of dx/dt = A x + B u with m sub-steps per 1 ms: F_c after each ms of a
+/// 12 V step over 2 s.
+fn rk4(a: &nalgebra::DMatrix<f64>, b: &nalgebra::DVector<f64>, c: &[f64], m: usize) -> Vec<f64> {
+    let n = a.nrows();
+    let mut am = [[0.0; 5]; 5];
+    let mut bm = [0.0; 5];
+    for i in 0..n {
+        for j in 0..n {
+            am[i][j] = a[(i, j)];
+        }
+        bm[i] = b[i];
+    }
+    let f = |x: &[f64; 5], out: &mut [f64; 5]| {
+        for i in 0..n {
+            let mut acc = bm[i] * 12.0;
+            for j in 0..n {
+                acc += am[i][j] * x[j];
+            }
+            out[i] = acc;
+        }
+    };
+    let h = 1e-3 / m as f64;
+    let mut x = [0.0; 5];
+    let mut ys = Vec::with_capacity(2000);
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
+        ([0.0; 5], [0.0; 5], [0.0; 5], [0.0; 5], [0.0; 5]);
+    for _ in 0..2000 {
+        for _ in 0..m {
+            f(&x, &mut k1);
+            for i in 0..n {
+                tmp[i] = x[i] + 0.5 * h * k1[i];
+            }
+            f(&tmp, &mut k2);
+            for i in 0..n {
+                tmp[i] = x[i] + 0.5 * h * k2[i];
+            }
+            f(&tmp, &mut k3);
+            for i in 0..n {
+                tmp[i] = x[i] + h * k3[i];
+            }
+            f(&tmp, &mut k4);
+            for i in 0..n {
+                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        ys.push((0..n).map(|j| c[j] * x[j]).sum());
+    }
+    ys
+}
+
+/// RK4 at equal accuracy: the fewest sub-steps per ms (powers of two) that keep F_c within
+/// 1e-6 of its peak; returns (sub-steps, ns per 1 ms step) or why not.
+fn rk4_at_equal_accuracy(id: ModelId) -> Result<(usize, f64), String> {
+    let p = Parameters::default();
+    let r = id.realization(&p);
+    let c: Vec<f64> = (0..r.ss.order()).map(|j| r.ss.c[(0, j)]).collect();
+    let mut exact = Stepper::new(r.clone());
+    let reference: Vec<f64> = (0..2000)
+        .map(|_| {
+            exact.step(12.0, 0.0, 1e-3).unwrap();
+            exact.outputs(12.0)[0]
+        })
+        .collect();
+    let peak = reference.iter().fold(0f64, |m, y| m.max(y.abs()));
+    let rho =
+        r.ss.a
+            .complex_eigenvalues()
+            .iter()
+            .map(|e| e.norm())
+            .fold(0f64, f64::max);
+    // RK4 is stable for |lambda h| below about 2.78 on the real axis (2.83 on the imaginary).
+    let stable = (1e-3 * rho / 2.78).ceil().max(1.0) as usize;
+    if stable > 1 << 22 {
+        return Err(format!(
+            "not run: stability needs h < {:.2e} s, i.e. {:.1e} RK4 steps per ms (|lambda| = {rho:.2e} rad/s)",
+            2.78 / rho,
+            stable as f64
+        ));
+    }
+    let mut m = stable.next_power_of_two();
+    loop {
+        let y = rk4(&r.ss.a, &r.ss.b, &c, m);
+        let err = y
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0f64, f64::max);
+        if err <= 1e-6 * peak {
+            let ns = ns_per(2000, || {
+                black_box(rk4(&r.ss.a, &r.ss.b, &c, m));
+            });
+            return Ok((m, ns));
+        }
+        m *= 2;
+        if m > 1 << 22 {
+            return Err("not reached with 4e6 sub-steps per ms".into());
+        }
+    }
+}
+
+fn main() {
+    // `cargo bench` passes --bench; nothing else is accepted.
+    let mut md = String::new();
+    let machine = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    println!("machine: {machine}, {cores} cores");
+
+    writeln!(md, "| model | FMU step [ns] | h changing every step [us] | instantiate + initialise + free [us] | memory / instance [KiB] | library step [ns] | bare recurrence [ns] | FMU / bare | RK4 sub-steps per ms | RK4 per 1 ms step [ns] | RK4 / FMU |").unwrap();
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    let mut fleet = String::new();
+    for id in ModelId::ALL {
+        let api = Api::load(id);
+        let h = 1e-3;
+        // 1. Warm cache, fixed h.
+        let steps = 1_000_000;
+        let c = api.start();
+        api.step(c, 0.0, h, 12.0);
+        let mut k0 = 1;
+        let fixed = ns_per(steps, || {
+            let mut y = 0.0;
+            for k in k0..k0 + steps {
+                y = api.step(c, k as f64 * h, h, input(k));
+            }
+            k0 += steps;
+            black_box(y);
+        });
+        // SAFETY: a component from start().
+        unsafe { (api.free)(c) };
+        // 2. h changing every step beyond the cache's tolerance: a new discretisation each.
+        let n_var = 400;
+        let c = api.start();
+        let mut t = 0.0;
+        let mut k1 = 0usize;
+        let varying = ns_per(n_var, || {
+            for _ in 0..n_var {
+                let hk = 1e-3 * (1.0 + 1e-6 * (k1 % 997) as f64);
+                black_box(api.step(c, t, hk, 12.0));
+                t += hk;
+                k1 += 1;
+            }
+        }) / 1e3;
+        // SAFETY: a component from start().
+        unsafe { (api.free)(c) };
+        // 3. Instantiate + initialise + free.
+        let n_inst = 20_000;
+        let inst = ns_per(n_inst, || {
+            for _ in 0..n_inst {
+                let c = api.start();
+                // SAFETY: a component from start().
+                unsafe { (api.free)(c) };
+            }
+        }) / 1e3;
+        // 4. Memory per instance (initialised and stepped once, so its cache holds h).
+        let before = heap_in_use();
+        let many: Vec<_> = (0..10_000)
+            .map(|_| {
+                let c = api.start();
+                api.step(c, 0.0, h, 12.0);
+                c
+            })
+            .collect();
+        let per_instance = (heap_in_use() - before) / 10_000.0 / 1024.0;
+        // 5. The fleet: instances stepped in turn.
+        if id == ModelId::Benchmark {
+            writeln!(
+                fleet,
+                "| instances stepped in turn | ns per step | steps per second (one core) |"
+            )
+            .unwrap();
+            writeln!(fleet, "|---|---|---|").unwrap();
+            for count in [1usize, 10, 100, 1000, 10_000] {
+                let fleet_steps = 1_000_000 / count * count;
+                let mut k = 1;
+                let ns = ns_per(fleet_steps, || {
+                    for _ in 0..fleet_steps / count {
+                        for c in &many[..count] {
+                            black_box(api.step(*c, k as f64 * h, h, input(k)));
+                        }
+                        k += 1;
+                    }
+                });
+                writeln!(fleet, "| {count} | {ns:.0} | {:.2e} |", 1e9 / ns).unwrap();
+            }
+        }
+        for c in many {
+            // SAFETY: components from start().
+            unsafe { (api.free)(c) };
+        }
+        let bare = bare_ns(id);
+        let library = library_ns(id);
+        let (rk_m, rk_ns, rk_ratio) = match rk4_at_equal_accuracy(id) {
+            Ok((m, ns)) => (
+                m.to_string(),
+                format!("{ns:.0}"),
+                format!("{:.0}", ns / fixed),
+            ),
+            Err(why) => (why, "-".into(), "-".into()),
+        };
+        let row = format!(
+            "| {id} | {fixed:.0} | {varying:.1} | {inst:.2} | {per_instance:.1} | {library:.1} | {bare:.1} | {:.1} | {rk_m} | {rk_ns} | {rk_ratio} |",
+            fixed / bare
+        );
+        println!("{row}");
+        writeln!(md, "{row}").unwrap();
+    }
+
+    // 6. The cost does not depend on h once the step is cached.
+    let api = Api::load(ModelId::Benchmark);
+    let mut by_h = Vec::new();
+    for h in [1e-5, 1e-3, 1e-1] {
+        let c = api.start();
+        let steps = 1_000_000;
+        let mut k0 = 0;
+        let ns = ns_per(steps, || {
+            let mut y = 0.0;
+            for k in k0..k0 + steps {
+                y = api.step(c, k as f64 * h, h, input(k));
+            }
+            k0 += steps;
+            black_box(y);
+        });
+        // SAFETY: a component from start().
+        unsafe { (api.free)(c) };
+        by_h.push(format!("{ns:.0} ns at h = {h:e} s"));
+    }
+    writeln!(
+        fleet,
+        "\nEwbBenchmark FMU step, cached, by step size: {}.",
+        by_h.join(", ")
+    )
+    .unwrap();
+
+    // 7. One instance per thread on all cores.
+    let per_thread = 2_000_000;
+    let start = Instant::now();
+    std::thread::scope(|s| {
+        for _ in 0..cores {
+            let api = &api;
+            s.spawn(move || {
+                let c = api.start();
+                for k in 0..per_thread {
+                    black_box(api.step(c, k as f64 * 1e-3, 1e-3, input(k)));
+                }
+                // SAFETY: a component from start().
+                unsafe { (api.free)(c) };
+            });
+        }
+    });
+    let total = (cores * per_thread) as f64 / start.elapsed().as_secs_f64();
+    writeln!(fleet, "\nOne EwbBenchmark instance per thread on all {cores} cores: {total:.2e} steps per second in all.").unwrap();
+    println!("{fleet}");
+
+    let rustc = std::process::Command::new("rustc")
+        .arg("--version")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_default();
+    let doc = format!(
+        "# Benchmarks\n\nMeasured by `./build_fmu.sh && cargo bench --bench step_cost` \
+         (`src/benches/step_cost.rs`), which rewrites this file.\n\n\
+         Machine: {machine}, {cores} cores; {rustc}; release build. Times are wall clock, the \
+         best of 5 repetitions, one core unless stated.\n\n\
+         - **FMU step**: fmi2SetReal(V_m) + fmi2DoStep(h = 1 ms) + fmi2GetReal(F_c) through the \
+         C ABI of the built library, warm cache, the paper design.\n\
+         - **h changing every step**: each step size differs from all cached ones by more than \
+         the reuse tolerance (1e-9), so every step computes a new discretisation (double-double \
+         Taylor series).\n\
+         - **memory / instance**: heap in use (glibc mallinfo2) by 10,000 initialised instances, \
+         divided.\n\
+         - **library step**: `Stepper::step` + `Stepper::outputs` in process, no FMI layer.\n\
+         - **bare recurrence**: x <- A_d x + B_d u, y = C x + D u on the same matrices, plain f64 \
+         (the limit of the approach; the FMU additionally keeps its state in double-double).\n\
+         - **RK4**: classic fixed-step RK4 of the continuous model, with the fewest sub-steps per \
+         ms (powers of two, from the stability limit up) that keep F_c within 1e-6 of its peak \
+         over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}\n"
+    );
+    std::fs::write(format!("{}/BENCHMARKS.md", env!("CARGO_MANIFEST_DIR")), doc).unwrap();
+    println!("wrote BENCHMARKS.md");
+}
