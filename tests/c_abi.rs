@@ -350,7 +350,7 @@ fn bad_values_are_refused_and_change_nothing() {
         (
             "negative-k-a",
             Box::new(|c| fmu.set(c, &[VR_V_M as u32, K_A], &[5.0, -1.0])),
-            "K_a = -1 is not allowed",
+            "parameter K_a = -1.0 is not allowed: it must be a finite number > 0",
         ),
         (
             "zero-k-a",

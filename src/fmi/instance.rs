@@ -483,11 +483,18 @@ impl<S: Slave> Instance<S> {
                 _ => v.in_bounds(value),
             };
             if !allowed {
-                let msg = format!(
-                    "{} = {value} is not allowed: {}",
-                    v.name,
-                    self.bounds_text(vr as usize)
-                );
+                // The model's own check names the rule exactly (e.g. "> 0" where the
+                // modelDescription can only say min = 0); the declared bounds otherwise.
+                let mut probe = self.values.clone();
+                probe[vr as usize] = value;
+                let msg = match S::check(&probe) {
+                    Err(e) => e,
+                    Ok(_) => format!(
+                        "{} = {value} is not allowed: {}",
+                        v.name,
+                        self.bounds_text(vr as usize)
+                    ),
+                };
                 return self.fail(call, msg);
             }
             parameters_changed |= v.causality == Causality::Parameter;

@@ -98,7 +98,7 @@ def test_a_fast_low_inductance_motor_changes_the_recommendation(tmp_path):
     (["--set", "mu"], "--set takes NAME=VALUE"),
     (["--set", "mu=abc"], "mu = 'abc' is not a number"),
     (["--set", "actuation=diagonal"], "actuation = 'diagonal' is not allowed"),
-    (["--set", "K_a=-1"], "K_a = -1 is not allowed"),
+    (["--set", "K_a=-1"], "K_a = -1.0 is not allowed: it must be a finite number > 0"),
     (["--set", "D_a=0"], "D_a = 0.0 is not allowed: it must be > 0 for EwbRom3"),
     (["--step", "0"], "--step = 0.0 is not allowed"),
     (["--input", "sine"], "invalid choice: 'sine'"),
