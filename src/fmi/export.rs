@@ -102,6 +102,25 @@ unsafe fn with<S: Slave>(
     to_c(status)
 }
 
+/// Like [`with`], after checking that the state allows `call`: an illegal call is refused as
+/// such, whatever its arguments.
+///
+/// # Safety
+/// As for [`with`].
+unsafe fn checked<S: Slave>(
+    c: fmi2Component,
+    call: Call,
+    f: impl FnOnce(&mut Instance<S>) -> Status,
+) -> fmi2Status {
+    // SAFETY: by this function's contract.
+    unsafe {
+        with::<S>(c, call.name(), |i| match i.enter(call) {
+            Ok(()) => f(i),
+            Err(s) => s,
+        })
+    }
+}
+
 /// Reads a C string that may be NULL.
 ///
 /// # Safety
@@ -271,7 +290,10 @@ pub unsafe fn set_debug_logging<S: Slave>(
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe {
-        with::<S>(c, "fmi2SetDebugLogging", |i| {
+        checked::<S>(c, Call::SetDebugLogging, |i| {
+            if let Err(s) = i.enter(Call::SetDebugLogging) {
+                return s;
+            }
             let Some(list) = slice(categories, n) else {
                 return null(i, Call::SetDebugLogging, "categories");
             };
@@ -312,7 +334,7 @@ pub unsafe fn get_real<S: Slave>(
     let call = Call::GetValues("fmi2GetReal");
     // SAFETY: by this function's contract.
     unsafe {
-        with::<S>(c, call.name(), |i| {
+        checked::<S>(c, call, |i| {
             let Some(vrs) = slice(vr, n) else {
                 return null(i, call, "vr[]");
             };
@@ -337,7 +359,7 @@ pub unsafe fn get_integer<S: Slave>(
     let call = Call::GetValues("fmi2GetInteger");
     // SAFETY: by this function's contract.
     unsafe {
-        with::<S>(c, call.name(), |i| {
+        checked::<S>(c, call, |i| {
             let Some(vrs) = slice(vr, n) else {
                 return null(i, call, "vr[]");
             };
@@ -369,7 +391,7 @@ pub unsafe fn set_real<S: Slave>(
     let call = Call::SetValues("fmi2SetReal");
     // SAFETY: by this function's contract.
     unsafe {
-        with::<S>(c, call.name(), |i| {
+        checked::<S>(c, call, |i| {
             let Some(vrs) = slice(vr, n) else {
                 return null(i, call, "vr[]");
             };
@@ -394,7 +416,7 @@ pub unsafe fn set_integer<S: Slave>(
     let call = Call::SetValues("fmi2SetInteger");
     // SAFETY: by this function's contract.
     unsafe {
-        with::<S>(c, call.name(), |i| {
+        checked::<S>(c, call, |i| {
             let Some(vrs) = slice(vr, n) else {
                 return null(i, call, "vr[]");
             };
@@ -422,7 +444,7 @@ pub unsafe fn no_such_variables<S: Slave>(
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe {
-        with::<S>(c, call.name(), |i| {
+        checked::<S>(c, call, |i| {
             let Some(vrs) = slice(vr, n) else {
                 return null(i, call, "vr[]");
             };
@@ -462,7 +484,7 @@ pub unsafe fn get_status<S: Slave, T>(
     let call = Call::GetStatus(call);
     // SAFETY: by this function's contract.
     unsafe {
-        with::<S>(c, call.name(), |i| {
+        checked::<S>(c, call, |i| {
             if let Err(s) = i.enter(call) {
                 return s;
             }

@@ -3,6 +3,8 @@
 // Dense matrix arithmetic reads best with index loops.
 #![allow(clippy::needless_range_loop)]
 
+pub mod ffi;
+
 use dashu_float::FBig;
 use dashu_float::round::mode::HalfEven;
 use ewb::{Actuation, Parameters, StateSpace};

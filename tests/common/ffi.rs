@@ -1,0 +1,206 @@
+//! Loading an FMU library through libloading, with its log captured (fmi-sys's C logger
+//! formats the message, then calls the `log` crate, which this module records).
+
+use ewb::ModelId;
+use ewb::brake_fmu::{VR_F_C, VR_V_M, info};
+use ewb::fmi::sys::*;
+use libloading::Library;
+use std::collections::BTreeMap;
+use std::ffi::CString;
+use std::sync::{Mutex, Once};
+
+pub const OK: fmi2Status = fmi2Status_fmi2OK;
+pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;
+pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
+
+// ---- capturing the FMU's log (fmi-sys's C logger formats, then calls the `log` crate) ----
+
+/// The messages logged, by instance name.
+static LOG: Mutex<BTreeMap<String, Vec<String>>> = Mutex::new(BTreeMap::new());
+static INIT: Once = Once::new();
+
+struct Capture;
+impl log::Log for Capture {
+    fn enabled(&self, _: &log::Metadata) -> bool {
+        true
+    }
+    fn log(&self, r: &log::Record) {
+        LOG.lock()
+            .unwrap()
+            .entry(r.target().to_string())
+            .or_default()
+            .push(r.args().to_string());
+    }
+    fn flush(&self) {}
+}
+
+/// The messages logged so far for one instance name.
+pub fn messages(name: &str) -> Vec<String> {
+    LOG.lock().unwrap().get(name).cloned().unwrap_or_default()
+}
+
+/// How many messages were logged so far for one instance name.
+pub fn message_count(name: &str) -> usize {
+    LOG.lock().unwrap().get(name).map_or(0, Vec::len)
+}
+
+/// Drops the messages of an instance name (long runs keep memory flat).
+pub fn forget(name: &str) {
+    LOG.lock().unwrap().remove(name);
+}
+
+pub fn callbacks() -> fmi2CallbackFunctions {
+    INIT.call_once(|| {
+        log::set_logger(&Capture).unwrap();
+        log::set_max_level(log::LevelFilter::Trace);
+    });
+    fmi2CallbackFunctions {
+        logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    }
+}
+
+// ---- the library ----
+
+pub struct Fmu {
+    pub lib: Library,
+    pub id: ModelId,
+}
+
+pub type Get = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;
+pub type Set = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
+pub type SetI = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status;
+pub type One = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
+
+impl Fmu {
+    pub fn load(id: ModelId) -> Fmu {
+        let exe = std::env::current_exe().unwrap();
+        let dir = exe.parent().unwrap().parent().unwrap().join("examples");
+        let path = dir.join(format!("lib{}.so", id.name()));
+        // SAFETY: our own FMU library; its initialisers do nothing.
+        let lib =
+            unsafe { Library::new(&path) }.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        Fmu { lib, id }
+    }
+
+    pub fn sym<T: Copy>(&self, name: &str) -> T {
+        // SAFETY: the caller names the function with its FMI type.
+        unsafe {
+            *self
+                .lib
+                .get::<T>(name.as_bytes())
+                .unwrap_or_else(|e| panic!("{name}: {e}"))
+        }
+    }
+
+    pub fn instantiate_with(
+        &self,
+        name: Option<&str>,
+        ty: fmi2Type,
+        guid: &str,
+        cb: Option<&fmi2CallbackFunctions>,
+    ) -> fmi2Component {
+        let f: unsafe extern "C" fn(
+            fmi2String,
+            fmi2Type,
+            fmi2String,
+            fmi2String,
+            *const fmi2CallbackFunctions,
+            i32,
+            i32,
+        ) -> fmi2Component = self.sym("fmi2Instantiate");
+        let name = name.map(|n| CString::new(n).unwrap());
+        let guid = CString::new(guid).unwrap();
+        // SAFETY: valid strings or NULL, callbacks valid or NULL.
+        unsafe {
+            f(
+                name.as_ref().map_or(std::ptr::null(), |n| n.as_ptr()),
+                ty,
+                guid.as_ptr(),
+                c"file:///nowhere".as_ptr(),
+                cb.map_or(std::ptr::null(), |c| c as *const _),
+                0,
+                0,
+            )
+        }
+    }
+
+    pub fn instantiate(&self, name: &str) -> fmi2Component {
+        let c = self.instantiate_with(
+            Some(name),
+            fmi2Type_fmi2CoSimulation,
+            &info(self.id).guid,
+            Some(&callbacks()),
+        );
+        assert!(!c.is_null(), "{:?}", messages(name));
+        c
+    }
+
+    pub fn one(&self, f: &str, c: fmi2Component) -> fmi2Status {
+        // SAFETY: an FMI function of one component argument.
+        unsafe { self.sym::<One>(f)(c) }
+    }
+
+    pub fn setup(&self, c: fmi2Component) -> fmi2Status {
+        let f: unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status =
+            self.sym("fmi2SetupExperiment");
+        // SAFETY: a live component.
+        unsafe { f(c, 0, 0.0, 0.0, 0, 0.0) }
+    }
+
+    pub fn initialize(&self, c: fmi2Component) {
+        assert_eq!(self.setup(c), OK);
+        assert_eq!(self.one("fmi2EnterInitializationMode", c), OK);
+        assert_eq!(self.one("fmi2ExitInitializationMode", c), OK);
+    }
+
+    pub fn get(&self, c: fmi2Component, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
+        let mut v = vec![f64::NAN; vrs.len()];
+        // SAFETY: arrays of the given length.
+        let s =
+            unsafe { self.sym::<Get>("fmi2GetReal")(c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
+        (s, v)
+    }
+
+    pub fn set(&self, c: fmi2Component, vrs: &[u32], v: &[f64]) -> fmi2Status {
+        // SAFETY: arrays of the given length.
+        unsafe { self.sym::<Set>("fmi2SetReal")(c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+    }
+
+    pub fn set_int(&self, c: fmi2Component, vrs: &[u32], v: &[i32]) -> fmi2Status {
+        // SAFETY: arrays of the given length.
+        unsafe { self.sym::<SetI>("fmi2SetInteger")(c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+    }
+
+    pub fn step(&self, c: fmi2Component, t: f64, h: f64) -> fmi2Status {
+        let f: unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status =
+            self.sym("fmi2DoStep");
+        // SAFETY: a live component.
+        unsafe { f(c, t, h, 1) }
+    }
+
+    pub fn free(&self, c: fmi2Component) {
+        let f: unsafe extern "C" fn(fmi2Component) = self.sym("fmi2FreeInstance");
+        // SAFETY: a component from fmi2Instantiate, or NULL.
+        unsafe { f(c) }
+    }
+
+    /// F_c after n steps of 1 ms at 12 V, then -4 V.
+    pub fn run(&self, c: fmi2Component, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|k| {
+                let u = if k < n / 2 { 12.0 } else { -4.0 };
+                assert_eq!(self.set(c, &[VR_V_M as u32], &[u]), OK);
+                assert_eq!(self.step(c, k as f64 * 1e-3, 1e-3), OK);
+                self.get(c, &[VR_F_C as u32]).1[0]
+            })
+            .collect()
+    }
+}
+
+pub fn logged(name: &str, text: &str) -> bool {
+    messages(name).iter().any(|m| m.contains(text))
+}

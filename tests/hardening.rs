@@ -1,0 +1,121 @@
+//! Hardening through the raw C ABI: many instances on many threads, every kind of bad
+//! parameter. The long runs are in `long_run.rs`.
+mod common;
+
+use common::ffi::*;
+use ewb::ModelId;
+use ewb::brake_fmu::{VR_ACTUATION, VR_N_FACES, VR_PARAMETERS, VR_R_EFF};
+use ewb::parameters::{REAL_PARAMETERS, Range};
+
+#[test]
+fn eight_instances_on_eight_threads_equal_serial_runs() {
+    for id in ModelId::ALL {
+        let fmu = Fmu::load(id);
+        let serial: Vec<Vec<f64>> = (0..8)
+            .map(|k| {
+                let c = fmu.instantiate(&format!("serial8-{id}-{k}"));
+                // Each instance its own design: K_a differs.
+                assert_eq!(
+                    fmu.set(c, &[(VR_PARAMETERS + 7) as u32], &[5e8 + 1e7 * k as f64]),
+                    OK
+                );
+                fmu.initialize(c);
+                let y = fmu.run(c, 2000);
+                fmu.free(c);
+                y
+            })
+            .collect();
+        let parallel: Vec<Vec<f64>> = std::thread::scope(|s| {
+            let handles: Vec<_> = (0..8)
+                .map(|k| {
+                    let fmu = &fmu;
+                    s.spawn(move || {
+                        let c = fmu.instantiate(&format!("thread8-{id}-{k}"));
+                        assert_eq!(
+                            fmu.set(c, &[(VR_PARAMETERS + 7) as u32], &[5e8 + 1e7 * k as f64]),
+                            OK
+                        );
+                        fmu.initialize(c);
+                        let y = fmu.run(c, 2000);
+                        fmu.free(c);
+                        y
+                    })
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        assert_eq!(serial, parallel, "{id}");
+        assert_ne!(serial[0], serial[1], "the designs differ");
+    }
+}
+
+#[test]
+fn every_bad_parameter_is_named_and_reset_recovers() {
+    let fmu = Fmu::load(ModelId::Benchmark);
+    let mut tried = 0;
+    for (k, p) in REAL_PARAMETERS.iter().enumerate() {
+        let vr = (VR_PARAMETERS + k) as u32;
+        let mut bad = vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1.0, -1e300];
+        match p.range {
+            Range::Positive => bad.push(0.0),
+            Range::NonNegative => {}
+            Range::Fraction => bad.extend([0.0, 1.5]),
+            Range::AcuteAngle => bad.extend([0.0, std::f64::consts::FRAC_PI_2, 3.0]),
+        }
+        for v in bad {
+            let name = format!("bad-{}-{v}", p.name);
+            let c = fmu.instantiate(&name);
+            assert_eq!(fmu.set(c, &[vr], &[v]), ERROR, "{} = {v}", p.name);
+            assert!(
+                logged(&name, &format!("{} = ", p.name)),
+                "{}: {:?}",
+                p.name,
+                messages(&name)
+            );
+            // Usable again after fmi2Reset, with the start values.
+            assert_eq!(fmu.one("fmi2Reset", c), OK);
+            fmu.initialize(c);
+            assert!(fmu.run(c, 10).iter().all(|y| y.is_finite()));
+            fmu.free(c);
+            tried += 1;
+        }
+    }
+    for (vr, v, what) in [
+        (VR_R_EFF as u32, -0.1, "r_eff"),
+        (VR_R_EFF as u32, 0.0, "r_eff"),
+        (VR_R_EFF as u32, f64::NAN, "r_eff"),
+    ] {
+        let name = format!("bad-{what}-{v}");
+        let c = fmu.instantiate(&name);
+        assert_eq!(fmu.set(c, &[vr], &[v]), ERROR);
+        assert!(logged(&name, what), "{:?}", messages(&name));
+        fmu.free(c);
+        tried += 1;
+    }
+    for (vr, v, what) in [
+        (VR_N_FACES as u32, 0, "n_faces"),
+        (VR_N_FACES as u32, -3, "n_faces"),
+        (VR_N_FACES as u32, 17, "n_faces"),
+        (VR_ACTUATION as u32, 0, "actuation"),
+        (VR_ACTUATION as u32, 3, "actuation"),
+    ] {
+        let name = format!("bad-{what}-{v}");
+        let c = fmu.instantiate(&name);
+        assert_eq!(fmu.set_int(c, &[vr], &[v]), ERROR);
+        assert!(
+            logged(&name, &format!("{what} = {v}")),
+            "{:?}",
+            messages(&name)
+        );
+        fmu.free(c);
+        tried += 1;
+    }
+    // A self-locking wedge is a warning, and the instance runs (its force grows unbounded).
+    let c = fmu.instantiate("self-locking");
+    assert_eq!(fmu.set(c, &[(VR_PARAMETERS + 14) as u32], &[0.5]), WARNING);
+    assert!(logged("self-locking", "mu = 0.5 >= tan(alpha)"));
+    fmu.initialize(c);
+    assert!(fmu.run(c, 10).iter().all(|y| y.is_finite()));
+    fmu.free(c);
+    println!("bad parameter values tried: {tried}, each refused with its name");
+}
