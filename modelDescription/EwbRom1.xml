@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="EwbRom1" guid="{f6f037c9-a89d-3889-0178-c8022eb3d319}" description="EWB reduced-order model, case 1 of Che Hasan et al. 2023 (order 4): neglects motor inductance (L_m)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="EwbRom1" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
+  <CoSimulation modelIdentifier="EwbRom1" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="V">
       <BaseUnit kg="1" m="2" s="-3" A="-1"/>
@@ -146,7 +146,7 @@
     <ScalarVariable name="K_cal" valueReference="21" description="Caliper stiffness" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" min="0" start="44838500"/>
     </ScalarVariable>
-    <ScalarVariable name="mu" valueReference="22" description="Pad friction coefficient" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mu" valueReference="22" description="Pad friction coefficient" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0" start="0.35"/>
     </ScalarVariable>
     <ScalarVariable name="r_eff" valueReference="23" description="Effective friction radius of the disc, for T_b. The paper gives none: the default 0.12 m assumes a typical passenger-car disc of 300 mm diameter" causality="parameter" variability="fixed" initial="exact">

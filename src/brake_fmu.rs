@@ -148,11 +148,17 @@ fn variables<M: Model>() -> Vec<Variable> {
         };
         let (min, max) = rp.range.bounds();
         let display = (rp.name == "alpha").then_some("deg");
+        // Pad friction changes during a braking manoeuvre: mu may change between steps.
+        let variability = if rp.name == "mu" {
+            Variability::Tunable
+        } else {
+            Variability::Fixed
+        };
         v.push(Variable {
             name: rp.name,
             description,
             causality: Causality::Parameter,
-            variability: Variability::Fixed,
+            variability,
             kind: real(rp.unit, display, Some(min), max),
             start: Some((rp.get)(&p)),
         });
@@ -200,6 +206,29 @@ pub struct BrakeSlave<M: Model> {
     /// n_faces * mu * r_eff [m]
     torque_per_force: f64,
     model: PhantomData<M>,
+}
+
+// Not derived: that would ask M (a marker type) to be Clone.
+impl<M: Model> Clone for BrakeSlave<M> {
+    fn clone(&self) -> Self {
+        BrakeSlave {
+            stepper: self.stepper.clone(),
+            torque_per_force: self.torque_per_force,
+            model: PhantomData,
+        }
+    }
+}
+
+impl<M: Model> BrakeSlave<M> {
+    /// The model output index (in `OUTPUTS`) of an output's value reference, and the factor
+    /// that turns it into the variable (T_b is n_faces mu r_eff F_c).
+    fn output_index(&self, vr: usize) -> (usize, f64) {
+        match vr {
+            VR_T_B => (0, self.torque_per_force),
+            VR_F_C => (0, 1.0),
+            _ => (vr - VR_T_B, 1.0),
+        }
+    }
 }
 
 impl<M: Model> Slave for BrakeSlave<M> {
@@ -282,19 +311,47 @@ impl<M: Model> Slave for BrakeSlave<M> {
         })
     }
 
-    fn do_step(&mut self, values: &[f64], h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &[f64], derivatives: &[f64], h: f64) -> Result<(), String> {
         self.stepper
-            .step(values[VR_V_M], 0.0, h)
+            .step(values[VR_V_M], derivatives[VR_V_M], h)
             .map_err(|e| e.to_string())
     }
 
     fn output(&self, vr: usize, values: &[f64]) -> f64 {
-        let u = values[VR_V_M];
-        match vr {
-            VR_T_B => self.torque_per_force * self.stepper.output(0, u),
-            VR_F_C => self.stepper.output(0, u),
-            _ => self.stepper.output(vr - VR_T_B, u),
-        }
+        let (i, factor) = self.output_index(vr);
+        factor * self.stepper.output(i, values[VR_V_M])
+    }
+
+    fn output_derivative(&self, vr: usize, values: &[f64], derivatives: &[f64]) -> f64 {
+        let (i, factor) = self.output_index(vr);
+        factor
+            * self
+                .stepper
+                .output_derivative(i, values[VR_V_M], derivatives[VR_V_M])
+    }
+
+    fn partial_derivative(&self, output: usize, input: usize, _: &[f64]) -> f64 {
+        debug_assert_eq!(input, VR_V_M, "V_m is the only input");
+        let (i, factor) = self.output_index(output);
+        factor * self.stepper.model().d[i]
+    }
+
+    fn retune(&mut self, values: &[f64]) -> Result<(), String> {
+        let p = parameters_from(values);
+        M::validate(&p).map_err(|e| e.to_string())?;
+        self.stepper.retarget(M::realization(&p));
+        self.torque_per_force = values[VR_N_FACES] * p.mu * values[VR_R_EFF];
+        Ok(())
+    }
+
+    fn save(&self) -> Vec<f64> {
+        self.stepper.save()
+    }
+
+    fn restore(values: &[f64], saved: &[f64]) -> Result<Self, String> {
+        let mut slave = Self::new(values)?;
+        slave.stepper.restore(saved)?;
+        Ok(slave)
     }
 }
 

@@ -146,6 +146,61 @@ impl Stepper {
         &self.x[..self.n]
     }
 
+    /// The exact stepping state, hi and lo parts (2 n numbers): what to save and restore to
+    /// continue bit for bit.
+    pub fn save(&self) -> Vec<f64> {
+        self.x[..self.n]
+            .iter()
+            .chain(&self.x_lo[..self.n])
+            .copied()
+            .collect()
+    }
+
+    /// Restores a state from `save`; refuses one of another length or with non-finite parts.
+    pub fn restore(&mut self, saved: &[f64]) -> Result<(), String> {
+        if saved.len() != 2 * self.n || saved.iter().any(|v| !v.is_finite()) {
+            return Err(format!(
+                "a saved state of this model has {} finite numbers, not {}",
+                2 * self.n,
+                saved.len()
+            ));
+        }
+        self.x[..self.n].copy_from_slice(&saved[..self.n]);
+        self.x_lo[..self.n].copy_from_slice(&saved[self.n..]);
+        Ok(())
+    }
+
+    /// Continues with a changed design (a tunable parameter): the model's own state x is
+    /// kept, the step matrices are computed anew. Between stepping coordinates z = P^-1 x the
+    /// state is carried as z + P_new^-1 (P_old - P_new) z, which keeps its digits when the
+    /// coordinates barely change.
+    pub fn retarget(&mut self, realization: Realization) {
+        let n = self.n;
+        assert_eq!(realization.ss.order(), n, "a retarget keeps the model");
+        let identity = nalgebra::DMatrix::<f64>::identity(n, n);
+        let p_old = self.to_state.clone().unwrap_or_else(|| identity.clone());
+        let p_new = realization
+            .to_state
+            .clone()
+            .unwrap_or_else(|| identity.clone());
+        if p_old != p_new {
+            let correction = p_new
+                .clone()
+                .lu()
+                .solve(&(p_old - &p_new))
+                .expect("P is invertible");
+            let z = DVector::from_row_slice(&self.x[..n]);
+            let dz = correction * z;
+            for (x, d) in self.x.iter_mut().zip(dz.iter()) {
+                *x += d;
+            }
+        }
+        let (x, x_lo) = (self.x, self.x_lo);
+        *self = Stepper::new(realization);
+        self.x = x;
+        self.x_lo = x_lo;
+    }
+
     /// How many discretisations have been computed (cache misses).
     pub fn discretizations(&self) -> u64 {
         self.discretizations
@@ -250,6 +305,11 @@ impl Stepper {
     /// The outputs y = C x + D u for the current state and input u.
     pub fn outputs(&self, u: f64) -> [f64; OUTPUTS.len()] {
         std::array::from_fn(|i| self.output(i, u))
+    }
+
+    /// The time derivative of output `i`: C_i (A x + B u) + D_i du.
+    pub fn output_derivative(&self, i: usize, u: f64, du: f64) -> f64 {
+        self.output_derivatives(u, du)[i]
     }
 
     /// The time derivatives dy/dt = C (A x + B u) + D du of the outputs.

@@ -327,21 +327,13 @@ fn logging_honours_set_debug_logging_and_never_formats_messages() {
 #[test]
 fn unsupported_functions_say_so() {
     let fmu = Fmu::load(ModelId::Benchmark);
-    let c = fmu.instantiate("unsupported");
-    fmu.initialize(c);
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    let f: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
-        fmu.sym("fmi2GetFMUstate");
-    // SAFETY: valid pointer.
-    assert_eq!(unsafe { f(c, &mut state) }, ERROR);
-    assert!(logged(
-        "unsupported",
-        "fmi2GetFMUstate: not supported by this FMU (canGetAndSetFMUstate = false)"
-    ));
-    fmu.free(c);
     let c = fmu.instantiate("cancel");
     fmu.initialize(c);
     assert_eq!(fmu.one("fmi2CancelStep", c), ERROR);
+    assert!(logged(
+        "cancel",
+        "fmi2CancelStep: illegal call in state StepComplete"
+    ));
     fmu.free(c);
 }
 

@@ -264,11 +264,24 @@ fn run_sequence(fmu: &Fmu, ops: &[Op]) -> Result<(), TestCaseError> {
                 unsafe { f(c, i32::from(*on), ptrs.len(), ptrs.as_ptr()) }
             }
             Op::GetFmuState => {
-                let f: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
+                // Get, set back and free: a round trip that must leave everything as it was.
+                let get: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
                     fmu.sym("fmi2GetFMUstate");
+                let set: unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status =
+                    fmu.sym("fmi2SetFMUstate");
+                let free: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
+                    fmu.sym("fmi2FreeFMUstate");
                 let mut state: fmi2FMUstate = std::ptr::null_mut();
-                // SAFETY: a valid pointer.
-                unsafe { f(c, &mut state) }
+                // SAFETY: valid pointers; the state is freed here.
+                unsafe {
+                    let s = get(c, &mut state);
+                    if s == OK {
+                        prop_assert_eq!(set(c, state), OK);
+                        prop_assert_eq!(free(c, &mut state), OK);
+                        prop_assert!(state.is_null());
+                    }
+                    s
+                }
             }
             Op::LastSuccessfulTime => {
                 let f: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut f64) -> fmi2Status =

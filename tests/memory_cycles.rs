@@ -12,11 +12,18 @@ use ewb::fmi::sys::*;
 #[test]
 #[ignore = "run by scripts/memcheck.sh under valgrind"]
 fn thousand_cycles_per_model() {
-    let cycles: usize = std::env::var("EWB_CYCLES").ok().and_then(|v| v.parse().ok()).unwrap_or(1000);
+    let cycles: usize = std::env::var("EWB_CYCLES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1000);
     for id in ModelId::ALL {
         let fmu = Fmu::load(id);
-        let debug: unsafe extern "C" fn(fmi2Component, i32, usize, *const fmi2String) -> fmi2Status =
-            fmu.sym("fmi2SetDebugLogging");
+        let debug: unsafe extern "C" fn(
+            fmi2Component,
+            i32,
+            usize,
+            *const fmi2String,
+        ) -> fmi2Status = fmu.sym("fmi2SetDebugLogging");
         let get_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
             fmu.sym("fmi2GetFMUstate");
         for k in 0..cycles {
@@ -24,7 +31,10 @@ fn thousand_cycles_per_model() {
             let c = fmu.instantiate(&name);
             // SAFETY: valid arguments.
             unsafe { assert_eq!(debug(c, 1, 0, std::ptr::null()), OK) };
-            assert_eq!(fmu.set(c, &[(VR_PARAMETERS + 7) as u32], &[5e8 + k as f64]), OK);
+            assert_eq!(
+                fmu.set(c, &[(VR_PARAMETERS + 7) as u32], &[5e8 + k as f64]),
+                OK
+            );
             fmu.initialize(c);
             fmu.run(c, 20);
             let mut state: fmi2FMUstate = std::ptr::null_mut();

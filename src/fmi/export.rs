@@ -6,7 +6,7 @@
 //! themselves are defined by [`export_fmu!`](crate::export_fmu) in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
-use super::instance::{Call, Instance, LogRecord, Slave, Status};
+use super::instance::{Call, Instance, LogRecord, Slave, Snapshot, Status};
 use super::variables::BaseType;
 use fmi_sys::fmi2::*;
 use std::ffi::{CStr, CString, c_char};
@@ -508,6 +508,288 @@ pub unsafe fn get_status<S: Slave, T>(
     }
 }
 
+/// Marks a live FMU state, so that a pointer that is not one is refused.
+const STATE_MAGIC: u64 = 0x4557_425f_5354_4154; // "EWB_STAT"
+
+/// What an fmi2FMUstate points to.
+pub struct StateBox<S: Slave> {
+    magic: u64,
+    snapshot: Snapshot<S>,
+}
+
+/// The FMU state behind a pointer, if it is one of ours.
+///
+/// # Safety
+/// `p` must be NULL or a pointer made by this module and not yet freed (foreign pointers are
+/// refused by the marker on a best-effort basis).
+unsafe fn state_box<'a, S: Slave>(p: fmi2FMUstate) -> Option<&'a mut StateBox<S>> {
+    // SAFETY: by this function's contract.
+    let b = unsafe { (p as *mut StateBox<S>).as_mut()? };
+    (b.magic == STATE_MAGIC).then_some(b)
+}
+
+/// Stores a snapshot into `*out`: a new FMU state when it is NULL, the given one otherwise.
+///
+/// # Safety
+/// `out` must be valid; `*out` NULL or an FMU state of this module.
+unsafe fn store<S: Slave>(
+    i: &mut Instance<S>,
+    call: Call,
+    out: *mut fmi2FMUstate,
+    snapshot: Snapshot<S>,
+) -> Status {
+    // SAFETY: by this function's contract.
+    unsafe {
+        if (*out).is_null() {
+            *out = Box::into_raw(Box::new(StateBox {
+                magic: STATE_MAGIC,
+                snapshot,
+            })) as fmi2FMUstate;
+            return Status::Ok;
+        }
+        match state_box::<S>(*out) {
+            Some(b) => {
+                b.snapshot = snapshot;
+                Status::Ok
+            }
+            None => i.fail(
+                call,
+                "*FMUstate is neither NULL nor an FMU state of this FMU",
+            ),
+        }
+    }
+}
+
+/// fmi2GetFMUstate.
+///
+/// # Safety
+/// As for [`with`]; `out` NULL or valid, `*out` NULL or an FMU state of this module.
+pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, out: *mut fmi2FMUstate) -> fmi2Status {
+    let call = Call::FmuState("fmi2GetFMUstate");
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            if out.is_null() {
+                return null(i, call, "FMUstate");
+            }
+            match i.snapshot() {
+                Ok(snapshot) => store(i, call, out, snapshot),
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// fmi2SetFMUstate.
+///
+/// # Safety
+/// As for [`with`]; `state` NULL or an FMU state of this module.
+pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    let call = Call::FmuState("fmi2SetFMUstate");
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| match state_box::<S>(state) {
+            Some(b) => i.restore(&b.snapshot),
+            None => i.fail(call, "FMUstate is not an FMU state of this FMU"),
+        })
+    }
+}
+
+/// fmi2FreeFMUstate.
+///
+/// # Safety
+/// As for [`with`]; `state` NULL or valid, `*state` NULL or an FMU state of this module.
+pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    let call = Call::FmuState("fmi2FreeFMUstate");
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            if state.is_null() {
+                return null(i, call, "FMUstate");
+            }
+            if (*state).is_null() {
+                return Status::Ok;
+            }
+            match state_box::<S>(*state) {
+                Some(b) => {
+                    b.magic = 0;
+                    drop(Box::from_raw(b as *mut StateBox<S>));
+                    *state = std::ptr::null_mut();
+                    Status::Ok
+                }
+                None => i.fail(call, "*FMUstate is not an FMU state of this FMU"),
+            }
+        })
+    }
+}
+
+/// fmi2SerializedFMUstateSize.
+///
+/// # Safety
+/// As for [`with`]; `state` an FMU state of this module; `size` NULL or valid.
+pub unsafe fn serialized_size<S: Slave>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    let call = Call::FmuState("fmi2SerializedFMUstateSize");
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            let Some(b) = state_box::<S>(state) else {
+                return i.fail(call, "FMUstate is not an FMU state of this FMU");
+            };
+            if size.is_null() {
+                return null(i, call, "size");
+            }
+            *size = b.snapshot.serialize(i.info().model_identifier).len();
+            Status::Ok
+        })
+    }
+}
+
+/// fmi2SerializeFMUstate.
+///
+/// # Safety
+/// As for [`with`]; `state` an FMU state of this module; `buffer` NULL or valid for `size`
+/// bytes.
+pub unsafe fn serialize_fmu_state<S: Slave>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    buffer: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    let call = Call::FmuState("fmi2SerializeFMUstate");
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            let Some(b) = state_box::<S>(state) else {
+                return i.fail(call, "FMUstate is not an FMU state of this FMU");
+            };
+            let bytes = b.snapshot.serialize(i.info().model_identifier);
+            if size != bytes.len() {
+                let msg = format!("size = {size}: this FMU state takes {} bytes", bytes.len());
+                return i.fail(call, msg);
+            }
+            let Some(out) = slice_mut(buffer as *mut u8, size) else {
+                return null(i, call, "serializedState");
+            };
+            out.copy_from_slice(&bytes);
+            Status::Ok
+        })
+    }
+}
+
+/// fmi2DeSerializeFMUstate: a corrupt, truncated or foreign blob is refused and changes
+/// nothing.
+///
+/// # Safety
+/// As for [`with`]; `buffer` NULL or valid for `size` bytes; `out` NULL or valid, `*out`
+/// NULL or an FMU state of this module.
+pub unsafe fn deserialize_fmu_state<S: Slave>(
+    c: fmi2Component,
+    buffer: *const fmi2Byte,
+    size: usize,
+    out: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let call = Call::FmuState("fmi2DeSerializeFMUstate");
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            if out.is_null() {
+                return null(i, call, "FMUstate");
+            }
+            let Some(bytes) = slice(buffer as *const u8, size) else {
+                return null(i, call, "serializedState");
+            };
+            match Snapshot::<S>::deserialize(bytes, i.info()) {
+                Ok(snapshot) => store(i, call, out, snapshot),
+                Err(e) => i.fail(call, e),
+            }
+        })
+    }
+}
+
+/// fmi2SetRealInputDerivatives.
+///
+/// # Safety
+/// As for [`with`]; arrays NULL or valid for `n` elements.
+pub unsafe fn set_input_derivatives<S: Slave>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    let call = Call::SetRealInputDerivatives;
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            match (slice(vr, n), slice(order, n), slice(value, n)) {
+                (Some(v), Some(o), Some(x)) => i.set_input_derivatives(v, o, x),
+                _ => null(i, call, "vr[], order[] or value[]"),
+            }
+        })
+    }
+}
+
+/// fmi2GetRealOutputDerivatives.
+///
+/// # Safety
+/// As for [`with`]; arrays NULL or valid for `n` elements.
+pub unsafe fn get_output_derivatives<S: Slave>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    let call = Call::GetRealOutputDerivatives;
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            match (slice(vr, n), slice(order, n), slice_mut(value, n)) {
+                (Some(v), Some(o), Some(x)) => i.get_output_derivatives(v, o, x),
+                _ => null(i, call, "vr[], order[] or value[]"),
+            }
+        })
+    }
+}
+
+/// fmi2GetDirectionalDerivative.
+///
+/// # Safety
+/// As for [`with`]; arrays NULL or valid for their lengths.
+pub unsafe fn directional_derivative<S: Slave>(
+    c: fmi2Component,
+    unknowns: *const fmi2ValueReference,
+    n_unknown: usize,
+    knowns: *const fmi2ValueReference,
+    n_known: usize,
+    seed: *const fmi2Real,
+    out: *mut fmi2Real,
+) -> fmi2Status {
+    let call = Call::GetDirectionalDerivative;
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            match (
+                slice(unknowns, n_unknown),
+                slice(knowns, n_known),
+                slice(seed, n_known),
+                slice_mut(out, n_unknown),
+            ) {
+                (Some(u), Some(k), Some(d), Some(o)) => i.directional_derivative(u, k, d, o),
+                _ => null(
+                    i,
+                    call,
+                    "vUnknown_ref[], vKnown_ref[], dvKnown[] or dvUnknown[]",
+                ),
+            }
+        })
+    }
+}
+
 /// The platform and version strings.
 pub fn types_platform() -> *const c_char {
     fmi2TypesPlatform.as_ptr() as *const c_char
@@ -718,144 +1000,90 @@ macro_rules! export_fmu {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetFMUstate(
                 c: fmi2Component,
-                _s: *mut fmi2FMUstate,
+                s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                // SAFETY: c is checked inside; nothing else is read.
-                unsafe {
-                    x::unsupported::<S>(
-                        c,
-                        Call::FmuState("fmi2GetFMUstate"),
-                        "canGetAndSetFMUstate = false",
-                    )
-                }
+                // SAFETY: pointers are checked inside.
+                unsafe { x::get_fmu_state::<S>(c, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetFMUstate(
                 c: fmi2Component,
-                _s: fmi2FMUstate,
+                s: fmi2FMUstate,
             ) -> fmi2Status {
-                // SAFETY: c is checked inside; nothing else is read.
-                unsafe {
-                    x::unsupported::<S>(
-                        c,
-                        Call::FmuState("fmi2SetFMUstate"),
-                        "canGetAndSetFMUstate = false",
-                    )
-                }
+                // SAFETY: pointers are checked inside.
+                unsafe { x::set_fmu_state::<S>(c, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeFMUstate(
                 c: fmi2Component,
-                _s: *mut fmi2FMUstate,
+                s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                // SAFETY: c is checked inside; nothing else is read.
-                unsafe {
-                    x::unsupported::<S>(
-                        c,
-                        Call::FmuState("fmi2FreeFMUstate"),
-                        "canGetAndSetFMUstate = false",
-                    )
-                }
+                // SAFETY: pointers are checked inside.
+                unsafe { x::free_fmu_state::<S>(c, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: fmi2Component,
-                _s: fmi2FMUstate,
-                _n: *mut usize,
+                s: fmi2FMUstate,
+                n: *mut usize,
             ) -> fmi2Status {
-                // SAFETY: c is checked inside; nothing else is read.
-                unsafe {
-                    x::unsupported::<S>(
-                        c,
-                        Call::FmuState("fmi2SerializedFMUstateSize"),
-                        "canSerializeFMUstate = false",
-                    )
-                }
+                // SAFETY: pointers are checked inside.
+                unsafe { x::serialized_size::<S>(c, s, n) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: fmi2Component,
-                _s: fmi2FMUstate,
-                _b: *mut fmi2Byte,
-                _n: usize,
+                s: fmi2FMUstate,
+                b: *mut fmi2Byte,
+                n: usize,
             ) -> fmi2Status {
-                // SAFETY: c is checked inside; nothing else is read.
-                unsafe {
-                    x::unsupported::<S>(
-                        c,
-                        Call::FmuState("fmi2SerializeFMUstate"),
-                        "canSerializeFMUstate = false",
-                    )
-                }
+                // SAFETY: pointers are checked inside.
+                unsafe { x::serialize_fmu_state::<S>(c, s, b, n) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 c: fmi2Component,
-                _b: *const fmi2Byte,
-                _n: usize,
-                _s: *mut fmi2FMUstate,
+                b: *const fmi2Byte,
+                n: usize,
+                s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                // SAFETY: c is checked inside; nothing else is read.
-                unsafe {
-                    x::unsupported::<S>(
-                        c,
-                        Call::FmuState("fmi2DeSerializeFMUstate"),
-                        "canSerializeFMUstate = false",
-                    )
-                }
+                // SAFETY: pointers are checked inside.
+                unsafe { x::deserialize_fmu_state::<S>(c, b, n, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: fmi2Component,
-                _u: *const fmi2ValueReference,
-                _nu: usize,
-                _k: *const fmi2ValueReference,
-                _nk: usize,
-                _dk: *const fmi2Real,
-                _du: *mut fmi2Real,
+                u: *const fmi2ValueReference,
+                nu: usize,
+                k: *const fmi2ValueReference,
+                nk: usize,
+                dk: *const fmi2Real,
+                du: *mut fmi2Real,
             ) -> fmi2Status {
-                // SAFETY: c is checked inside; nothing else is read.
-                unsafe {
-                    x::unsupported::<S>(
-                        c,
-                        Call::GetDirectionalDerivative,
-                        "providesDirectionalDerivative = false",
-                    )
-                }
+                // SAFETY: pointers are checked inside.
+                unsafe { x::directional_derivative::<S>(c, u, nu, k, nk, dk, du) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
                 c: fmi2Component,
-                _vr: *const fmi2ValueReference,
-                _n: usize,
-                _o: *const fmi2Integer,
-                _v: *const fmi2Real,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                o: *const fmi2Integer,
+                v: *const fmi2Real,
             ) -> fmi2Status {
-                // SAFETY: c is checked inside; nothing else is read.
-                unsafe {
-                    x::unsupported::<S>(
-                        c,
-                        Call::SetRealInputDerivatives,
-                        "canInterpolateInputs = false",
-                    )
-                }
+                // SAFETY: pointers are checked inside.
+                unsafe { x::set_input_derivatives::<S>(c, vr, n, o, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
                 c: fmi2Component,
-                _vr: *const fmi2ValueReference,
-                _n: usize,
-                _o: *const fmi2Integer,
-                _v: *mut fmi2Real,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                o: *const fmi2Integer,
+                v: *mut fmi2Real,
             ) -> fmi2Status {
-                // SAFETY: c is checked inside; nothing else is read.
-                unsafe {
-                    x::unsupported::<S>(
-                        c,
-                        Call::GetRealOutputDerivatives,
-                        "maxOutputDerivativeOrder = 0",
-                    )
-                }
+                // SAFETY: pointers are checked inside.
+                unsafe { x::get_output_derivatives::<S>(c, vr, n, o, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DoStep(
@@ -939,6 +1167,7 @@ mod tests {
     use crate::fmi::variables::{Causality, FmuInfo, Kind, Variability, Variable};
 
     /// A slave that panics when asked to step with the input 13.
+    #[derive(Clone)]
     struct Panicky;
 
     impl Slave for Panicky {
@@ -980,9 +1209,24 @@ mod tests {
         fn new(_: &[f64]) -> Result<Self, String> {
             Ok(Panicky)
         }
-        fn do_step(&mut self, values: &[f64], _: f64) -> Result<(), String> {
+        fn do_step(&mut self, values: &[f64], _: &[f64], _: f64) -> Result<(), String> {
             assert!(values[0] != 13.0, "unlucky input");
             Ok(())
+        }
+        fn output_derivative(&self, _: usize, _: &[f64], _: &[f64]) -> f64 {
+            0.0
+        }
+        fn partial_derivative(&self, _: usize, _: usize, _: &[f64]) -> f64 {
+            1.0
+        }
+        fn retune(&mut self, _: &[f64]) -> Result<(), String> {
+            Ok(())
+        }
+        fn save(&self) -> Vec<f64> {
+            vec![]
+        }
+        fn restore(_: &[f64], _: &[f64]) -> Result<Self, String> {
+            Ok(Panicky)
         }
         fn output(&self, _: usize, values: &[f64]) -> f64 {
             values[0]

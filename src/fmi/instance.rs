@@ -5,7 +5,7 @@ use super::variables::{BaseType, Causality, FmuInfo, Kind, Variability};
 
 /// What a model must provide to be served as an FMI 2.0 Co-Simulation slave. The model sees
 /// plain values indexed by value reference, never FMI calls or pointers.
-pub trait Slave: Sized {
+pub trait Slave: Sized + Clone {
     /// The FMU's fixed facts and table of variables.
     fn info() -> FmuInfo;
     /// Checks a complete set of values (parameters and inputs) as a whole. Returns warnings
@@ -13,11 +13,23 @@ pub trait Slave: Sized {
     fn check(values: &[f64]) -> Result<Vec<String>, String>;
     /// The model at the start time, for a set of values that passed `check`.
     fn new(values: &[f64]) -> Result<Self, String>;
-    /// Advances the model over h with the inputs in `values`. On error nothing changes.
-    fn do_step(&mut self, values: &[f64], h: f64) -> Result<(), String>;
+    /// Advances the model over h with the inputs in `values`, each changing at the rate in
+    /// `derivatives` (by value reference; 0 holds the input). On error nothing changes.
+    fn do_step(&mut self, values: &[f64], derivatives: &[f64], h: f64) -> Result<(), String>;
     /// The output with value reference `vr` for the current state and the inputs in
     /// `values` (computed on request, so that a master pays only for what it reads).
     fn output(&self, vr: usize, values: &[f64]) -> f64;
+    /// The time derivative of output `vr` for inputs changing at `derivatives`.
+    fn output_derivative(&self, vr: usize, values: &[f64], derivatives: &[f64]) -> f64;
+    /// The partial derivative of output `output` with respect to input `input` (its direct
+    /// feed-through) at the current point.
+    fn partial_derivative(&self, output: usize, input: usize, values: &[f64]) -> f64;
+    /// Continues with changed tunable parameters (checked by `check`) from the current state.
+    fn retune(&mut self, values: &[f64]) -> Result<(), String>;
+    /// The model's exact state as numbers, for serialised FMU states.
+    fn save(&self) -> Vec<f64>;
+    /// The model for `values` in a state from `save`.
+    fn restore(values: &[f64], saved: &[f64]) -> Result<Self, String>;
 }
 
 /// fmi2Status, as this layer returns it.
@@ -133,6 +145,182 @@ pub struct LogRecord {
     pub message: String,
 }
 
+/// An FMU state (fmi2FMUstate): a copy of everything an instance is.
+#[derive(Clone)]
+pub struct Snapshot<S> {
+    guid: String,
+    state: State,
+    time: f64,
+    values: Vec<f64>,
+    derivatives: Vec<f64>,
+    slave: Option<S>,
+}
+
+/// The serialised form: magic, format version, model identifier, GUID, the state, and an
+/// FNV-1a checksum of all that precedes it.
+const STATE_MAGIC: &[u8; 8] = b"EWBFMUS\0";
+const STATE_VERSION: u32 = 1;
+const STATES: [State; 7] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepFailed,
+    State::Terminated,
+    State::Error,
+    State::Fatal,
+];
+
+fn fnv64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf29ce484222325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100000001b3)
+    })
+}
+
+impl<S: Slave> Snapshot<S> {
+    pub fn serialize(&self, model_identifier: &str) -> Vec<u8> {
+        let mut out = Vec::new();
+        let text = |out: &mut Vec<u8>, s: &str| {
+            out.extend((s.len() as u32).to_le_bytes());
+            out.extend(s.as_bytes());
+        };
+        let numbers = |out: &mut Vec<u8>, v: &[f64]| {
+            out.extend((v.len() as u32).to_le_bytes());
+            v.iter().for_each(|x| out.extend(x.to_le_bytes()));
+        };
+        out.extend(STATE_MAGIC);
+        out.extend(STATE_VERSION.to_le_bytes());
+        text(&mut out, model_identifier);
+        text(&mut out, &self.guid);
+        out.push(
+            STATES
+                .iter()
+                .position(|s| *s == self.state)
+                .expect("a listed state") as u8,
+        );
+        out.extend(self.time.to_le_bytes());
+        numbers(&mut out, &self.values);
+        numbers(&mut out, &self.derivatives);
+        match &self.slave {
+            None => out.push(0),
+            Some(s) => {
+                out.push(1);
+                numbers(&mut out, &s.save());
+            }
+        }
+        let sum = fnv64(&out);
+        out.extend(sum.to_le_bytes());
+        out
+    }
+
+    /// Reads a serialised state for the FMU described by `info`; any flaw is an error.
+    pub fn deserialize(bytes: &[u8], info: &FmuInfo) -> Result<Snapshot<S>, String> {
+        if bytes.len() < STATE_MAGIC.len() + 12 {
+            return Err(format!(
+                "{} bytes are too few for an FMU state",
+                bytes.len()
+            ));
+        }
+        let (body, sum) = bytes.split_at(bytes.len() - 8);
+        if fnv64(body).to_le_bytes() != sum {
+            return Err(
+                "the FMU state's checksum does not match: it is corrupt or truncated".into(),
+            );
+        }
+        let mut r = Reader { bytes: body, at: 0 };
+        if r.take(8)? != STATE_MAGIC {
+            return Err("the bytes are not an FMU state of this library".into());
+        }
+        let version = r.u32()?;
+        if version != STATE_VERSION {
+            return Err(format!(
+                "FMU state format {version} is not the supported {STATE_VERSION}"
+            ));
+        }
+        let (identifier, guid) = (r.text()?, r.text()?);
+        if identifier != info.model_identifier || guid != info.guid {
+            return Err(format!(
+                "the FMU state is of {identifier} {guid}, not of {} {}",
+                info.model_identifier, info.guid
+            ));
+        }
+        let state = *STATES
+            .get(r.take(1)?[0] as usize)
+            .ok_or("the FMU state names no valid FMI state")?;
+        let time = r.f64()?;
+        let values = r.numbers()?;
+        let derivatives = r.numbers()?;
+        let saved = match r.take(1)?[0] {
+            0 => None,
+            1 => Some(r.numbers()?),
+            _ => return Err("the FMU state's model flag is invalid".into()),
+        };
+        if r.at != body.len() {
+            return Err("the FMU state has trailing bytes".into());
+        }
+        let n = info.variables.len();
+        if values.len() != n || derivatives.len() != n {
+            return Err(format!(
+                "the FMU state holds {} values, this FMU has {n}",
+                values.len()
+            ));
+        }
+        if !time.is_finite() || values.iter().chain(&derivatives).any(|v| !v.is_finite()) {
+            return Err("the FMU state holds non-finite values".into());
+        }
+        S::check(&values).map_err(|e| format!("the FMU state's design is invalid: {e}"))?;
+        let slave = saved.map(|saved| S::restore(&values, &saved)).transpose()?;
+        Ok(Snapshot {
+            guid,
+            state,
+            time,
+            values,
+            derivatives,
+            slave,
+        })
+    }
+}
+
+/// Reads the serialised form, refusing to read past its end.
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], String> {
+        let end = self.at.checked_add(n).ok_or("the FMU state is too large")?;
+        let part = self
+            .bytes
+            .get(self.at..end)
+            .ok_or("the FMU state ends early")?;
+        self.at = end;
+        Ok(part)
+    }
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(
+            self.take(4)?.try_into().expect("4 bytes"),
+        ))
+    }
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(
+            self.take(8)?.try_into().expect("8 bytes"),
+        ))
+    }
+    fn text(&mut self) -> Result<String, String> {
+        let n = self.u32()? as usize;
+        String::from_utf8(self.take(n)?.to_vec())
+            .map_err(|_| "the FMU state holds invalid text".into())
+    }
+    fn numbers(&mut self) -> Result<Vec<f64>, String> {
+        let n = self.u32()? as usize;
+        let raw = self.take(n.checked_mul(8).ok_or("the FMU state is too large")?)?;
+        Ok(raw
+            .chunks_exact(8)
+            .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")))
+            .collect())
+    }
+}
+
 /// The log categories every FMU of this layer declares.
 pub const LOG_CATEGORIES: [(&str, &str); 5] = [
     (
@@ -163,6 +351,8 @@ pub struct Instance<S: Slave> {
     info: FmuInfo,
     state: State,
     values: Vec<f64>,
+    /// du/dt of each input for the next step (fmi2SetRealInputDerivatives), by vr.
+    derivatives: Vec<f64>,
     slave: Option<S>,
     time: f64,
     logging_on: bool,
@@ -177,9 +367,10 @@ impl<S: Slave> Instance<S> {
         let values = info.start_values();
         let mut instance = Instance {
             name: name.to_string(),
-            info,
             state: State::Instantiated,
+            derivatives: vec![0.0; values.len()],
             values,
+            info,
             slave: None,
             time: 0.0,
             logging_on,
@@ -383,6 +574,7 @@ impl<S: Slave> Instance<S> {
             return s;
         }
         self.values = self.info.start_values();
+        self.derivatives.iter_mut().for_each(|d| *d = 0.0);
         self.slave = None;
         self.time = 0.0;
         self.state = State::Instantiated;
@@ -511,8 +703,30 @@ impl<S: Slave> Instance<S> {
                 Ok(w) => warnings = w,
                 Err(e) => return self.fail(call, e),
             }
+            match self.slave.as_mut() {
+                // Between steps only tunable parameters get here: the model continues from
+                // its state with the new design.
+                Some(slave) if self.state == State::StepComplete => {
+                    if let Err(e) = slave.retune(&tentative) {
+                        return self.fail(call, e);
+                    }
+                    let t = self.time;
+                    for (&vr, &value) in vrs.iter().zip(new) {
+                        let (name, old) = (
+                            self.info.variables[vr as usize].name,
+                            self.values[vr as usize],
+                        );
+                        self.debug(|| {
+                            format!(
+                                "{}: {name} changed from {old} to {value} at t = {t}",
+                                call.name()
+                            )
+                        });
+                    }
+                }
+                _ => self.slave = None,
+            }
             self.values = tentative;
-            self.slave = None;
         } else {
             for (&vr, &value) in vrs.iter().zip(new) {
                 self.values[vr as usize] = value;
@@ -597,12 +811,175 @@ impl<S: Slave> Instance<S> {
             return s;
         }
         let slave = self.slave.as_mut().expect("ensure_slave built it");
-        if let Err(e) = slave.do_step(&self.values, h) {
+        if let Err(e) = slave.do_step(&self.values, &self.derivatives, h) {
             return self.fail(call, e);
+        }
+        // A ramped input ends the step at its end value; its derivative served this step.
+        for (v, d) in self.values.iter_mut().zip(self.derivatives.iter_mut()) {
+            if *d != 0.0 {
+                *v += *d * h;
+                *d = 0.0;
+            }
         }
         // The master's clock is the reference: the new time is its point plus the step.
         self.time = t + h;
         self.debug(|| format!("fmi2DoStep: {t} + {h} s"));
+        Status::Ok
+    }
+
+    /// Checks that every value reference names a Real variable of the given causality.
+    fn expect_causality(
+        &mut self,
+        call: Call,
+        vrs: &[u32],
+        causality: Causality,
+    ) -> Result<(), Status> {
+        self.lookup(call, vrs, BaseType::Real)?;
+        for &vr in vrs {
+            let v = &self.info.variables[vr as usize];
+            if v.causality != causality {
+                let msg = format!(
+                    "{} (value reference {vr}) is not an {}",
+                    v.name,
+                    causality.name()
+                );
+                return Err(self.fail(call, msg));
+            }
+        }
+        Ok(())
+    }
+
+    /// Only first derivatives are served (canInterpolateInputs, maxOutputDerivativeOrder = 1).
+    fn expect_first_order(&mut self, call: Call, orders: &[i32]) -> Result<(), Status> {
+        match orders.iter().find(|&&o| o != 1) {
+            None => Ok(()),
+            Some(o) => Err(self.fail(
+                call,
+                format!("derivative order {o} is not supported: only order 1 (maxOutputDerivativeOrder = 1)"),
+            )),
+        }
+    }
+
+    /// fmi2SetRealInputDerivatives: the inputs ramp at these rates over the next step.
+    pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
+        let call = Call::SetRealInputDerivatives;
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        if let Err(s) = self
+            .expect_causality(call, vrs, Causality::Input)
+            .and_then(|_| self.expect_first_order(call, orders))
+        {
+            return s;
+        }
+        if let Some((vr, v)) = vrs.iter().zip(values).find(|(_, v)| !v.is_finite()) {
+            let name = self.info.variables[*vr as usize].name;
+            return self.fail(
+                call,
+                format!("the derivative of {name} = {v} is not finite"),
+            );
+        }
+        for (&vr, &v) in vrs.iter().zip(values) {
+            self.derivatives[vr as usize] = v;
+        }
+        self.debug(|| {
+            format!(
+                "fmi2SetRealInputDerivatives: {} input(s) ramp over the next step",
+                vrs.len()
+            )
+        });
+        Status::Ok
+    }
+
+    /// fmi2GetRealOutputDerivatives: the exact dy/dt at the communication point.
+    pub fn get_output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Status {
+        let call = Call::GetRealOutputDerivatives;
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        if let Err(s) = self
+            .expect_causality(call, vrs, Causality::Output)
+            .and_then(|_| self.expect_first_order(call, orders))
+            .and_then(|_| self.ensure_slave(call))
+        {
+            return s;
+        }
+        let slave = self.slave.as_ref().expect("ensure_slave built it");
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = slave.output_derivative(vr as usize, &self.values, &self.derivatives);
+        }
+        Status::Ok
+    }
+
+    /// fmi2GetDirectionalDerivative: d(unknowns) = (d unknowns / d knowns) d(knowns), with
+    /// outputs as unknowns and inputs as knowns (Co-Simulation).
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Status {
+        let call = Call::GetDirectionalDerivative;
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        if let Err(s) = self
+            .expect_causality(call, unknowns, Causality::Output)
+            .and_then(|_| self.expect_causality(call, knowns, Causality::Input))
+            .and_then(|_| self.ensure_slave(call))
+        {
+            return s;
+        }
+        let slave = self.slave.as_ref().expect("ensure_slave built it");
+        for (o, &y) in out.iter_mut().zip(unknowns) {
+            *o = knowns
+                .iter()
+                .zip(seed)
+                .map(|(&u, &d)| slave.partial_derivative(y as usize, u as usize, &self.values) * d)
+                .sum();
+        }
+        Status::Ok
+    }
+
+    /// fmi2GetFMUstate: everything that makes this instance what it is.
+    pub fn snapshot(&mut self) -> Result<Snapshot<S>, Status> {
+        self.enter(Call::FmuState("fmi2GetFMUstate"))?;
+        Ok(Snapshot {
+            guid: self.info.guid.clone(),
+            state: self.state,
+            time: self.time,
+            values: self.values.clone(),
+            derivatives: self.derivatives.clone(),
+            slave: self.slave.clone(),
+        })
+    }
+
+    /// fmi2SetFMUstate: back to a snapshot, bit for bit. A snapshot of another model is
+    /// refused and changes nothing.
+    pub fn restore(&mut self, snapshot: &Snapshot<S>) -> Status {
+        let call = Call::FmuState("fmi2SetFMUstate");
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        if snapshot.guid != self.info.guid || snapshot.values.len() != self.values.len() {
+            return self.fail(
+                call,
+                format!("the FMU state is of another model (GUID {})", snapshot.guid),
+            );
+        }
+        self.state = snapshot.state;
+        self.time = snapshot.time;
+        self.values.clone_from(&snapshot.values);
+        self.derivatives.clone_from(&snapshot.derivatives);
+        self.slave.clone_from(&snapshot.slave);
+        let (state, time) = (self.state.name(), self.time);
+        self.debug(|| format!("fmi2SetFMUstate: restored to {state} at t = {time}"));
         Status::Ok
     }
 

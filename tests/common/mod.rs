@@ -139,34 +139,49 @@ pub fn big_step(ss: &StateSpace, h: f64) -> BigStep {
     }
 }
 
+impl BigStep {
+    /// One exact step in 320 bits: A_d x + B_hold u + B_ramp du.
+    pub fn advance(&self, x: &[Big], u: f64, du: f64) -> Vec<Big> {
+        let (u, du) = (big(u), big(du));
+        (0..self.n)
+            .map(|i| {
+                let mut acc = &self.b_hold[i] * &u + &self.b_ramp[i] * &du;
+                for (a, xj) in self.a_d[i].iter().zip(x) {
+                    acc += a * xj;
+                }
+                acc
+            })
+            .collect()
+    }
+}
+
+/// Output `out` (without feed-through) of a state, rounded from 320 bits.
+pub fn big_output(ss: &StateSpace, out: usize, x: &[Big]) -> f64 {
+    to_f64(
+        &x.iter()
+            .enumerate()
+            .fold(big(0.0), |acc, (j, xj)| acc + big(ss.c[(out, j)]) * xj),
+    )
+}
+
 /// Output `out` of the response to the voltage u held from t = 0 (x(0) = 0), sampled after
 /// each of `steps` steps of h, computed with 320-bit state.
 pub fn big_step_response(ss: &StateSpace, out: usize, u: f64, h: f64, steps: usize) -> Vec<f64> {
     let s = big_step(ss, h);
-    let n = s.n;
-    let ub = big(u);
-    let c: Vec<Big> = (0..n).map(|j| big(ss.c[(out, j)])).collect();
-    let du = big(ss.d[out]) * &ub;
-    let mut x = vec![big(0.0); n];
-    let mut y = Vec::with_capacity(steps);
-    for _ in 0..steps {
-        let next: Vec<Big> = (0..n)
-            .map(|i| {
-                let mut acc = &s.b_hold[i] * &ub;
-                for j in 0..n {
-                    acc += &s.a_d[i][j] * &x[j];
-                }
-                acc
-            })
-            .collect();
-        x = next;
-        let mut acc = du.clone();
-        for j in 0..n {
-            acc += &c[j] * &x[j];
-        }
-        y.push(to_f64(&acc));
-    }
-    y
+    let mut x = vec![big(0.0); s.n];
+    (0..steps)
+        .map(|_| {
+            x = s.advance(&x, u, 0.0);
+            // The feed-through D u, added in 320 bits too.
+            let y = x
+                .iter()
+                .enumerate()
+                .fold(big(ss.d[out]) * big(u), |acc, (j, xj)| {
+                    acc + big(ss.c[(out, j)]) * xj
+                });
+            to_f64(&y)
+        })
+        .collect()
 }
 
 /// Designs beside the paper's, chosen to move the models' weak points.

@@ -1,0 +1,49 @@
+"""A second, independent importer: the Open Simulation Platform's libcosim (libcosimpy from
+PyPI, built on FMI Library; it passes a NULL resource location) steps all seven FMUs, and
+its results are compared with fmpy's."""
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+from libcosimpy.CosimManipulator import CosimManipulator
+from libcosimpy.CosimObserver import CosimObserver
+from libcosimpy.CosimSlave import CosimLocalSlave
+
+import reference as ref
+from test_fmus import fmu, signal
+
+log_output_level(CosimLogLevel.ERROR)
+
+
+def libcosim_run(path, steps=1000):
+    """F_c after each 1 ms step, with V_m = 12 V, then -6 V from 0.5 s (set by an override
+    manipulator between steps)."""
+    execution = CosimExecution.from_step_size(step_size=1_000_000)  # nanoseconds
+    index = execution.add_local_slave(local_slave=CosimLocalSlave(fmu_path=path, instance_name="brake"))
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer=observer)
+    manipulator = CosimManipulator.create_override()
+    execution.add_manipulator(manipulator=manipulator)
+    execution.real_initial_value(index, 0, 12.0)
+    execution.real_initial_value(index, 22, 0.3)  # mu, a parameter set before initialisation
+    out = []
+    for k in range(steps):
+        if k == steps // 2:
+            manipulator.slave_real_values(index, [0], [-6.0])
+        assert execution.step()
+        out.append(observer.last_real_values(index, [1])[0])
+    return np.array(out)
+
+
+@pytest.mark.parametrize("model", ref.MODELS)
+def test_libcosim_agrees_with_fmpy(model):
+    ours = libcosim_run(fmu(model))
+    r = simulate_fmu(fmu(model), stop_time=1.0, output_interval=1e-3, start_values={"mu": 0.3},
+                     input=signal([0.0, 0.5], [12.0, -6.0]), output=["F_c"])
+    theirs = r["F_c"][1:]
+    assert len(ours) == len(theirs) == 1000
+    peak = np.max(np.abs(theirs))
+    # The two masters compute the communication points differently (libcosim in integer
+    # nanoseconds), so the step sizes may differ in their last bits.
+    assert np.max(np.abs(ours - theirs)) <= 1e-12 * peak
