@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="EwbRom2" guid="{bc85f260-3f9d-3889-0eb8-0f9b74592dc4}" description="EWB reduced-order model, case 2 of Che Hasan et al. 2023 (order 5): neglects lead-screw axial damping (D_a)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="EwbRom2" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="EwbRom2" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -62,6 +63,15 @@
     <Unit name="1">
       <BaseUnit/>
     </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="A/s">
+      <BaseUnit s="-1" A="1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Actuation">
@@ -89,20 +99,20 @@
     <ScalarVariable name="T_b" valueReference="2" description="Brake torque n_faces * mu * r_eff * F_c" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="X_w" valueReference="3" description="Wedge displacement (a state of this model)" causality="output" variability="continuous">
-      <Real unit="m"/>
+    <ScalarVariable name="X_w" valueReference="3" description="Wedge displacement (a state of this model)" causality="output" variability="continuous" initial="exact">
+      <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="V_w" valueReference="4" description="Wedge speed (a state of this model)" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+    <ScalarVariable name="V_w" valueReference="4" description="Wedge speed (a state of this model)" causality="output" variability="continuous" initial="exact">
+      <Real unit="m/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_m" valueReference="5" description="Motor angle (a state of this model)" causality="output" variability="continuous">
-      <Real unit="rad"/>
+    <ScalarVariable name="theta_m" valueReference="5" description="Motor angle (a state of this model)" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_m" valueReference="6" description="Motor speed (a state of this model)" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="omega_m" valueReference="6" description="Motor speed (a state of this model)" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="I_m" valueReference="7" description="Motor current (a state of this model)" causality="output" variability="continuous">
-      <Real unit="A"/>
+    <ScalarVariable name="I_m" valueReference="7" description="Motor current (a state of this model)" causality="output" variability="continuous" initial="exact">
+      <Real unit="A" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="R_m" valueReference="8" description="Motor resistance" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Ohm" min="0" start="0.4781"/>
@@ -158,25 +168,47 @@
     <ScalarVariable name="actuation" valueReference="25" description="Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Actuation" start="2"/>
     </ScalarVariable>
+    <ScalarVariable name="der(X_w)" valueReference="26" description="Time derivative of X_w (Model Exchange)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="4"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(V_w)" valueReference="27" description="Time derivative of V_w (Model Exchange)" causality="local" variability="continuous">
+      <Real unit="m/s2" derivative="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(theta_m)" valueReference="28" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
+      <Real unit="rad/s" derivative="6"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(omega_m)" valueReference="29" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="7"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(I_m)" valueReference="30" description="Time derivative of I_m (Model Exchange)" causality="local" variability="continuous">
+      <Real unit="A/s" derivative="8"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="2" dependencies=""/>
-      <Unknown index="3" dependencies=""/>
-      <Unknown index="4" dependencies=""/>
-      <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
+      <Unknown index="2" dependencies="4"/>
+      <Unknown index="3" dependencies="4"/>
+      <Unknown index="4" dependencies="4"/>
+      <Unknown index="5" dependencies="5"/>
+      <Unknown index="6" dependencies="6"/>
+      <Unknown index="7" dependencies="7"/>
+      <Unknown index="8" dependencies="8"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="27" dependencies="5"/>
+      <Unknown index="28" dependencies="4 6"/>
+      <Unknown index="29" dependencies="7"/>
+      <Unknown index="30" dependencies="4 6 7 8"/>
+      <Unknown index="31" dependencies="1 7 8"/>
+    </Derivatives>
     <InitialUnknowns>
-      <Unknown index="2" dependencies=""/>
-      <Unknown index="3" dependencies=""/>
-      <Unknown index="4" dependencies=""/>
-      <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
+      <Unknown index="2"/>
+      <Unknown index="3"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="EwbRom5" guid="{aac6aea7-f49d-3889-1334-864eefe120f5}" description="EWB reduced-order model, case 5 of Che Hasan et al. 2023 (order 3): neglects lead-screw axial damping (D_a) and wedge mass (M_w)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="EwbRom5" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="EwbRom5" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -62,6 +63,15 @@
     <Unit name="1">
       <BaseUnit/>
     </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="A/s">
+      <BaseUnit s="-1" A="1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Actuation">
@@ -95,14 +105,14 @@
     <ScalarVariable name="V_w" valueReference="4" description="Wedge speed (computed from this model's states by the relations its reduction used)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_m" valueReference="5" description="Motor angle (a state of this model)" causality="output" variability="continuous">
-      <Real unit="rad"/>
+    <ScalarVariable name="theta_m" valueReference="5" description="Motor angle (a state of this model)" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_m" valueReference="6" description="Motor speed (a state of this model)" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="omega_m" valueReference="6" description="Motor speed (a state of this model)" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="I_m" valueReference="7" description="Motor current (a state of this model)" causality="output" variability="continuous">
-      <Real unit="A"/>
+    <ScalarVariable name="I_m" valueReference="7" description="Motor current (a state of this model)" causality="output" variability="continuous" initial="exact">
+      <Real unit="A" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="R_m" valueReference="8" description="Motor resistance" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Ohm" min="0" start="0.4781"/>
@@ -158,25 +168,39 @@
     <ScalarVariable name="actuation" valueReference="25" description="Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Actuation" start="2"/>
     </ScalarVariable>
+    <ScalarVariable name="der(theta_m)" valueReference="26" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
+      <Real unit="rad/s" derivative="6"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(omega_m)" valueReference="27" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="7"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(I_m)" valueReference="28" description="Time derivative of I_m (Model Exchange)" causality="local" variability="continuous">
+      <Real unit="A/s" derivative="8"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="2" dependencies=""/>
-      <Unknown index="3" dependencies=""/>
-      <Unknown index="4" dependencies=""/>
-      <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
+      <Unknown index="2" dependencies="6"/>
+      <Unknown index="3" dependencies="6"/>
+      <Unknown index="4" dependencies="6"/>
+      <Unknown index="5" dependencies="7"/>
+      <Unknown index="6" dependencies="6"/>
+      <Unknown index="7" dependencies="7"/>
+      <Unknown index="8" dependencies="8"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="27" dependencies="7"/>
+      <Unknown index="28" dependencies="6 7 8"/>
+      <Unknown index="29" dependencies="1 7 8"/>
+    </Derivatives>
     <InitialUnknowns>
-      <Unknown index="2" dependencies=""/>
-      <Unknown index="3" dependencies=""/>
-      <Unknown index="4" dependencies=""/>
-      <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
+      <Unknown index="2"/>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

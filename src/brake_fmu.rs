@@ -6,7 +6,7 @@ use crate::fmi::instance::Slave;
 use crate::fmi::variables::{
     Causality, EnumerationType, FmuInfo, Kind, Unit, Variability, Variable, stable_guid,
 };
-use crate::models::{Model, ModelId, OUTPUT_UNITS, OUTPUTS};
+use crate::models::{Model, ModelId, OUTPUT_UNITS, OUTPUTS, StateSpace};
 use crate::parameters::{Actuation, Parameters, REAL_PARAMETERS};
 use crate::stepper::Stepper;
 use std::marker::PhantomData;
@@ -21,6 +21,21 @@ pub const VR_PARAMETERS: usize = 8;
 pub const VR_R_EFF: usize = VR_PARAMETERS + REAL_PARAMETERS.len();
 pub const VR_N_FACES: usize = VR_R_EFF + 1;
 pub const VR_ACTUATION: usize = VR_N_FACES + 1;
+
+/// Value references of a model's states (outputs), in the model's order.
+fn state_vrs<M: Model>() -> Vec<usize> {
+    M::STATES
+        .iter()
+        .map(|s| {
+            output_vr(
+                OUTPUTS
+                    .iter()
+                    .position(|o| o == s)
+                    .expect("states are outputs"),
+            )
+        })
+        .collect()
+}
 
 /// The default effective friction radius of the disc [m]. The paper stops at the clamping
 /// force and its design gives no disc; 0.12 m is an assumption: a typical passenger-car front
@@ -81,6 +96,9 @@ fn units() -> Vec<Unit> {
         u("N.s/m", [1, 0, -1, 0, 0, 0, 0, 0], vec![]),
         u("kg", [1, 0, 0, 0, 0, 0, 0, 0], vec![]),
         u("1", [0, 0, 0, 0, 0, 0, 0, 0], vec![]),
+        u("m/s2", [0, 1, -2, 0, 0, 0, 0, 0], vec![]),
+        u("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1], vec![]),
+        u("A/s", [0, 0, -1, 1, 0, 0, 0, 0], vec![]),
     ]
 }
 
@@ -101,6 +119,7 @@ fn variables<M: Model>() -> Vec<Variable> {
         variability: Variability::Continuous,
         kind: real("V", None, None, None),
         start: Some(0.0),
+        derivative: None,
     }];
     let output = |name, unit, description: &str| Variable {
         name,
@@ -108,7 +127,9 @@ fn variables<M: Model>() -> Vec<Variable> {
         causality: Causality::Output,
         variability: Variability::Continuous,
         kind: real(unit, None, None, None),
-        start: None,
+        // A state starts from its start value (0: the brake released and at rest).
+        start: M::STATES.contains(&name).then_some(0.0),
+        derivative: None,
     };
     v.push(output("F_c", "N", "Clamping force, eq. (7)"));
     v.push(output(
@@ -161,6 +182,7 @@ fn variables<M: Model>() -> Vec<Variable> {
             variability,
             kind: real(rp.unit, display, Some(min), max),
             start: Some((rp.get)(&p)),
+            derivative: None,
         });
     }
     v.push(Variable {
@@ -173,6 +195,7 @@ fn variables<M: Model>() -> Vec<Variable> {
         variability: Variability::Fixed,
         kind: real("m", None, Some(0.0), None),
         start: Some(DEFAULT_R_EFF),
+        derivative: None,
     });
     v.push(Variable {
         name: "n_faces",
@@ -184,6 +207,7 @@ fn variables<M: Model>() -> Vec<Variable> {
             max: Some(16),
         },
         start: Some(2.0),
+        derivative: None,
     });
     v.push(Variable {
         name: "actuation",
@@ -195,14 +219,46 @@ fn variables<M: Model>() -> Vec<Variable> {
             declared_type: "Actuation",
         },
         start: Some(2.0),
+        derivative: None,
     });
     debug_assert_eq!(v.len(), VR_ACTUATION + 1);
+    // Model Exchange: the derivative of each state of this model, after the common table.
+    for state in M::STATES {
+        let k = OUTPUTS
+            .iter()
+            .position(|o| o == state)
+            .expect("states are outputs");
+        v.push(Variable {
+            name: DERIVATIVE_NAMES[k],
+            description: format!("Time derivative of {state} (Model Exchange)"),
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            kind: real(DERIVATIVE_UNITS[k], None, None, None),
+            start: None,
+            derivative: Some(output_vr(k)),
+        });
+    }
     v
 }
+
+/// Names and units of the derivatives of the outputs that can be states.
+const DERIVATIVE_NAMES: [&str; 6] = [
+    "",
+    "der(X_w)",
+    "der(V_w)",
+    "der(theta_m)",
+    "der(omega_m)",
+    "der(I_m)",
+];
+const DERIVATIVE_UNITS: [&str; 6] = ["", "m/s", "m/s2", "rad/s", "rad/s2", "A/s"];
 
 /// An EWB model served as an FMI 2.0 Co-Simulation slave.
 pub struct BrakeSlave<M: Model> {
     stepper: Stepper,
+    /// The model in its own coordinates, for Model Exchange.
+    paper: StateSpace,
+    /// Value references of the states (outputs), in the model's order.
+    states: Vec<usize>,
     /// n_faces * mu * r_eff [m]
     torque_per_force: f64,
     model: PhantomData<M>,
@@ -213,6 +269,8 @@ impl<M: Model> Clone for BrakeSlave<M> {
     fn clone(&self) -> Self {
         BrakeSlave {
             stepper: self.stepper.clone(),
+            paper: self.paper.clone(),
+            states: self.states.clone(),
             torque_per_force: self.torque_per_force,
             model: PhantomData,
         }
@@ -236,35 +294,54 @@ impl<M: Model> Slave for BrakeSlave<M> {
         let id = M::ID;
         let ss = M::state_space(&Parameters::default());
         let version = env!("CARGO_PKG_VERSION");
-        // An output depends directly on V_m where the model feeds it through (D != 0), and
-        // so, at initialization (x = 0), does its initial value, on V_m and R_m (D = 1/R_m).
-        let feeds: Vec<usize> = (0..OUTPUTS.len()).filter(|&i| ss.d[i] != 0.0).collect();
+        // Each output depends on the states in its row of C and, where the model feeds it
+        // through (D != 0), on V_m; each derivative on the states in its row of A and, where
+        // B != 0, on V_m. Initial values depend on all knowns (the states' start values).
+        let variables = variables::<M>();
+        let states = state_vrs::<M>();
+        let depends = |row: &[f64], direct: f64| -> Vec<usize> {
+            let mut deps: Vec<usize> = row
+                .iter()
+                .zip(&states)
+                .filter(|(c, _)| **c != 0.0)
+                .map(|(_, s)| *s)
+                .collect();
+            if direct != 0.0 {
+                deps.push(VR_V_M);
+            }
+            deps.sort();
+            deps
+        };
         let mut outputs = Vec::new();
-        let mut initial = Vec::new();
         for i in 0..OUTPUTS.len() {
-            let vr = output_vr(i);
-            let through = feeds.contains(&i);
-            outputs.push((vr, if through { vec![VR_V_M] } else { vec![] }));
-            initial.push((
-                vr,
-                if through {
-                    vec![VR_V_M, VR_PARAMETERS]
-                } else {
-                    vec![]
-                },
-            ));
+            let row: Vec<f64> = ss.c.row(i).iter().copied().collect();
+            outputs.push((output_vr(i), depends(&row, ss.d[i])));
             if i == 0 {
-                outputs.push((VR_T_B, vec![]));
-                initial.push((VR_T_B, vec![]));
+                outputs.push((VR_T_B, depends(&row, ss.d[0])));
             }
         }
+        let derivative_vrs: Vec<usize> = (VR_ACTUATION + 1..variables.len()).collect();
+        let derivatives = derivative_vrs
+            .iter()
+            .enumerate()
+            .map(|(k, &vr)| {
+                let row: Vec<f64> = ss.a.row(k).iter().copied().collect();
+                (vr, depends(&row, ss.b[k]))
+            })
+            .collect();
+        let mut initial: Vec<(usize, Option<Vec<usize>>)> = outputs
+            .iter()
+            .filter(|(vr, _)| variables[*vr].start.is_none())
+            .map(|(vr, _)| (*vr, None))
+            .collect();
+        initial.extend(derivative_vrs.iter().map(|&vr| (vr, None)));
         FmuInfo {
             model_identifier: id.name(),
             model_name: id.name().to_string(),
             description: id.description(),
             version,
             guid: stable_guid(&format!("ewb:{}:{version}", id.name())),
-            variables: variables::<M>(),
+            variables,
             units: units(),
             enumerations: vec![EnumerationType {
                 name: "Actuation",
@@ -285,6 +362,8 @@ impl<M: Model> Slave for BrakeSlave<M> {
             default_experiment: (0.0, 2.0, 1e-3),
             output_dependencies: outputs,
             initial_dependencies: initial,
+            states,
+            derivative_dependencies: derivatives,
         }
     }
 
@@ -304,8 +383,17 @@ impl<M: Model> Slave for BrakeSlave<M> {
     fn new(values: &[f64]) -> Result<Self, String> {
         let p = parameters_from(values);
         M::validate(&p).map_err(|e| e.to_string())?;
+        let states = state_vrs::<M>();
+        let mut stepper = Stepper::new(M::realization(&p));
+        // The states' start values (0 unless set before initialization).
+        let x0: Vec<f64> = states.iter().map(|&vr| values[vr]).collect();
+        if x0.iter().any(|&x| x != 0.0) {
+            stepper.set_state(&x0);
+        }
         Ok(BrakeSlave {
-            stepper: Stepper::new(M::realization(&p)),
+            stepper,
+            paper: M::state_space(&p),
+            states,
             torque_per_force: values[VR_N_FACES] * p.mu * values[VR_R_EFF],
             model: PhantomData,
         })
@@ -340,8 +428,45 @@ impl<M: Model> Slave for BrakeSlave<M> {
         let p = parameters_from(values);
         M::validate(&p).map_err(|e| e.to_string())?;
         self.stepper.retarget(M::realization(&p));
+        self.paper = M::state_space(&p);
         self.torque_per_force = values[VR_N_FACES] * p.mu * values[VR_R_EFF];
         Ok(())
+    }
+
+    fn continuous(&self, vr: usize, values: &[f64]) -> f64 {
+        let dot = |row: nalgebra::RowDVector<f64>| -> f64 {
+            row.iter()
+                .zip(&self.states)
+                .map(|(a, &s)| a * values[s])
+                .sum()
+        };
+        let u = values[VR_V_M];
+        if vr > VR_ACTUATION {
+            // der(state k) = A_k x + B_k u
+            let k = vr - VR_ACTUATION - 1;
+            dot(self.paper.a.row(k).into_owned()) + self.paper.b[k] * u
+        } else {
+            let (i, factor) = self.output_index(vr);
+            factor * (dot(self.paper.c.row(i).into_owned()) + self.paper.d[i] * u)
+        }
+    }
+
+    fn continuous_partial(&self, unknown: usize, known: usize) -> f64 {
+        let column = self.states.iter().position(|&s| s == known);
+        if unknown > VR_ACTUATION {
+            let k = unknown - VR_ACTUATION - 1;
+            match column {
+                Some(j) => self.paper.a[(k, j)],
+                None => self.paper.b[k],
+            }
+        } else {
+            let (i, factor) = self.output_index(unknown);
+            factor
+                * match column {
+                    Some(j) => self.paper.c[(i, j)],
+                    None => self.paper.d[i],
+                }
+        }
     }
 
     fn save(&self) -> Vec<f64> {

@@ -146,6 +146,17 @@ impl Stepper {
         &self.x[..self.n]
     }
 
+    /// Starts from the model's own state x (the paper's state vector).
+    pub fn set_state(&mut self, x: &[f64]) {
+        let x = DVector::from_row_slice(x);
+        let z = match &self.to_state {
+            None => x,
+            Some(p) => p.clone().lu().solve(&x).expect("P is invertible"),
+        };
+        self.x[..self.n].copy_from_slice(z.as_slice());
+        self.x_lo = [0.0; MAX_ORDER];
+    }
+
     /// The exact stepping state, hi and lo parts (2 n numbers): what to save and restore to
     /// continue bit for bit.
     pub fn save(&self) -> Vec<f64> {

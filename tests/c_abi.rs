@@ -46,10 +46,10 @@ fn instantiate_checks_its_arguments() {
     );
     assert!(logged("bad-guid", "fmuGUID"));
     assert!(
-        fmu.instantiate_with(Some("me"), fmi2Type_fmi2ModelExchange, &guid, Some(&cb))
+        fmu.instantiate_with(Some("type7"), 7, &guid, Some(&cb))
             .is_null()
     );
-    assert!(logged("me", "fmuType = 0 is not supported"));
+    assert!(logged("type7", "fmuType = 7 is not allowed"));
     assert!(
         fmu.instantiate_with(Some(""), fmi2Type_fmi2CoSimulation, &guid, Some(&cb))
             .is_null()

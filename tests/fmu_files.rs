@@ -26,13 +26,23 @@ fn all_seven_share_one_interface() {
     for id in ModelId::ALL {
         let i = info(id);
         assert_eq!(i.model_identifier, id.name());
-        assert_eq!(i.variables.len(), base.variables.len());
-        for (a, b) in i.variables.iter().zip(&base.variables) {
+        // The common table (vr 0 ... 25); after it, each model's state derivatives (ME).
+        let common = ewb::brake_fmu::VR_ACTUATION + 1;
+        assert_eq!(i.variables.len(), common + id.order());
+        for (a, b) in i.variables.iter().zip(&base.variables).take(common) {
             assert_eq!(
-                (a.name, a.causality, a.variability, a.kind, a.start),
-                (b.name, b.causality, b.variability, b.kind, b.start),
+                (a.name, a.causality, a.variability, a.kind),
+                (b.name, b.causality, b.variability, b.kind),
                 "{id}"
             );
+            // Start values agree, except that a state has one (0) and a computed output none.
+            let is_state = id.states().contains(&a.name);
+            match a.causality {
+                ewb::fmi::variables::Causality::Output => {
+                    assert_eq!(a.start, is_state.then_some(0.0))
+                }
+                _ => assert_eq!(a.start, b.start, "{id} {}", a.name),
+            }
         }
         // Neglected parameters say so.
         for n in id.neglects() {
@@ -59,16 +69,21 @@ fn output_dependencies_follow_the_feed_through() {
         let feeds = id
             .neglects()
             .contains(&ewb::models::Neglected::MotorInductance);
-        // I_m is variable 8 (1-based); V_m is variable 1.
-        let expected = if feeds {
-            r#"<Unknown index="8" dependencies="1"/>"#
-        } else {
-            r#"<Unknown index="8" dependencies=""/>"#
+        let i = info(id);
+        let deps = |vr: usize| {
+            &i.output_dependencies
+                .iter()
+                .find(|(v, _)| *v == vr)
+                .unwrap()
+                .1
         };
-        assert!(xml.contains(expected), "{id}");
-        assert!(
-            xml.contains(r#"<Unknown index="2" dependencies=""/>"#),
-            "{id}: F_c"
-        );
+        // I_m (vr 7) depends on V_m (vr 0) exactly where it feeds through; F_c (vr 1) never
+        // does, but depends on the states that make X_w.
+        assert_eq!(deps(7).contains(&0), feeds, "{id}");
+        assert!(!deps(1).contains(&0) && !deps(1).is_empty(), "{id}");
+        for d in deps(1) {
+            assert!(i.states.contains(d), "{id}: F_c depends on a state");
+        }
+        assert!(xml.contains("<Derivatives>"), "{id}");
     }
 }

@@ -22,6 +22,8 @@ struct ModelDescription<'a> {
     naming: &'a str,
     #[serde(rename = "@numberOfEventIndicators")]
     event_indicators: u32,
+    #[serde(rename = "ModelExchange")]
+    model_exchange: ModelExchange<'a>,
     #[serde(rename = "CoSimulation")]
     co_simulation: CoSimulation<'a>,
     #[serde(rename = "UnitDefinitions")]
@@ -55,6 +57,26 @@ struct CoSimulation<'a> {
     max_output_derivative_order: u32,
     #[serde(rename = "@canRunAsynchronuously")]
     asynchronous: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    no_memory_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    serialize: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct ModelExchange<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    completed_step_not_needed: bool,
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
     once_per_process: bool,
     #[serde(rename = "@canNotUseMemoryManagementFunctions")]
@@ -206,6 +228,8 @@ enum KindXml<'a> {
         unit: &'a str,
         #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
         display_unit: Option<&'a str>,
+        #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+        derivative: Option<usize>,
         #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
         min: Option<f64>,
         #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
@@ -233,6 +257,8 @@ enum KindXml<'a> {
 struct ModelStructure {
     #[serde(rename = "Outputs")]
     outputs: Unknowns,
+    #[serde(rename = "Derivatives", skip_serializing_if = "Unknowns::is_empty")]
+    derivatives: Unknowns,
     #[serde(rename = "InitialUnknowns")]
     initial_unknowns: Unknowns,
 }
@@ -243,26 +269,34 @@ struct Unknowns {
     unknowns: Vec<Unknown>,
 }
 
+impl Unknowns {
+    fn is_empty(&self) -> bool {
+        self.unknowns.is_empty()
+    }
+}
+
 #[derive(Serialize)]
 struct Unknown {
     #[serde(rename = "@index")]
     index: usize,
-    #[serde(rename = "@dependencies")]
-    dependencies: String,
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
 }
 
-/// ModelStructure refers to variables by their 1-based position in ModelVariables.
-fn unknowns(list: &[(usize, Vec<usize>)]) -> Unknowns {
+/// ModelStructure refers to variables by their 1-based position in ModelVariables; no
+/// dependency list means "depends on all knowns".
+fn unknowns<'a>(list: impl IntoIterator<Item = (usize, Option<&'a Vec<usize>>)>) -> Unknowns {
     Unknowns {
         unknowns: list
-            .iter()
+            .into_iter()
             .map(|(vr, deps)| Unknown {
                 index: vr + 1,
-                dependencies: deps
-                    .iter()
-                    .map(|d| (d + 1).to_string())
-                    .collect::<Vec<_>>()
-                    .join(" "),
+                dependencies: deps.map(|deps| {
+                    deps.iter()
+                        .map(|d| (d + 1).to_string())
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                }),
             })
             .collect(),
     }
@@ -280,11 +314,13 @@ pub fn model_description(info: &FmuInfo) -> String {
             description: &v.description,
             causality: v.causality.name(),
             variability: v.variability.name(),
-            // Parameters are exact start values; outputs (initial="calculated", the default
-            // for outputs) and inputs need no initial attribute.
-            initial: (v.causality == Causality::Parameter
-                && v.variability != Variability::Continuous)
-                .then_some("exact"),
+            // Parameters and states are exact start values; other outputs are calculated
+            // (the default); inputs and derivatives need no initial attribute.
+            initial: match v.causality {
+                Causality::Parameter if v.variability != Variability::Continuous => Some("exact"),
+                Causality::Output if v.start.is_some() => Some("exact"),
+                _ => None,
+            },
             kind: match v.kind {
                 Kind::Real {
                     unit,
@@ -294,6 +330,7 @@ pub fn model_description(info: &FmuInfo) -> String {
                 } => KindXml::Real {
                     unit,
                     display_unit,
+                    derivative: v.derivative.map(|s| s + 1),
                     min,
                     max,
                     start: v.start,
@@ -319,6 +356,16 @@ pub fn model_description(info: &FmuInfo) -> String {
         generation_tool: format!("ewb {}", info.version),
         naming: "flat",
         event_indicators: 0,
+        model_exchange: ModelExchange {
+            model_identifier: info.model_identifier,
+            needs_execution_tool: false,
+            completed_step_not_needed: true,
+            once_per_process: false,
+            no_memory_functions: true,
+            fmu_state: true,
+            serialize: true,
+            directional_derivative: true,
+        },
         co_simulation: CoSimulation {
             model_identifier: info.model_identifier,
             needs_execution_tool: false,
@@ -390,8 +437,17 @@ pub fn model_description(info: &FmuInfo) -> String {
         },
         variables: ModelVariables { variables },
         structure: ModelStructure {
-            outputs: unknowns(&info.output_dependencies),
-            initial_unknowns: unknowns(&info.initial_dependencies),
+            outputs: unknowns(info.output_dependencies.iter().map(|(v, d)| (*v, Some(d)))),
+            derivatives: unknowns(
+                info.derivative_dependencies
+                    .iter()
+                    .map(|(v, d)| (*v, Some(d))),
+            ),
+            initial_unknowns: unknowns(
+                info.initial_dependencies
+                    .iter()
+                    .map(|(v, d)| (*v, d.as_ref())),
+            ),
         },
     };
     let mut body = String::new();

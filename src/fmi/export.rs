@@ -6,7 +6,7 @@
 //! themselves are defined by [`export_fmu!`](crate::export_fmu) in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
-use super::instance::{Call, Instance, LogRecord, Slave, Snapshot, Status};
+use super::instance::{Call, Instance, Interface, LogRecord, Slave, Snapshot, State, Status};
 use super::variables::BaseType;
 use fmi_sys::fmi2::*;
 use std::ffi::{CStr, CString, c_char};
@@ -210,12 +210,16 @@ pub unsafe fn instantiate<S: Slave>(
             Some(n) if !n.is_empty() => n,
             _ => return refuse("instanceName must be a non-empty string".into()),
         };
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return refuse(format!(
-                "fmuType = {fmu_type} is not supported: {} is a Co-Simulation FMU (fmi2CoSimulation = 1)",
-                info.model_identifier
-            ));
-        }
+        let interface = match fmu_type {
+            t if t == fmi2Type_fmi2ModelExchange => Interface::ModelExchange,
+            t if t == fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+            _ => {
+                return refuse(format!(
+                    "fmuType = {fmu_type} is not allowed: it must be fmi2ModelExchange (0) or \
+                     fmi2CoSimulation (1)"
+                ));
+            }
+        };
         match guid {
             Some(g) if g == info.guid => {}
             other => {
@@ -228,7 +232,7 @@ pub unsafe fn instantiate<S: Slave>(
                 ));
             }
         }
-        let mut instance = Instance::<S>::new(name, logging_on != 0);
+        let mut instance = Instance::<S>::new(name, interface, logging_on != 0);
         let records = instance.take_log();
         let component = Box::new(Component {
             magic: MAGIC,
@@ -790,6 +794,104 @@ pub unsafe fn directional_derivative<S: Slave>(
     }
 }
 
+/// fmi2EnterEventMode, fmi2EnterContinuousTimeMode: moves between the ME modes.
+///
+/// # Safety
+/// As for [`with`].
+pub unsafe fn transition<S: Slave>(c: fmi2Component, call: Call, to: State) -> fmi2Status {
+    // SAFETY: by this function's contract.
+    unsafe { with::<S>(c, call.name(), |i| i.transition(call, to)) }
+}
+
+/// fmi2NewDiscreteStates: this model has no discrete states and no events.
+///
+/// # Safety
+/// As for [`with`]; `info` NULL or valid.
+pub unsafe fn new_discrete_states<S: Slave>(
+    c: fmi2Component,
+    info: *mut fmi2EventInfo,
+) -> fmi2Status {
+    let call = Call::NewDiscreteStates;
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            let Some(info) = info.as_mut() else {
+                return null(i, call, "fmi2EventInfo");
+            };
+            *info = fmi2EventInfo::default();
+            i.transition(call, State::EventMode)
+        })
+    }
+}
+
+/// fmi2CompletedIntegratorStep: never asks for an event or the end.
+///
+/// # Safety
+/// As for [`with`]; the flags NULL or valid.
+pub unsafe fn completed_integrator_step<S: Slave>(
+    c: fmi2Component,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate: *mut fmi2Boolean,
+) -> fmi2Status {
+    let call = Call::CompletedIntegratorStep;
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            if enter_event_mode.is_null() || terminate.is_null() {
+                return null(i, call, "enterEventMode or terminateSimulation");
+            }
+            *enter_event_mode = 0;
+            *terminate = 0;
+            Status::Ok
+        })
+    }
+}
+
+/// fmi2SetTime.
+///
+/// # Safety
+/// As for [`with`].
+pub unsafe fn set_time<S: Slave>(c: fmi2Component, t: fmi2Real) -> fmi2Status {
+    // SAFETY: by this function's contract.
+    unsafe { with::<S>(c, "fmi2SetTime", |i| i.set_time(t)) }
+}
+
+/// The state-vector functions: fmi2SetContinuousStates, fmi2GetContinuousStates,
+/// fmi2GetDerivatives, fmi2GetNominalsOfContinuousStates.
+///
+/// # Safety
+/// As for [`with`]; `x` NULL or valid for `n` elements.
+pub unsafe fn state_vector<S: Slave>(
+    c: fmi2Component,
+    call: Call,
+    x: *mut fmi2Real,
+    n: usize,
+) -> fmi2Status {
+    // SAFETY: by this function's contract.
+    unsafe {
+        checked::<S>(c, call, |i| {
+            let Some(v) = slice_mut(x, n) else {
+                return null(i, call, "the state array");
+            };
+            match call {
+                Call::SetContinuousStates => i.set_continuous_states(v),
+                Call::GetContinuousStates => i.get_continuous_states(v),
+                Call::GetDerivatives => i.get_derivatives(v),
+                _ => i.get_nominals(v),
+            }
+        })
+    }
+}
+
+/// fmi2GetEventIndicators.
+///
+/// # Safety
+/// As for [`with`].
+pub unsafe fn event_indicators<S: Slave>(c: fmi2Component, n: usize) -> fmi2Status {
+    // SAFETY: by this function's contract.
+    unsafe { with::<S>(c, "fmi2GetEventIndicators", |i| i.get_event_indicators(n)) }
+}
+
 /// The platform and version strings.
 pub fn types_platform() -> *const c_char {
     fmi2TypesPlatform.as_ptr() as *const c_char
@@ -807,7 +909,7 @@ macro_rules! export_fmu {
         mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use $crate::fmi::export as x;
-            use $crate::fmi::instance::Call;
+            use $crate::fmi::instance::{Call, State};
             use $crate::fmi::sys::*;
             type S = $slave;
 
@@ -1096,6 +1198,86 @@ macro_rules! export_fmu {
                 unsafe { x::do_step::<S>(c, t, h, no_prior) }
             }
             #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: c is checked inside.
+                unsafe { x::transition::<S>(c, Call::EnterEventMode, State::EventMode) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: fmi2Component,
+                e: *mut fmi2EventInfo,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::new_discrete_states::<S>(c, e) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: c is checked inside.
+                unsafe {
+                    x::transition::<S>(c, Call::EnterContinuousTimeMode, State::ContinuousTimeMode)
+                }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: fmi2Component,
+                _no_prior: fmi2Boolean,
+                e: *mut fmi2Boolean,
+                t: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::completed_integrator_step::<S>(c, e, t) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, t: fmi2Real) -> fmi2Status {
+                // SAFETY: c is checked inside.
+                unsafe { x::set_time::<S>(c, t) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: fmi2Component,
+                v: *const fmi2Real,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside; the array is only read.
+                unsafe { x::state_vector::<S>(c, Call::SetContinuousStates, v as *mut fmi2Real, n) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: fmi2Component,
+                v: *mut fmi2Real,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::state_vector::<S>(c, Call::GetContinuousStates, v, n) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: fmi2Component,
+                v: *mut fmi2Real,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::state_vector::<S>(c, Call::GetDerivatives, v, n) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: fmi2Component,
+                v: *mut fmi2Real,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: pointers are checked inside.
+                unsafe { x::state_vector::<S>(c, Call::GetNominalsOfContinuousStates, v, n) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: fmi2Component,
+                _v: *mut fmi2Real,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: c is checked inside; with n = 0 nothing is written.
+                unsafe { x::event_indicators::<S>(c, n) }
+            }
+            #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
                 // SAFETY: c is checked inside.
                 unsafe { x::unsupported::<S>(c, Call::CancelStep, "canRunAsynchronuously = false") }
@@ -1184,6 +1366,7 @@ mod tests {
                     max: None,
                 },
                 start,
+                derivative: None,
             };
             FmuInfo {
                 model_identifier: "Panicky",
@@ -1201,6 +1384,8 @@ mod tests {
                 default_experiment: (0.0, 1.0, 0.1),
                 output_dependencies: vec![],
                 initial_dependencies: vec![],
+                states: vec![],
+                derivative_dependencies: vec![],
             }
         }
         fn check(_: &[f64]) -> Result<Vec<String>, String> {
@@ -1221,6 +1406,12 @@ mod tests {
         }
         fn retune(&mut self, _: &[f64]) -> Result<(), String> {
             Ok(())
+        }
+        fn continuous(&self, _: usize, values: &[f64]) -> f64 {
+            values[0]
+        }
+        fn continuous_partial(&self, _: usize, _: usize) -> f64 {
+            1.0
         }
         fn save(&self) -> Vec<f64> {
             vec![]

@@ -26,6 +26,12 @@ pub trait Slave: Sized + Clone {
     fn partial_derivative(&self, output: usize, input: usize, values: &[f64]) -> f64;
     /// Continues with changed tunable parameters (checked by `check`) from the current state.
     fn retune(&mut self, values: &[f64]) -> Result<(), String>;
+    /// Model Exchange: the output or state derivative `vr` for the continuous states and
+    /// inputs in `values`.
+    fn continuous(&self, vr: usize, values: &[f64]) -> f64;
+    /// Model Exchange: the partial derivative of an output or state derivative with respect
+    /// to a continuous state or an input.
+    fn continuous_partial(&self, unknown: usize, known: usize) -> f64;
     /// The model's exact state as numbers, for serialised FMU states.
     fn save(&self) -> Vec<f64>;
     /// The model for `values` in a state from `save`.
@@ -42,11 +48,22 @@ pub enum Status {
     Fatal = 4,
 }
 
-/// The states of the FMI 2.0 Co-Simulation state machine (section 4.2.4) after instantiation.
+/// Which interface an instance serves (the fmuType of fmi2Instantiate).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    ModelExchange,
+    CoSimulation,
+}
+
+/// The states of the FMI 2.0 state machines (sections 3.2.3 and 4.2.4) after instantiation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum State {
     Instantiated,
     InitializationMode,
+    /// Model Exchange only.
+    EventMode,
+    /// Model Exchange only.
+    ContinuousTimeMode,
     StepComplete,
     StepFailed,
     Terminated,
@@ -59,6 +76,8 @@ impl State {
         match self {
             State::Instantiated => "Instantiated",
             State::InitializationMode => "InitializationMode",
+            State::EventMode => "EventMode",
+            State::ContinuousTimeMode => "ContinuousTimeMode",
             State::StepComplete => "StepComplete",
             State::StepFailed => "StepFailed",
             State::Terminated => "Terminated",
@@ -87,6 +106,16 @@ pub enum Call {
     DoStep,
     CancelStep,
     GetStatus(&'static str),
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetDerivatives,
+    GetNominalsOfContinuousStates,
 }
 
 impl Call {
@@ -105,10 +134,21 @@ impl Call {
             Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
             Call::DoStep => "fmi2DoStep",
             Call::CancelStep => "fmi2CancelStep",
+            Call::EnterEventMode => "fmi2EnterEventMode",
+            Call::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Call::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Call::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            Call::SetTime => "fmi2SetTime",
+            Call::SetContinuousStates => "fmi2SetContinuousStates",
+            Call::GetEventIndicators => "fmi2GetEventIndicators",
+            Call::GetContinuousStates => "fmi2GetContinuousStates",
+            Call::GetDerivatives => "fmi2GetDerivatives",
+            Call::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
         }
     }
 
-    /// Whether the standard allows the call in `state` (the table of section 4.2.4).
+    /// Whether the standard allows the call in `state` (the tables of sections 3.2.3 and
+    /// 4.2.4, as the Reference FMUs encode them).
     pub fn allowed_in(self, state: State) -> bool {
         use State::*;
         let any_but_fatal = state != Fatal;
@@ -117,14 +157,25 @@ impl Call {
             Call::SetDebugLogging | Call::Reset | Call::FmuState(_) => any_but_fatal,
             Call::SetupExperiment | Call::EnterInitializationMode => state == Instantiated,
             Call::ExitInitializationMode => state == InitializationMode,
-            Call::Terminate => matches!(state, StepComplete | StepFailed),
-            Call::GetValues(_) | Call::GetDirectionalDerivative => {
-                matches!(
-                    state,
-                    InitializationMode | StepComplete | StepFailed | Terminated | Error
-                )
-            }
-            Call::SetValues(_) | Call::SetRealInputDerivatives => {
+            Call::Terminate => matches!(
+                state,
+                EventMode | ContinuousTimeMode | StepComplete | StepFailed
+            ),
+            Call::GetValues(_) | Call::GetDirectionalDerivative => matches!(
+                state,
+                InitializationMode
+                    | EventMode
+                    | ContinuousTimeMode
+                    | StepComplete
+                    | StepFailed
+                    | Terminated
+                    | Error
+            ),
+            Call::SetValues(_) => matches!(
+                state,
+                Instantiated | InitializationMode | EventMode | ContinuousTimeMode | StepComplete
+            ),
+            Call::SetRealInputDerivatives => {
                 matches!(state, Instantiated | InitializationMode | StepComplete)
             }
             Call::GetRealOutputDerivatives => {
@@ -133,6 +184,26 @@ impl Call {
             Call::DoStep => state == StepComplete,
             Call::CancelStep => false,
             Call::GetStatus(_) => matches!(state, StepComplete | StepFailed | Terminated),
+            Call::EnterEventMode | Call::SetTime => matches!(state, EventMode | ContinuousTimeMode),
+            Call::NewDiscreteStates | Call::EnterContinuousTimeMode => state == EventMode,
+            Call::CompletedIntegratorStep | Call::SetContinuousStates => {
+                state == ContinuousTimeMode
+            }
+            Call::GetEventIndicators | Call::GetContinuousStates => {
+                matches!(
+                    state,
+                    InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error
+                )
+            }
+            Call::GetDerivatives => {
+                matches!(state, EventMode | ContinuousTimeMode | Terminated | Error)
+            }
+            Call::GetNominalsOfContinuousStates => {
+                matches!(
+                    state,
+                    Instantiated | EventMode | ContinuousTimeMode | Terminated | Error
+                )
+            }
         }
     }
 }
@@ -348,6 +419,7 @@ pub const TIME_ULPS: f64 = 16.0;
 
 pub struct Instance<S: Slave> {
     pub name: String,
+    interface: Interface,
     info: FmuInfo,
     state: State,
     values: Vec<f64>,
@@ -362,11 +434,12 @@ pub struct Instance<S: Slave> {
 }
 
 impl<S: Slave> Instance<S> {
-    pub fn new(name: &str, logging_on: bool) -> Self {
+    pub fn new(name: &str, interface: Interface, logging_on: bool) -> Self {
         let info = S::info();
         let values = info.start_values();
         let mut instance = Instance {
             name: name.to_string(),
+            interface,
             state: State::Instantiated,
             derivatives: vec![0.0; values.len()],
             values,
@@ -546,7 +619,10 @@ impl<S: Slave> Instance<S> {
         if let Err(s) = self.ensure_slave(Call::ExitInitializationMode) {
             return s;
         }
-        self.state = State::StepComplete;
+        self.state = match self.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        };
         self.debug(|| "fmi2ExitInitializationMode".to_string());
         Status::Ok
     }
@@ -617,16 +693,23 @@ impl<S: Slave> Instance<S> {
             return s;
         }
         if !vrs.is_empty() {
-            let needs_model = vrs
-                .iter()
-                .any(|&vr| self.info.variables[vr as usize].causality == Causality::Output);
+            let needs_model = vrs.iter().any(|&vr| {
+                matches!(
+                    self.info.variables[vr as usize].causality,
+                    Causality::Output | Causality::Local
+                )
+            });
             if needs_model && let Err(s) = self.ensure_slave(call) {
                 return s;
             }
         }
+        let me = self.interface == Interface::ModelExchange;
         for (o, &vr) in out.iter_mut().zip(vrs) {
             let vr = vr as usize;
             *o = match (&self.slave, self.info.variables[vr].causality) {
+                (Some(slave), Causality::Output | Causality::Local) if me => {
+                    slave.continuous(vr, &self.values)
+                }
                 (Some(slave), Causality::Output) => slave.output(vr, &self.values),
                 _ => self.values[vr],
             };
@@ -647,11 +730,15 @@ impl<S: Slave> Instance<S> {
         let mut parameters_changed = false;
         for (&vr, &value) in vrs.iter().zip(new) {
             let v = &self.info.variables[vr as usize];
+            let before_end = matches!(self.state, State::Instantiated | State::InitializationMode);
             let settable = match (v.causality, v.variability) {
+                // A state's start value, until initialization ends.
+                (Causality::Output, _) if v.start.is_some() && before_end => Ok(()),
                 (Causality::Output, _) => Err("it is an output"),
+                (Causality::Local, _) => Err("it is a state derivative"),
                 (Causality::Input, _) => Ok(()),
                 (Causality::Parameter, Variability::Tunable) => Ok(()),
-                (Causality::Parameter, _) if self.state == State::StepComplete => {
+                (Causality::Parameter, _) if !before_end => {
                     Err("it is a fixed parameter, which can only be set before initialization ends")
                 }
                 (Causality::Parameter, _) => Ok(()),
@@ -706,7 +793,9 @@ impl<S: Slave> Instance<S> {
             match self.slave.as_mut() {
                 // Between steps only tunable parameters get here: the model continues from
                 // its state with the new design.
-                Some(slave) if self.state == State::StepComplete => {
+                Some(slave)
+                    if !matches!(self.state, State::Instantiated | State::InitializationMode) =>
+                {
                     if let Err(e) = slave.retune(&tentative) {
                         return self.fail(call, e);
                     }
@@ -925,6 +1014,9 @@ impl<S: Slave> Instance<S> {
         seed: &[f64],
         out: &mut [f64],
     ) -> Status {
+        if self.interface == Interface::ModelExchange {
+            return self.me_directional_derivative(unknowns, knowns, seed, out);
+        }
         let call = Call::GetDirectionalDerivative;
         if let Err(s) = self.enter(call) {
             return s;
@@ -981,6 +1073,164 @@ impl<S: Slave> Instance<S> {
         let (state, time) = (self.state.name(), self.time);
         self.debug(|| format!("fmi2SetFMUstate: restored to {state} at t = {time}"));
         Status::Ok
+    }
+
+    // ---- Model Exchange ----
+
+    /// A call without arguments that moves the ME state machine.
+    pub fn transition(&mut self, call: Call, to: State) -> Status {
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        self.state = to;
+        self.debug(|| call.name().to_string());
+        Status::Ok
+    }
+
+    /// fmi2SetTime.
+    pub fn set_time(&mut self, t: f64) -> Status {
+        if let Err(s) = self.enter(Call::SetTime) {
+            return s;
+        }
+        if !t.is_finite() {
+            return self.fail(Call::SetTime, format!("time = {t} is not finite"));
+        }
+        self.time = t;
+        Status::Ok
+    }
+
+    fn expect_states(&mut self, call: Call, n: usize) -> Result<(), Status> {
+        self.enter(call)?;
+        let nx = self.info.states.len();
+        if n != nx {
+            return Err(self.fail(
+                call,
+                format!("nx = {n}: this model has {nx} continuous states"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// fmi2SetContinuousStates: all or nothing.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        let call = Call::SetContinuousStates;
+        if let Err(s) = self.expect_states(call, x.len()) {
+            return s;
+        }
+        if let Some(v) = x.iter().find(|v| !v.is_finite()) {
+            return self.fail(call, format!("a state value {v} is not finite"));
+        }
+        for (&vr, &v) in self.info.states.iter().zip(x) {
+            self.values[vr] = v;
+        }
+        Status::Ok
+    }
+
+    /// fmi2GetContinuousStates.
+    pub fn get_continuous_states(&mut self, out: &mut [f64]) -> Status {
+        if let Err(s) = self.expect_states(Call::GetContinuousStates, out.len()) {
+            return s;
+        }
+        for (o, &vr) in out.iter_mut().zip(&self.info.states) {
+            *o = self.values[vr];
+        }
+        Status::Ok
+    }
+
+    /// fmi2GetDerivatives.
+    pub fn get_derivatives(&mut self, out: &mut [f64]) -> Status {
+        let call = Call::GetDerivatives;
+        if let Err(s) = self
+            .expect_states(call, out.len())
+            .and_then(|_| self.ensure_slave(call))
+        {
+            return s;
+        }
+        let slave = self.slave.as_ref().expect("ensure_slave built it");
+        for (o, vr) in out.iter_mut().zip(self.info.derivatives()) {
+            *o = slave.continuous(vr, &self.values);
+        }
+        Status::Ok
+    }
+
+    /// fmi2GetNominalsOfContinuousStates.
+    pub fn get_nominals(&mut self, out: &mut [f64]) -> Status {
+        let call = Call::GetNominalsOfContinuousStates;
+        if let Err(s) = self.expect_states(call, out.len()) {
+            return s;
+        }
+        out.iter_mut().for_each(|o| *o = 1.0);
+        Status::Ok
+    }
+
+    /// fmi2GetEventIndicators: this model has none.
+    pub fn get_event_indicators(&mut self, n: usize) -> Status {
+        let call = Call::GetEventIndicators;
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        if n != 0 {
+            return self.fail(
+                call,
+                format!("ni = {n}: this model has no event indicators"),
+            );
+        }
+        Status::Ok
+    }
+
+    /// Model Exchange directional derivatives: outputs and derivatives with respect to
+    /// states and inputs.
+    pub fn me_directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Status {
+        let call = Call::GetDirectionalDerivative;
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        let states = &self.info.states;
+        let vars = &self.info.variables;
+        let bad_unknown = unknowns.iter().find(|&&u| {
+            !matches!(
+                vars.get(u as usize).map(|v| v.causality),
+                Some(Causality::Output | Causality::Local)
+            )
+        });
+        let bad_known = knowns.iter().find(|&&k| {
+            !(vars.get(k as usize).map(|v| v.causality) == Some(Causality::Input)
+                || states.contains(&(k as usize)))
+        });
+        if let Some(u) = bad_unknown {
+            return self.fail(
+                call,
+                format!("value reference {u} is neither an output nor a state derivative"),
+            );
+        }
+        if let Some(k) = bad_known {
+            return self.fail(
+                call,
+                format!("value reference {k} is neither an input nor a continuous state"),
+            );
+        }
+        if let Err(s) = self.ensure_slave(call) {
+            return s;
+        }
+        let slave = self.slave.as_ref().expect("ensure_slave built it");
+        for (o, &y) in out.iter_mut().zip(unknowns) {
+            *o = knowns
+                .iter()
+                .zip(seed)
+                .map(|(&x, &d)| slave.continuous_partial(y as usize, x as usize) * d)
+                .sum();
+        }
+        Status::Ok
+    }
+
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     /// An optional function this FMU does not provide (its capability flag is false).

@@ -6,6 +6,8 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    /// A state derivative (Model Exchange).
+    Local,
 }
 
 impl Causality {
@@ -14,6 +16,7 @@ impl Causality {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
         }
     }
 }
@@ -90,8 +93,11 @@ pub struct Variable {
     pub causality: Causality,
     pub variability: Variability,
     pub kind: Kind,
-    /// The start value (Integer and Enumeration values are exact in f64). Outputs have none.
+    /// The start value (Integer and Enumeration values are exact in f64). An output with a
+    /// start value is a continuous state whose initial value may be set (initial="exact").
     pub start: Option<f64>,
+    /// For a state derivative: the value reference of its state.
+    pub derivative: Option<usize>,
 }
 
 impl Variable {
@@ -147,14 +153,33 @@ pub struct FmuInfo {
     pub default_experiment: (f64, f64, f64),
     /// For each output (by value reference): the inputs it depends on directly.
     pub output_dependencies: Vec<(usize, Vec<usize>)>,
-    /// For each initial unknown: the knowns (inputs, parameters) its initial value depends on.
-    pub initial_dependencies: Vec<(usize, Vec<usize>)>,
+    /// For each initial unknown: the knowns (inputs, parameters) its initial value depends
+    /// on; `None` for "on all of them".
+    pub initial_dependencies: Vec<(usize, Option<Vec<usize>>)>,
+    /// The continuous states (Model Exchange), by value reference, in the model's order; their
+    /// derivatives are the variables whose `derivative` names them.
+    pub states: Vec<usize>,
+    /// For each state derivative: the states and inputs it depends on.
+    pub derivative_dependencies: Vec<(usize, Vec<usize>)>,
 }
 
 impl FmuInfo {
     /// The value reference of a variable by name.
     pub fn value_reference(&self, name: &str) -> Option<usize> {
         self.variables.iter().position(|v| v.name == name)
+    }
+
+    /// The value reference of the derivative of each state, in the order of `states`.
+    pub fn derivatives(&self) -> Vec<usize> {
+        self.states
+            .iter()
+            .map(|&s| {
+                self.variables
+                    .iter()
+                    .position(|v| v.derivative == Some(s))
+                    .expect("every state has a derivative")
+            })
+            .collect()
     }
 
     /// The start values of all variables, indexed by value reference (0 where none).

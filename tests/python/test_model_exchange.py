@@ -1,0 +1,24 @@
+"""The same FMUs as Model Exchange: fmpy's simulate_fmu with CVODE (BDF, its own step
+control) agrees with the exact Co-Simulation result to the solver's tolerance."""
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+import reference as ref
+from test_fmus import fmu, signal
+
+
+@pytest.mark.parametrize("model", ref.MODELS)
+@pytest.mark.parametrize("rtol", [1e-6, 1e-9])
+def test_cvode_agrees_with_co_simulation(model, rtol):
+    kwargs = dict(stop_time=2.0, output_interval=1e-3, input=signal([0.0, 1.0], [12.0, -4.0]),
+                  output=["F_c", "T_b", "theta_m", "omega_m"], start_values={"mu": 0.3})
+    me = simulate_fmu(fmu(model), fmi_type="ModelExchange", relative_tolerance=rtol,
+                      record_events=False, **kwargs)
+    cs = simulate_fmu(fmu(model), **kwargs)
+    for name in ("F_c", "T_b", "theta_m", "omega_m"):
+        peak = np.max(np.abs(cs[name]))
+        err = np.max(np.abs(me[name] - cs[name])) / peak
+        # CVODE controls the local error to rtol; the global error over 2 s measured at most
+        # 25 times that (ROM 4 at rtol = 1e-9, whose 5e4 rad/s wedge mode is undamped).
+        assert err <= 100 * rtol, (name, err)
