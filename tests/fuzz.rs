@@ -234,7 +234,11 @@ fn run_sequence(fmu: &Fmu, ops: &[Op]) -> Result<(), TestCaseError> {
                     let (s, v) = fmu.get(c, vrs);
                     if s == OK {
                         for (vr, x) in vrs.iter().zip(&v) {
-                            prop_assert!(*vr < 26, "unknown vr {} read", vr);
+                            prop_assert!(
+                                (*vr as usize) < info(fmu.id).variables.len(),
+                                "unknown vr {} read",
+                                vr
+                            );
                             prop_assert!(x.is_finite(), "vr {} = {}", vr, x);
                         }
                     }

@@ -159,6 +159,15 @@ fn the_initial_state_can_be_set_in_co_simulation_too() {
                 "{id} step {k}"
             );
         }
+        // In Co-Simulation der(theta_m) is the rate of theta_m: omega_m, exactly.
+        let i = info(id);
+        let der_theta = i
+            .variables
+            .iter()
+            .position(|v| v.derivative == Some(5))
+            .unwrap() as u32;
+        let got = fmu.get(c, &[der_theta, 6]).1;
+        assert_eq!(got[0], got[1], "{id}");
         // After initialization a state is an output like the others.
         assert_eq!(fmu.set(c, &[5], &[1.0]), ERROR);
         fmu.free(c);

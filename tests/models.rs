@@ -325,3 +325,17 @@ fn rom3_needs_axial_damping() {
     assert_eq!(e.name, "D_a");
     assert!(ModelId::Benchmark.validate(&p).is_ok());
 }
+
+#[test]
+fn designs_that_overflow_the_matrices_are_refused() {
+    // Each value within its range, together out of double precision: K_a a_3^2 overflows.
+    let p = Parameters {
+        n_a: 1e300,
+        ..Parameters::default()
+    };
+    for id in ModelId::ALL {
+        let e = id.validate(&p).unwrap_err();
+        assert_eq!(e.name, "N_a", "{id}");
+        assert!(e.to_string().contains("overflow"), "{e}");
+    }
+}

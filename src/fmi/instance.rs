@@ -711,6 +711,11 @@ impl<S: Slave> Instance<S> {
                     slave.continuous(vr, &self.values)
                 }
                 (Some(slave), Causality::Output) => slave.output(vr, &self.values),
+                // In Co-Simulation a state derivative is the rate of its state output.
+                (Some(slave), Causality::Local) => match self.info.variables[vr].derivative {
+                    Some(state) => slave.output_derivative(state, &self.values, &self.derivatives),
+                    None => self.values[vr],
+                },
                 _ => self.values[vr],
             };
         }

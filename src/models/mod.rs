@@ -125,8 +125,39 @@ pub trait Model {
 
     /// Checks the design for this model (the general rules plus this model's own).
     fn validate(p: &Parameters) -> Result<Vec<Warning>, ParameterError> {
-        p.validate()
+        let warnings = p.validate()?;
+        finite_matrices(&Self::realization(p), p)?;
+        Ok(warnings)
     }
+}
+
+/// Refuses a design whose parameters, each within its range, combine into matrices that
+/// overflow (e.g. N_a = 1e300 squares to infinity in K_a a_3^2). The parameter named is the
+/// one farthest from 1 in magnitude, the likeliest culprit.
+pub(crate) fn finite_matrices(r: &Realization, p: &Parameters) -> Result<(), ParameterError> {
+    let ss = &r.ss;
+    let finite =
+        ss.a.iter()
+            .chain(&ss.b)
+            .chain(ss.c.iter())
+            .chain(&ss.d)
+            .all(|v| v.is_finite());
+    if finite {
+        return Ok(());
+    }
+    let culprit = crate::parameters::REAL_PARAMETERS
+        .iter()
+        .map(|rp| (rp.name, (rp.get)(p)))
+        .filter(|(_, v)| *v != 0.0)
+        .max_by(|a, b| a.1.abs().log10().abs().total_cmp(&b.1.abs().log10().abs()))
+        .expect("the design has non-zero parameters");
+    Err(ParameterError {
+        name: culprit.0,
+        value: culprit.1,
+        allowed: "of a size with which the model's matrices stay finite (with this design \
+                  they overflow)"
+            .into(),
+    })
 }
 
 /// Identifies a model at run time (command line, FMU export).

@@ -129,6 +129,7 @@ impl Model for Rom3 {
                 allowed: "> 0 for EwbRom3, whose quasi-static wedge divides by D_a (eq. 20)".into(),
             });
         }
+        super::finite_matrices(&Self::realization(p), p)?;
         Ok(warnings)
     }
 }
