@@ -231,39 +231,18 @@ def parse_args(argv):
     return a
 
 
-def start_values(args):
-    import tomllib
-    raw = {}
-    if args.design:
-        try:
-            with open(args.design, "rb") as f:
-                raw.update(tomllib.load(f))
-        except (OSError, tomllib.TOMLDecodeError) as e:
-            raise UsageError(f"design file {args.design}: {e}")
-    for s in args.set:
-        if "=" not in s:
-            raise UsageError(f"--set takes NAME=VALUE, got {s!r}")
-        k, v = (x.strip() for x in s.split("=", 1))
-        raw[k] = v
-    values = {}
-    for k, v in raw.items():
-        if k == "actuation":
-            values[k] = {"tangential": 1, "optimised": 2}.get(v, v)
-            if values[k] not in (1, 2):
-                raise UsageError(f"actuation = {v!r} is not allowed: it must be tangential or optimised")
-        elif k == "n_faces":
-            values[k] = int(v)
-        else:
-            try:
-                values[k] = float(v)
-            except ValueError:
-                raise UsageError(f"{k} = {v!r} is not a number")
-    return values
-
-
 def main(argv=None):
     args = parse_args(argv if argv is not None else sys.argv[1:])
-    values = start_values(args)
+    from fmpy import read_model_description
+    from compare_roms import UsageError as DesignError, read_design
+    first = os.path.join(args.fmu_dir, args.models[0] + ".fmu")
+    if not os.path.exists(first):
+        raise UsageError(f"{first} is missing: build the FMUs with ./build_fmu.sh")
+    try:
+        # The same design files and --set as the ROM report, checked against the FMU.
+        values, _ = read_design(args, read_model_description(first).modelVariables)
+    except DesignError as e:
+        raise UsageError(str(e))
     os.makedirs(args.out, exist_ok=True)
     runs, traces = [], {}
     total = len(args.models) * len(args.roads)

@@ -354,35 +354,3 @@ fn last_successful_time_is_the_fmu_time() {
     assert_eq!(t, 6.0 * 1e-3 + 1e-3);
     fmu.free(c);
 }
-
-#[test]
-fn instances_on_threads_equal_serial_runs() {
-    for id in ModelId::ALL {
-        let fmu = Fmu::load(id);
-        let serial: Vec<Vec<f64>> = (0..2)
-            .map(|k| {
-                let c = fmu.instantiate(&format!("serial-{k}"));
-                fmu.initialize(c);
-                let y = fmu.run(c, 1000);
-                fmu.free(c);
-                y
-            })
-            .collect();
-        let parallel: Vec<Vec<f64>> = std::thread::scope(|s| {
-            let handles: Vec<_> = (0..2)
-                .map(|k| {
-                    let fmu = &fmu;
-                    s.spawn(move || {
-                        let c = fmu.instantiate(&format!("thread-{k}"));
-                        fmu.initialize(c);
-                        let y = fmu.run(c, 1000);
-                        fmu.free(c);
-                        y
-                    })
-                })
-                .collect();
-            handles.into_iter().map(|h| h.join().unwrap()).collect()
-        });
-        assert_eq!(serial, parallel, "{id}");
-    }
-}

@@ -7,39 +7,31 @@ use ewb::ModelId;
 use ewb::brake_fmu::{VR_ACTUATION, VR_N_FACES, VR_PARAMETERS, VR_R_EFF};
 use ewb::parameters::{REAL_PARAMETERS, Range};
 
+/// F_c of one instance with its own design (K_a differs by instance) over 2000 steps.
+fn run_design(fmu: &Fmu, name: &str, k: usize) -> Vec<f64> {
+    let c = fmu.instantiate(name);
+    assert_eq!(
+        fmu.set(c, &[(VR_PARAMETERS + 7) as u32], &[5e8 + 1e7 * k as f64]),
+        OK
+    );
+    fmu.initialize(c);
+    let y = fmu.run(c, 2000);
+    fmu.free(c);
+    y
+}
+
 #[test]
 fn eight_instances_on_eight_threads_equal_serial_runs() {
     for id in ModelId::ALL {
         let fmu = Fmu::load(id);
         let serial: Vec<Vec<f64>> = (0..8)
-            .map(|k| {
-                let c = fmu.instantiate(&format!("serial8-{id}-{k}"));
-                // Each instance its own design: K_a differs.
-                assert_eq!(
-                    fmu.set(c, &[(VR_PARAMETERS + 7) as u32], &[5e8 + 1e7 * k as f64]),
-                    OK
-                );
-                fmu.initialize(c);
-                let y = fmu.run(c, 2000);
-                fmu.free(c);
-                y
-            })
+            .map(|k| run_design(&fmu, &format!("serial8-{id}-{k}"), k))
             .collect();
         let parallel: Vec<Vec<f64>> = std::thread::scope(|s| {
             let handles: Vec<_> = (0..8)
                 .map(|k| {
                     let fmu = &fmu;
-                    s.spawn(move || {
-                        let c = fmu.instantiate(&format!("thread8-{id}-{k}"));
-                        assert_eq!(
-                            fmu.set(c, &[(VR_PARAMETERS + 7) as u32], &[5e8 + 1e7 * k as f64]),
-                            OK
-                        );
-                        fmu.initialize(c);
-                        let y = fmu.run(c, 2000);
-                        fmu.free(c);
-                        y
-                    })
+                    s.spawn(move || run_design(fmu, &format!("thread8-{id}-{k}"), k))
                 })
                 .collect();
             handles.into_iter().map(|h| h.join().unwrap()).collect()

@@ -4,34 +4,10 @@
 mod common;
 
 use common::ffi::*;
+use common::heap::heap_in_use;
 use ewb::ModelId;
 use ewb::brake_fmu::{VR_F_C, VR_V_M};
 use ewb::fmi::sys::*;
-
-/// glibc's heap statistics: counts the FMU library's allocations too.
-#[repr(C)]
-struct MallInfo2 {
-    arena: usize,
-    ordblks: usize,
-    smblks: usize,
-    hblks: usize,
-    hblkhd: usize,
-    usmblks: usize,
-    fsmblks: usize,
-    uordblks: usize,
-    fordblks: usize,
-    keepcost: usize,
-}
-
-unsafe extern "C" {
-    fn mallinfo2() -> MallInfo2;
-}
-
-fn heap_in_use() -> usize {
-    // SAFETY: glibc's mallinfo2 takes no arguments and returns a struct by value.
-    let m = unsafe { mallinfo2() };
-    m.uordblks + m.hblkhd
-}
 
 type StepFn = unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status;
 type GetFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;

@@ -141,30 +141,27 @@ fn input(k: usize) -> f64 {
     if k % 2000 < 1000 { 12.0 } else { -6.0 }
 }
 
-/// glibc's heap statistics (mallinfo2), which count the FMU library's allocations too.
-#[repr(C)]
-struct MallInfo2 {
-    arena: usize,
-    ordblks: usize,
-    smblks: usize,
-    hblks: usize,
-    hblkhd: usize,
-    usmblks: usize,
-    fsmblks: usize,
-    uordblks: usize,
-    fordblks: usize,
-    keepcost: usize,
-}
+#[path = "../../tests/common/heap.rs"]
+mod heap;
+use heap::heap_in_use;
 
-unsafe extern "C" {
-    fn mallinfo2() -> MallInfo2;
-}
-
-/// Bytes of heap in use (allocated and not freed).
-fn heap_in_use() -> f64 {
-    // SAFETY: glibc's mallinfo2 takes no arguments and returns a struct by value.
-    let m = unsafe { mallinfo2() };
-    (m.uordblks + m.hblkhd) as f64
+/// ns per FMU step at a fixed h, warm cache, on a fresh instance.
+fn fixed_step_ns(api: &Api, h: f64) -> f64 {
+    let steps = 1_000_000;
+    let c = api.start();
+    api.step(c, 0.0, h, 12.0);
+    let mut k0 = 1;
+    let ns = ns_per(steps, || {
+        let mut y = 0.0;
+        for k in k0..k0 + steps {
+            y = api.step(c, k as f64 * h, h, input(k));
+        }
+        k0 += steps;
+        black_box(y);
+    });
+    // SAFETY: a component from start().
+    unsafe { (api.free)(c) };
+    ns
 }
 
 /// The library stepper alone, without the FMI layer: step + outputs.
@@ -341,20 +338,7 @@ fn main() {
         let api = Api::load(id);
         let h = 1e-3;
         // 1. Warm cache, fixed h.
-        let steps = 1_000_000;
-        let c = api.start();
-        api.step(c, 0.0, h, 12.0);
-        let mut k0 = 1;
-        let fixed = ns_per(steps, || {
-            let mut y = 0.0;
-            for k in k0..k0 + steps {
-                y = api.step(c, k as f64 * h, h, input(k));
-            }
-            k0 += steps;
-            black_box(y);
-        });
-        // SAFETY: a component from start().
-        unsafe { (api.free)(c) };
+        let fixed = fixed_step_ns(&api, h);
         // 2. h changing every step beyond the cache's tolerance: a new discretisation each.
         let n_var = 400;
         let c = api.start();
@@ -388,7 +372,7 @@ fn main() {
                 c
             })
             .collect();
-        let per_instance = (heap_in_use() - before) / 10_000.0 / 1024.0;
+        let per_instance = (heap_in_use() - before) as f64 / 10_000.0 / 1024.0;
         // 5. The fleet: instances stepped in turn.
         if id == ModelId::Benchmark {
             writeln!(
@@ -437,20 +421,7 @@ fn main() {
     let api = Api::load(ModelId::Benchmark);
     let mut by_h = Vec::new();
     for h in [1e-5, 1e-3, 1e-1] {
-        let c = api.start();
-        let steps = 1_000_000;
-        let mut k0 = 0;
-        let ns = ns_per(steps, || {
-            let mut y = 0.0;
-            for k in k0..k0 + steps {
-                y = api.step(c, k as f64 * h, h, input(k));
-            }
-            k0 += steps;
-            black_box(y);
-        });
-        // SAFETY: a component from start().
-        unsafe { (api.free)(c) };
-        by_h.push(format!("{ns:.0} ns at h = {h:e} s"));
+        by_h.push(format!("{:.0} ns at h = {h:e} s", fixed_step_ns(&api, h)));
     }
     writeln!(
         fleet,

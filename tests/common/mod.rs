@@ -4,6 +4,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod ffi;
+pub mod heap;
 
 use dashu_float::FBig;
 use dashu_float::round::mode::HalfEven;
