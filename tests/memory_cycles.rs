@@ -26,6 +26,24 @@ fn thousand_cycles_per_model() {
         ) -> fmi2Status = fmu.sym("fmi2SetDebugLogging");
         let get_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
             fmu.sym("fmi2GetFMUstate");
+        let set_state: unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status =
+            fmu.sym("fmi2SetFMUstate");
+        let free_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
+            fmu.sym("fmi2FreeFMUstate");
+        let size: unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status =
+            fmu.sym("fmi2SerializedFMUstateSize");
+        let serialize: unsafe extern "C" fn(
+            fmi2Component,
+            fmi2FMUstate,
+            *mut fmi2Byte,
+            usize,
+        ) -> fmi2Status = fmu.sym("fmi2SerializeFMUstate");
+        let deserialize: unsafe extern "C" fn(
+            fmi2Component,
+            *const fmi2Byte,
+            usize,
+            *mut fmi2FMUstate,
+        ) -> fmi2Status = fmu.sym("fmi2DeSerializeFMUstate");
         for k in 0..cycles {
             let name = format!("cycle-{id}");
             let c = fmu.instantiate(&name);
@@ -38,8 +56,30 @@ fn thousand_cycles_per_model() {
             fmu.initialize(c);
             fmu.run(c, 20);
             let mut state: fmi2FMUstate = std::ptr::null_mut();
-            // SAFETY: a valid pointer; the call is refused (canGetAndSetFMUstate = false).
-            assert_eq!(unsafe { get_state(c, &mut state) }, ERROR);
+            let mut copy: fmi2FMUstate = std::ptr::null_mut();
+            // SAFETY: valid pointers; both states are freed here.
+            unsafe {
+                assert_eq!(get_state(c, &mut state), OK);
+                let mut n = 0;
+                assert_eq!(size(c, state, &mut n), OK);
+                let mut bytes = vec![0u8; n];
+                assert_eq!(
+                    serialize(c, state, bytes.as_mut_ptr() as *mut fmi2Byte, n),
+                    OK
+                );
+                assert_eq!(
+                    deserialize(c, bytes.as_ptr() as *const fmi2Byte, n, &mut copy),
+                    OK
+                );
+                assert_eq!(set_state(c, copy), OK);
+                bytes[n / 2] ^= 1;
+                assert_eq!(
+                    deserialize(c, bytes.as_ptr() as *const fmi2Byte, n, &mut copy),
+                    ERROR
+                );
+                assert_eq!(free_state(c, &mut state), OK);
+                assert_eq!(free_state(c, &mut copy), OK);
+            }
             assert_eq!(fmu.one("fmi2Reset", c), OK);
             fmu.initialize(c);
             fmu.run(c, 20);
