@@ -75,107 +75,111 @@ fn serialize(fmu: &Fmu, c: fmi2Component, state: fmi2FMUstate) -> Vec<u8> {
 
 #[test]
 fn rollback_and_serialised_states_continue_bit_for_bit() {
-    for id in ModelId::ALL {
-        let fmu = Fmu::load(id);
-        let (get, set, de): (GetState, SetState, Deserialize) = (
-            fmu.sym("fmi2GetFMUstate"),
-            fmu.sym("fmi2SetFMUstate"),
-            fmu.sym("fmi2DeSerializeFMUstate"),
-        );
-        let name = format!("rollback-{id}");
-        let c = fmu.instantiate(&name);
-        fmu.initialize(c);
-        steps(&fmu, c, 0.0, 300);
-        let mut state: fmi2FMUstate = std::ptr::null_mut();
-        // SAFETY: valid pointers throughout; states are freed at the end.
-        unsafe {
-            assert_eq!(get(c, &mut state), OK);
-            assert!(!state.is_null());
-            let ahead = steps(&fmu, c, 0.3, 300);
-            // Roll back and step again: bit-identical.
-            assert_eq!(set(c, state), OK);
-            assert_eq!(steps(&fmu, c, 0.3, 300), ahead, "{id} after rollback");
-            // A non-NULL *FMUstate is reused.
-            let before = state;
-            assert_eq!(get(c, &mut state), OK);
-            assert_eq!(state, before);
-            // Serialised, into another instance of the same model.
-            let bytes = serialize(&fmu, c, state);
-            let other = fmu.instantiate(&format!("{name}-other"));
-            let mut restored: fmi2FMUstate = std::ptr::null_mut();
-            assert_eq!(
-                de(
-                    other,
-                    bytes.as_ptr() as *const fmi2Byte,
-                    bytes.len(),
-                    &mut restored
-                ),
-                OK
+    for (design, p) in test_designs().into_iter().take(2) {
+        for id in ModelId::ALL {
+            let fmu = Fmu::load(id);
+            let (get, set, de): (GetState, SetState, Deserialize) = (
+                fmu.sym("fmi2GetFMUstate"),
+                fmu.sym("fmi2SetFMUstate"),
+                fmu.sym("fmi2DeSerializeFMUstate"),
             );
-            assert_eq!(set(other, restored), OK);
-            let continued = steps(&fmu, c, 0.6, 200);
-            assert_eq!(
-                steps(&fmu, other, 0.6, 200),
-                continued,
-                "{id} in another instance"
-            );
-            // Corrupt, truncated and foreign blobs are refused and change nothing.
-            let mut flipped = bytes.clone();
-            flipped[bytes.len() / 2] ^= 0x10;
-            let foreign = {
-                let f = Fmu::load(if id == ModelId::Rom1 {
-                    ModelId::Rom2
-                } else {
-                    ModelId::Rom1
-                });
-                let fc = f.instantiate(&format!("{name}-foreign"));
-                f.initialize(fc);
-                let fget: GetState = f.sym("fmi2GetFMUstate");
-                let mut fs: fmi2FMUstate = std::ptr::null_mut();
-                assert_eq!(fget(fc, &mut fs), OK);
-                let b = serialize(&f, fc, fs);
-                f.free(fc);
-                b
-            };
-            for (what, blob, message) in [
-                ("corrupt", &flipped[..], "checksum does not match"),
-                (
-                    "truncated",
-                    &bytes[..bytes.len() - 9],
-                    "checksum does not match",
-                ),
-                ("foreign", &foreign[..], "is of EwbRom"),
-            ] {
-                let victim = fmu.instantiate(&format!("{name}-{what}"));
-                fmu.initialize(victim);
-                let mut target = restored; // an existing state, which must stay as it is
+            let name = format!("rollback-{design}-{id}");
+            let c = fmu.instantiate(&name);
+            fmu.set_design(c, &p);
+            fmu.initialize(c);
+            steps(&fmu, c, 0.0, 300);
+            let mut state: fmi2FMUstate = std::ptr::null_mut();
+            // SAFETY: valid pointers throughout; states are freed at the end.
+            unsafe {
+                assert_eq!(get(c, &mut state), OK);
+                assert!(!state.is_null());
+                let ahead = steps(&fmu, c, 0.3, 300);
+                // Roll back and step again: bit-identical.
+                assert_eq!(set(c, state), OK);
+                assert_eq!(steps(&fmu, c, 0.3, 300), ahead, "{id} after rollback");
+                // A non-NULL *FMUstate is reused.
+                let before = state;
+                assert_eq!(get(c, &mut state), OK);
+                assert_eq!(state, before);
+                // Serialised, into another instance of the same model.
+                let bytes = serialize(&fmu, c, state);
+                let other = fmu.instantiate(&format!("{name}-other"));
+                fmu.set_design(other, &p);
+                let mut restored: fmi2FMUstate = std::ptr::null_mut();
                 assert_eq!(
                     de(
-                        victim,
-                        blob.as_ptr() as *const fmi2Byte,
-                        blob.len(),
-                        &mut target
+                        other,
+                        bytes.as_ptr() as *const fmi2Byte,
+                        bytes.len(),
+                        &mut restored
                     ),
-                    ERROR,
-                    "{what}"
+                    OK
                 );
-                assert!(
-                    logged(&format!("{name}-{what}"), message),
-                    "{what}: {:?}",
-                    messages(&format!("{name}-{what}"))
+                assert_eq!(set(other, restored), OK);
+                let continued = steps(&fmu, c, 0.6, 200);
+                assert_eq!(
+                    steps(&fmu, other, 0.6, 200),
+                    continued,
+                    "{id} in another instance"
                 );
-                assert_eq!(target, restored);
-                // The refused blob changed neither the instance's values nor the state.
-                assert_eq!(fmu.get(victim, &[VR_F_C as u32]).1, [0.0]);
-                fmu.free(victim);
+                // Corrupt, truncated and foreign blobs are refused and change nothing.
+                let mut flipped = bytes.clone();
+                flipped[bytes.len() / 2] ^= 0x10;
+                let foreign = {
+                    let f = Fmu::load(if id == ModelId::Rom1 {
+                        ModelId::Rom2
+                    } else {
+                        ModelId::Rom1
+                    });
+                    let fc = f.instantiate(&format!("{name}-foreign"));
+                    f.initialize(fc);
+                    let fget: GetState = f.sym("fmi2GetFMUstate");
+                    let mut fs: fmi2FMUstate = std::ptr::null_mut();
+                    assert_eq!(fget(fc, &mut fs), OK);
+                    let b = serialize(&f, fc, fs);
+                    f.free(fc);
+                    b
+                };
+                for (what, blob, message) in [
+                    ("corrupt", &flipped[..], "checksum does not match"),
+                    (
+                        "truncated",
+                        &bytes[..bytes.len() - 9],
+                        "checksum does not match",
+                    ),
+                    ("foreign", &foreign[..], "is of EwbRom"),
+                ] {
+                    let victim = fmu.instantiate(&format!("{name}-{what}"));
+                    fmu.initialize(victim);
+                    let mut target = restored; // an existing state, which must stay as it is
+                    assert_eq!(
+                        de(
+                            victim,
+                            blob.as_ptr() as *const fmi2Byte,
+                            blob.len(),
+                            &mut target
+                        ),
+                        ERROR,
+                        "{what}"
+                    );
+                    assert!(
+                        logged(&format!("{name}-{what}"), message),
+                        "{what}: {:?}",
+                        messages(&format!("{name}-{what}"))
+                    );
+                    assert_eq!(target, restored);
+                    // The refused blob changed neither the instance's values nor the state.
+                    assert_eq!(fmu.get(victim, &[VR_F_C as u32]).1, [0.0]);
+                    fmu.free(victim);
+                }
+                let free: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
+                    fmu.sym("fmi2FreeFMUstate");
+                assert_eq!(free(c, &mut state), OK);
+                assert_eq!(free(other, &mut restored), OK);
+                assert!(state.is_null() && restored.is_null());
             }
-            let free: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
-                fmu.sym("fmi2FreeFMUstate");
-            assert_eq!(free(c, &mut state), OK);
-            assert_eq!(free(other, &mut restored), OK);
-            assert!(state.is_null() && restored.is_null());
+            fmu.free(c);
         }
-        fmu.free(c);
     }
 }
 
@@ -189,24 +193,7 @@ fn an_input_ramp_is_an_exact_first_order_hold() {
             let derivs: Derivs = fmu.sym("fmi2SetRealInputDerivatives");
             let name = format!("ramp-{design}-{id}");
             let c = fmu.instantiate(&name);
-            let values: Vec<f64> = ewb::parameters::REAL_PARAMETERS
-                .iter()
-                .map(|r| (r.get)(&p))
-                .collect();
-            let vrs: Vec<u32> = (0..15).map(|k| (VR_PARAMETERS + k) as u32).collect();
-            assert!(fmu.set(c, &vrs, &values) <= WARNING);
-            assert_eq!(
-                fmu.set_int(
-                    c,
-                    &[25],
-                    &[if p.actuation == ewb::Actuation::Tangential {
-                        1
-                    } else {
-                        2
-                    }]
-                ),
-                OK
-            );
+            fmu.set_design(c, &p);
             fmu.initialize(c);
             // The 320-bit reference: x <- A_d x + B_hold u_k + B_ramp slope, paper coordinates.
             let ss = id.state_space(&p);
@@ -385,44 +372,50 @@ fn directional_derivatives_are_the_feed_through() {
 #[test]
 fn pad_friction_can_change_between_steps() {
     // mu from 0.35 to 0.25 at t = 0.5 s: the force follows the new design from there on.
-    for id in ModelId::ALL {
-        let fmu = Fmu::load(id);
-        let name = format!("mu-{id}");
-        let c = fmu.instantiate(&name);
-        let f: unsafe extern "C" fn(fmi2Component, i32, usize, *const fmi2String) -> fmi2Status =
-            fmu.sym("fmi2SetDebugLogging");
-        // SAFETY: valid arguments.
-        unsafe { assert_eq!(f(c, 1, 1, [c"logAll".as_ptr()].as_ptr()), OK) };
-        fmu.initialize(c);
-        let p1 = Parameters::default();
-        let p2 = Parameters { mu: 0.25, ..p1 };
-        // 320-bit reference in the paper's coordinates: the state carries over.
-        let (s1, s2) = (id.state_space(&p1), id.state_space(&p2));
-        let (r1, r2) = (big_step(&s1, 1e-3), big_step(&s2, 1e-3));
-        let n = s1.order();
-        let mut x = vec![big(0.0); n];
-        let (mut worst, mut peak) = (0f64, 0f64);
-        for k in 0..1000 {
-            if k == 500 {
-                assert_eq!(fmu.set(c, &[MU], &[0.25]), OK);
+    for (design, p1) in test_designs().into_iter().take(2) {
+        for id in ModelId::ALL {
+            let fmu = Fmu::load(id);
+            let name = format!("mu-{design}-{id}");
+            let c = fmu.instantiate(&name);
+            fmu.set_design(c, &p1);
+            let f: unsafe extern "C" fn(
+                fmi2Component,
+                i32,
+                usize,
+                *const fmi2String,
+            ) -> fmi2Status = fmu.sym("fmi2SetDebugLogging");
+            // SAFETY: valid arguments.
+            unsafe { assert_eq!(f(c, 1, 1, [c"logAll".as_ptr()].as_ptr()), OK) };
+            fmu.initialize(c);
+            let p2 = Parameters { mu: 0.25, ..p1 };
+            // 320-bit reference in the paper's coordinates: the state carries over.
+            let (s1, s2) = (id.state_space(&p1), id.state_space(&p2));
+            let (r1, r2) = (big_step(&s1, 1e-3), big_step(&s2, 1e-3));
+            let n = s1.order();
+            let mut x = vec![big(0.0); n];
+            let (mut worst, mut peak) = (0f64, 0f64);
+            for k in 0..1000 {
+                if k == 500 {
+                    assert_eq!(fmu.set(c, &[MU], &[0.25]), OK);
+                }
+                let (r, s) = if k < 500 { (&r1, &s1) } else { (&r2, &s2) };
+                assert_eq!(fmu.set(c, &[VR_V_M as u32], &[12.0]), OK);
+                assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
+                x = r.advance(&x, 12.0, 0.0);
+                let f_c = big_output(s, 0, &x);
+                let got = fmu.get(c, &[VR_F_C as u32, VR_T_B as u32]).1;
+                worst = worst.max((got[0] - f_c).abs());
+                peak = peak.max(f_c.abs());
+                let mu = if k < 500 { 0.35 } else { 0.25 };
+                assert_eq!(got[1], 2.0 * mu * ewb::brake_fmu::DEFAULT_R_EFF * got[0]);
             }
-            let (r, s) = if k < 500 { (&r1, &s1) } else { (&r2, &s2) };
-            assert_eq!(fmu.set(c, &[VR_V_M as u32], &[12.0]), OK);
-            assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
-            x = r.advance(&x, 12.0, 0.0);
-            let f_c = big_output(s, 0, &x);
-            let got = fmu.get(c, &[VR_F_C as u32, VR_T_B as u32]).1;
-            worst = worst.max((got[0] - f_c).abs());
-            peak = peak.max(f_c.abs());
-            let mu = if k < 500 { 0.35 } else { 0.25 };
-            assert_eq!(got[1], 2.0 * mu * ewb::brake_fmu::DEFAULT_R_EFF * got[0]);
+            assert!(worst <= 1e-13 * peak, "{id}: {:e}", worst / peak);
+            assert!(
+                logged(&name, "mu changed from 0.35 to 0.25 at t = 0.5"),
+                "{:?}",
+                messages(&name)
+            );
+            fmu.free(c);
         }
-        assert!(worst <= 1e-13 * peak, "{id}: {:e}", worst / peak);
-        assert!(
-            logged(&name, "mu changed from 0.35 to 0.25 at t = 0.5"),
-            "{:?}",
-            messages(&name)
-        );
-        fmu.free(c);
     }
 }

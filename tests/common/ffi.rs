@@ -151,6 +151,27 @@ impl Fmu {
         unsafe { f(c, 0, 0.0, 0.0, 0, 0.0) }
     }
 
+    /// Sets a whole design (the 15 parameters and the actuation) before initialization.
+    pub fn set_design(&self, c: fmi2Component, p: &ewb::Parameters) {
+        let values: Vec<f64> = ewb::parameters::REAL_PARAMETERS
+            .iter()
+            .map(|r| (r.get)(p))
+            .collect();
+        let vrs: Vec<u32> = (0..values.len())
+            .map(|k| (ewb::brake_fmu::VR_PARAMETERS + k) as u32)
+            .collect();
+        assert!(self.set(c, &vrs, &values) <= WARNING);
+        let actuation = if p.actuation == ewb::Actuation::Tangential {
+            1
+        } else {
+            2
+        };
+        assert_eq!(
+            self.set_int(c, &[ewb::brake_fmu::VR_ACTUATION as u32], &[actuation]),
+            OK
+        );
+    }
+
     pub fn initialize(&self, c: fmi2Component) {
         assert_eq!(self.setup(c), OK);
         assert_eq!(self.one("fmi2EnterInitializationMode", c), OK);
