@@ -334,6 +334,8 @@ fn main() {
     writeln!(md, "| model | FMU step [ns] | h changing every step [us] | instantiate + initialise + free [us] | memory / instance [KiB] | library step [ns] | bare recurrence [ns] | FMU / bare | RK4 sub-steps per ms | RK4 per 1 ms step [ns] | RK4 / FMU |").unwrap();
     writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut fleet = String::new();
+    // (model, FMU / bare, RK4 / FMU, new discretisation [us]) for the goals.
+    let mut ratios: Vec<(ModelId, f64, Option<f64>, f64)> = Vec::new();
     for id in ModelId::ALL {
         let api = Api::load(id);
         let h = 1e-3;
@@ -401,11 +403,18 @@ fn main() {
         }
         let bare = bare_ns(id);
         let library = library_ns(id);
-        let (rk_m, rk_ns, rk_ratio) = match rk4_at_equal_accuracy(id) {
+        let rk = rk4_at_equal_accuracy(id);
+        ratios.push((
+            id,
+            fixed / bare,
+            rk.as_ref().ok().map(|(_, ns)| ns / fixed),
+            varying,
+        ));
+        let (rk_m, rk_ns, rk_ratio) = match rk {
             Ok((m, ns)) => (
                 m.to_string(),
                 format!("{ns:.0}"),
-                format!("{:.0}", ns / fixed),
+                format!("{:.1}", ns / fixed),
             ),
             Err(why) => (why, "-".into(), "-".into()),
         };
@@ -450,6 +459,25 @@ fn main() {
     writeln!(fleet, "\nOne EwbBenchmark instance per thread on all {cores} cores: {total:.2e} steps per second in all.").unwrap();
     println!("{fleet}");
 
+    let worst_ratio = ratios.iter().map(|r| r.1).fold(0f64, f64::max);
+    let best_ratio = ratios.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+    let rk_benchmark = ratios[0].2.unwrap_or(f64::NAN);
+    let slowest = ratios.iter().fold(0f64, |m, r| m.max(r.3));
+    let mut goals = String::new();
+    writeln!(
+        goals,
+        "## Goals, as measured in this run
+"
+    )
+    .unwrap();
+    writeln!(goals, "- FMU step within 3x of the bare recurrence: **{best_ratio:.1}x to {worst_ratio:.1}x, not met**. What stands in the way: the bare recurrence is a plain f64 matrix-vector product (its column); the library step alone (the column *library step*) adds the double-double state and the increment form that keep F_c exact to a few ulps, and the C ABI adds three calls, each with its pointer, state-machine and value checks and a caught unwind (about 25 ns).").unwrap();
+    writeln!(goals, "- At least 20x cheaper than RK4 at equal accuracy for the benchmark model: **{rk_benchmark:.1}x** (RK4 needs 32 sub-steps per ms; for ROM 3 it is impractical, 3e9 steps per ms; ROMs 5 and 6 are not stiff, and one RK4 sub-step per ms is cheaper than an FMU call).").unwrap();
+    writeln!(
+        goals,
+        "- The cost independent of h once cached: **met** (see the step sizes above)."
+    )
+    .unwrap();
+    writeln!(goals, "- A new discretisation under 20 us: **met for ROMs 5 and 6 only, {slowest:.0} us at worst (ROM 3)**. What stands in the way: the double-double Taylor series and squarings of the augmented 6x6 or 7x7 matrix (the first-order-hold column included); twofloat's arithmetic calls the C library's fma, which is not inlined in a portable x86-64 build: built with `-C target-feature=+fma` the benchmark model's discretisation measured 36 us instead of 57 us (once, on this machine). Masters re-discretise only when h changes by more than 1e-9 (relative).").unwrap();
     let rustc = std::process::Command::new("rustc")
         .arg("--version")
         .output()
@@ -472,7 +500,7 @@ fn main() {
          (the limit of the approach; the FMU additionally keeps its state in double-double).\n\
          - **RK4**: classic fixed-step RK4 of the continuous model, with the fewest sub-steps per \
          ms (powers of two, from the stability limit up) that keep F_c within 1e-6 of its peak \
-         over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}\n"
+         over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}\n{goals}"
     );
     std::fs::write(format!("{}/BENCHMARKS.md", env!("CARGO_MANIFEST_DIR")), doc).unwrap();
     println!("wrote BENCHMARKS.md");

@@ -425,6 +425,8 @@ pub struct Instance<S: Slave> {
     values: Vec<f64>,
     /// du/dt of each input for the next step (fmi2SetRealInputDerivatives), by vr.
     derivatives: Vec<f64>,
+    /// Whether any of `derivatives` is non-zero (the per-step fast path skips them).
+    ramping: bool,
     slave: Option<S>,
     time: f64,
     logging_on: bool,
@@ -442,6 +444,7 @@ impl<S: Slave> Instance<S> {
             interface,
             state: State::Instantiated,
             derivatives: vec![0.0; values.len()],
+            ramping: false,
             values,
             info,
             slave: None,
@@ -651,6 +654,7 @@ impl<S: Slave> Instance<S> {
         }
         self.values = self.info.start_values();
         self.derivatives.iter_mut().for_each(|d| *d = 0.0);
+        self.ramping = false;
         self.slave = None;
         self.time = 0.0;
         self.state = State::Instantiated;
@@ -909,11 +913,12 @@ impl<S: Slave> Instance<S> {
             return self.fail(call, e);
         }
         // A ramped input ends the step at its end value; its derivative served this step.
-        for (v, d) in self.values.iter_mut().zip(self.derivatives.iter_mut()) {
-            if *d != 0.0 {
+        if self.ramping {
+            for (v, d) in self.values.iter_mut().zip(self.derivatives.iter_mut()) {
                 *v += *d * h;
                 *d = 0.0;
             }
+            self.ramping = false;
         }
         // The master's clock is the reference: the new time is its point plus the step.
         self.time = t + h;
@@ -975,6 +980,7 @@ impl<S: Slave> Instance<S> {
         }
         for (&vr, &v) in vrs.iter().zip(values) {
             self.derivatives[vr as usize] = v;
+            self.ramping |= v != 0.0;
         }
         self.debug(|| {
             format!(
@@ -1074,6 +1080,7 @@ impl<S: Slave> Instance<S> {
         self.time = snapshot.time;
         self.values.clone_from(&snapshot.values);
         self.derivatives.clone_from(&snapshot.derivatives);
+        self.ramping = self.derivatives.iter().any(|d| *d != 0.0);
         self.slave.clone_from(&snapshot.slave);
         let (state, time) = (self.state.name(), self.time);
         self.debug(|| format!("fmi2SetFMUstate: restored to {state} at t = {time}"));
