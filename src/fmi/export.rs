@@ -325,17 +325,19 @@ forward!(reset, "fmi2Reset"() => |i| i.reset());
 forward!(do_step, "fmi2DoStep"(t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean)
     => |i| i.do_step(t, h));
 
-/// fmi2GetReal.
+/// fmi2GetReal and fmi2GetInteger, for the C type `T` of the call.
 ///
 /// # Safety
 /// As for [`with`]; `vr` and `value` NULL or valid for `n` elements.
-pub unsafe fn get_real<S: Slave>(
+pub unsafe fn get_values<S: Slave, T>(
     c: fmi2Component,
+    call: Call,
+    base: BaseType,
     vr: *const fmi2ValueReference,
     n: usize,
-    value: *mut fmi2Real,
+    value: *mut T,
+    to_c: fn(f64) -> T,
 ) -> fmi2Status {
-    let call = Call::GetValues("fmi2GetReal");
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, call, |i| {
@@ -345,54 +347,24 @@ pub unsafe fn get_real<S: Slave>(
             let Some(out) = slice_mut(value, n) else {
                 return null(i, call, "value[]");
             };
-            i.get(call, BaseType::Real, vrs, out)
+            i.get(call, base, vrs, |k, v| out[k] = to_c(v))
         })
     }
 }
 
-/// fmi2GetInteger.
+/// fmi2SetReal and fmi2SetInteger, for the C type `T` of the call.
 ///
 /// # Safety
-/// As for [`get_real`].
-pub unsafe fn get_integer<S: Slave>(
+/// As for [`get_values`].
+pub unsafe fn set_values<S: Slave, T: Copy>(
     c: fmi2Component,
+    call: Call,
+    base: BaseType,
     vr: *const fmi2ValueReference,
     n: usize,
-    value: *mut fmi2Integer,
+    value: *const T,
+    from_c: fn(T) -> f64,
 ) -> fmi2Status {
-    let call = Call::GetValues("fmi2GetInteger");
-    // SAFETY: by this function's contract.
-    unsafe {
-        checked::<S>(c, call, |i| {
-            let Some(vrs) = slice(vr, n) else {
-                return null(i, call, "vr[]");
-            };
-            let Some(out) = slice_mut(value, n) else {
-                return null(i, call, "value[]");
-            };
-            let mut real = vec![0.0; n];
-            let status = i.get(call, BaseType::Integer, vrs, &mut real);
-            if status <= Status::Warning {
-                for (o, r) in out.iter_mut().zip(real) {
-                    *o = r as fmi2Integer;
-                }
-            }
-            status
-        })
-    }
-}
-
-/// fmi2SetReal.
-///
-/// # Safety
-/// As for [`get_real`].
-pub unsafe fn set_real<S: Slave>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    let call = Call::SetValues("fmi2SetReal");
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, call, |i| {
@@ -402,33 +374,7 @@ pub unsafe fn set_real<S: Slave>(
             let Some(values) = slice(value, n) else {
                 return null(i, call, "value[]");
             };
-            i.set(call, BaseType::Real, vrs, values)
-        })
-    }
-}
-
-/// fmi2SetInteger.
-///
-/// # Safety
-/// As for [`get_real`].
-pub unsafe fn set_integer<S: Slave>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    let call = Call::SetValues("fmi2SetInteger");
-    // SAFETY: by this function's contract.
-    unsafe {
-        checked::<S>(c, call, |i| {
-            let Some(vrs) = slice(vr, n) else {
-                return null(i, call, "vr[]");
-            };
-            let Some(values) = slice(value, n) else {
-                return null(i, call, "value[]");
-            };
-            let real: Vec<f64> = values.iter().map(|&v| f64::from(v)).collect();
-            i.set(call, BaseType::Integer, vrs, &real)
+            i.set(call, base, vrs, |k| from_c(values[k]))
         })
     }
 }
@@ -911,6 +857,7 @@ macro_rules! export_fmu {
             use $crate::fmi::export as x;
             use $crate::fmi::instance::{Call, State};
             use $crate::fmi::sys::*;
+            use $crate::fmi::variables::BaseType;
             type S = $slave;
 
             #[unsafe(no_mangle)]
@@ -991,7 +938,17 @@ macro_rules! export_fmu {
                 v: *mut fmi2Real,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
-                unsafe { x::get_real::<S>(c, vr, n, v) }
+                unsafe {
+                    x::get_values::<S, fmi2Real>(
+                        c,
+                        Call::GetValues("fmi2GetReal"),
+                        BaseType::Real,
+                        vr,
+                        n,
+                        v,
+                        |v| v,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetInteger(
@@ -1001,7 +958,17 @@ macro_rules! export_fmu {
                 v: *mut fmi2Integer,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
-                unsafe { x::get_integer::<S>(c, vr, n, v) }
+                unsafe {
+                    x::get_values::<S, fmi2Integer>(
+                        c,
+                        Call::GetValues("fmi2GetInteger"),
+                        BaseType::Integer,
+                        vr,
+                        n,
+                        v,
+                        |v| v as fmi2Integer,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBoolean(
@@ -1049,7 +1016,17 @@ macro_rules! export_fmu {
                 v: *const fmi2Real,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
-                unsafe { x::set_real::<S>(c, vr, n, v) }
+                unsafe {
+                    x::set_values::<S, fmi2Real>(
+                        c,
+                        Call::SetValues("fmi2SetReal"),
+                        BaseType::Real,
+                        vr,
+                        n,
+                        v,
+                        |v| v,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetInteger(
@@ -1059,7 +1036,17 @@ macro_rules! export_fmu {
                 v: *const fmi2Integer,
             ) -> fmi2Status {
                 // SAFETY: pointers are checked inside.
-                unsafe { x::set_integer::<S>(c, vr, n, v) }
+                unsafe {
+                    x::set_values::<S, fmi2Integer>(
+                        c,
+                        Call::SetValues("fmi2SetInteger"),
+                        BaseType::Integer,
+                        vr,
+                        n,
+                        v,
+                        f64::from,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetBoolean(
@@ -1452,7 +1439,15 @@ mod tests {
             assert_eq!(enter_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
             assert_eq!(exit_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
             assert_eq!(
-                set_real::<Panicky>(c, [0].as_ptr(), 1, [13.0].as_ptr()),
+                set_values::<Panicky, f64>(
+                    c,
+                    Call::SetValues("fmi2SetReal"),
+                    BaseType::Real,
+                    [0].as_ptr(),
+                    1,
+                    [13.0].as_ptr(),
+                    |v| v
+                ),
                 fmi2Status_fmi2OK
             );
             assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 1), fmi2Status_fmi2Fatal);

@@ -689,7 +689,14 @@ impl<S: Slave> Instance<S> {
     }
 
     /// fmi2GetReal and fmi2GetInteger: values in the table's order of `vrs`.
-    pub fn get(&mut self, call: Call, base: BaseType, vrs: &[u32], out: &mut [f64]) -> Status {
+    /// fmi2GetReal and fmi2GetInteger: `put(k, value)` receives the value of `vrs[k]`.
+    pub fn get(
+        &mut self,
+        call: Call,
+        base: BaseType,
+        vrs: &[u32],
+        mut put: impl FnMut(usize, f64),
+    ) -> Status {
         if let Err(s) = self.enter(call) {
             return s;
         }
@@ -708,9 +715,9 @@ impl<S: Slave> Instance<S> {
             }
         }
         let me = self.interface == Interface::ModelExchange;
-        for (o, &vr) in out.iter_mut().zip(vrs) {
+        for (k, &vr) in vrs.iter().enumerate() {
             let vr = vr as usize;
-            *o = match (&self.slave, self.info.variables[vr].causality) {
+            let value = match (&self.slave, self.info.variables[vr].causality) {
                 (Some(slave), Causality::Output | Causality::Local) if me => {
                     slave.continuous(vr, &self.values)
                 }
@@ -722,13 +729,22 @@ impl<S: Slave> Instance<S> {
                 },
                 _ => self.values[vr],
             };
+            put(k, value);
         }
         Status::Ok
     }
 
     /// fmi2SetReal and fmi2SetInteger: all values are checked before any is taken, so that
     /// a refused call changes nothing.
-    pub fn set(&mut self, call: Call, base: BaseType, vrs: &[u32], new: &[f64]) -> Status {
+    /// `value(k)` is the new value of `vrs[k]`.
+    pub fn set(
+        &mut self,
+        call: Call,
+        base: BaseType,
+        vrs: &[u32],
+        value: impl Fn(usize) -> f64,
+    ) -> Status {
+        let new = || vrs.iter().enumerate().map(|(k, &vr)| (vr, value(k)));
         if let Err(s) = self.enter(call) {
             return s;
         }
@@ -737,7 +753,7 @@ impl<S: Slave> Instance<S> {
         }
         // First every value on its own; nothing is taken yet.
         let mut parameters_changed = false;
-        for (&vr, &value) in vrs.iter().zip(new) {
+        for (vr, value) in new() {
             let v = &self.info.variables[vr as usize];
             let before_end = matches!(self.state, State::Instantiated | State::InitializationMode);
             let settable = match (v.causality, v.variability) {
@@ -792,7 +808,7 @@ impl<S: Slave> Instance<S> {
         let mut warnings = Vec::new();
         if parameters_changed {
             let mut tentative = self.values.clone();
-            for (&vr, &value) in vrs.iter().zip(new) {
+            for (vr, value) in new() {
                 tentative[vr as usize] = value;
             }
             match S::check(&tentative) {
@@ -809,7 +825,7 @@ impl<S: Slave> Instance<S> {
                         return self.fail(call, e);
                     }
                     let t = self.time;
-                    for (&vr, &value) in vrs.iter().zip(new) {
+                    for (vr, value) in new() {
                         let (name, old) = (
                             self.info.variables[vr as usize].name,
                             self.values[vr as usize],
@@ -826,7 +842,7 @@ impl<S: Slave> Instance<S> {
             }
             self.values = tentative;
         } else {
-            for (&vr, &value) in vrs.iter().zip(new) {
+            for (vr, value) in new() {
                 self.values[vr as usize] = value;
             }
         }
