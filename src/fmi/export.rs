@@ -29,7 +29,8 @@ fn to_c(status: Status) -> fmi2Status {
 }
 
 fn c_text(text: &str) -> CString {
-    CString::new(text.replace('\0', "\\0")).expect("NUL bytes were replaced")
+    // With every NUL replaced the conversion cannot fail; the default is only a formality.
+    CString::new(text.replace('\0', "\\0")).unwrap_or_default()
 }
 
 /// Sends log records to the importer's logger. The message is passed as the argument of a
@@ -93,12 +94,15 @@ unsafe fn with<S: Slave>(
         }
     };
     let records = component.instance.take_log();
-    send(
-        component.logger,
-        component.environment,
-        &component.name,
-        records,
-    );
+    // The flush, too, must not unwind into the caller.
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        send(
+            component.logger,
+            component.environment,
+            &component.name,
+            records,
+        )
+    }));
     to_c(status)
 }
 
