@@ -1257,10 +1257,6 @@ impl<S: Slave> Instance<S> {
         Status::Ok
     }
 
-    pub fn interface(&self) -> Interface {
-        self.interface
-    }
-
     /// An optional function this FMU does not provide (its capability flag is false).
     pub fn unsupported(&mut self, call: Call, flag: &str) -> Status {
         if let Err(s) = self.enter(call) {
