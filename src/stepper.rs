@@ -270,16 +270,11 @@ impl Stepper {
         if dh != 0.0 {
             // Exact first-order correction for the small difference in step size: the
             // derivative of the exact step with respect to h is dx/dt at the step's end.
-            let u_end = u + du * s.h;
-            let c = &self.continuous;
-            let mut dx = [0.0; MAX_ORDER];
-            for (r, out) in dx.iter_mut().enumerate().take(n) {
-                let mut acc = c.b[r] * u_end;
-                for (a, (x, d)) in c.a[r].iter().zip(self.x.iter().zip(&delta)).take(n) {
-                    acc += a * (x + d);
-                }
-                *out = acc;
+            let mut end = self.x;
+            for (x, d) in end.iter_mut().zip(&delta).take(n) {
+                *x += d;
             }
+            let dx = self.rate(&end, u + du * s.h);
             for (d, v) in delta.iter_mut().zip(dx).take(n) {
                 *d += dh * v;
             }
@@ -320,28 +315,36 @@ impl Stepper {
 
     /// The time derivative of output `i`: C_i (A x + B u) + D_i du.
     pub fn output_derivative(&self, i: usize, u: f64, du: f64) -> f64 {
-        self.output_derivatives(u, du)[i]
+        self.output_rate(i, &self.rate(&self.x, u), du)
     }
 
     /// The time derivatives dy/dt = C (A x + B u) + D du of the outputs.
     pub fn output_derivatives(&self, u: f64, du: f64) -> [f64; OUTPUTS.len()] {
+        let dx = self.rate(&self.x, u);
+        std::array::from_fn(|i| self.output_rate(i, &dx, du))
+    }
+
+    /// dx/dt = A x + B u for a state x in the stepping coordinates.
+    fn rate(&self, x: &[f64; MAX_ORDER], u: f64) -> [f64; MAX_ORDER] {
         let c = &self.continuous;
         let mut dx = [0.0; MAX_ORDER];
         for (r, out) in dx.iter_mut().enumerate().take(self.n) {
             let mut acc = c.b[r] * u;
-            for j in 0..self.n {
-                acc += c.a[r][j] * self.x[j];
+            for (a, x) in c.a[r].iter().zip(x).take(self.n) {
+                acc += a * x;
             }
             *out = acc;
         }
-        let mut dy = [0.0; OUTPUTS.len()];
-        for (i, out) in dy.iter_mut().enumerate() {
-            let mut acc = c.d[i] * du;
-            for (j, v) in dx.iter().enumerate().take(self.n) {
-                acc += c.c[i][j] * v;
-            }
-            *out = acc;
+        dx
+    }
+
+    /// dy_i/dt = C_i dx/dt + D_i du.
+    fn output_rate(&self, i: usize, dx: &[f64; MAX_ORDER], du: f64) -> f64 {
+        let c = &self.continuous;
+        let mut acc = c.d[i] * du;
+        for (cij, v) in c.c[i].iter().zip(dx).take(self.n) {
+            acc += cij * v;
         }
-        dy
+        acc
     }
 }

@@ -596,12 +596,7 @@ impl<S: Slave> Instance<S> {
     }
 
     pub fn enter_initialization_mode(&mut self) -> Status {
-        if let Err(s) = self.enter(Call::EnterInitializationMode) {
-            return s;
-        }
-        self.state = State::InitializationMode;
-        self.debug(|| "fmi2EnterInitializationMode".to_string());
-        Status::Ok
+        self.transition(Call::EnterInitializationMode, State::InitializationMode)
     }
 
     /// Builds the model from the current values if they changed since it was built.
@@ -640,12 +635,7 @@ impl<S: Slave> Instance<S> {
     }
 
     pub fn terminate(&mut self) -> Status {
-        if let Err(s) = self.enter(Call::Terminate) {
-            return s;
-        }
-        self.state = State::Terminated;
-        self.debug(|| "fmi2Terminate".to_string());
-        Status::Ok
+        self.transition(Call::Terminate, State::Terminated)
     }
 
     pub fn reset(&mut self) -> Status {
