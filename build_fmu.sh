@@ -7,21 +7,24 @@ cd "$(dirname "$0")"
 
 MODELS="EwbBenchmark EwbRom1 EwbRom2 EwbRom3 EwbRom4 EwbRom5 EwbRom6"
 
-have_libclang() {
-    ldconfig -p 2>/dev/null | grep -q 'libclang.*\.so' || compgen -G "/usr/lib/llvm-*/lib/libclang*.so*" >/dev/null
-}
-
-if ! have_libclang; then
+# bindgen (in fmi-sys) needs libclang itself; libclang-cpp, which some images ship alone, is
+# another library (scripts/find_libclang.sh searches as clang-sys does).
+if ! scripts/find_libclang.sh >/dev/null; then
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
         echo "build_fmu.sh: installing libclang-dev (fmi-sys generates the FMI bindings with bindgen)"
         apt-get install -y -qq libclang-dev >/dev/null 2>&1 || {
             apt-get update -qq >/dev/null && apt-get install -y -qq libclang-dev >/dev/null
         }
+        scripts/find_libclang.sh >/dev/null || {
+            echo "build_fmu.sh: libclang-dev is installed, but no libclang library was found where bindgen looks; set LIBCLANG_PATH to its directory" >&2
+            exit 1
+        }
     else
-        echo "build_fmu.sh: libclang is missing; install it with: sudo apt-get install -y libclang-dev" >&2
+        echo "build_fmu.sh: libclang is missing (bindgen needs libclang.so, not libclang-cpp); install it with: sudo apt-get install -y libclang-dev, or set LIBCLANG_PATH" >&2
         exit 1
     fi
 fi
+echo "build_fmu.sh: libclang: $(scripts/find_libclang.sh)"
 command -v python3 >/dev/null || { echo "build_fmu.sh: python3 is needed to pack the FMUs" >&2; exit 1; }
 
 echo "build_fmu.sh: building the FMU libraries (cargo build --release)"
