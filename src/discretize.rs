@@ -30,6 +30,10 @@ use nalgebra::{DMatrix, DVector};
 use std::fmt;
 use twofloat::TwoFloat;
 
+/// The most squarings a step can need: log2 of (the largest finite norm times the largest
+/// finite step) is below 2 * 1024 + 1.
+const MAX_SQUARINGS: i32 = 2050;
+
 /// The exact step matrices for one step size.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Discretization {
@@ -134,26 +138,37 @@ pub fn discretize(
     let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
 
     // 2. M h in double-double (each product is exact), then scaled by 2^-s (exact).
-    let hd = TwoFloat::from(h);
-    let norm = (0..k)
+    let column_norm = (0..k)
         .map(|j| m.column(j).iter().map(|x| x.abs()).sum::<f64>())
-        .fold(0.0, f64::max)
-        * h;
-    // Scale to a norm of at most 1/2.
-    let s = if norm > 0.5 {
-        (norm / 0.5).log2().ceil() as i32
+        .fold(0.0, f64::max);
+    if !column_norm.is_finite() {
+        return Err(DiscretizeError::Overflow { h });
+    }
+    // Scale to a norm of at most 1/2: s = ceil(log2(||M|| h / 0.5)). Where ||M|| h overflows
+    // (h near f64::MAX), from the logarithms of the factors. Either way s <= 2100, since
+    // both factors are finite: every loop below is bounded.
+    let twice_norm = column_norm * h / 0.5;
+    let s = if !twice_norm.is_finite() {
+        (column_norm.log2() + h.log2() + 1.0).ceil() as i32
+    } else if twice_norm > 1.0 {
+        twice_norm.log2().ceil() as i32
     } else {
         0
     };
-    let scale = TwoFloat::from(2f64.powi(-s));
-    let theta = norm * 2f64.powi(-s);
+    if s > MAX_SQUARINGS {
+        return Err(DiscretizeError::Overflow { h });
+    }
+    // h 2^-s, exact: 2^-s alone may underflow, the product does not (it is about 0.5 / ||M||).
+    let h_scaled = times_power_of_two(h, -s);
+    let theta = column_norm * h_scaled;
+    let step = TwoFloat::from(h_scaled);
     let mut t = DdMatrix {
         n: k,
         v: vec![TwoFloat::from(0.0); k * k],
     };
     for i in 0..k {
         for j in 0..k {
-            t.v[i * k + j] = TwoFloat::from(m[(i, j)]) * hd * scale;
+            t.v[i * k + j] = TwoFloat::from(m[(i, j)]) * step;
         }
     }
 
@@ -203,6 +218,10 @@ pub fn discretize(
     }
     for _ in 0..s {
         e = e.mul(&e);
+        // An unstable design over a long step: stop as soon as it overflows.
+        if e.v.iter().any(|x| !x.hi().is_finite()) {
+            return Err(DiscretizeError::Overflow { h });
+        }
     }
 
     // 3. Undo the balancing (exact) and round to f64.
@@ -231,6 +250,18 @@ pub fn discretize(
     })
 }
 
+/// x 2^e, exact unless the result itself under- or overflows (2^e alone may be out of
+/// range: |e| here reaches 2100). At most three multiplications for such e.
+fn times_power_of_two(x: f64, e: i32) -> f64 {
+    let (mut x, mut e) = (x, e);
+    while e != 0 {
+        let part = e.clamp(-1000, 1000);
+        x *= 2f64.powi(part);
+        e -= part;
+    }
+    x
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -250,6 +281,37 @@ mod tests {
         assert!((r.a_d[0] - e).abs() <= 1e-16);
         assert!((r.b_hold[0] - (1.0 - e) / 2.0).abs() <= 1e-16);
         assert!((r.b_ramp[0] - (h / 2.0 - (1.0 - e) / 4.0)).abs() <= 1e-16);
+    }
+
+    #[test]
+    fn the_longest_steps_reach_the_steady_state() {
+        // dx/dt = -2 x + u over any long step: A_d = 0, B_hold = 1/2, B_ramp = h/2 - 1/4.
+        let (a, b) = (
+            DMatrix::from_element(1, 1, -2.0),
+            DVector::from_element(1, 1.0),
+        );
+        for h in [1e3, 1e300, 1e306, f64::MAX / 2.0] {
+            let r = discretize(&a, &b, h).unwrap();
+            assert_eq!((r.a_d[0], r.b_hold[0]), (0.0, 0.5), "h = {h:e}");
+            assert!((r.b_ramp[0] - (h / 2.0 - 0.25)).abs() <= 1e-15 * h / 2.0);
+        }
+        // An integrator over f64::MAX: B_ramp = h^2 / 2 overflows, which is an error.
+        let integrator = DMatrix::from_element(1, 1, 0.0);
+        assert_eq!(
+            discretize(&integrator, &b, f64::MAX),
+            Err(DiscretizeError::Overflow { h: f64::MAX })
+        );
+    }
+
+    #[test]
+    fn scaling_by_powers_of_two_is_exact_beyond_the_range_of_2_to_the_e() {
+        assert_eq!(
+            times_power_of_two(f64::MAX, -2047),
+            f64::MAX * 2f64.powi(-1023) * 2f64.powi(-1024)
+        );
+        assert_eq!(times_power_of_two(3.0, -1100), 0.0);
+        assert_eq!(times_power_of_two(2f64.powi(1000), -2000), 2f64.powi(-1000));
+        assert_eq!(times_power_of_two(1.5, 0), 1.5);
     }
 
     #[test]
