@@ -167,17 +167,35 @@ impl Stepper {
             .collect()
     }
 
-    /// Restores a state from `save`; refuses one of another length or with non-finite parts.
+    /// Restores a state from `save`; refuses one of another length, with a part that is not
+    /// finite, or whose low parts are not below half an ulp of their high parts (a state
+    /// `step` cannot have made).
     pub fn restore(&mut self, saved: &[f64]) -> Result<(), String> {
-        if saved.len() != 2 * self.n || saved.iter().any(|v| !v.is_finite()) {
+        let n = self.n;
+        if saved.len() != 2 * n {
             return Err(format!(
-                "a saved state of this model has {} finite numbers, not {}",
-                2 * self.n,
+                "a saved state of this model has {} numbers (the {n} states, high and low \
+                 parts), not {}",
+                2 * n,
                 saved.len()
             ));
         }
-        self.x[..self.n].copy_from_slice(&saved[..self.n]);
-        self.x_lo[..self.n].copy_from_slice(&saved[self.n..]);
+        if let Some(k) = saved.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "number {k} of the saved state is {}: it must be finite",
+                saved[k]
+            ));
+        }
+        let (hi, lo) = saved.split_at(n);
+        if let Some(k) = (0..n).find(|&k| hi[k] + lo[k] != hi[k]) {
+            return Err(format!(
+                "state {k} of the saved state, {:e} + {:e}, is not a normalised double-double \
+                 (the low part must be below half an ulp of the high part)",
+                hi[k], lo[k]
+            ));
+        }
+        self.x[..n].copy_from_slice(hi);
+        self.x_lo[..n].copy_from_slice(lo);
         Ok(())
     }
 

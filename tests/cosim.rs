@@ -14,13 +14,6 @@ const MU: u32 = (VR_PARAMETERS + 14) as u32;
 /// The outputs after F_c and T_b: X_w, V_w, theta_m, omega_m, I_m (vr 3 ... 7).
 const MODEL_OUTPUTS: [u32; 6] = [1, 3, 4, 5, 6, 7];
 
-type GetState = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
-type SetState = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status;
-type Size = unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status;
-type Serialize =
-    unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> fmi2Status;
-type Deserialize =
-    unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> fmi2Status;
 type Derivs =
     unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32, *const f64) -> fmi2Status;
 type OutDerivs =
@@ -59,18 +52,7 @@ fn steps(fmu: &Fmu, c: fmi2Component, t0: f64, n: usize) -> Vec<Vec<f64>> {
 }
 
 fn serialize(fmu: &Fmu, c: fmi2Component, state: fmi2FMUstate) -> Vec<u8> {
-    let (size, ser): (Size, Serialize) = (
-        fmu.sym("fmi2SerializedFMUstateSize"),
-        fmu.sym("fmi2SerializeFMUstate"),
-    );
-    let mut n = 0;
-    // SAFETY: valid pointers; the buffer has the size the FMU asked for.
-    unsafe {
-        assert_eq!(size(c, state, &mut n), OK);
-        let mut bytes = vec![0u8; n];
-        assert_eq!(ser(c, state, bytes.as_mut_ptr() as *mut fmi2Byte, n), OK);
-        bytes
-    }
+    fmu.serialize(c, state).expect("a live state serialises")
 }
 
 #[test]

@@ -10,8 +10,6 @@ use ewb::fmi::sys::*;
 use ewb::models::OUTPUTS;
 use ewb::{ModelId, Parameters, Stepper};
 
-type Vector = unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> fmi2Status;
-type SetVector = unsafe extern "C" fn(fmi2Component, *const f64, usize) -> fmi2Status;
 type DirDeriv = unsafe extern "C" fn(
     fmi2Component,
     *const u32,
@@ -22,24 +20,13 @@ type DirDeriv = unsafe extern "C" fn(
     *mut f64,
 ) -> fmi2Status;
 
-fn me_instance(fmu: &Fmu, name: &str) -> fmi2Component {
-    let c = fmu.instantiate_with(
-        Some(name),
-        fmi2Type_fmi2ModelExchange,
-        &info(fmu.id).guid,
-        Some(&callbacks()),
-    );
-    assert!(!c.is_null(), "{:?}", messages(name));
-    c
-}
-
 #[test]
 fn derivatives_and_matrices_come_from_the_fmu() {
     let p = Parameters::default();
     for id in ModelId::ALL {
         let fmu = Fmu::load(id);
         let name = format!("me-{id}");
-        let c = me_instance(&fmu, &name);
+        let c = fmu.instantiate_me(&name);
         let info = info(id);
         let n = info.states.len();
         assert_eq!(n, id.order());

@@ -15,9 +15,39 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 /// Marks a live component, so that a pointer that is not one is refused.
 const MAGIC: u64 = 0x4557_425f_464d_5532; // "EWB_FMU2"
 
-/// What an fmi2Component points to.
-pub struct Component<S: Slave> {
+/// What an fmi2Component or fmi2FMUstate of this layer starts with, in any FMU library built
+/// from it: the marker, and which library (and so which model type) made it. It is read before
+/// the pointer is taken for the model's type, so that another model's pointer is refused
+/// rather than misread.
+#[repr(C)]
+#[derive(Clone, Copy, PartialEq)]
+struct Header {
     magic: u64,
+    library: usize,
+}
+
+/// Identifies the library that serves `S`: the address of this function's instance for `S`,
+/// which differs between libraries (and between models).
+fn library_tag<S: Slave>() -> usize {
+    library_tag::<S> as fn() -> usize as usize
+}
+
+/// The header of a live object of this library, with the given marker.
+fn header<S: Slave>(magic: u64) -> Header {
+    Header {
+        magic,
+        library: library_tag::<S>(),
+    }
+}
+
+/// What an fmi2Component points to.
+#[repr(C)]
+pub struct Component<S: Slave> {
+    header: Header,
+    /// Every FMU state this instance made, live or freed: a freed one stays allocated,
+    /// marked freed, until it is reused or the instance is freed, so that a stale pointer
+    /// to it is refused without reading freed memory. fmi2FreeInstance frees them all.
+    states: Vec<Box<StateBox<S>>>,
     logger: fmi2CallbackLogger,
     environment: fmi2ComponentEnvironment,
     name: CString,
@@ -71,16 +101,32 @@ unsafe fn with<S: Slave>(
     call: &'static str,
     f: impl FnOnce(&mut Instance<S>) -> Status,
 ) -> fmi2Status {
+    // SAFETY: by this function's contract.
+    unsafe { with_parts::<S>(c, call, |i, _| f(i)) }
+}
+
+/// Like [`with`], with the instance's FMU states beside the instance.
+///
+/// # Safety
+/// As for [`with`].
+unsafe fn with_parts<S: Slave>(
+    c: fmi2Component,
+    call: &'static str,
+    f: impl FnOnce(&mut Instance<S>, &mut Vec<Box<StateBox<S>>>) -> Status,
+) -> fmi2Status {
     if c.is_null() {
         return fmi2Status_fmi2Error;
     }
-    // SAFETY: c is non-NULL and, by the contract above, points to a Component<S>; the magic
-    // check refuses pointers that do not.
-    let component = unsafe { &mut *(c as *mut Component<S>) };
-    if component.magic != MAGIC {
+    // SAFETY: c is non-NULL and, by the contract above, points to a component of some FMU
+    // library of this layer; each starts with a Header, read before anything else.
+    if unsafe { *(c as *const Header) } != header::<S>(MAGIC) {
         return fmi2Status_fmi2Error;
     }
-    let result = catch_unwind(AssertUnwindSafe(|| f(&mut component.instance)));
+    // SAFETY: the header says that this library made it for S.
+    let component = unsafe { &mut *(c as *mut Component<S>) };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        f(&mut component.instance, &mut component.states)
+    }));
     let status = match result {
         Ok(s) => s,
         Err(panic) => {
@@ -120,6 +166,24 @@ unsafe fn checked<S: Slave>(
     unsafe {
         with::<S>(c, call.name(), |i| match i.enter(call) {
             Ok(()) => f(i),
+            Err(s) => s,
+        })
+    }
+}
+
+/// Like [`checked`], with the instance's FMU states beside the instance.
+///
+/// # Safety
+/// As for [`with`].
+unsafe fn with_states<S: Slave>(
+    c: fmi2Component,
+    call: Call,
+    f: impl FnOnce(&mut Instance<S>, &mut Vec<Box<StateBox<S>>>) -> Status,
+) -> fmi2Status {
+    // SAFETY: by this function's contract.
+    unsafe {
+        with_parts::<S>(c, call.name(), |i, states| match i.enter(call) {
+            Ok(()) => f(i, states),
             Err(s) => s,
         })
     }
@@ -211,8 +275,14 @@ pub unsafe fn instantiate<S: Slave>(
             return refuse("functions is NULL".into());
         }
         let name = match name {
-            Some(n) if !n.is_empty() => n,
-            _ => return refuse("instanceName must be a non-empty string".into()),
+            Some(n) if !n.trim().is_empty() => n,
+            Some(n) => {
+                return refuse(format!(
+                    "instanceName {n:?} is not allowed: it must have at least one character \
+                     that is not white space"
+                ));
+            }
+            None => return refuse("instanceName is NULL".into()),
         };
         let interface = match fmu_type {
             t if t == fmi2Type_fmi2ModelExchange => Interface::ModelExchange,
@@ -239,7 +309,8 @@ pub unsafe fn instantiate<S: Slave>(
         let mut instance = Instance::<S>::new(name, interface, logging_on != 0);
         let records = instance.take_log();
         let component = Box::new(Component {
-            magic: MAGIC,
+            header: header::<S>(MAGIC),
+            states: Vec::new(),
             logger,
             environment,
             name: c_text(name),
@@ -265,10 +336,15 @@ pub unsafe fn free_instance<S: Slave>(c: fmi2Component) {
         return;
     }
     // SAFETY: a live component made by Box::into_raw in instantiate (with() has checked its
-    // marker); the marker is cleared before it is dropped so that a second free is refused.
+    // header); the markers are cleared before it is dropped, with all its FMU states, so
+    // that a second free, or a state used after it, is refused where the memory is still
+    // readable.
     unsafe {
         let mut component = Box::from_raw(c as *mut Component<S>);
-        component.magic = 0;
+        component.header.magic = 0;
+        for state in &mut component.states {
+            state.header.magic = 0;
+        }
         drop(component);
     }
 }
@@ -462,74 +538,120 @@ pub unsafe fn get_status<S: Slave, T>(
     }
 }
 
-/// Marks a live FMU state, so that a pointer that is not one is refused.
+/// Marks a live FMU state, and one that was freed (and is kept until reused or until its
+/// instance is freed), so that a pointer that is neither is refused.
 const STATE_MAGIC: u64 = 0x4557_425f_5354_4154; // "EWB_STAT"
+const FREED_STATE_MAGIC: u64 = 0x4557_425f_4652_4545; // "EWB_FREE"
 
 /// What an fmi2FMUstate points to.
+#[repr(C)]
 pub struct StateBox<S: Slave> {
-    magic: u64,
-    snapshot: Snapshot<S>,
+    header: Header,
+    /// `None` once freed.
+    snapshot: Option<Snapshot<S>>,
 }
 
-/// The FMU state behind a pointer, if it is one of ours.
-///
-/// # Safety
-/// `p` must be NULL or a pointer made by this module and not yet freed (foreign pointers are
-/// refused by the marker on a best-effort basis).
-unsafe fn state_box<'a, S: Slave>(p: fmi2FMUstate) -> Option<&'a mut StateBox<S>> {
-    // SAFETY: by this function's contract.
-    let b = unsafe { (p as *mut StateBox<S>).as_mut()? };
-    (b.magic == STATE_MAGIC).then_some(b)
+/// Stores a snapshot in the instance's states: in a freed one if there is one, else in a new
+/// one. Returns the FMU state.
+fn store<S: Slave>(states: &mut Vec<Box<StateBox<S>>>, snapshot: Snapshot<S>) -> fmi2FMUstate {
+    let live = StateBox {
+        header: header::<S>(STATE_MAGIC),
+        snapshot: Some(snapshot),
+    };
+    let slot = match states.iter().position(|b| b.snapshot.is_none()) {
+        Some(k) => {
+            // In place: the freed state's address becomes the new state's.
+            *states[k] = live;
+            k
+        }
+        None => {
+            states.push(Box::new(live));
+            states.len() - 1
+        }
+    };
+    &mut *states[slot] as *mut StateBox<S> as fmi2FMUstate
 }
 
-/// Stores a snapshot into `*out`: a new FMU state when it is NULL, the given one otherwise.
+/// The position of `p` among the instance's own states, comparing addresses only.
+fn own<S: Slave>(states: &[Box<StateBox<S>>], p: fmi2FMUstate) -> Option<usize> {
+    states
+        .iter()
+        .position(|b| std::ptr::eq(&**b, p as *const StateBox<S>))
+}
+
+/// The snapshot behind an FMU state argument: one of this instance's own states, or a live
+/// state that another instance of this library made (read through its header first).
 ///
 /// # Safety
-/// `out` must be valid; `*out` NULL or an FMU state of this module.
-unsafe fn store<S: Slave>(
-    i: &mut Instance<S>,
-    call: Call,
-    out: *mut fmi2FMUstate,
-    snapshot: Snapshot<S>,
-) -> Status {
-    // SAFETY: by this function's contract.
-    unsafe {
-        if (*out).is_null() {
-            *out = Box::into_raw(Box::new(StateBox {
-                magic: STATE_MAGIC,
-                snapshot,
-            })) as fmi2FMUstate;
-            return Status::Ok;
-        }
-        match state_box::<S>(*out) {
-            Some(b) => {
-                b.snapshot = snapshot;
-                Status::Ok
-            }
-            None => i.fail(
-                call,
-                "*FMUstate is neither NULL nor an FMU state of this FMU",
-            ),
-        }
+/// `p` must be NULL or point to readable memory of at least a [`Header`]: an FMU state of
+/// some instance of a library of this layer that is not yet freed (an instance keeps its
+/// freed states readable, so only a state of a freed instance is beyond this check).
+unsafe fn resolve<S: Slave>(
+    states: &[Box<StateBox<S>>],
+    p: fmi2FMUstate,
+) -> Result<&Snapshot<S>, String> {
+    if p.is_null() {
+        return Err("FMUstate is NULL".into());
+    }
+    if let Some(k) = own(states, p) {
+        return states[k]
+            .snapshot
+            .as_ref()
+            .ok_or_else(|| "FMUstate was freed by fmi2FreeFMUstate".to_string());
+    }
+    // SAFETY: readable by this function's contract; every object of this layer that an
+    // importer holds a pointer to starts with a Header.
+    let h = unsafe { *(p as *const Header) };
+    if h.library != library_tag::<S>() && matches!(h.magic, STATE_MAGIC | FREED_STATE_MAGIC) {
+        return Err(
+            "FMUstate was made by another FMU's library: a state belongs to its model".into(),
+        );
+    }
+    match h.magic {
+        // SAFETY: the header says that this library made it, for S.
+        STATE_MAGIC => unsafe { &*(p as *const StateBox<S>) }
+            .snapshot
+            .as_ref()
+            .ok_or_else(|| "FMUstate was freed".to_string()),
+        FREED_STATE_MAGIC => Err("FMUstate was freed by fmi2FreeFMUstate".into()),
+        _ => Err("FMUstate is not an FMU state of this FMU".into()),
     }
 }
 
-/// fmi2GetFMUstate.
+/// fmi2GetFMUstate: a new FMU state when `*out` is NULL; otherwise `*out` must be a live
+/// state of this instance, which is overwritten.
 ///
 /// # Safety
-/// As for [`with`]; `out` NULL or valid, `*out` NULL or an FMU state of this module.
+/// As for [`with`]; `out` NULL or valid.
 pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, out: *mut fmi2FMUstate) -> fmi2Status {
     let call = Call::FmuState("fmi2GetFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        checked::<S>(c, call, |i| {
+        with_states::<S>(c, call, |i, states| {
             if out.is_null() {
                 return null(i, call, "FMUstate");
             }
-            match i.snapshot() {
-                Ok(snapshot) => store(i, call, out, snapshot),
-                Err(s) => s,
+            let reuse = match (*out).is_null() {
+                true => None,
+                false => match own(states, *out) {
+                    Some(k) if states[k].snapshot.is_some() => Some(k),
+                    _ => {
+                        return i.fail(
+                            call,
+                            "*FMUstate is neither NULL nor a live FMU state of this instance",
+                        );
+                    }
+                },
+            };
+            let snapshot = match i.snapshot() {
+                Ok(snapshot) => snapshot,
+                Err(s) => return s,
+            };
+            match reuse {
+                Some(k) => states[k].snapshot = Some(snapshot),
+                None => *out = store(states, snapshot),
             }
+            Status::Ok
         })
     }
 }
@@ -537,41 +659,48 @@ pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, out: *mut fmi2FMUstate) 
 /// fmi2SetFMUstate.
 ///
 /// # Safety
-/// As for [`with`]; `state` NULL or an FMU state of this module.
+/// As for [`with`]; `state` as for [`resolve`].
 pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     let call = Call::FmuState("fmi2SetFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        checked::<S>(c, call, |i| match state_box::<S>(state) {
-            Some(b) => i.restore(&b.snapshot),
-            None => i.fail(call, "FMUstate is not an FMU state of this FMU"),
+        with_states::<S>(c, call, |i, states| match resolve(states, state) {
+            Ok(snapshot) => i.restore(snapshot),
+            Err(e) => i.fail(call, e),
         })
     }
 }
 
-/// fmi2FreeFMUstate.
+/// fmi2FreeFMUstate: only the instance that made a state frees it.
 ///
 /// # Safety
-/// As for [`with`]; `state` NULL or valid, `*state` NULL or an FMU state of this module.
+/// As for [`with`]; `state` NULL or valid, `*state` as for [`resolve`].
 pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     let call = Call::FmuState("fmi2FreeFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        checked::<S>(c, call, |i| {
+        with_states::<S>(c, call, |i, states| {
             if state.is_null() {
                 return null(i, call, "FMUstate");
             }
             if (*state).is_null() {
                 return Status::Ok;
             }
-            match state_box::<S>(*state) {
-                Some(b) => {
-                    b.magic = 0;
-                    drop(Box::from_raw(b as *mut StateBox<S>));
+            match own(states, *state) {
+                Some(k) if states[k].snapshot.is_some() => {
+                    states[k].snapshot = None;
+                    states[k].header.magic = FREED_STATE_MAGIC;
                     *state = std::ptr::null_mut();
                     Status::Ok
                 }
-                None => i.fail(call, "*FMUstate is not an FMU state of this FMU"),
+                Some(_) => i.fail(call, "*FMUstate was already freed"),
+                None => match resolve(states, *state) {
+                    Ok(_) => i.fail(
+                        call,
+                        "*FMUstate was made by another instance: free it with that instance",
+                    ),
+                    Err(e) => i.fail(call, format!("*{e}")),
+                },
             }
         })
     }
@@ -580,7 +709,7 @@ pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstat
 /// fmi2SerializedFMUstateSize.
 ///
 /// # Safety
-/// As for [`with`]; `state` an FMU state of this module; `size` NULL or valid.
+/// As for [`with`]; `state` as for [`resolve`]; `size` NULL or valid.
 pub unsafe fn serialized_size<S: Slave>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -589,14 +718,15 @@ pub unsafe fn serialized_size<S: Slave>(
     let call = Call::FmuState("fmi2SerializedFMUstateSize");
     // SAFETY: by this function's contract.
     unsafe {
-        checked::<S>(c, call, |i| {
-            let Some(b) = state_box::<S>(state) else {
-                return i.fail(call, "FMUstate is not an FMU state of this FMU");
+        with_states::<S>(c, call, |i, states| {
+            let snapshot = match resolve(states, state) {
+                Ok(snapshot) => snapshot,
+                Err(e) => return i.fail(call, e),
             };
             if size.is_null() {
                 return null(i, call, "size");
             }
-            *size = b.snapshot.serialize(i.info().model_identifier).len();
+            *size = snapshot.serialize(i.info().model_identifier).len();
             Status::Ok
         })
     }
@@ -605,8 +735,7 @@ pub unsafe fn serialized_size<S: Slave>(
 /// fmi2SerializeFMUstate.
 ///
 /// # Safety
-/// As for [`with`]; `state` an FMU state of this module; `buffer` NULL or valid for `size`
-/// bytes.
+/// As for [`with`]; `state` as for [`resolve`]; `buffer` NULL or valid for `size` bytes.
 pub unsafe fn serialize_fmu_state<S: Slave>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -616,11 +745,12 @@ pub unsafe fn serialize_fmu_state<S: Slave>(
     let call = Call::FmuState("fmi2SerializeFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        checked::<S>(c, call, |i| {
-            let Some(b) = state_box::<S>(state) else {
-                return i.fail(call, "FMUstate is not an FMU state of this FMU");
+        with_states::<S>(c, call, |i, states| {
+            let snapshot = match resolve(states, state) {
+                Ok(snapshot) => snapshot,
+                Err(e) => return i.fail(call, e),
             };
-            let bytes = b.snapshot.serialize(i.info().model_identifier);
+            let bytes = snapshot.serialize(i.info().model_identifier);
             if size != bytes.len() {
                 let msg = format!("size = {size}: this FMU state takes {} bytes", bytes.len());
                 return i.fail(call, msg);
@@ -634,12 +764,12 @@ pub unsafe fn serialize_fmu_state<S: Slave>(
     }
 }
 
-/// fmi2DeSerializeFMUstate: a corrupt, truncated or foreign blob is refused and changes
-/// nothing.
+/// fmi2DeSerializeFMUstate: a new FMU state of this instance, from a blob that passes every
+/// check; a corrupt, truncated, foreign or invalid blob is refused and changes nothing.
+/// `*out` is an output only: it is never read.
 ///
 /// # Safety
-/// As for [`with`]; `buffer` NULL or valid for `size` bytes; `out` NULL or valid, `*out`
-/// NULL or an FMU state of this module.
+/// As for [`with`]; `buffer` NULL or valid for `size` bytes; `out` NULL or valid.
 pub unsafe fn deserialize_fmu_state<S: Slave>(
     c: fmi2Component,
     buffer: *const fmi2Byte,
@@ -649,15 +779,18 @@ pub unsafe fn deserialize_fmu_state<S: Slave>(
     let call = Call::FmuState("fmi2DeSerializeFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        checked::<S>(c, call, |i| {
+        with_states::<S>(c, call, |i, states| {
             if out.is_null() {
                 return null(i, call, "FMUstate");
             }
             let Some(bytes) = slice(buffer as *const u8, size) else {
                 return null(i, call, "serializedState");
             };
-            match Snapshot::<S>::deserialize(bytes, i.info()) {
-                Ok(snapshot) => store(i, call, out, snapshot),
+            match Snapshot::<S>::deserialize(bytes, i.info(), i.interface()) {
+                Ok(snapshot) => {
+                    out.write(store(states, snapshot));
+                    Status::Ok
+                }
                 Err(e) => i.fail(call, e),
             }
         })

@@ -220,26 +220,82 @@ pub struct LogRecord {
 #[derive(Clone)]
 pub struct Snapshot<S> {
     guid: String,
+    interface: Interface,
     state: State,
     time: f64,
+    stop_time: Option<f64>,
     values: Vec<f64>,
     derivatives: Vec<f64>,
     slave: Option<S>,
 }
 
-/// The serialised form: magic, format version, model identifier, GUID, the state, and an
-/// FNV-1a checksum of all that precedes it.
+/// The serialised form: magic, format version, model identifier, GUID, the interface, the
+/// state, and an FNV-1a checksum of all that precedes it.
 const STATE_MAGIC: &[u8; 8] = b"EWBFMUS\0";
-const STATE_VERSION: u32 = 1;
-const STATES: [State; 7] = [
-    State::Instantiated,
-    State::InitializationMode,
-    State::StepComplete,
-    State::StepFailed,
-    State::Terminated,
-    State::Error,
-    State::Fatal,
-];
+/// Format 2 added the interface and the stop time.
+const STATE_VERSION: u32 = 2;
+
+impl State {
+    /// The state's code in the serialised form.
+    fn code(self) -> u8 {
+        match self {
+            State::Instantiated => 0,
+            State::InitializationMode => 1,
+            State::StepComplete => 2,
+            State::StepFailed => 3,
+            State::Terminated => 4,
+            State::Error => 5,
+            State::Fatal => 6,
+            State::EventMode => 7,
+            State::ContinuousTimeMode => 8,
+        }
+    }
+
+    fn from_code(code: u8) -> Option<State> {
+        [
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::StepFailed,
+            State::Terminated,
+            State::Error,
+            State::Fatal,
+            State::EventMode,
+            State::ContinuousTimeMode,
+        ]
+        .into_iter()
+        .find(|s| s.code() == code)
+    }
+
+    /// Whether an instance of `interface` can be in this state with an FMU state taken
+    /// (fmi2GetFMUstate is refused in Fatal), and whether it then has a model.
+    fn reachable(self, interface: Interface) -> Option<ModelPresence> {
+        use ModelPresence::*;
+        match (self, interface) {
+            (State::Instantiated | State::InitializationMode | State::Error, _) => Some(Either),
+            (State::Terminated, _) => Some(Built),
+            (State::StepComplete | State::StepFailed, Interface::CoSimulation) => Some(Built),
+            (State::EventMode | State::ContinuousTimeMode, Interface::ModelExchange) => Some(Built),
+            _ => None,
+        }
+    }
+}
+
+/// Whether an instance in a state must have built its model.
+#[derive(Clone, Copy, PartialEq)]
+enum ModelPresence {
+    Built,
+    Either,
+}
+
+impl Interface {
+    pub fn name(self) -> &'static str {
+        match self {
+            Interface::ModelExchange => "Model Exchange",
+            Interface::CoSimulation => "Co-Simulation",
+        }
+    }
+}
 
 fn fnv64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf29ce484222325, |h, &b| {
@@ -262,13 +318,19 @@ impl<S: Slave> Snapshot<S> {
         out.extend(STATE_VERSION.to_le_bytes());
         text(&mut out, model_identifier);
         text(&mut out, &self.guid);
-        out.push(
-            STATES
-                .iter()
-                .position(|s| *s == self.state)
-                .expect("a listed state") as u8,
-        );
+        out.push(match self.interface {
+            Interface::ModelExchange => 0,
+            Interface::CoSimulation => 1,
+        });
+        out.push(self.state.code());
         out.extend(self.time.to_le_bytes());
+        match self.stop_time {
+            None => out.push(0),
+            Some(stop) => {
+                out.push(1);
+                out.extend(stop.to_le_bytes());
+            }
+        }
         numbers(&mut out, &self.values);
         numbers(&mut out, &self.derivatives);
         match &self.slave {
@@ -283,8 +345,14 @@ impl<S: Slave> Snapshot<S> {
         out
     }
 
-    /// Reads a serialised state for the FMU described by `info`; any flaw is an error.
-    pub fn deserialize(bytes: &[u8], info: &FmuInfo) -> Result<Snapshot<S>, String> {
+    /// Reads a serialised state for an instance of `interface` of the FMU described by
+    /// `info`. Everything in it must pass the checks that fmi2Set* and the state machine
+    /// apply; any flaw is an error that says what is wrong.
+    pub fn deserialize(
+        bytes: &[u8],
+        info: &FmuInfo,
+        interface: Interface,
+    ) -> Result<Snapshot<S>, String> {
         if bytes.len() < STATE_MAGIC.len() + 12 {
             return Err(format!(
                 "{} bytes are too few for an FMU state",
@@ -314,41 +382,184 @@ impl<S: Slave> Snapshot<S> {
                 info.model_identifier, info.guid
             ));
         }
-        let state = *STATES
-            .get(r.take(1)?[0] as usize)
-            .ok_or("the FMU state names no valid FMI state")?;
+        let saved_interface = match r.byte()? {
+            0 => Interface::ModelExchange,
+            1 => Interface::CoSimulation,
+            other => {
+                return Err(format!(
+                    "the FMU state's interface code {other} is neither 0 (Model Exchange) nor 1 (Co-Simulation)"
+                ));
+            }
+        };
+        if saved_interface != interface {
+            return Err(format!(
+                "the FMU state is of a {} instance; this instance is {}",
+                saved_interface.name(),
+                interface.name()
+            ));
+        }
+        let code = r.byte()?;
+        let state = State::from_code(code)
+            .ok_or_else(|| format!("the FMU state's state code {code} names no FMI state"))?;
+        let presence = state.reachable(interface).ok_or_else(|| {
+            format!(
+                "the FMU state is in state {}, which a {} instance with an FMU state cannot be in",
+                state.name(),
+                interface.name()
+            )
+        })?;
         let time = r.f64()?;
+        let stop_time = match r.byte()? {
+            0 => None,
+            1 => Some(r.f64()?),
+            other => {
+                return Err(format!(
+                    "the FMU state's stop-time flag {other} is not 0 or 1"
+                ));
+            }
+        };
         let values = r.numbers()?;
         let derivatives = r.numbers()?;
-        let saved = match r.take(1)?[0] {
+        let saved = match r.byte()? {
             0 => None,
             1 => Some(r.numbers()?),
-            _ => return Err("the FMU state's model flag is invalid".into()),
+            other => return Err(format!("the FMU state's model flag {other} is not 0 or 1")),
         };
         if r.at != body.len() {
             return Err("the FMU state has trailing bytes".into());
         }
+        if !time.is_finite() {
+            return Err(format!("the FMU state's time {time} is not finite"));
+        }
+        if let Some(stop) = stop_time
+            && !(stop.is_finite() && time <= stop + time_tolerance(stop, 0.0))
+        {
+            return Err(format!(
+                "the FMU state's stop time {stop} is not a finite number >= its time {time}"
+            ));
+        }
         let n = info.variables.len();
         if values.len() != n || derivatives.len() != n {
             return Err(format!(
-                "the FMU state holds {} values, this FMU has {n}",
-                values.len()
+                "the FMU state holds {} values and {} input derivatives; this FMU has {n} variables",
+                values.len(),
+                derivatives.len()
             ));
         }
-        if !time.is_finite() || values.iter().chain(&derivatives).any(|v| !v.is_finite()) {
-            return Err("the FMU state holds non-finite values".into());
+        for (vr, &value) in values.iter().enumerate() {
+            if let Some(why) = value_error::<S>(info, &values, vr, value) {
+                return Err(format!("the FMU state's value is invalid: {why}"));
+            }
+        }
+        for (v, &d) in info.variables.iter().zip(&derivatives) {
+            if !d.is_finite() || (d != 0.0 && v.causality != Causality::Input) {
+                return Err(format!(
+                    "the FMU state's derivative of {} = {d} is not allowed: only inputs ramp, at a finite rate",
+                    v.name
+                ));
+            }
         }
         S::check(&values).map_err(|e| format!("the FMU state's design is invalid: {e}"))?;
-        let slave = saved.map(|saved| S::restore(&values, &saved)).transpose()?;
+        if presence == ModelPresence::Built && saved.is_none() {
+            return Err(format!(
+                "the FMU state is in state {} but holds no model state",
+                state.name()
+            ));
+        }
+        let slave = saved
+            .map(|saved| S::restore(&values, &saved))
+            .transpose()
+            .map_err(|e| format!("the FMU state's model state is invalid: {e}"))?;
         Ok(Snapshot {
             guid,
+            interface,
             state,
             time,
+            stop_time,
             values,
             derivatives,
             slave,
         })
     }
+}
+
+/// Why `value` is not allowed for variable `vr`, for a set of `values` (the model's own
+/// check names the rule exactly where it can, e.g. "> 0" where the table only says min = 0).
+fn value_error<S: Slave>(info: &FmuInfo, values: &[f64], vr: usize, value: f64) -> Option<String> {
+    let v = &info.variables[vr];
+    let shown = shortest(value);
+    if !value.is_finite() {
+        return Some(format!(
+            "{} = {shown} is not allowed: it must be finite",
+            v.name
+        ));
+    }
+    let allowed = match v.kind {
+        Kind::Enumeration { declared_type } => info
+            .enumerations
+            .iter()
+            .filter(|e| e.name == declared_type)
+            .flat_map(|e| &e.items)
+            .any(|&(_, item, _)| f64::from(item) == value),
+        Kind::Integer { .. } => value.fract() == 0.0 && v.in_bounds(value),
+        Kind::Real { .. } => v.in_bounds(value),
+    };
+    if allowed {
+        return None;
+    }
+    let mut probe = values.to_vec();
+    probe[vr] = value;
+    Some(match S::check(&probe) {
+        Err(e) => e,
+        Ok(_) => format!(
+            "{} = {shown} is not allowed: {}",
+            v.name,
+            bounds_text(info, vr)
+        ),
+    })
+}
+
+/// A number as a message shows it: whole numbers as integers (3, not 3.0), others in Rust's
+/// shortest round-trip form (2.5, 1e300, not 300 digits).
+fn shortest(value: f64) -> String {
+    if value.fract() == 0.0 && value.abs() < 1e15 {
+        format!("{value}")
+    } else {
+        format!("{value:?}")
+    }
+}
+
+/// The declared range of a variable, in words.
+fn bounds_text(info: &FmuInfo, vr: usize) -> String {
+    let v = &info.variables[vr];
+    match v.kind {
+        Kind::Real { min, max, unit, .. } => match (min, max) {
+            (Some(a), Some(b)) => format!("it must lie in [{a}, {b}] {unit}"),
+            (Some(a), None) => format!("it must be >= {a} {unit}"),
+            (None, Some(b)) => format!("it must be <= {b} {unit}"),
+            (None, None) => "it must be finite".to_string(),
+        },
+        Kind::Integer { min, max } => format!(
+            "it must be an integer in [{}, {}]",
+            min.unwrap_or(i32::MIN),
+            max.unwrap_or(i32::MAX)
+        ),
+        Kind::Enumeration { declared_type } => {
+            let items: Vec<String> = info
+                .enumerations
+                .iter()
+                .filter(|e| e.name == declared_type)
+                .flat_map(|e| e.items.iter().map(|(n, i, _)| format!("{i} ({n})")))
+                .collect();
+            format!("it must be one of {}", items.join(", "))
+        }
+    }
+}
+
+/// How far a time may lie from a reference time `t` and still be taken as it: rounding of
+/// the time (TIME_ULPS units of it) plus 1e-9 of the step `h`.
+fn time_tolerance(t: f64, h: f64) -> f64 {
+    TIME_ULPS * f64::EPSILON * t.abs() + 1e-9 * h
 }
 
 /// Reads the serialised form, refusing to read past its end.
@@ -366,6 +577,9 @@ impl Reader<'_> {
             .ok_or("the FMU state ends early")?;
         self.at = end;
         Ok(part)
+    }
+    fn byte(&mut self) -> Result<u8, String> {
+        Ok(self.take(1)?[0])
     }
     fn u32(&mut self) -> Result<u32, String> {
         Ok(u32::from_le_bytes(
@@ -429,6 +643,8 @@ pub struct Instance<S: Slave> {
     ramping: bool,
     slave: Option<S>,
     time: f64,
+    /// The stopTime of fmi2SetupExperiment, if defined: no step or time may pass it.
+    stop_time: Option<f64>,
     logging_on: bool,
     /// Which debug categories are enabled (index in `LOG_CATEGORIES`).
     categories: [bool; LOG_CATEGORIES.len()],
@@ -449,6 +665,7 @@ impl<S: Slave> Instance<S> {
             info,
             slave: None,
             time: 0.0,
+            stop_time: None,
             logging_on,
             categories: [true; LOG_CATEGORIES.len()],
             log: Vec::new(),
@@ -463,6 +680,10 @@ impl<S: Slave> Instance<S> {
 
     pub fn state(&self) -> State {
         self.state
+    }
+
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     pub fn time(&self) -> f64 {
@@ -591,7 +812,8 @@ impl<S: Slave> Instance<S> {
             );
         }
         self.time = start;
-        self.debug(|| format!("fmi2SetupExperiment: startTime = {start}"));
+        self.stop_time = stop;
+        self.debug(|| format!("fmi2SetupExperiment: startTime = {start}, stopTime = {stop:?}"));
         Status::Ok
     }
 
@@ -647,6 +869,7 @@ impl<S: Slave> Instance<S> {
         self.ramping = false;
         self.slave = None;
         self.time = 0.0;
+        self.stop_time = None;
         self.state = State::Instantiated;
         self.debug(|| "fmi2Reset: start values restored".to_string());
         Status::Ok
@@ -678,7 +901,28 @@ impl<S: Slave> Instance<S> {
         Ok(())
     }
 
-    /// fmi2GetReal and fmi2GetInteger: values in the table's order of `vrs`.
+    /// Answers a computed value that is not finite (states beyond what double precision can
+    /// carry through the model): fmi2Discard in Model Exchange, where the solver may retry
+    /// with other states, fmi2Error in Co-Simulation. No call returns such a value with fmi2OK.
+    fn not_finite(&mut self, call: Call, what: &str, value: f64) -> Status {
+        let message = format!(
+            "{what} = {value} is not a finite number: the states are too large for double \
+             precision (the model is linear, so every value scales with them)"
+        );
+        match self.interface {
+            Interface::ModelExchange => self.discard(call, message),
+            Interface::CoSimulation => self.fail(call, message),
+        }
+    }
+
+    /// The first entry of `values` that is not finite, with the name of its variable.
+    fn first_non_finite(&self, vrs: &[u32], values: &[f64]) -> Option<(&'static str, f64)> {
+        vrs.iter()
+            .zip(values)
+            .find(|(_, v)| !v.is_finite())
+            .map(|(&vr, &v)| (self.info.variables[vr as usize].name, v))
+    }
+
     /// fmi2GetReal and fmi2GetInteger: `put(k, value)` receives the value of `vrs[k]`.
     pub fn get(
         &mut self,
@@ -719,6 +963,10 @@ impl<S: Slave> Instance<S> {
                 },
                 _ => self.values[vr],
             };
+            if !value.is_finite() {
+                let name = self.info.variables[vr].name;
+                return self.not_finite(call, name, value);
+            }
             put(k, value);
         }
         Status::Ok
@@ -762,36 +1010,11 @@ impl<S: Slave> Instance<S> {
                 let msg = format!("cannot set {} (value reference {vr}): {why}", v.name);
                 return self.fail(call, msg);
             }
-            if !value.is_finite() {
-                let msg = format!("{} = {value} is not allowed: it must be finite", v.name);
+            if let Some(msg) = value_error::<S>(&self.info, &self.values, vr as usize, value) {
                 return self.fail(call, msg);
             }
-            let allowed = match v.kind {
-                Kind::Enumeration { declared_type } => self
-                    .info
-                    .enumerations
-                    .iter()
-                    .filter(|e| e.name == declared_type)
-                    .flat_map(|e| &e.items)
-                    .any(|&(_, item, _)| f64::from(item) == value),
-                _ => v.in_bounds(value),
-            };
-            if !allowed {
-                // The model's own check names the rule exactly (e.g. "> 0" where the
-                // modelDescription can only say min = 0); the declared bounds otherwise.
-                let mut probe = self.values.clone();
-                probe[vr as usize] = value;
-                let msg = match S::check(&probe) {
-                    Err(e) => e,
-                    Ok(_) => format!(
-                        "{} = {value} is not allowed: {}",
-                        v.name,
-                        self.bounds_text(vr as usize)
-                    ),
-                };
-                return self.fail(call, msg);
-            }
-            parameters_changed |= v.causality == Causality::Parameter;
+            // A state's start value, too, is part of what the model is built from.
+            parameters_changed |= v.causality != Causality::Input;
         }
         // Then, where parameters change, the design as a whole (inputs alone cannot make it
         // invalid, so the per-step fmi2SetReal of an input costs no check of the design).
@@ -847,33 +1070,6 @@ impl<S: Slave> Instance<S> {
         }
     }
 
-    fn bounds_text(&self, vr: usize) -> String {
-        let v = &self.info.variables[vr];
-        match v.kind {
-            Kind::Real { min, max, unit, .. } => match (min, max) {
-                (Some(a), Some(b)) => format!("it must lie in [{a}, {b}] {unit}"),
-                (Some(a), None) => format!("it must be >= {a} {unit}"),
-                (None, Some(b)) => format!("it must be <= {b} {unit}"),
-                (None, None) => "it must be finite".to_string(),
-            },
-            Kind::Integer { min, max } => format!(
-                "it must be an integer in [{}, {}]",
-                min.unwrap_or(i32::MIN),
-                max.unwrap_or(i32::MAX)
-            ),
-            Kind::Enumeration { declared_type } => {
-                let items: Vec<String> = self
-                    .info
-                    .enumerations
-                    .iter()
-                    .filter(|e| e.name == declared_type)
-                    .flat_map(|e| e.items.iter().map(|(n, i, _)| format!("{i} ({n})")))
-                    .collect();
-                format!("it must be one of {}", items.join(", "))
-            }
-        }
-    }
-
     /// Boolean and String calls: this layer declares no such variables, so any value
     /// reference is unknown.
     pub fn no_variables_of_type(&mut self, call: Call, type_name: &str, vrs: &[u32]) -> Status {
@@ -900,7 +1096,7 @@ impl<S: Slave> Instance<S> {
                 format!("communicationStepSize = {h} is not allowed: it must be finite and > 0"),
             );
         }
-        let tolerance = TIME_ULPS * f64::EPSILON * t.abs().max(self.time.abs()) + 1e-9 * h;
+        let tolerance = time_tolerance(t.abs().max(self.time.abs()), h);
         if !t.is_finite() || (t - self.time).abs() > tolerance {
             let now = self.time;
             return self.fail(
@@ -908,6 +1104,18 @@ impl<S: Slave> Instance<S> {
                 format!(
                     "currentCommunicationPoint = {t} is not this FMU's time {now} \
                      (it can neither skip nor repeat time)"
+                ),
+            );
+        }
+        if let Some(stop) = self.stop_time
+            && t + h > stop + time_tolerance(stop, h)
+        {
+            return self.fail(
+                call,
+                format!(
+                    "the step from {t} over {h} s ends at {} s, past stopTime = {stop} s \
+                     (fmi2SetupExperiment)",
+                    t + h
                 ),
             );
         }
@@ -1019,7 +1227,10 @@ impl<S: Slave> Instance<S> {
         for (o, &vr) in out.iter_mut().zip(vrs) {
             *o = slave.output_derivative(vr as usize, &self.values, &self.derivatives);
         }
-        Status::Ok
+        match self.first_non_finite(vrs, out) {
+            Some((name, v)) => self.not_finite(call, &format!("the derivative of {name}"), v),
+            None => Status::Ok,
+        }
     }
 
     /// fmi2GetDirectionalDerivative: d(unknowns) = (d unknowns / d knowns) d(knowns), with
@@ -1053,7 +1264,12 @@ impl<S: Slave> Instance<S> {
                 .map(|(&u, &d)| slave.partial_derivative(y as usize, u as usize, &self.values) * d)
                 .sum();
         }
-        Status::Ok
+        match self.first_non_finite(unknowns, out) {
+            Some((name, v)) => {
+                self.not_finite(call, &format!("the directional derivative of {name}"), v)
+            }
+            None => Status::Ok,
+        }
     }
 
     /// fmi2GetFMUstate: everything that makes this instance what it is.
@@ -1061,8 +1277,10 @@ impl<S: Slave> Instance<S> {
         self.enter(Call::FmuState("fmi2GetFMUstate"))?;
         Ok(Snapshot {
             guid: self.info.guid.clone(),
+            interface: self.interface,
             state: self.state,
             time: self.time,
+            stop_time: self.stop_time,
             values: self.values.clone(),
             derivatives: self.derivatives.clone(),
             slave: self.slave.clone(),
@@ -1082,8 +1300,16 @@ impl<S: Slave> Instance<S> {
                 format!("the FMU state is of another model (GUID {})", snapshot.guid),
             );
         }
+        if snapshot.interface != self.interface {
+            let (theirs, ours) = (snapshot.interface.name(), self.interface.name());
+            return self.fail(
+                call,
+                format!("the FMU state is of a {theirs} instance; this instance is {ours}"),
+            );
+        }
         self.state = snapshot.state;
         self.time = snapshot.time;
+        self.stop_time = snapshot.stop_time;
         self.values.clone_from(&snapshot.values);
         self.derivatives.clone_from(&snapshot.derivatives);
         self.ramping = self.derivatives.iter().any(|d| *d != 0.0);
@@ -1113,6 +1339,14 @@ impl<S: Slave> Instance<S> {
         if !t.is_finite() {
             return self.fail(Call::SetTime, format!("time = {t} is not finite"));
         }
+        if let Some(stop) = self.stop_time
+            && t > stop + time_tolerance(stop, 0.0)
+        {
+            return self.fail(
+                Call::SetTime,
+                format!("time = {t} s is past stopTime = {stop} s (fmi2SetupExperiment)"),
+            );
+        }
         self.time = t;
         Status::Ok
     }
@@ -1135,8 +1369,15 @@ impl<S: Slave> Instance<S> {
         if let Err(s) = self.expect_states(call, x.len()) {
             return s;
         }
-        if let Some(v) = x.iter().find(|v| !v.is_finite()) {
-            return self.fail(call, format!("a state value {v} is not finite"));
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            let name = self.info.variables[self.info.states[k]].name;
+            return self.fail(
+                call,
+                format!(
+                    "x[{k}] ({name}) = {} is not allowed: it must be finite",
+                    x[k]
+                ),
+            );
         }
         for (&vr, &v) in self.info.states.iter().zip(x) {
             self.values[vr] = v;
@@ -1165,10 +1406,17 @@ impl<S: Slave> Instance<S> {
             return s;
         }
         let slave = self.slave.as_ref().expect("ensure_slave built it");
-        for (o, vr) in out.iter_mut().zip(self.info.derivatives()) {
+        let derivatives = self.info.derivatives();
+        for (o, &vr) in out.iter_mut().zip(&derivatives) {
             *o = slave.continuous(vr, &self.values);
         }
-        Status::Ok
+        match out.iter().position(|v| !v.is_finite()) {
+            Some(k) => {
+                let name = self.info.variables[derivatives[k]].name;
+                self.not_finite(call, name, out[k])
+            }
+            None => Status::Ok,
+        }
     }
 
     /// fmi2GetNominalsOfContinuousStates.
@@ -1244,7 +1492,12 @@ impl<S: Slave> Instance<S> {
                 .map(|(&x, &d)| slave.continuous_partial(y as usize, x as usize) * d)
                 .sum();
         }
-        Status::Ok
+        match self.first_non_finite(unknowns, out) {
+            Some((name, v)) => {
+                self.not_finite(call, &format!("the directional derivative of {name}"), v)
+            }
+            None => Status::Ok,
+        }
     }
 
     /// An optional function this FMU does not provide (its capability flag is false).

@@ -74,6 +74,17 @@ pub type Get = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) 
 pub type Set = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
 pub type SetI = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status;
 pub type One = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
+pub type GetState = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
+pub type SetState = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status;
+pub type FreeState = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
+pub type Size = unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status;
+pub type Serialize =
+    unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> fmi2Status;
+pub type Deserialize =
+    unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> fmi2Status;
+pub type Vector = unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> fmi2Status;
+pub type SetVector = unsafe extern "C" fn(fmi2Component, *const f64, usize) -> fmi2Status;
+pub type SetTime = unsafe extern "C" fn(fmi2Component, f64) -> fmi2Status;
 
 impl Fmu {
     pub fn load(id: ModelId) -> Fmu {
@@ -139,9 +150,38 @@ impl Fmu {
         c
     }
 
+    /// A Model Exchange instance.
+    pub fn instantiate_me(&self, name: &str) -> fmi2Component {
+        let c = self.instantiate_with(
+            Some(name),
+            fmi2Type_fmi2ModelExchange,
+            &info(self.id).guid,
+            Some(&callbacks()),
+        );
+        assert!(!c.is_null(), "{:?}", messages(name));
+        c
+    }
+
     pub fn one(&self, f: &str, c: fmi2Component) -> fmi2Status {
         // SAFETY: an FMI function of one component argument.
         unsafe { self.sym::<One>(f)(c) }
+    }
+
+    /// fmi2SetupExperiment from `start`, with a stop time if given.
+    pub fn setup_with(&self, c: fmi2Component, start: f64, stop: Option<f64>) -> fmi2Status {
+        let f: unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status =
+            self.sym("fmi2SetupExperiment");
+        // SAFETY: a live component, or one the test means to be refused.
+        unsafe {
+            f(
+                c,
+                0,
+                0.0,
+                start,
+                i32::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        }
     }
 
     pub fn setup(&self, c: fmi2Component) -> fmi2Status {
@@ -201,6 +241,94 @@ impl Fmu {
             self.sym("fmi2DoStep");
         // SAFETY: a live component.
         unsafe { f(c, t, h, 1) }
+    }
+
+    // ---- FMU states ----
+
+    /// fmi2GetFMUstate into `*state` (NULL: a new one).
+    pub fn get_state(&self, c: fmi2Component, state: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: a valid pointer to the state variable.
+        unsafe { self.sym::<GetState>("fmi2GetFMUstate")(c, state) }
+    }
+
+    /// A new FMU state, which must succeed.
+    pub fn new_state(&self, c: fmi2Component) -> fmi2FMUstate {
+        let mut s = std::ptr::null_mut();
+        assert_eq!(self.get_state(c, &mut s), OK);
+        assert!(!s.is_null());
+        s
+    }
+
+    pub fn set_state(&self, c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+        // SAFETY: the state is one of the FMU's, or one the test means to be refused.
+        unsafe { self.sym::<SetState>("fmi2SetFMUstate")(c, state) }
+    }
+
+    pub fn free_state(&self, c: fmi2Component, state: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: a valid pointer to the state variable.
+        unsafe { self.sym::<FreeState>("fmi2FreeFMUstate")(c, state) }
+    }
+
+    /// fmi2SerializedFMUstateSize and fmi2SerializeFMUstate; the status of the first that
+    /// fails.
+    pub fn serialize(&self, c: fmi2Component, state: fmi2FMUstate) -> Result<Vec<u8>, fmi2Status> {
+        let mut n = 0;
+        // SAFETY: valid pointers; the buffer has the size the FMU asked for.
+        unsafe {
+            let s = self.sym::<Size>("fmi2SerializedFMUstateSize")(c, state, &mut n);
+            if s != OK {
+                return Err(s);
+            }
+            let mut bytes = vec![0u8; n];
+            let s = self.sym::<Serialize>("fmi2SerializeFMUstate")(
+                c,
+                state,
+                bytes.as_mut_ptr() as *mut fmi2Byte,
+                n,
+            );
+            if s != OK {
+                return Err(s);
+            }
+            Ok(bytes)
+        }
+    }
+
+    /// fmi2DeSerializeFMUstate into `*state`.
+    pub fn deserialize(
+        &self,
+        c: fmi2Component,
+        bytes: &[u8],
+        state: &mut fmi2FMUstate,
+    ) -> fmi2Status {
+        // SAFETY: a buffer of bytes.len() bytes and a valid pointer to the state variable.
+        unsafe {
+            self.sym::<Deserialize>("fmi2DeSerializeFMUstate")(
+                c,
+                bytes.as_ptr() as *const fmi2Byte,
+                bytes.len(),
+                state,
+            )
+        }
+    }
+
+    // ---- Model Exchange ----
+
+    pub fn set_time(&self, c: fmi2Component, t: f64) -> fmi2Status {
+        // SAFETY: a live component.
+        unsafe { self.sym::<SetTime>("fmi2SetTime")(c, t) }
+    }
+
+    pub fn set_states(&self, c: fmi2Component, x: &[f64]) -> fmi2Status {
+        // SAFETY: an array of x.len().
+        unsafe { self.sym::<SetVector>("fmi2SetContinuousStates")(c, x.as_ptr(), x.len()) }
+    }
+
+    /// fmi2GetDerivatives for the model's n states.
+    pub fn derivatives(&self, c: fmi2Component) -> (fmi2Status, Vec<f64>) {
+        let mut dx = vec![f64::NAN; self.id.order()];
+        // SAFETY: an array of n.
+        let s = unsafe { self.sym::<Vector>("fmi2GetDerivatives")(c, dx.as_mut_ptr(), dx.len()) };
+        (s, dx)
     }
 
     pub fn free(&self, c: fmi2Component) {
