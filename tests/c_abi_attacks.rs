@@ -213,9 +213,20 @@ fn stop_time_is_enforced() {
     assert_eq!(fmu.setup_with(me, 0.0, Some(0.01)), OK);
     assert_eq!(fmu.one("fmi2EnterInitializationMode", me), OK);
     assert_eq!(fmu.one("fmi2ExitInitializationMode", me), OK);
+    // An integrator may evaluate a little past its last output point (CVODE, as fmpy calls
+    // it, steps past it and interpolates back): up to 5 % of the experiment.
     assert_eq!(fmu.set_time(me, 0.01), OK);
+    assert_eq!(fmu.set_time(me, 0.0105), OK);
+    assert_eq!(fmu.set_time(me, 0.0106), ERROR);
+    assert!(logged(
+        "stop-me",
+        "time = 0.0106 s is past stopTime = 0.01 s"
+    ));
+    assert_eq!(fmu.one("fmi2Reset", me), OK);
+    assert_eq!(fmu.setup_with(me, 0.0, Some(0.01)), OK);
+    assert_eq!(fmu.one("fmi2EnterInitializationMode", me), OK);
+    assert_eq!(fmu.one("fmi2ExitInitializationMode", me), OK);
     assert_eq!(fmu.set_time(me, 5.0), ERROR);
-    assert!(logged("stop-me", "time = 5 s is past stopTime = 0.01 s"));
     fmu.free(me);
 
     // Without a stop time, any step.
@@ -227,7 +238,7 @@ fn stop_time_is_enforced() {
 
 /// The serialised FMU state, parsed by its documented layout (format 2, src/fmi/instance.rs):
 /// magic (8), version (4), model identifier and GUID (u32 length + bytes each), interface (1),
-/// state (1), time (8), stop flag (1) [+ stop time (8)], values (u32 n + n f64), input
+/// state (1), time (8), stop flag (1) [+ stop and start time (8 + 8)], values (u32 n + n f64), input
 /// derivatives (u32 n + n f64), model flag (1) [+ u32 m + m f64], FNV-1a 64 checksum (8).
 struct Blob {
     bytes: Vec<u8>,
@@ -248,7 +259,7 @@ impl Blob {
         let interface_at = at;
         let time_at = at + 2;
         at += 10;
-        at += if bytes[at] == 1 { 9 } else { 1 };
+        at += if bytes[at] == 1 { 17 } else { 1 };
         let values_at = at + 4;
         at += 4 + 8 * u32_at(at);
         let derivatives_at = at + 4;

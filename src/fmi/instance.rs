@@ -147,10 +147,36 @@ impl Call {
         }
     }
 
-    /// Whether the standard allows the call in `state` (the tables of sections 3.2.3 and
-    /// 4.2.4, as the Reference FMUs encode them).
-    pub fn allowed_in(self, state: State) -> bool {
+    /// The interface a function belongs to; `None` for the functions common to both.
+    pub fn interface(self) -> Option<Interface> {
+        match self {
+            Call::SetRealInputDerivatives
+            | Call::GetRealOutputDerivatives
+            | Call::DoStep
+            | Call::CancelStep
+            | Call::GetStatus(_) => Some(Interface::CoSimulation),
+            Call::EnterEventMode
+            | Call::NewDiscreteStates
+            | Call::EnterContinuousTimeMode
+            | Call::CompletedIntegratorStep
+            | Call::SetTime
+            | Call::SetContinuousStates
+            | Call::GetEventIndicators
+            | Call::GetContinuousStates
+            | Call::GetDerivatives
+            | Call::GetNominalsOfContinuousStates => Some(Interface::ModelExchange),
+            _ => None,
+        }
+    }
+
+    /// Whether the standard allows the call in `state` of an instance of `interface` (the
+    /// tables of sections 3.2.3 and 4.2.4, as the Reference FMUs encode them; a function of
+    /// the other interface is never allowed).
+    pub fn allowed_in(self, state: State, interface: Interface) -> bool {
         use State::*;
+        if self.interface().is_some_and(|i| i != interface) {
+            return false;
+        }
         let any_but_fatal = state != Fatal;
         match self {
             Call::FreeInstance => true,
@@ -223,10 +249,34 @@ pub struct Snapshot<S> {
     interface: Interface,
     state: State,
     time: f64,
-    stop_time: Option<f64>,
+    stop_time: Option<StopTime>,
     values: Vec<f64>,
     derivatives: Vec<f64>,
     slave: Option<S>,
+}
+
+/// The stopTime of fmi2SetupExperiment, with the startTime it was set with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StopTime {
+    pub stop: f64,
+    pub start: f64,
+}
+
+/// How far past stopTime a Model Exchange importer may evaluate, as a share of the
+/// experiment: an integrator may step beyond its last output point and interpolate back
+/// (CVODE in CV_NORMAL mode, as fmpy calls it, with steps of at most 1/50 of the experiment).
+pub const ME_STOP_MARGIN: f64 = 0.05;
+
+impl StopTime {
+    /// The latest time an instance of `interface` may reach: stopTime with rounding in
+    /// Co-Simulation, plus the integrator's margin in Model Exchange.
+    pub fn limit(self, interface: Interface, h: f64) -> f64 {
+        let rounding = self.stop + time_tolerance(self.stop, h);
+        match interface {
+            Interface::CoSimulation => rounding,
+            Interface::ModelExchange => rounding + ME_STOP_MARGIN * (self.stop - self.start),
+        }
+    }
 }
 
 /// The serialised form: magic, format version, model identifier, GUID, the interface, the
@@ -326,9 +376,10 @@ impl<S: Slave> Snapshot<S> {
         out.extend(self.time.to_le_bytes());
         match self.stop_time {
             None => out.push(0),
-            Some(stop) => {
+            Some(StopTime { stop, start }) => {
                 out.push(1);
                 out.extend(stop.to_le_bytes());
+                out.extend(start.to_le_bytes());
             }
         }
         numbers(&mut out, &self.values);
@@ -411,7 +462,10 @@ impl<S: Slave> Snapshot<S> {
         let time = r.f64()?;
         let stop_time = match r.byte()? {
             0 => None,
-            1 => Some(r.f64()?),
+            1 => Some(StopTime {
+                stop: r.f64()?,
+                start: r.f64()?,
+            }),
             other => {
                 return Err(format!(
                     "the FMU state's stop-time flag {other} is not 0 or 1"
@@ -431,11 +485,15 @@ impl<S: Slave> Snapshot<S> {
         if !time.is_finite() {
             return Err(format!("the FMU state's time {time} is not finite"));
         }
-        if let Some(stop) = stop_time
-            && !(stop.is_finite() && time <= stop + time_tolerance(stop, 0.0))
+        if let Some(st @ StopTime { stop, start }) = stop_time
+            && !(stop.is_finite()
+                && start.is_finite()
+                && start <= stop
+                && time <= st.limit(interface, 0.0))
         {
             return Err(format!(
-                "the FMU state's stop time {stop} is not a finite number >= its time {time}"
+                "the FMU state's stop time {stop} (start time {start}) is not finite, before \
+                 its start, or past its time {time}"
             ));
         }
         let n = info.variables.len();
@@ -644,7 +702,7 @@ pub struct Instance<S: Slave> {
     slave: Option<S>,
     time: f64,
     /// The stopTime of fmi2SetupExperiment, if defined: no step or time may pass it.
-    stop_time: Option<f64>,
+    stop_time: Option<StopTime>,
     logging_on: bool,
     /// Which debug categories are enabled (index in `LOG_CATEGORIES`).
     categories: [bool; LOG_CATEGORIES.len()],
@@ -684,6 +742,12 @@ impl<S: Slave> Instance<S> {
 
     pub fn interface(&self) -> Interface {
         self.interface
+    }
+
+    /// The latest time the instance may reach with a step of h; infinite without stopTime.
+    fn stop_limit(&self, h: f64) -> f64 {
+        self.stop_time
+            .map_or(f64::INFINITY, |s| s.limit(self.interface, h))
     }
 
     pub fn time(&self) -> f64 {
@@ -748,7 +812,7 @@ impl<S: Slave> Instance<S> {
 
     /// Checks that `call` is allowed now; logs and fails otherwise.
     pub fn enter(&mut self, call: Call) -> Result<(), Status> {
-        if call.allowed_in(self.state) {
+        if call.allowed_in(self.state, self.interface) {
             Ok(())
         } else if self.state == State::Fatal {
             // No state change out of Fatal, and no new error state.
@@ -760,7 +824,15 @@ impl<S: Slave> Instance<S> {
             Err(Status::Error)
         } else {
             let state = self.state.name();
-            Err(self.fail(call, format!("illegal call in state {state}")))
+            let why = match call.interface() {
+                Some(other) if other != self.interface => format!(
+                    " of a {} instance (a {} function)",
+                    self.interface.name(),
+                    other.name()
+                ),
+                _ => String::new(),
+            };
+            Err(self.fail(call, format!("illegal call in state {state}{why}")))
         }
     }
 
@@ -812,7 +884,7 @@ impl<S: Slave> Instance<S> {
             );
         }
         self.time = start;
-        self.stop_time = stop;
+        self.stop_time = stop.map(|stop| StopTime { stop, start });
         self.debug(|| format!("fmi2SetupExperiment: startTime = {start}, stopTime = {stop:?}"));
         Status::Ok
     }
@@ -1107,8 +1179,8 @@ impl<S: Slave> Instance<S> {
                 ),
             );
         }
-        if let Some(stop) = self.stop_time
-            && t + h > stop + time_tolerance(stop, h)
+        if let Some(StopTime { stop, .. }) = self.stop_time
+            && t + h > self.stop_limit(h)
         {
             return self.fail(
                 call,
@@ -1339,12 +1411,16 @@ impl<S: Slave> Instance<S> {
         if !t.is_finite() {
             return self.fail(Call::SetTime, format!("time = {t} is not finite"));
         }
-        if let Some(stop) = self.stop_time
-            && t > stop + time_tolerance(stop, 0.0)
+        if let Some(StopTime { stop, .. }) = self.stop_time
+            && t > self.stop_limit(0.0)
         {
+            let margin = ME_STOP_MARGIN * 100.0;
             return self.fail(
                 Call::SetTime,
-                format!("time = {t} s is past stopTime = {stop} s (fmi2SetupExperiment)"),
+                format!(
+                    "time = {t} s is past stopTime = {stop} s (fmi2SetupExperiment), beyond the \
+                     {margin} % of the experiment an integrator may step past it"
+                ),
             );
         }
         self.time = t;
