@@ -1,7 +1,9 @@
 //! The workload that `scripts/memcheck.sh` runs under valgrind memcheck (ignored in the normal
 //! test run, where it would prove nothing): 1,000 cycles per model of instantiate, set
-//! parameters, initialise, step, the FMU-state calls (refused until they are supported),
-//! reset, step again, terminate and free, with logging on so that every message path runs.
+//! parameters, initialise, step, the FMU-state calls (a stale state refused, states left
+//! unfreed for fmi2FreeInstance), reset, step again, terminate and free, with logging on so
+//! that every message path runs; then a Model Exchange instance whose state is serialised in
+//! Continuous-Time Mode.
 mod common;
 
 use common::ffi::*;
@@ -24,26 +26,6 @@ fn thousand_cycles_per_model() {
             usize,
             *const fmi2String,
         ) -> fmi2Status = fmu.sym("fmi2SetDebugLogging");
-        let get_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
-            fmu.sym("fmi2GetFMUstate");
-        let set_state: unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status =
-            fmu.sym("fmi2SetFMUstate");
-        let free_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
-            fmu.sym("fmi2FreeFMUstate");
-        let size: unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status =
-            fmu.sym("fmi2SerializedFMUstateSize");
-        let serialize: unsafe extern "C" fn(
-            fmi2Component,
-            fmi2FMUstate,
-            *mut fmi2Byte,
-            usize,
-        ) -> fmi2Status = fmu.sym("fmi2SerializeFMUstate");
-        let deserialize: unsafe extern "C" fn(
-            fmi2Component,
-            *const fmi2Byte,
-            usize,
-            *mut fmi2FMUstate,
-        ) -> fmi2Status = fmu.sym("fmi2DeSerializeFMUstate");
         for k in 0..cycles {
             let name = format!("cycle-{id}");
             let c = fmu.instantiate(&name);
@@ -55,36 +37,44 @@ fn thousand_cycles_per_model() {
             );
             fmu.initialize(c);
             fmu.run(c, 20);
-            let mut state: fmi2FMUstate = std::ptr::null_mut();
-            let mut copy: fmi2FMUstate = std::ptr::null_mut();
-            // SAFETY: valid pointers; both states are freed here.
-            unsafe {
-                assert_eq!(get_state(c, &mut state), OK);
-                let mut n = 0;
-                assert_eq!(size(c, state, &mut n), OK);
-                let mut bytes = vec![0u8; n];
-                assert_eq!(
-                    serialize(c, state, bytes.as_mut_ptr() as *mut fmi2Byte, n),
-                    OK
-                );
-                assert_eq!(
-                    deserialize(c, bytes.as_ptr() as *const fmi2Byte, n, &mut copy),
-                    OK
-                );
-                assert_eq!(set_state(c, copy), OK);
-                bytes[n / 2] ^= 1;
-                assert_eq!(
-                    deserialize(c, bytes.as_ptr() as *const fmi2Byte, n, &mut copy),
-                    ERROR
-                );
-                assert_eq!(free_state(c, &mut state), OK);
-                assert_eq!(free_state(c, &mut copy), OK);
-            }
+            let mut state = fmu.new_state(c);
+            let mut bytes = fmu.serialize(c, state).unwrap();
+            let mut copy = std::ptr::null_mut();
+            assert_eq!(fmu.deserialize(c, &bytes, &mut copy), OK);
+            assert_eq!(fmu.set_state(c, copy), OK);
+            let n = bytes.len();
+            bytes[n / 2] ^= 1;
+            let mut refused = std::ptr::null_mut();
+            assert_eq!(fmu.deserialize(c, &bytes, &mut refused), ERROR);
+            assert_eq!(fmu.one("fmi2Reset", c), OK);
+            // A stale state is refused without reading freed memory.
+            let stale = state;
+            assert_eq!(fmu.free_state(c, &mut state), OK);
+            assert_eq!(fmu.set_state(c, stale), ERROR);
+            assert_eq!(fmu.one("fmi2Reset", c), OK);
+            assert_eq!(fmu.free_state(c, &mut copy), OK);
+            // States left unfreed go with the instance.
+            let _left_unfreed = fmu.new_state(c);
             assert_eq!(fmu.one("fmi2Reset", c), OK);
             fmu.initialize(c);
             fmu.run(c, 20);
             assert_eq!(fmu.one("fmi2Terminate", c), OK);
+            let _left_unfreed_too = fmu.new_state(c);
             fmu.free(c);
+            forget(&name);
+
+            // Model Exchange: a state in Continuous-Time Mode, serialised and restored.
+            let me = fmu.instantiate_me(&name);
+            fmu.initialize(me);
+            assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", me), OK);
+            assert_eq!(fmu.set_states(me, &vec![1e-3; id.order()]), OK);
+            let s = fmu.new_state(me);
+            let blob = fmu.serialize(me, s).unwrap();
+            let mut back = std::ptr::null_mut();
+            assert_eq!(fmu.deserialize(me, &blob, &mut back), OK);
+            assert_eq!(fmu.set_state(me, back), OK);
+            assert_eq!(fmu.derivatives(me).0, OK);
+            fmu.free(me);
             forget(&name);
         }
     }

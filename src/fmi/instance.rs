@@ -614,6 +614,17 @@ fn bounds_text(info: &FmuInfo, vr: usize) -> String {
     }
 }
 
+/// The model, built from `values` where it is not yet (a function of the two fields, so that
+/// the model and the values can be borrowed together).
+fn built<'a, S: Slave>(slave: &'a mut Option<S>, values: &[f64]) -> Result<&'a mut S, String> {
+    if slave.is_none() {
+        *slave = Some(S::new(values)?);
+    }
+    slave
+        .as_mut()
+        .ok_or_else(|| "the model could not be built".to_string())
+}
+
 /// How far a time may lie from a reference time `t` and still be taken as it: rounding of
 /// the time (TIME_ULPS units of it) plus 1e-9 of the step `h`.
 fn time_tolerance(t: f64, h: f64) -> f64 {
@@ -639,15 +650,17 @@ impl Reader<'_> {
     fn byte(&mut self) -> Result<u8, String> {
         Ok(self.take(1)?[0])
     }
+    /// The next N bytes as an array.
+    fn array<const N: usize>(&mut self) -> Result<[u8; N], String> {
+        let mut a = [0; N];
+        a.copy_from_slice(self.take(N)?);
+        Ok(a)
+    }
     fn u32(&mut self) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(
-            self.take(4)?.try_into().expect("4 bytes"),
-        ))
+        Ok(u32::from_le_bytes(self.array()?))
     }
     fn f64(&mut self) -> Result<f64, String> {
-        Ok(f64::from_le_bytes(
-            self.take(8)?.try_into().expect("8 bytes"),
-        ))
+        Ok(f64::from_le_bytes(self.array()?))
     }
     fn text(&mut self) -> Result<String, String> {
         let n = self.u32()? as usize;
@@ -656,11 +669,13 @@ impl Reader<'_> {
     }
     fn numbers(&mut self) -> Result<Vec<f64>, String> {
         let n = self.u32()? as usize;
-        let raw = self.take(n.checked_mul(8).ok_or("the FMU state is too large")?)?;
-        Ok(raw
-            .chunks_exact(8)
-            .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")))
-            .collect())
+        // Checked against what is left before anything is allocated for it.
+        if n.checked_mul(8)
+            .is_none_or(|bytes| bytes > self.bytes.len() - self.at)
+        {
+            return Err("the FMU state ends early".into());
+        }
+        (0..n).map(|_| self.f64()).collect()
     }
 }
 
@@ -895,13 +910,8 @@ impl<S: Slave> Instance<S> {
 
     /// Builds the model from the current values if they changed since it was built.
     fn ensure_slave(&mut self, call: Call) -> Result<(), Status> {
-        if self.slave.is_none() {
-            match S::new(&self.values) {
-                Ok(s) => self.slave = Some(s),
-                Err(e) => return Err(self.fail(call, e)),
-            }
-        }
-        Ok(())
+        let built = built(&mut self.slave, &self.values).map(|_| ());
+        built.map_err(|e| self.fail(call, e))
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
@@ -1191,10 +1201,10 @@ impl<S: Slave> Instance<S> {
                 ),
             );
         }
-        if let Err(s) = self.ensure_slave(call) {
-            return s;
-        }
-        let slave = self.slave.as_mut().expect("ensure_slave built it");
+        let slave = match built(&mut self.slave, &self.values) {
+            Ok(slave) => slave,
+            Err(e) => return self.fail(call, e),
+        };
         if let Err(e) = slave.do_step(&self.values, &self.derivatives, h) {
             return self.fail(call, e);
         }
@@ -1291,11 +1301,13 @@ impl<S: Slave> Instance<S> {
         if let Err(s) = self
             .expect_causality(call, vrs, Causality::Output)
             .and_then(|_| self.expect_first_order(call, orders))
-            .and_then(|_| self.ensure_slave(call))
         {
             return s;
         }
-        let slave = self.slave.as_ref().expect("ensure_slave built it");
+        let slave = match built(&mut self.slave, &self.values) {
+            Ok(slave) => slave,
+            Err(e) => return self.fail(call, e),
+        };
         for (o, &vr) in out.iter_mut().zip(vrs) {
             *o = slave.output_derivative(vr as usize, &self.values, &self.derivatives);
         }
@@ -1324,11 +1336,13 @@ impl<S: Slave> Instance<S> {
         if let Err(s) = self
             .expect_causality(call, unknowns, Causality::Output)
             .and_then(|_| self.expect_causality(call, knowns, Causality::Input))
-            .and_then(|_| self.ensure_slave(call))
         {
             return s;
         }
-        let slave = self.slave.as_ref().expect("ensure_slave built it");
+        let slave = match built(&mut self.slave, &self.values) {
+            Ok(slave) => slave,
+            Err(e) => return self.fail(call, e),
+        };
         for (o, &y) in out.iter_mut().zip(unknowns) {
             *o = knowns
                 .iter()
@@ -1475,13 +1489,13 @@ impl<S: Slave> Instance<S> {
     /// fmi2GetDerivatives.
     pub fn get_derivatives(&mut self, out: &mut [f64]) -> Status {
         let call = Call::GetDerivatives;
-        if let Err(s) = self
-            .expect_states(call, out.len())
-            .and_then(|_| self.ensure_slave(call))
-        {
+        if let Err(s) = self.expect_states(call, out.len()) {
             return s;
         }
-        let slave = self.slave.as_ref().expect("ensure_slave built it");
+        let slave = match built(&mut self.slave, &self.values) {
+            Ok(slave) => slave,
+            Err(e) => return self.fail(call, e),
+        };
         let derivatives = self.info.derivatives();
         for (o, &vr) in out.iter_mut().zip(&derivatives) {
             *o = slave.continuous(vr, &self.values);
@@ -1557,10 +1571,10 @@ impl<S: Slave> Instance<S> {
                 format!("value reference {k} is neither an input nor a continuous state"),
             );
         }
-        if let Err(s) = self.ensure_slave(call) {
-            return s;
-        }
-        let slave = self.slave.as_ref().expect("ensure_slave built it");
+        let slave = match built(&mut self.slave, &self.values) {
+            Ok(slave) => slave,
+            Err(e) => return self.fail(call, e),
+        };
         for (o, &y) in out.iter_mut().zip(unknowns) {
             *o = knowns
                 .iter()
