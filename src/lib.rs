@@ -7,9 +7,11 @@
 //! - [`models`]: the seven models' continuous matrices, derived from the paper's equations;
 //! - [`discretize`]: the exact step matrices, accurate to double precision even for ROM 3's
 //!   14 decades of eigenvalues;
-//! - [`stepper`]: a model's state stepped with cached discretisations.
+//! - [`stepper`]: a model's state stepped with cached discretisations;
+//! - [`catalog`]: the models' metadata and design facts as data, for tools and documentation.
 
 pub mod brake_fmu;
+pub mod catalog;
 pub mod discretize;
 pub mod fmi;
 pub mod models;

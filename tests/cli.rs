@@ -153,3 +153,44 @@ fn bad_input_is_named_and_fails() {
     };
     check(&out, ModelId::Rom6, &p);
 }
+
+#[test]
+fn models_lists_the_seven_and_their_facts() {
+    let (code, out, _) = ewb(&["models"]);
+    assert_eq!(code, 0);
+    let names: Vec<&str> = ModelId::ALL.iter().map(|m| m.name()).collect();
+    assert_eq!(out.lines().collect::<Vec<_>>(), names);
+
+    let (code, out, _) = ewb(&["models", "--json"]);
+    assert_eq!(code, 0);
+    let catalog: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let p = Parameters::default();
+    for (entry, id) in catalog.as_array().unwrap().iter().zip(ModelId::ALL) {
+        assert_eq!(entry["model"], id.name());
+        assert_eq!(entry["states"], serde_json::json!(id.states()));
+        let neglected: Vec<&str> = id.neglects().iter().map(|n| n.parameter()).collect();
+        let listed: Vec<&str> = entry["neglects"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n["parameter"].as_str().unwrap())
+            .collect();
+        assert_eq!(listed, neglected);
+        assert_eq!(entry["design"]["eigenvalues"].as_array().unwrap().len(), id.order());
+    }
+    // ROM 6 is second order: its eigenvalues and explicit-Euler limit in closed form.
+    // A = [[0, 1], [-k, -d]]: lambda = (-d +/- j sqrt(4k - d^2)) / 2, |lambda|^2 = k, so
+    // explicit Euler is stable for h < -2 Re(lambda) / |lambda|^2 = d / k.
+    let a = ModelId::Rom6.state_space(&p).a;
+    let (k, d) = (-a[(1, 0)], -a[(1, 1)]);
+    let rom6 = &catalog[6]["design"];
+    let re = rom6["eigenvalues"][0][0].as_f64().unwrap();
+    let im = rom6["eigenvalues"][0][1].as_f64().unwrap().abs();
+    assert!((re + d / 2.0).abs() <= 1e-12 * d);
+    assert!((im - (4.0 * k - d * d).sqrt() / 2.0).abs() <= 1e-12 * im);
+    let euler = rom6["explicit_euler_max_step"].as_f64().unwrap();
+    assert!((euler - d / k).abs() <= 1e-12 * euler);
+    let (code, _, err) = ewb(&["models", "--yaml"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("models takes --json or nothing"));
+}

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 const USAGE: &str = "\
 usage: ewb matrices --model ID [--design FILE.toml] [--set NAME=VALUE]...
        ewb model-description [--model ID] [--out DIR]
+       ewb models [--json]
 
 Prints the continuous-time state-space matrices of one model as JSON:
 {\"model\", \"states\", \"inputs\", \"outputs\", \"A\", \"B\", \"C\", \"D\"} (row-major).
@@ -19,6 +20,10 @@ Prints the continuous-time state-space matrices of one model as JSON:
 
 model-description prints one FMU's modelDescription.xml, or with --out writes DIR/ID.xml
 for the given model or, without --model, for all seven.
+
+models prints the model IDs, one a line; with --json, each model's order, states, what it
+neglects and why, its equations, and facts of the paper design (eigenvalues, stiffness,
+the longest stable explicit-Euler step, F_c of a 12 V step).
 ";
 
 fn main() -> ExitCode {
@@ -53,9 +58,10 @@ fn run(args: &[String]) -> Result<String, Failure> {
     match command.as_str() {
         "matrices" => matrices(rest),
         "model-description" => model_description(rest),
+        "models" => models(rest),
         "-h" | "--help" | "help" => Ok(USAGE.trim_end().to_string()),
         other => Err(Failure::Usage(format!(
-            "unknown command {other:?}: the command is matrices"
+            "unknown command {other:?}: the commands are matrices, model-description, models"
         ))),
     }
 }
@@ -100,6 +106,19 @@ fn model_description(args: &[String]) -> Result<String, Failure> {
             }
             Ok(format!("wrote {}", written.join(", ")))
         }
+    }
+}
+
+fn models(args: &[String]) -> Result<String, Failure> {
+    match args {
+        [] => Ok(ModelId::ALL.map(|m| m.name()).join("\n")),
+        [flag] if flag == "--json" => {
+            let catalog = ewb::catalog::catalog(&Parameters::default()).map_err(Failure::Input)?;
+            serde_json::to_string_pretty(&catalog).map_err(|e| Failure::Input(e.to_string()))
+        }
+        other => Err(Failure::Usage(format!(
+            "models takes --json or nothing, not {other:?}"
+        ))),
     }
 }
 

@@ -100,7 +100,35 @@ impl Neglected {
             Neglected::WedgeMass => "wedge mass",
         }
     }
+
+    /// Why the paper may neglect it: the dynamics it removes, and when that is safe.
+    pub fn why(self) -> &'static str {
+        match self {
+            Neglected::MotorInductance => {
+                "the current then follows the voltage at once (eq. 8): safe when the \
+                 electrical time constant L_m/R_m is short beside the mechanical response"
+            }
+            Neglected::AxialDamping => {
+                "the screw then transmits force by its stiffness alone (eqs. 10, 11): safe when \
+                 D_a is small beside the damping of the motor reflected through the screw"
+            }
+            Neglected::WedgeMass => {
+                "the wedge then follows the screw quasi-statically (eq. 12), removing the fast \
+                 wedge/screw mode: safe when that mode lies far above the bandwidth of interest"
+            }
+        }
+    }
 }
+
+/// The coefficients that the models' equations share (eqs. 4-7 of the paper), in the
+/// notation of [`Model::EQUATIONS`].
+pub const COEFFICIENTS: &[&str] = &[
+    "a_1 = K_cal tan(alpha) (tan(alpha) - mu)",
+    "a_2 = M_w (tan^2(alpha) + 1)",
+    "a_3 = L_a N_a/(2 pi)",
+    "a_4 = cos(beta)",
+    "T_b = n_faces mu r_eff F_c",
+];
 
 /// One of the seven EWB models.
 pub trait Model {
@@ -110,6 +138,9 @@ pub trait Model {
     const STATES: &'static [&'static str];
     /// What the model neglects (empty for the benchmark).
     const NEGLECTS: &'static [Neglected];
+    /// The model's equations in its own (the paper's) state, for people: `der(x)` is dx/dt,
+    /// `a_3^2` is a_3 squared, juxtaposition multiplies; Greek letters by name.
+    const EQUATIONS: &'static [&'static str];
 
     /// Continuous-time matrices for a design. The design must have passed
     /// [`Model::validate`]; otherwise entries may be infinite or NaN.
@@ -208,6 +239,10 @@ impl ModelId {
         self.dispatch().neglects
     }
 
+    pub fn equations(self) -> &'static [&'static str] {
+        self.dispatch().equations
+    }
+
     pub fn order(self) -> usize {
         self.states().len()
     }
@@ -270,6 +305,7 @@ impl fmt::Display for ModelId {
 struct Dispatch {
     states: &'static [&'static str],
     neglects: &'static [Neglected],
+    equations: &'static [&'static str],
     state_space: fn(&Parameters) -> StateSpace,
     realization: fn(&Parameters) -> Realization,
     validate: fn(&Parameters) -> Result<Vec<Warning>, ParameterError>,
@@ -280,6 +316,7 @@ impl Dispatch {
         Dispatch {
             states: M::STATES,
             neglects: M::NEGLECTS,
+            equations: M::EQUATIONS,
             state_space: M::state_space,
             realization: M::realization,
             validate: M::validate,

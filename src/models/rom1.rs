@@ -22,6 +22,15 @@ impl Model for Rom1 {
     const ID: ModelId = ModelId::Rom1;
     const STATES: &'static [&'static str] = &["X_w", "V_w", "theta_m", "omega_m"];
     const NEGLECTS: &'static [Neglected] = &[Neglected::MotorInductance];
+    const EQUATIONS: &'static [&'static str] = &[
+        "F_m = K_a (a_3 theta_m - X_w/a_4) + D_a (a_3 omega_m - V_w/a_4)",
+        "I_m = (V_m - K_e omega_m)/R_m",
+        "der(X_w) = V_w",
+        "der(V_w) = (F_m/a_4 - a_1 X_w)/a_2",
+        "der(theta_m) = omega_m",
+        "der(omega_m) = (K_t I_m - D_m omega_m - a_3 F_m/eta)/J_m",
+        "F_c = K_cal tan(alpha) X_w",
+    ];
 
     fn state_space(p: &Parameters) -> StateSpace {
         let c = p.coefficients();

@@ -36,6 +36,14 @@ impl Model for Rom3 {
     const ID: ModelId = ModelId::Rom3;
     const STATES: &'static [&'static str] = &["X_w", "theta_m", "omega_m", "I_m"];
     const NEGLECTS: &'static [Neglected] = &[Neglected::WedgeMass];
+    const EQUATIONS: &'static [&'static str] = &[
+        "der(X_w) = (K_a a_3 a_4 theta_m - (K_a + a_1 a_4^2) X_w)/D_a + a_3 a_4 omega_m",
+        "V_w = der(X_w)",
+        "der(theta_m) = omega_m",
+        "der(omega_m) = (K_t I_m - D_m omega_m - a_1 a_3 a_4 X_w/eta)/J_m",
+        "der(I_m) = (V_m - R_m I_m - K_e omega_m)/L_m",
+        "F_c = K_cal tan(alpha) X_w",
+    ];
 
     fn state_space(p: &Parameters) -> StateSpace {
         let c = p.coefficients();

@@ -21,6 +21,15 @@ impl Model for Rom5 {
     const ID: ModelId = ModelId::Rom5;
     const STATES: &'static [&'static str] = &["theta_m", "omega_m", "I_m"];
     const NEGLECTS: &'static [Neglected] = &[Neglected::AxialDamping, Neglected::WedgeMass];
+    const EQUATIONS: &'static [&'static str] = &[
+        "g = K_a a_3 a_4/(K_a + a_1 a_4^2)",
+        "X_w = g theta_m",
+        "V_w = g omega_m",
+        "der(theta_m) = omega_m",
+        "der(omega_m) = (K_t I_m - D_m omega_m - a_1 a_3 a_4 g theta_m/eta)/J_m",
+        "der(I_m) = (V_m - R_m I_m - K_e omega_m)/L_m",
+        "F_c = K_cal tan(alpha) g theta_m",
+    ];
 
     fn state_space(p: &Parameters) -> StateSpace {
         let c = p.coefficients();
