@@ -1,51 +1,238 @@
-"""Writes an FMU's documentation/index.html from its modelDescription.xml (to stdout)."""
+"""Writes an FMU's documentation/index.html (to stdout) from its modelDescription.xml and the
+model catalog of `ewb models --json`: both are generated from the Rust tables, so the page
+says what the binary does. Usage: fmu_documentation.py modelDescription.xml models.json"""
 import html
+import json
+import math
+import re
 import sys
 import xml.etree.ElementTree as ET
 
+GREEK = {"alpha": "α", "beta": "β", "eta": "η", "mu": "μ", "theta": "θ", "omega": "ω",
+         "pi": "π"}
+FUNCTIONS = {"tan", "cos"}
+TOKEN = re.compile(r"der\((?P<der>[A-Za-z]+(?:_[A-Za-z0-9]+)?)\)"
+                   r"|(?P<name>[A-Za-z]+)(?:_(?P<sub>[A-Za-z0-9]+))?(?:\^(?P<sup>[0-9]+))?"
+                   r"|(?P<number>[0-9]+(?:\.[0-9]+)?)|(?P<op>[-+=/(),])|(?P<space>\s+)")
 
-def main(path):
-    root = ET.parse(path).getroot()
-    cs = root.find("CoSimulation")
-    rows = []
-    for v in root.find("ModelVariables"):
-        kind = v[0]
-        rows.append(
-            "<tr>" + "".join(
-                f"<td>{html.escape(str(x))}</td>"
-                for x in (
-                    v.get("valueReference"), v.get("name"), v.get("causality"),
-                    v.get("variability"), kind.tag, kind.get("unit", kind.get("declaredType", "")),
-                    kind.get("start", ""), v.get("description", ""),
-                )
-            ) + "</tr>"
-        )
-    flags = "".join(
-        f"<li><code>{k}</code> = {html.escape(v)}</li>" for k, v in cs.attrib.items()
-    )
+
+def tokens(text):
+    """The tokens of the catalog's equation notation; an unknown character is an error."""
+    at = 0
+    while at < len(text):
+        m = TOKEN.match(text, at)
+        if not m:
+            raise ValueError(f"cannot read {text[at:]!r} in {text!r}")
+        at = m.end()
+        if not m.group("space"):
+            yield m
+
+
+def identifier(name, sub=None, sup=None):
+    base = f"<mi>{GREEK.get(name, name)}</mi>"
+    if name in FUNCTIONS:
+        base = f'<mi mathvariant="normal">{name}</mi>'
+    sub_ml = f"<mi>{GREEK.get(sub, sub)}</mi>" if sub else None
+    sup_ml = f"<mn>{sup}</mn>" if sup else None
+    if sub_ml and sup_ml:
+        return f"<msubsup>{base}{sub_ml}{sup_ml}</msubsup>"
+    if sub_ml:
+        return f"<msub>{base}{sub_ml}</msub>"
+    if sup_ml:
+        return f"<msup>{base}{sup_ml}</msup>"
+    return base
+
+
+def mathml(text):
+    """One equation as MathML: der(x) as dx/dt, a_3^2 with sub- and superscript, Greek
+    letters by name, juxtaposition as multiplication."""
+    out = []
+    for m in tokens(text):
+        if m.group("der"):
+            name, _, sub = m.group("der").partition("_")
+            out.append(f"<mfrac><mrow><mi>d</mi>{identifier(name, sub or None)}</mrow>"
+                       f"<mrow><mi>d</mi><mi>t</mi></mrow></mfrac>")
+        elif m.group("name"):
+            out.append(identifier(m.group("name"), m.group("sub"), m.group("sup")))
+        elif m.group("number"):
+            out.append(f"<mn>{m.group('number')}</mn>")
+        else:
+            out.append(f"<mo>{'−' if m.group('op') == '-' else html.escape(m.group('op'))}</mo>")
+    return f'<math display="block"><mrow>{"".join(out)}</mrow></math>'
+
+
+def short(x):
+    """A number as people read it: 6 significant digits, with the exact double beside it
+    where the two differ (N_a = 1/24: 0.0416667, exactly 0.041666666666666664)."""
+    value = float(x)
+    shown = f"{value:.6g}"
+    exact = repr(value)
+    if float(shown) == value:
+        return html.escape(shown)
+    return f'{html.escape(shown)} <small title="the exact double">(exactly {exact})</small>'
+
+
+def eigenvalue(re_part, im_part):
+    magnitude = math.hypot(re_part, im_part)
+    if im_part == 0:
+        return f"{re_part:.3g}"
+    if abs(re_part) < 1e-9 * magnitude:
+        return f"±{abs(im_part):.3g} j (undamped to within rounding)"
+    return f"{re_part:.3g} ± {abs(im_part):.3g} j"
+
+
+def solver_advice(model):
+    """What the design's eigenvalues say about solvers, in Model Exchange."""
+    facts = model["design"]
+    lam = facts["eigenvalues"]
+    fastest = max(math.hypot(*l) for l in lam)
+    euler = facts["explicit_euler_max_step"]
+    lines = [f"Eigenvalues of the paper design [rad/s]: {', '.join(eigenvalue(*l) for l in lam if l[1] >= 0)}.",
+             f"Stiffness ratio (largest over smallest |λ|): {facts['stiffness_ratio']:.3g}."]
+    if euler is None:
+        lines.append("The design is unstable: no solver will settle it.")
+    elif euler < 1e-6:
+        lines.append(f"Explicit Euler is stable only for steps below {euler:.2g} s: it "
+                     "diverges at any practical step size.")
+    else:
+        lines.append(f"Explicit Euler is stable for steps below {euler:.3g} s (accuracy asks "
+                     "for shorter ones).")
+    if facts["stiffness_ratio"] > 1e9:
+        lines.append(f"With |λ| up to {fastest:.3g} rad/s this model needs an implicit solver "
+                     "(CVODE's BDF, as fmpy's default ModelExchange solver uses): an explicit "
+                     f"one would need steps below {2.8 / fastest:.2g} s.")
+    elif fastest > 1e3:
+        lines.append(f"An explicit Runge-Kutta solver (RK4) needs steps below about "
+                     f"{2.8 / fastest:.2g} s for the {fastest:.3g} rad/s mode; implicit solvers "
+                     "(CVODE BDF) cope with it.")
+    else:
+        lines.append("The model is not stiff: explicit and implicit solvers both work.")
+    lines.append("In Co-Simulation none of this matters: each step is the exact solution, at "
+                 "any step size.")
+    return lines
+
+
+def main(description_path, catalog_path):
+    root = ET.parse(description_path).getroot()
+    ident = root.find("CoSimulation").get("modelIdentifier")
+    model = next(m for m in json.load(open(catalog_path)) if m["model"] == ident)
+    variables = list(root.find("ModelVariables"))
     name = html.escape(root.get("modelName"))
+    e = html.escape
+
+    def variable_rows(filter_fn):
+        rows = []
+        for index, v in enumerate(variables):
+            if not filter_fn(v):
+                continue
+            kind = v[0]
+            unit = kind.get("unit", kind.get("declaredType", ""))
+            start = kind.get("start")
+            cells = [v.get("valueReference"), f"<code>{e(v.get('name'))}</code>",
+                     e(v.get("causality")), e(v.get("variability", "continuous")), e(kind.tag),
+                     e(unit), short(start) if start is not None else "", e(v.get("description", ""))]
+            rows.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+        return "\n".join(rows)
+
+    facts = model["design"]
+    slow = facts["eigenvalues"][0]
+    step = ", ".join(f"{f / 1e3:.3g} kN after {t:g} s"
+                     for t, f in zip(facts["step_times"], facts["step_f_c"]))
+    neglects = ("<p>Nothing: this is the paper's benchmark, eqs. (1)-(7).</p>" if not model["neglects"]
+                else "<ul>" + "".join(
+                    f"<li>the {e(n['what'])} <code>{e(n['parameter'])}</code>: {e(n['why'])}. "
+                    f"The parameter is still declared, and ignored.</li>"
+                    for n in model["neglects"]) + "</ul>")
+    capability = lambda tag: "".join(
+        f"<li><code>{k}</code> = {e(v)}</li>" for k, v in root.find(tag).attrib.items())
+    states = ", ".join(f"<code>{e(s)}</code>" for s in model["states"])
     print(f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{name}</title>
-<style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}
-table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:.2em .5em}}</style>
+<style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;line-height:1.4}}
+table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:.2em .5em;vertical-align:top}}
+math[display=block]{{margin:.3em 0}}pre{{background:#f4f4f4;padding:.8em}}</style>
 </head><body>
 <h1>{name}</h1>
-<p>{html.escape(root.get("description"))}</p>
+<p>{e(root.get("description"))}.</p>
 <p>Electronic wedge brake after Che Hasan et al., "Simplifying the electronic wedge brake system
 model through model order reduction techniques", Bulletin of Electrical Engineering and
-Informatics 12(6), 2023. Version {html.escape(root.get("version"))},
-GUID <code>{html.escape(root.get("guid"))}</code>.</p>
-<p>Each step holds the input V_m over the communication step and advances the state by the
-exact zero-order-hold solution of the linear model (no integration error, any step size).
-All seven EWB FMUs share these names, value references and units, so one can replace another.</p>
-<h2>Variables</h2>
+Informatics 12(6), 2023. Version {e(root.get("version"))}, GUID <code>{e(root.get("guid"))}</code>.
+All seven EWB FMUs share one interface (names, value references, units), so one can replace
+another without rewiring.</p>
+
+<h2>Equations</h2>
+<p>Order {model["order"]}; states {states} (the paper's state vector). The input is the motor
+voltage <code>V_m</code>.</p>
+{chr(10).join(mathml(q) for q in model["equations"])}
+<p>with the coefficients</p>
+{chr(10).join(mathml(q) for q in model["coefficients"])}
+<p>where β = 0 for tangential and β = α for optimised actuation (parameter <code>actuation</code>).</p>
+
+<h2>What it neglects, and why</h2>
+{neglects}
+
+<h2>Contact law and validity</h2>
+<p>The paper's equations are linear: they hold while the pads touch the disc, that is while
+<code>X_w</code> ≥ 0 and so <code>F_c</code> ≥ 0. This version applies them for every
+<code>X_w</code>: a negative <code>F_c</code> (the caliper pulling the pads) is outside the
+model's validity, and so is a release that overshoots below zero; keep the voltage such that
+<code>F_c</code> stays ≥ 0, or limit the force in the vehicle model. The model further assumes
+linear screw and caliper stiffness, a constant friction coefficient between steps (<code>mu</code>
+is tunable), no clearance and no supply limit on <code>V_m</code>. A design with
+mu ≥ tan(alpha) is self-locking (an unstable linear model): it is accepted with a warning.</p>
+
+<h2>Units and sign conventions</h2>
+<p>All values in SI units (<code>alpha</code> in rad, displayed in degrees). A positive
+<code>V_m</code> applies the brake; <code>X_w</code>, <code>theta_m</code>, <code>omega_m</code>,
+<code>I_m</code> are positive in the applying direction. <code>F_c</code> is the clamping force
+on the disc and <code>T_b</code> = n_faces mu r_eff F_c the brake torque: a magnitude, which the
+vehicle applies against the wheel's rotation (T_wheel = −sign(ω_wheel) T_b).</p>
+
+<h2>Simulating it</h2>
+<p>A 12 V step from rest gives F_c = {step} (exact); the steady state,
+{facts["dc_gain_f_c"] * 12 / 1e3:.4g} kN ({facts["dc_gain_f_c"]:.4g} N/V), is reached only
+after the slow mode at {eigenvalue(*slow)} rad/s decays (time constant
+{-1 / slow[0]:.3g} s, period {2 * math.pi / abs(slow[1]):.3g} s): in the first seconds the
+brake responds in about a second, and rings slowly after that.</p>
+<ul>{"".join(f"<li>{e(x)}</li>" for x in solver_advice(model))}</ul>
+
+<h2>A minimal fmpy example</h2>
+<pre class="example">import numpy as np
+from fmpy import simulate_fmu
+
+step = np.array([(0.0, 12.0), (2.0, 12.0)], dtype=[("time", float), ("V_m", float)])
+result = simulate_fmu("{e(ident)}.fmu", stop_time=2.0, output_interval=1e-3, input=step,
+                      output=["F_c", "T_b"])
+print("F_c after 2 s:", result["F_c"][-1], "N")
+</pre>
+
+<h2>Parameters: the default design</h2>
+<p>The start values are the paper's design as published by one of its co-authors
+(<code>scripts/parameters_chehasan.m</code> of the public repository
+earasteh/ElectronicWedgeBrake; the paper prints none), except <code>r_eff</code>, an assumption
+(the paper gives no disc), and <code>n_faces</code>.</p>
 <table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>type</th>
 <th>unit</th><th>start</th><th>description</th></tr>
-{chr(10).join(rows)}
+{variable_rows(lambda v: v.get("causality") == "parameter")}
 </table>
-<h2>Co-Simulation capabilities</h2><ul>{flags}</ul>
+
+<h2>Inputs, outputs and derivatives</h2>
+<table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>type</th>
+<th>unit</th><th>start</th><th>description</th></tr>
+{variable_rows(lambda v: v.get("causality") != "parameter")}
+</table>
+<p>Outputs with a start value are this model's states: set them before initialization to start
+from another state.</p>
+
+<h2>Interfaces</h2>
+<h3>Co-Simulation</h3><ul>{capability("CoSimulation")}</ul>
+<p>Each step holds <code>V_m</code> (or ramps it, after fmi2SetRealInputDerivatives) over the
+communication step and advances the state by the exact solution of the linear model.</p>
+<h3>Model Exchange</h3><ul>{capability("ModelExchange")}</ul>
+<p>The continuous states are the model's states; the directional derivatives give the exact
+A, B, C, D matrices.</p>
 </body></html>""")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], sys.argv[2])
