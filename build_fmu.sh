@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# Builds the seven FMI 2.0 Co-Simulation FMUs into target/fmu/<ID>.fmu and checks them.
-# Works on a fresh machine: installs libclang (which fmi-sys needs) with apt-get when it is
-# missing and this script may; needs no zip program (Python's zipfile packs the FMUs).
+# Builds the seven FMI 2.0 FMUs (Co-Simulation and Model Exchange) into target/fmu/<ID>.fmu
+# and checks them. Works on a fresh machine: installs libclang (which fmi-sys needs) with
+# apt-get when it is missing and this script may, and the portable-build toolchain from PyPI;
+# needs no zip program (Python's zipfile packs the FMUs).
 set -euo pipefail
 cd "$(dirname "$0")"
-
-MODELS="EwbBenchmark EwbRom1 EwbRom2 EwbRom3 EwbRom4 EwbRom5 EwbRom6"
 
 # bindgen (in fmi-sys) needs libclang itself; libclang-cpp, which some images ship alone, is
 # another library (scripts/find_libclang.sh searches as clang-sys does).
@@ -27,16 +26,73 @@ fi
 echo "build_fmu.sh: libclang: $(scripts/find_libclang.sh)"
 command -v python3 >/dev/null || { echo "build_fmu.sh: python3 is needed to pack the FMUs" >&2; exit 1; }
 
-echo "build_fmu.sh: building the FMU libraries (cargo build --release)"
-cargo build --release --quiet --examples --bin ewb
+# Portable Linux binaries: linked against glibc 2.17 (the manylinux2014 baseline, RHEL 7 and
+# later) by cargo-zigbuild with Zig, both from PyPI, installed once into target/toolchain.
+# EWB_NATIVE=1 builds against this machine's glibc instead. Where the toolchain cannot be had
+# the build falls back to native, and says so.
+GLIBC_BASELINE=2.17
+toolchain="$PWD/target/toolchain"
+portable=""
+if [ "${EWB_NATIVE:-0}" != 1 ] && [ "$(uname -m)" = x86_64 ]; then
+    if ! { [ -x "$toolchain/bin/cargo-zigbuild" ] && "$toolchain/bin/python" -m ziglang version >/dev/null 2>&1; }; then
+        echo "build_fmu.sh: installing cargo-zigbuild and Zig from PyPI into $toolchain (once)"
+        rm -rf "$toolchain"
+        python3 -m venv "$toolchain" >/dev/null 2>&1 &&
+            "$toolchain/bin/pip" install --quiet --disable-pip-version-check \
+                cargo-zigbuild==0.24.0 ziglang==0.17.1 >/dev/null 2>&1 || rm -rf "$toolchain"
+    fi
+    if [ -x "$toolchain/bin/cargo-zigbuild" ]; then
+        portable=x86_64-unknown-linux-gnu.$GLIBC_BASELINE
+    else
+        echo "build_fmu.sh: WARNING: cargo-zigbuild or Zig could not be installed from PyPI;" >&2
+        echo "  building against this machine's glibc: the FMUs will NOT load on older Linux systems" >&2
+    fi
+elif [ "${EWB_NATIVE:-0}" = 1 ]; then
+    echo "build_fmu.sh: EWB_NATIVE=1: building against this machine's glibc (not portable)" >&2
+else
+    echo "build_fmu.sh: WARNING: portable builds are set up for x86_64 only; building natively on $(uname -m)" >&2
+fi
+
+cargo build --release --quiet --bin ewb
+if [ -n "$portable" ]; then
+    echo "build_fmu.sh: building the FMU libraries for glibc >= $GLIBC_BASELINE (cargo zigbuild --release --target $portable)"
+    # cargo-zigbuild finds Zig through `python3 -m ziglang` of the toolchain's venv. It runs
+    # from the toolchain's bin: Zig gives bindgen its header paths relative to the working
+    # directory when they lie below it, and fmi-sys's build script runs elsewhere.
+    (cd "$toolchain/bin" && PATH="$toolchain/bin:$PATH" cargo zigbuild --release --quiet \
+        --manifest-path "$OLDPWD/Cargo.toml" --examples --target "$portable")
+    libraries=target/x86_64-unknown-linux-gnu/release/examples
+else
+    echo "build_fmu.sh: building the FMU libraries (cargo build --release)"
+    cargo build --release --quiet --examples
+    libraries=target/release/examples
+fi
+
+# The shipped libraries by FMI platform: target/binaries/<platform>/<ID>.<so|dll|dylib>. Put
+# libraries built elsewhere (win64, darwin64: see the README) beside linux64, and every
+# platform found there is packed into each FMU.
+mkdir -p target/binaries/linux64
+MODELS=$(target/release/ewb models)
+for id in $MODELS; do
+    cp "$libraries/lib$id.so" "target/binaries/linux64/$id.so"
+done
 
 out=target/fmu
 rm -rf "$out"
 mkdir -p "$out"
+target/release/ewb models --json > target/models.json
 for id in $MODELS; do
+    lib="target/binaries/linux64/$id.so"
     stage="$out/$id"
-    mkdir -p "$stage/binaries/linux64" "$stage/documentation"
-    cp "target/release/examples/lib$id.so" "$stage/binaries/linux64/$id.so"
+    mkdir -p "$stage/documentation"
+    for platform_dir in target/binaries/*/; do
+        platform=$(basename "$platform_dir")
+        for f in "$platform_dir$id".*; do
+            [ -f "$f" ] || continue
+            mkdir -p "$stage/binaries/$platform"
+            cp "$f" "$stage/binaries/$platform/"
+        done
+    done
     # The committed modelDescription must be what the code generates (tests/fmu_files.rs
     # checks the same): the GUID in it is the one the binary accepts.
     target/release/ewb model-description --model "$id" > "$stage/modelDescription.xml"
@@ -45,26 +101,34 @@ for id in $MODELS; do
         echo "  cargo run --release --bin ewb -- model-description --out modelDescription" >&2
         exit 1
     fi
-    python3 scripts/fmu_documentation.py "$stage/modelDescription.xml" > "$stage/documentation/index.html"
-    (cd "$stage" && python3 -m zipfile -c "../$id.fmu" modelDescription.xml binaries documentation)
+    python3 scripts/fmu_documentation.py "$stage/modelDescription.xml" target/models.json > "$stage/documentation/index.html"
+    python3 scripts/fmu_icon.py "$stage/model.png"
+    (cd "$stage" && python3 -m zipfile -c "../$id.fmu" modelDescription.xml model.png binaries documentation)
+    platforms=$(cd "$stage/binaries" && echo *)
     rm -rf "$stage"
 
-    # Checks: the archive's layout, and that the library exports the fmi2 functions only.
+    # Checks: the archive's layout, that the library exports the fmi2 functions only, and the
+    # newest glibc symbol version it needs.
     python3 - "$out/$id.fmu" "$id" <<'EOF'
 import sys, zipfile
 path, ident = sys.argv[1], sys.argv[2]
 names = set(zipfile.ZipFile(path).namelist())
-need = {"modelDescription.xml", f"binaries/linux64/{ident}.so", "documentation/index.html"}
+need = {"modelDescription.xml", "model.png", f"binaries/linux64/{ident}.so", "documentation/index.html"}
 missing = need - names
 if missing:
     sys.exit(f"build_fmu.sh: {path} lacks {sorted(missing)}")
 EOF
-    extra=$(nm -D --defined-only "target/release/examples/lib$id.so" | awk '{print $3}' | grep -v '^fmi2' || true)
+    extra=$(nm -D --defined-only "$lib" | awk '{print $3}' | grep -v '^fmi2' || true)
     if [ -n "$extra" ]; then
-        echo "build_fmu.sh: lib$id.so exports symbols other than fmi2*: $extra" >&2
+        echo "build_fmu.sh: $lib exports symbols other than fmi2*: $extra" >&2
         exit 1
     fi
-    count=$(nm -D --defined-only "target/release/examples/lib$id.so" | grep -c ' T fmi2')
-    echo "  $out/$id.fmu ($count fmi2 functions exported)"
+    count=$(nm -D --defined-only "$lib" | grep -c ' T fmi2')
+    glibc=$(objdump -T "$lib" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -n 1)
+    if [ -n "$portable" ] && [ "$(printf '%s\n%s\n' "$glibc" "$GLIBC_BASELINE" | sort -V | tail -n 1)" != "$GLIBC_BASELINE" ]; then
+        echo "build_fmu.sh: $lib needs GLIBC_$glibc, newer than the baseline $GLIBC_BASELINE" >&2
+        exit 1
+    fi
+    echo "  $out/$id.fmu ($count fmi2 functions exported; needs GLIBC_$glibc; binaries: $platforms)"
 done
-echo "build_fmu.sh: 7 FMUs in $out/"
+echo "build_fmu.sh: $(echo $MODELS | wc -w) FMUs in $out/"

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Runs every test of the project: builds the FMUs, then the Rust tests (library, CLI, the
-# FMUs through the C ABI and the `fmi` crate, call-sequence fuzzing, threads, long runs), the
-# Python tests (fmpy, the report, the braking manoeuvre) and valgrind memcheck.
-# On a fresh machine it installs what it needs: libclang (build_fmu.sh does, with apt-get)
-# and a Python virtual environment in .venv with the packages of scripts/requirements.txt.
+# Runs every test of the project: builds the FMUs (portable: glibc 2.17), then the Rust tests
+# (library, CLI, the FMUs through the C ABI and the `fmi` crate, call-sequence fuzzing,
+# threads, long runs) on the shipped libraries, the Python tests (fmpy, the report, the
+# braking manoeuvre, the FMU documentation) and valgrind memcheck.
+# On a fresh machine it installs what it needs: libclang (build_fmu.sh does, with apt-get),
+# cargo-zigbuild and Zig (build_fmu.sh does, from PyPI) and a Python virtual environment in
+# .venv with the packages of scripts/requirements.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,11 +13,15 @@ cd "$(dirname "$0")/.."
 
 source scripts/venv.sh
 
-echo "test.sh: Rust tests"
+# The C-ABI tests load the libraries the FMUs carry; tests/portable_build.rs compares them
+# with the native build, bit for bit.
+export EWB_FMU_LIBRARIES="$PWD/target/binaries/linux64"
+echo "test.sh: Rust tests (on the shipped libraries in $EWB_FMU_LIBRARIES)"
+cargo build --release --quiet --examples
 cargo test --release
 
 echo "test.sh: Python tests"
 .venv/bin/python -m pytest -q tests/python
 
-echo "test.sh: valgrind memcheck of 7,000 FMU life cycles (about 80 s)"
+echo "test.sh: valgrind memcheck of 7,000 FMU life cycles (about 2 minutes)"
 scripts/memcheck.sh

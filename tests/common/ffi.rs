@@ -87,13 +87,27 @@ pub type SetVector = unsafe extern "C" fn(fmi2Component, *const f64, usize) -> f
 pub type SetTime = unsafe extern "C" fn(fmi2Component, f64) -> fmi2Status;
 
 impl Fmu {
+    /// The FMU's library: the shipped one from the directory `EWB_FMU_LIBRARIES` names (as
+    /// scripts/test.sh sets it: target/binaries/linux64, the portable build packed into the
+    /// FMUs), else the native build of the examples beside the test executable.
     pub fn load(id: ModelId) -> Fmu {
+        match std::env::var_os("EWB_FMU_LIBRARIES") {
+            Some(dir) => Fmu::load_from(id, &std::path::Path::new(&dir).join(format!("{id}.so"))),
+            None => Fmu::load_native(id),
+        }
+    }
+
+    /// The native build of the FMU's library (target/release/examples).
+    pub fn load_native(id: ModelId) -> Fmu {
         let exe = std::env::current_exe().unwrap();
         let dir = exe.parent().unwrap().parent().unwrap().join("examples");
-        let path = dir.join(format!("lib{}.so", id.name()));
+        Fmu::load_from(id, &dir.join(format!("lib{}.so", id.name())))
+    }
+
+    pub fn load_from(id: ModelId, path: &std::path::Path) -> Fmu {
         // SAFETY: our own FMU library; its initialisers do nothing.
         let lib =
-            unsafe { Library::new(&path) }.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            unsafe { Library::new(path) }.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         Fmu { lib, id }
     }
 
