@@ -87,3 +87,16 @@ fn output_dependencies_follow_the_feed_through() {
         assert!(xml.contains("<Derivatives>"), "{id}");
     }
 }
+
+#[test]
+fn every_state_has_its_derivative_variable() {
+    for id in ModelId::ALL {
+        let info = info(id);
+        let derivatives = info.derivatives();
+        assert_eq!(derivatives.len(), info.states.len(), "{id}");
+        for (&state, &der) in info.states.iter().zip(&derivatives) {
+            let name = info.variables[state].name;
+            assert_eq!(info.variables[der].name, format!("der({name})"), "{id}");
+        }
+    }
+}

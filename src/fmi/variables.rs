@@ -169,16 +169,13 @@ impl FmuInfo {
         self.variables.iter().position(|v| v.name == name)
     }
 
-    /// The value reference of the derivative of each state, in the order of `states`.
+    /// The value reference of the derivative of each state, in the order of `states`. A
+    /// table declares one for every state (the ModelStructure needs it; the brake table's
+    /// test checks it); a state without one is left out rather than a panic.
     pub fn derivatives(&self) -> Vec<usize> {
         self.states
             .iter()
-            .map(|&s| {
-                self.variables
-                    .iter()
-                    .position(|v| v.derivative == Some(s))
-                    .expect("every state has a derivative")
-            })
+            .filter_map(|&s| self.variables.iter().position(|v| v.derivative == Some(s)))
             .collect()
     }
 
