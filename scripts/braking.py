@@ -21,8 +21,8 @@ from ctypes import byref
 
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-MODELS = ["EwbBenchmark", "EwbRom1", "EwbRom2", "EwbRom3", "EwbRom4", "EwbRom5", "EwbRom6"]
+from ewb_catalog import MODELS, ROOT
+
 G = 9.81
 # Burckhardt's tyre-road friction curve mu(s) = c1 (1 - exp(-c2 s)) - c3 s (M. Burckhardt,
 # Fahrwerktechnik: Radschlupf-Regelsysteme, Vogel 1993; as tabulated in U. Kiencke and

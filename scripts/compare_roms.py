@@ -22,12 +22,7 @@ import tomllib
 
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-MODELS = ["EwbBenchmark", "EwbRom1", "EwbRom2", "EwbRom3", "EwbRom4", "EwbRom5", "EwbRom6"]
-NEGLECTS = {
-    "EwbBenchmark": [], "EwbRom1": ["L_m"], "EwbRom2": ["D_a"], "EwbRom3": ["M_w"],
-    "EwbRom4": ["L_m", "D_a"], "EwbRom5": ["D_a", "M_w"], "EwbRom6": ["L_m", "D_a", "M_w"],
-}
+from ewb_catalog import MODELS, NEGLECTS, ORDER, ROOT
 ACTUATION = {"tangential": 1, "optimised": 2}
 # The FMUs' F_c is exact to within 5e-15 of its peak (tests/accuracy.rs, test_fmus.py); the
 # difference of two models is resolved to twice that. A smaller RMSE cannot be told from 0.
@@ -222,11 +217,6 @@ def frequency_response(abcd, w):
                          + D[0, 0] for x in w])
 
 
-def order(model):
-    return {"EwbBenchmark": 5, "EwbRom1": 4, "EwbRom2": 5, "EwbRom3": 4, "EwbRom4": 4,
-            "EwbRom5": 3, "EwbRom6": 2}[model]
-
-
 def recommend(rows, tolerance_pct, bandwidth):
     ok = [r for r in rows[1:]
           if r["rmse_pct"] <= tolerance_pct and r["bode_max_dev_dB"] <= 1.0]
@@ -296,7 +286,7 @@ def main(argv=None):
         departs = w[np.abs(dev) > 1.0]
         rows.append({
             "id": model,
-            "order": order(model),
+            "order": ORDER[model],
             "neglects": NEGLECTS[model],
             "rmse_N": rmse,
             "rmse_pct": 100 * rmse / peak,
@@ -361,7 +351,7 @@ STYLE = {"EwbBenchmark": dict(color="black", lw=2.5),
 
 def label(model):
     n = NEGLECTS[model]
-    return f"{model} (order {order(model)}{', no ' + ', '.join(n) if n else ''})"
+    return f"{model} (order {ORDER[model]}{', no ' + ', '.join(n) if n else ''})"
 
 
 def phase_deg(h):
