@@ -26,17 +26,21 @@ struct Header {
     library: usize,
 }
 
-/// Identifies the library that serves `S`: the address of this function's instance for `S`,
-/// which differs between libraries (and between models).
-fn library_tag<S: Slave>() -> usize {
-    library_tag::<S> as fn() -> usize as usize
+/// One byte per loaded library: each FMU library links its own copy of this layer, and a
+/// static has an address of its own (unlike a function, whose copies may differ or merge).
+static LIBRARY: u8 = 0;
+
+/// Identifies this library, and so the one model type it serves ([`export_fmu!`] is used
+/// once per library): the address of [`LIBRARY`].
+fn library_tag() -> usize {
+    &LIBRARY as *const u8 as usize
 }
 
 /// The header of a live object of this library, with the given marker.
-fn header<S: Slave>(magic: u64) -> Header {
+fn header(magic: u64) -> Header {
     Header {
         magic,
-        library: library_tag::<S>(),
+        library: library_tag(),
     }
 }
 
@@ -119,7 +123,7 @@ unsafe fn with_parts<S: Slave>(
     }
     // SAFETY: c is non-NULL and, by the contract above, points to a component of some FMU
     // library of this layer; each starts with a Header, read before anything else.
-    if unsafe { *(c as *const Header) } != header::<S>(MAGIC) {
+    if unsafe { *(c as *const Header) } != header(MAGIC) {
         return fmi2Status_fmi2Error;
     }
     // SAFETY: the header says that this library made it for S.
@@ -309,7 +313,7 @@ pub unsafe fn instantiate<S: Slave>(
         let mut instance = Instance::<S>::new(name, interface, logging_on != 0);
         let records = instance.take_log();
         let component = Box::new(Component {
-            header: header::<S>(MAGIC),
+            header: header(MAGIC),
             states: Vec::new(),
             logger,
             environment,
@@ -555,7 +559,7 @@ pub struct StateBox<S: Slave> {
 /// one. Returns the FMU state.
 fn store<S: Slave>(states: &mut Vec<Box<StateBox<S>>>, snapshot: Snapshot<S>) -> fmi2FMUstate {
     let live = StateBox {
-        header: header::<S>(STATE_MAGIC),
+        header: header(STATE_MAGIC),
         snapshot: Some(snapshot),
     };
     let slot = match states.iter().position(|b| b.snapshot.is_none()) {
@@ -602,7 +606,7 @@ unsafe fn resolve<S: Slave>(
     // SAFETY: readable by this function's contract; every object of this layer that an
     // importer holds a pointer to starts with a Header.
     let h = unsafe { *(p as *const Header) };
-    if h.library != library_tag::<S>() && matches!(h.magic, STATE_MAGIC | FREED_STATE_MAGIC) {
+    if h.library != library_tag() && matches!(h.magic, STATE_MAGIC | FREED_STATE_MAGIC) {
         return Err(
             "FMUstate was made by another FMU's library: a state belongs to its model".into(),
         );
