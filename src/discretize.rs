@@ -57,7 +57,8 @@ pub enum DiscretizeError {
     BadStep(f64),
     /// A or B holds a NaN or infinity.
     NonFiniteModel,
-    /// The exact step overflows double precision (an unstable design over a long step).
+    /// The exact step overflows double precision (an unstable design over a long step, or a
+    /// step near f64::MAX).
     Overflow { h: f64 },
 }
 
@@ -73,8 +74,10 @@ impl fmt::Display for DiscretizeError {
             DiscretizeError::NonFiniteModel => f.write_str("the model matrices are not finite"),
             DiscretizeError::Overflow { h } => write!(
                 f,
-                "the state transition over h = {h:e} s overflows double precision \
-                 (the design is unstable; take shorter steps)"
+                "the state transition over h = {h:e} s overflows double precision: take \
+                 shorter steps (an unstable design grows without bound over a long step, and \
+                 beyond about 1e300 s the response to the input ramp, or the rounding of a \
+                 barely damped mode over so many periods, does too)"
             ),
         }
     }
