@@ -176,7 +176,10 @@ fn models_lists_the_seven_and_their_facts() {
             .map(|n| n["parameter"].as_str().unwrap())
             .collect();
         assert_eq!(listed, neglected);
-        assert_eq!(entry["design"]["eigenvalues"].as_array().unwrap().len(), id.order());
+        assert_eq!(
+            entry["design"]["eigenvalues"].as_array().unwrap().len(),
+            id.order()
+        );
     }
     // ROM 6 is second order: its eigenvalues and explicit-Euler limit in closed form.
     // A = [[0, 1], [-k, -d]]: lambda = (-d +/- j sqrt(4k - d^2)) / 2, |lambda|^2 = k, so
