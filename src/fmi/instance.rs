@@ -545,8 +545,9 @@ impl<S: Slave> Snapshot<S> {
 /// check names the rule exactly where it can, e.g. "> 0" where the table only says min = 0).
 fn value_error<S: Slave>(info: &FmuInfo, values: &[f64], vr: usize, value: f64) -> Option<String> {
     let v = &info.variables[vr];
-    let shown = shortest(value);
+    // The message is formatted only for a value refused: fmi2SetReal of an input is per step.
     if !value.is_finite() {
+        let shown = shortest(value);
         return Some(format!(
             "{} = {shown} is not allowed: it must be finite",
             v.name
@@ -570,8 +571,9 @@ fn value_error<S: Slave>(info: &FmuInfo, values: &[f64], vr: usize, value: f64) 
     Some(match S::check(&probe) {
         Err(e) => e,
         Ok(_) => format!(
-            "{} = {shown} is not allowed: {}",
+            "{} = {} is not allowed: {}",
             v.name,
+            shortest(value),
             bounds_text(info, vr)
         ),
     })
