@@ -53,7 +53,7 @@ else
     echo "build_fmu.sh: WARNING: portable builds are set up for x86_64 only; building natively on $(uname -m)" >&2
 fi
 
-cargo build --release --quiet --bin ewb
+cargo build --release --quiet --bin ewb --bin ewb-fmu
 if [ -n "$portable" ]; then
     echo "build_fmu.sh: building the FMU libraries for glibc >= $GLIBC_BASELINE (cargo zigbuild --release --target $portable)"
     # cargo-zigbuild finds Zig through `python3 -m ziglang` of the toolchain's venv. It runs
@@ -95,10 +95,10 @@ for id in $MODELS; do
     done
     # The committed modelDescription must be what the code generates (tests/fmu_files.rs
     # checks the same): the GUID in it is the one the binary accepts.
-    target/release/ewb model-description --model "$id" > "$stage/modelDescription.xml"
+    target/release/ewb-fmu model-description --model "$id" > "$stage/modelDescription.xml"
     if ! cmp -s "$stage/modelDescription.xml" "modelDescription/$id.xml"; then
         echo "build_fmu.sh: modelDescription/$id.xml is out of date; regenerate it with" >&2
-        echo "  cargo run --release --bin ewb -- model-description --out modelDescription" >&2
+        echo "  cargo run --release --bin ewb-fmu -- model-description --out modelDescription" >&2
         exit 1
     fi
     python3 scripts/fmu_documentation.py "$stage/modelDescription.xml" target/models.json > "$stage/documentation/index.html"

@@ -1,5 +1,6 @@
 //! The `ewb` command line.
 use ewb::{ModelId, Parameters};
+use ewb_models as ewb;
 use std::process::Command;
 
 fn ewb(args: &[&str]) -> (i32, String, String) {

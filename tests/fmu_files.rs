@@ -7,14 +7,14 @@ fn committed_model_descriptions_are_what_the_code_generates() {
     for id in ModelId::ALL {
         let path = format!(
             "{}/modelDescription/{}.xml",
-            env!("CARGO_MANIFEST_DIR"),
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../.."),
             id.name()
         );
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
         assert!(
             committed == model_description(id),
             "{path} differs from the generated one; regenerate with \
-             `cargo run --release --bin ewb -- model-description --out modelDescription`"
+             `cargo run --release --bin ewb-fmu -- model-description --out modelDescription`"
         );
     }
 }

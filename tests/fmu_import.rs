@@ -8,7 +8,8 @@ use fmi::traits::FmiImport;
 use std::path::PathBuf;
 
 fn fmu_path(id: ModelId) -> PathBuf {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("target/fmu/{}.fmu", id.name()));
+    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .join(format!("target/fmu/{}.fmu", id.name()));
     assert!(
         p.exists(),
         "{} is missing: run ./build_fmu.sh first",

@@ -38,8 +38,8 @@ fn behaviour(fmu: &Fmu) -> (Vec<u64>, Vec<u64>, Vec<u8>) {
 
 #[test]
 fn the_shipped_libraries_behave_bit_for_bit_like_the_native_build() {
-    let shipped_dir =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/binaries/linux64");
+    let shipped_dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .join("target/binaries/linux64");
     for id in ModelId::ALL {
         let path = shipped_dir.join(format!("{id}.so"));
         assert!(

@@ -1,14 +1,14 @@
 //! The EWB models as FMI slaves: the one table of variables that all seven FMUs share, and
-//! the glue between it and a model. The FMI layer (`crate::fmi`) knows nothing of brakes; the
-//! models (`crate::models`) know nothing of FMI; this module is where they meet.
+//! the glue between it and a model. The FMI layer (crate `fmi-export`) knows nothing of
+//! brakes; the models (crate `ewb-models`) know nothing of FMI; this module is where they meet.
 
-use crate::fmi::instance::Slave;
-use crate::fmi::variables::{
+use ewb_models::models::{Model, ModelId, OUTPUT_UNITS, OUTPUTS, StateSpace};
+use ewb_models::parameters::{Actuation, Parameters, REAL_PARAMETERS};
+use ewb_models::stepper::Stepper;
+use fmi_export::instance::Slave;
+use fmi_export::variables::{
     Causality, EnumerationType, FmuInfo, Kind, Unit, Variability, Variable, stable_guid,
 };
-use crate::models::{Model, ModelId, OUTPUT_UNITS, OUTPUTS, StateSpace};
-use crate::parameters::{Actuation, Parameters, REAL_PARAMETERS};
-use crate::stepper::Stepper;
 use std::marker::PhantomData;
 
 /// Value reference of the input V_m.
@@ -358,7 +358,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
                     ),
                 ],
             }],
-            log_categories: crate::fmi::instance::LOG_CATEGORIES.to_vec(),
+            log_categories: fmi_export::instance::LOG_CATEGORIES.to_vec(),
             default_experiment: (0.0, 2.0, 1e-3),
             output_dependencies: outputs,
             initial_dependencies: initial,
@@ -482,7 +482,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
 
 /// The FMU's info for a model chosen at run time.
 pub fn info(id: ModelId) -> FmuInfo {
-    use crate::models::*;
+    use ewb_models::models::*;
     match id {
         ModelId::Benchmark => BrakeSlave::<Benchmark>::info(),
         ModelId::Rom1 => BrakeSlave::<Rom1>::info(),
@@ -496,5 +496,5 @@ pub fn info(id: ModelId) -> FmuInfo {
 
 /// The modelDescription.xml of a model's FMU.
 pub fn model_description(id: ModelId) -> String {
-    crate::fmi::description::model_description(&info(id))
+    fmi_export::description::model_description(&info(id))
 }

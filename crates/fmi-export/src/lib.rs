@@ -1,10 +1,12 @@
-//! A generic FMI 2.0 Co-Simulation layer: it knows FMI, not brakes.
+//! A generic FMI 2.0 export layer (Co-Simulation and Model Exchange): it knows FMI, not
+//! brakes. A model implements [`instance::Slave`] and fills an [`variables::FmuInfo`]; the crate
+//! that builds an FMU's shared library calls [`export_fmu!`] once.
 //!
 //! - [`variables`]: the table of variables and the FMU's fixed facts;
 //! - [`description`]: modelDescription.xml from that table;
 //! - [`instance`]: the state machine, values and log of one instance, in safe Rust;
 //! - [`export`]: the C functions, the only `unsafe` code of the crate, and
-//!   [`export_fmu!`](crate::export_fmu), which defines the unprefixed symbols.
+//!   [`export_fmu!`], which defines the unprefixed symbols.
 
 pub mod description;
 pub mod export;

@@ -3,7 +3,7 @@
 //! This is the trust boundary. Each function checks every pointer, catches panics (a panic
 //! is answered with fmi2Fatal and never crosses `extern "C"`), passes the call to the safe
 //! [`Instance`] and hands the instance's log to the importer's logger. The unprefixed symbols
-//! themselves are defined by [`export_fmu!`](crate::export_fmu) in the crate that builds the
+//! themselves are defined by [`export_fmu!`] in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
 use super::instance::{Call, Instance, Interface, LogRecord, Slave, Snapshot, State, Status};
@@ -995,10 +995,10 @@ macro_rules! export_fmu {
     ($slave:ty) => {
         mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
-            use $crate::fmi::export as x;
-            use $crate::fmi::instance::{Call, State};
-            use $crate::fmi::sys::*;
-            use $crate::fmi::variables::BaseType;
+            use $crate::export as x;
+            use $crate::instance::{Call, State};
+            use $crate::sys::*;
+            use $crate::variables::BaseType;
             type S = $slave;
 
             #[unsafe(no_mangle)]
@@ -1474,7 +1474,7 @@ macro_rules! export_fmu {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::variables::{Causality, FmuInfo, Kind, Variability, Variable};
+    use crate::variables::{Causality, FmuInfo, Kind, Variability, Variable};
 
     /// A slave that panics when asked to step with the input 13.
     #[derive(Clone)]

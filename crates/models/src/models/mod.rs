@@ -231,6 +231,14 @@ impl ModelId {
         ModelId::ALL.into_iter().find(|m| m.name() == name)
     }
 
+    /// The model of a modelIdentifier, or an error that names the seven.
+    pub fn parse(name: &str) -> Result<ModelId, String> {
+        ModelId::from_name(name).ok_or_else(|| {
+            let ids = ModelId::ALL.map(|m| m.name()).join(", ");
+            format!("unknown model {name:?}: the models are {ids}")
+        })
+    }
+
     pub fn states(self) -> &'static [&'static str] {
         self.dispatch().states
     }

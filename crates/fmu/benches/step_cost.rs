@@ -56,7 +56,7 @@ unsafe impl Sync for Api {}
 impl Api {
     fn load(id: ModelId) -> Api {
         let path = format!(
-            "{}/target/release/examples/lib{}.so",
+            "{}/../../target/release/examples/lib{}.so",
             env!("CARGO_MANIFEST_DIR"),
             id.name()
         );
@@ -141,7 +141,7 @@ fn input(k: usize) -> f64 {
     if k % 2000 < 1000 { 12.0 } else { -6.0 }
 }
 
-#[path = "../../tests/common/heap.rs"]
+#[path = "../../../tests/common/heap.rs"]
 mod heap;
 use heap::heap_in_use;
 
@@ -485,7 +485,7 @@ fn main() {
         .unwrap_or_default();
     let doc = format!(
         "# Benchmarks\n\nMeasured by `./build_fmu.sh && cargo bench --bench step_cost` \
-         (`src/benches/step_cost.rs`), which rewrites this file.\n\n\
+         (`crates/fmu/benches/step_cost.rs`), which rewrites this file.\n\n\
          Machine: {machine}, {cores} cores; {rustc}; release build. Times are wall clock, the \
          best of 5 repetitions, one core unless stated.\n\n\
          - **FMU step**: fmi2SetReal(V_m) + fmi2DoStep(h = 1 ms) + fmi2GetReal(F_c) through the \
@@ -502,6 +502,10 @@ fn main() {
          ms (powers of two, from the stability limit up) that keep F_c within 1e-6 of its peak \
          over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}\n{goals}"
     );
-    std::fs::write(format!("{}/BENCHMARKS.md", env!("CARGO_MANIFEST_DIR")), doc).unwrap();
+    std::fs::write(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../BENCHMARKS.md"),
+        doc,
+    )
+    .unwrap();
     println!("wrote BENCHMARKS.md");
 }

@@ -10,10 +10,8 @@
 //! - [`stepper`]: a model's state stepped with cached discretisations;
 //! - [`catalog`]: the models' metadata and design facts as data, for tools and documentation.
 
-pub mod brake_fmu;
 pub mod catalog;
 pub mod discretize;
-pub mod fmi;
 pub mod models;
 pub mod parameters;
 pub mod stepper;

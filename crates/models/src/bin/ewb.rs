@@ -1,12 +1,11 @@
 //! `ewb`: the EWB models from the command line.
 
-use ewb::{ModelId, OUTPUTS, Parameters, models::INPUT};
+use ewb_models::{ModelId, OUTPUTS, Parameters, models::INPUT};
 use serde_json::json;
 use std::process::ExitCode;
 
 const USAGE: &str = "\
 usage: ewb matrices --model ID [--design FILE.toml] [--set NAME=VALUE]...
-       ewb model-description [--model ID] [--out DIR]
        ewb models [--json]
 
 Prints the continuous-time state-space matrices of one model as JSON:
@@ -18,8 +17,7 @@ Prints the continuous-time state-space matrices of one model as JSON:
                      paper design's values
   --set NAME=VALUE   overrides one parameter (after --design); repeatable
 
-model-description prints one FMU's modelDescription.xml, or with --out writes DIR/ID.xml
-for the given model or, without --model, for all seven.
+(The FMUs' modelDescription.xml files come from `ewb-fmu model-description`.)
 
 models prints the model IDs, one a line; with --json, each model's order, states, what it
 neglects and why, its equations, and facts of the paper design (eigenvalues, stiffness,
@@ -57,55 +55,16 @@ fn run(args: &[String]) -> Result<String, Failure> {
         .ok_or_else(|| Failure::Usage("no command given".into()))?;
     match command.as_str() {
         "matrices" => matrices(rest),
-        "model-description" => model_description(rest),
+        "model-description" => Err(Failure::Usage(
+            "model-description is a command of ewb-fmu, which knows the FMUs: \
+             cargo run --release --bin ewb-fmu -- model-description --out modelDescription"
+                .into(),
+        )),
         "models" => models(rest),
         "-h" | "--help" | "help" => Ok(USAGE.trim_end().to_string()),
         other => Err(Failure::Usage(format!(
-            "unknown command {other:?}: the commands are matrices, model-description, models"
+            "unknown command {other:?}: the commands are matrices and models"
         ))),
-    }
-}
-
-fn parse_model(name: &str) -> Result<ModelId, Failure> {
-    ModelId::from_name(name).ok_or_else(|| {
-        let ids: Vec<_> = ModelId::ALL.iter().map(|m| m.name()).collect();
-        Failure::Input(format!(
-            "unknown model {name:?}: the models are {}",
-            ids.join(", ")
-        ))
-    })
-}
-
-fn model_description(args: &[String]) -> Result<String, Failure> {
-    let (mut model, mut out) = (None, None);
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        let value = it
-            .next()
-            .cloned()
-            .ok_or_else(|| Failure::Usage(format!("{arg} needs a value")));
-        match arg.as_str() {
-            "--model" => model = Some(parse_model(&value?)?),
-            "--out" => out = Some(value?),
-            other => return Err(Failure::Usage(format!("unknown option {other:?}"))),
-        }
-    }
-    match (model, out) {
-        (Some(id), None) => Ok(ewb::brake_fmu::model_description(id).trim_end().to_string()),
-        (None, None) => Err(Failure::Usage("give --model, --out or both".into())),
-        (model, Some(dir)) => {
-            let ids = model.map(|m| vec![m]).unwrap_or(ModelId::ALL.to_vec());
-            std::fs::create_dir_all(&dir)
-                .map_err(|e| Failure::Input(format!("cannot create {dir}: {e}")))?;
-            let mut written = Vec::new();
-            for id in ids {
-                let path = format!("{dir}/{}.xml", id.name());
-                std::fs::write(&path, ewb::brake_fmu::model_description(id))
-                    .map_err(|e| Failure::Input(format!("cannot write {path}: {e}")))?;
-                written.push(path);
-            }
-            Ok(format!("wrote {}", written.join(", ")))
-        }
     }
 }
 
@@ -113,7 +72,8 @@ fn models(args: &[String]) -> Result<String, Failure> {
     match args {
         [] => Ok(ModelId::ALL.map(|m| m.name()).join("\n")),
         [flag] if flag == "--json" => {
-            let catalog = ewb::catalog::catalog(&Parameters::default()).map_err(Failure::Input)?;
+            let catalog =
+                ewb_models::catalog::catalog(&Parameters::default()).map_err(Failure::Input)?;
             serde_json::to_string_pretty(&catalog).map_err(|e| Failure::Input(e.to_string()))
         }
         other => Err(Failure::Usage(format!(
@@ -141,13 +101,7 @@ fn matrices(args: &[String]) -> Result<String, Failure> {
         }
     }
     let name = model.ok_or_else(|| Failure::Usage("--model is required".into()))?;
-    let id = ModelId::from_name(&name).ok_or_else(|| {
-        let ids: Vec<_> = ModelId::ALL.iter().map(|m| m.name()).collect();
-        Failure::Input(format!(
-            "unknown model {name:?}: the models are {}",
-            ids.join(", ")
-        ))
-    })?;
+    let id = ModelId::parse(&name).map_err(Failure::Input)?;
     let mut p = match design {
         None => Parameters::default(),
         Some(path) => {

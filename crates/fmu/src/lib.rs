@@ -1,0 +1,12 @@
+//! The seven EWB models as FMI 2.0 FMUs (Co-Simulation and Model Exchange).
+//!
+//! The models (crate `ewb-models`, re-exported here whole) know nothing of FMI; the FMI layer
+//! (crate `fmi-export`, re-exported as [`fmi`]) knows nothing of brakes; [`brake_fmu`] is
+//! where they meet: the one table of variables all seven share, and the glue that serves a
+//! model as an FMI slave. Each FMU's shared library is one line, `src/fmus/<ID>.rs`.
+
+pub mod brake_fmu;
+
+pub use ewb_models::*;
+pub use fmi_export as fmi;
+pub use fmi_export::export_fmu;
