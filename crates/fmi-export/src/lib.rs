@@ -4,13 +4,21 @@
 //!
 //! - [`variables`]: the table of variables and the FMU's fixed facts;
 //! - [`description`]: modelDescription.xml from that table;
-//! - [`instance`]: the state machine, values and log of one instance, in safe Rust;
+//! - [`state`]: the FMI 2.0 state machines and which call is allowed where;
+//! - [`instance`]: the values, state and log of one instance, in safe Rust (Model Exchange in
+//!   its own file);
+//! - [`snapshot`]: FMU states and their serialised form, with the checks a blob must pass;
+//! - [`time`]: the instance's clock and stopTime;
 //! - [`export`]: the C functions, the only `unsafe` code of the crate, and
 //!   [`export_fmu!`], which defines the unprefixed symbols.
 
 pub mod description;
 pub mod export;
 pub mod instance;
+pub mod snapshot;
+pub mod state;
+mod stubs;
+pub mod time;
 pub mod variables;
 
 /// The FMI 2.0 C types (from the standard's headers, by fmi-sys).

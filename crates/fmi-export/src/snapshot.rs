@@ -1,0 +1,348 @@
+//! FMU states (fmi2FMUstate) and their serialised form: a copy of everything an instance is,
+//! and the checks that a blob must pass before it becomes one.
+
+use crate::instance::Slave;
+use crate::state::{Interface, ModelPresence, State};
+use crate::time::StopTime;
+use crate::variables::{Causality, FmuInfo, Kind};
+
+/// An FMU state (fmi2FMUstate): a copy of everything an instance is.
+#[derive(Clone)]
+pub struct Snapshot<S> {
+    pub(crate) guid: String,
+    pub(crate) interface: Interface,
+    pub(crate) state: State,
+    pub(crate) time: f64,
+    pub(crate) stop_time: Option<StopTime>,
+    pub(crate) values: Vec<f64>,
+    pub(crate) derivatives: Vec<f64>,
+    pub(crate) slave: Option<S>,
+}
+
+/// The serialised form: magic, format version, model identifier, GUID, the interface, the
+/// state, and an FNV-1a checksum of all that precedes it.
+const STATE_MAGIC: &[u8; 8] = b"EWBFMUS\0";
+/// Format 2 added the interface and the stop time.
+const STATE_VERSION: u32 = 2;
+
+fn fnv64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf29ce484222325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100000001b3)
+    })
+}
+
+impl<S: Slave> Snapshot<S> {
+    pub fn serialize(&self, model_identifier: &str) -> Vec<u8> {
+        let mut out = Vec::new();
+        let text = |out: &mut Vec<u8>, s: &str| {
+            out.extend((s.len() as u32).to_le_bytes());
+            out.extend(s.as_bytes());
+        };
+        let numbers = |out: &mut Vec<u8>, v: &[f64]| {
+            out.extend((v.len() as u32).to_le_bytes());
+            v.iter().for_each(|x| out.extend(x.to_le_bytes()));
+        };
+        out.extend(STATE_MAGIC);
+        out.extend(STATE_VERSION.to_le_bytes());
+        text(&mut out, model_identifier);
+        text(&mut out, &self.guid);
+        out.push(match self.interface {
+            Interface::ModelExchange => 0,
+            Interface::CoSimulation => 1,
+        });
+        out.push(self.state.code());
+        out.extend(self.time.to_le_bytes());
+        match self.stop_time {
+            None => out.push(0),
+            Some(StopTime { stop, start }) => {
+                out.push(1);
+                out.extend(stop.to_le_bytes());
+                out.extend(start.to_le_bytes());
+            }
+        }
+        numbers(&mut out, &self.values);
+        numbers(&mut out, &self.derivatives);
+        match &self.slave {
+            None => out.push(0),
+            Some(s) => {
+                out.push(1);
+                numbers(&mut out, &s.save());
+            }
+        }
+        let sum = fnv64(&out);
+        out.extend(sum.to_le_bytes());
+        out
+    }
+
+    /// Reads a serialised state for an instance of `interface` of the FMU described by
+    /// `info`. Everything in it must pass the checks that fmi2Set* and the state machine
+    /// apply; any flaw is an error that says what is wrong.
+    pub fn deserialize(
+        bytes: &[u8],
+        info: &FmuInfo,
+        interface: Interface,
+    ) -> Result<Snapshot<S>, String> {
+        if bytes.len() < STATE_MAGIC.len() + 12 {
+            return Err(format!(
+                "{} bytes are too few for an FMU state",
+                bytes.len()
+            ));
+        }
+        let (body, sum) = bytes.split_at(bytes.len() - 8);
+        if fnv64(body).to_le_bytes() != sum {
+            return Err(
+                "the FMU state's checksum does not match: it is corrupt or truncated".into(),
+            );
+        }
+        let mut r = Reader { bytes: body, at: 0 };
+        if r.take(8)? != STATE_MAGIC {
+            return Err("the bytes are not an FMU state of this library".into());
+        }
+        let version = r.u32()?;
+        if version != STATE_VERSION {
+            return Err(format!(
+                "FMU state format {version} is not the supported {STATE_VERSION}"
+            ));
+        }
+        let (identifier, guid) = (r.text()?, r.text()?);
+        if identifier != info.model_identifier || guid != info.guid {
+            return Err(format!(
+                "the FMU state is of {identifier} {guid}, not of {} {}",
+                info.model_identifier, info.guid
+            ));
+        }
+        let saved_interface = match r.byte()? {
+            0 => Interface::ModelExchange,
+            1 => Interface::CoSimulation,
+            other => {
+                return Err(format!(
+                    "the FMU state's interface code {other} is neither 0 (Model Exchange) nor 1 (Co-Simulation)"
+                ));
+            }
+        };
+        if saved_interface != interface {
+            return Err(format!(
+                "the FMU state is of a {} instance; this instance is {}",
+                saved_interface.name(),
+                interface.name()
+            ));
+        }
+        let code = r.byte()?;
+        let state = State::from_code(code)
+            .ok_or_else(|| format!("the FMU state's state code {code} names no FMI state"))?;
+        let presence = state.reachable(interface).ok_or_else(|| {
+            format!(
+                "the FMU state is in state {}, which a {} instance with an FMU state cannot be in",
+                state.name(),
+                interface.name()
+            )
+        })?;
+        let time = r.f64()?;
+        let stop_time = match r.byte()? {
+            0 => None,
+            1 => Some(StopTime {
+                stop: r.f64()?,
+                start: r.f64()?,
+            }),
+            other => {
+                return Err(format!(
+                    "the FMU state's stop-time flag {other} is not 0 or 1"
+                ));
+            }
+        };
+        let values = r.numbers()?;
+        let derivatives = r.numbers()?;
+        let saved = match r.byte()? {
+            0 => None,
+            1 => Some(r.numbers()?),
+            other => return Err(format!("the FMU state's model flag {other} is not 0 or 1")),
+        };
+        if r.at != body.len() {
+            return Err("the FMU state has trailing bytes".into());
+        }
+        if !time.is_finite() {
+            return Err(format!("the FMU state's time {time} is not finite"));
+        }
+        if let Some(st @ StopTime { stop, start }) = stop_time
+            && !(stop.is_finite()
+                && start.is_finite()
+                && start <= stop
+                && time <= st.limit(interface, 0.0))
+        {
+            return Err(format!(
+                "the FMU state's stop time {stop} (start time {start}) is not finite, before \
+                 its start, or past its time {time}"
+            ));
+        }
+        let n = info.variables.len();
+        if values.len() != n || derivatives.len() != n {
+            return Err(format!(
+                "the FMU state holds {} values and {} input derivatives; this FMU has {n} variables",
+                values.len(),
+                derivatives.len()
+            ));
+        }
+        for (vr, &value) in values.iter().enumerate() {
+            if let Some(why) = value_error::<S>(info, &values, vr, value) {
+                return Err(format!("the FMU state's value is invalid: {why}"));
+            }
+        }
+        for (v, &d) in info.variables.iter().zip(&derivatives) {
+            if !d.is_finite() || (d != 0.0 && v.causality != Causality::Input) {
+                return Err(format!(
+                    "the FMU state's derivative of {} = {d} is not allowed: only inputs ramp, at a finite rate",
+                    v.name
+                ));
+            }
+        }
+        S::check(&values).map_err(|e| format!("the FMU state's design is invalid: {e}"))?;
+        if presence == ModelPresence::Built && saved.is_none() {
+            return Err(format!(
+                "the FMU state is in state {} but holds no model state",
+                state.name()
+            ));
+        }
+        let slave = saved
+            .map(|saved| S::restore(&values, &saved))
+            .transpose()
+            .map_err(|e| format!("the FMU state's model state is invalid: {e}"))?;
+        Ok(Snapshot {
+            guid,
+            interface,
+            state,
+            time,
+            stop_time,
+            values,
+            derivatives,
+            slave,
+        })
+    }
+}
+
+/// Why `value` is not allowed for variable `vr`, for a set of `values` (the model's own
+/// check names the rule exactly where it can, e.g. "> 0" where the table only says min = 0).
+pub(crate) fn value_error<S: Slave>(
+    info: &FmuInfo,
+    values: &[f64],
+    vr: usize,
+    value: f64,
+) -> Option<String> {
+    let v = &info.variables[vr];
+    // The message is formatted only for a value refused: fmi2SetReal of an input is per step.
+    if !value.is_finite() {
+        let shown = shortest(value);
+        return Some(format!(
+            "{} = {shown} is not allowed: it must be finite",
+            v.name
+        ));
+    }
+    let allowed = match v.kind {
+        Kind::Enumeration { declared_type } => info
+            .enumerations
+            .iter()
+            .filter(|e| e.name == declared_type)
+            .flat_map(|e| &e.items)
+            .any(|&(_, item, _)| f64::from(item) == value),
+        Kind::Integer { .. } => value.fract() == 0.0 && v.in_bounds(value),
+        Kind::Real { .. } => v.in_bounds(value),
+    };
+    if allowed {
+        return None;
+    }
+    let mut probe = values.to_vec();
+    probe[vr] = value;
+    Some(match S::check(&probe) {
+        Err(e) => e,
+        Ok(_) => format!(
+            "{} = {} is not allowed: {}",
+            v.name,
+            shortest(value),
+            bounds_text(info, vr)
+        ),
+    })
+}
+
+/// A number as a message shows it: whole numbers as integers (3, not 3.0), others in Rust's
+/// shortest round-trip form (2.5, 1e300, not 300 digits).
+fn shortest(value: f64) -> String {
+    if value.fract() == 0.0 && value.abs() < 1e15 {
+        format!("{value}")
+    } else {
+        format!("{value:?}")
+    }
+}
+
+/// The declared range of a variable, in words.
+fn bounds_text(info: &FmuInfo, vr: usize) -> String {
+    let v = &info.variables[vr];
+    match v.kind {
+        Kind::Real { min, max, unit, .. } => match (min, max) {
+            (Some(a), Some(b)) => format!("it must lie in [{a}, {b}] {unit}"),
+            (Some(a), None) => format!("it must be >= {a} {unit}"),
+            (None, Some(b)) => format!("it must be <= {b} {unit}"),
+            (None, None) => "it must be finite".to_string(),
+        },
+        Kind::Integer { min, max } => format!(
+            "it must be an integer in [{}, {}]",
+            min.unwrap_or(i32::MIN),
+            max.unwrap_or(i32::MAX)
+        ),
+        Kind::Enumeration { declared_type } => {
+            let items: Vec<String> = info
+                .enumerations
+                .iter()
+                .filter(|e| e.name == declared_type)
+                .flat_map(|e| e.items.iter().map(|(n, i, _)| format!("{i} ({n})")))
+                .collect();
+            format!("it must be one of {}", items.join(", "))
+        }
+    }
+}
+
+/// Reads the serialised form, refusing to read past its end.
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], String> {
+        let end = self.at.checked_add(n).ok_or("the FMU state is too large")?;
+        let part = self
+            .bytes
+            .get(self.at..end)
+            .ok_or("the FMU state ends early")?;
+        self.at = end;
+        Ok(part)
+    }
+    fn byte(&mut self) -> Result<u8, String> {
+        Ok(self.take(1)?[0])
+    }
+    /// The next N bytes as an array.
+    fn array<const N: usize>(&mut self) -> Result<[u8; N], String> {
+        let mut a = [0; N];
+        a.copy_from_slice(self.take(N)?);
+        Ok(a)
+    }
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.array()?))
+    }
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(self.array()?))
+    }
+    fn text(&mut self) -> Result<String, String> {
+        let n = self.u32()? as usize;
+        String::from_utf8(self.take(n)?.to_vec())
+            .map_err(|_| "the FMU state holds invalid text".into())
+    }
+    fn numbers(&mut self) -> Result<Vec<f64>, String> {
+        let n = self.u32()? as usize;
+        // Checked against what is left before anything is allocated for it.
+        if n.checked_mul(8)
+            .is_none_or(|bytes| bytes > self.bytes.len() - self.at)
+        {
+            return Err("the FMU state ends early".into());
+        }
+        (0..n).map(|_| self.f64()).collect()
+    }
+}
