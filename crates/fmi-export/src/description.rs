@@ -353,7 +353,7 @@ pub fn model_description(info: &FmuInfo) -> String {
         guid: &info.guid,
         description: &info.description,
         version: info.version,
-        generation_tool: format!("ewb {}", info.version),
+        generation_tool: info.generation_tool.clone(),
         naming: "flat",
         event_indicators: 0,
         model_exchange: ModelExchange {

@@ -13,7 +13,7 @@ use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// Marks a live component, so that a pointer that is not one is refused.
-const MAGIC: u64 = 0x4557_425f_464d_5532; // "EWB_FMU2"
+const MAGIC: u64 = 0x4649_5832_434f_4d50; // "FIX2COMP"
 
 /// What an fmi2Component or fmi2FMUstate of this layer starts with, in any FMU library built
 /// from it: the marker, and which library (and so which model type) made it. It is read before

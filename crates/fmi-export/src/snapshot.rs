@@ -19,9 +19,8 @@ pub struct Snapshot<S> {
     pub(crate) slave: Option<S>,
 }
 
-/// The serialised form: magic, format version, model identifier, GUID, the interface, the
-/// state, and an FNV-1a checksum of all that precedes it.
-const STATE_MAGIC: &[u8; 8] = b"EWBFMUS\0";
+/// The serialised form: the FMU's magic (`FmuInfo::state_magic`), format version, model
+/// identifier, GUID, the interface, the state, and an FNV-1a checksum of all that precedes it.
 /// Format 2 added the interface and the stop time.
 const STATE_VERSION: u32 = 2;
 
@@ -32,7 +31,7 @@ fn fnv64(bytes: &[u8]) -> u64 {
 }
 
 impl<S: Slave> Snapshot<S> {
-    pub fn serialize(&self, model_identifier: &str) -> Vec<u8> {
+    pub fn serialize(&self, info: &FmuInfo) -> Vec<u8> {
         let mut out = Vec::new();
         let text = |out: &mut Vec<u8>, s: &str| {
             out.extend((s.len() as u32).to_le_bytes());
@@ -42,9 +41,9 @@ impl<S: Slave> Snapshot<S> {
             out.extend((v.len() as u32).to_le_bytes());
             v.iter().for_each(|x| out.extend(x.to_le_bytes()));
         };
-        out.extend(STATE_MAGIC);
+        out.extend(info.state_magic);
         out.extend(STATE_VERSION.to_le_bytes());
-        text(&mut out, model_identifier);
+        text(&mut out, info.model_identifier);
         text(&mut out, &self.guid);
         out.push(match self.interface {
             Interface::ModelExchange => 0,
@@ -82,7 +81,7 @@ impl<S: Slave> Snapshot<S> {
         info: &FmuInfo,
         interface: Interface,
     ) -> Result<Snapshot<S>, String> {
-        if bytes.len() < STATE_MAGIC.len() + 12 {
+        if bytes.len() < info.state_magic.len() + 12 {
             return Err(format!(
                 "{} bytes are too few for an FMU state",
                 bytes.len()
@@ -95,7 +94,7 @@ impl<S: Slave> Snapshot<S> {
             );
         }
         let mut r = Reader { bytes: body, at: 0 };
-        if r.take(8)? != STATE_MAGIC {
+        if r.take(8)? != info.state_magic {
             return Err("the bytes are not an FMU state of this library".into());
         }
         let version = r.u32()?;

@@ -144,6 +144,11 @@ pub struct FmuInfo {
     pub description: String,
     pub version: &'static str,
     pub guid: String,
+    /// The tool that generated the FMU, for the modelDescription's generationTool.
+    pub generation_tool: String,
+    /// The first 8 bytes of this FMU's serialised FMU states: they tell its blobs from other
+    /// data (the model identifier and GUID inside tell them from other FMUs').
+    pub state_magic: [u8; 8],
     pub variables: Vec<Variable>,
     pub units: Vec<Unit>,
     pub enumerations: Vec<EnumerationType>,
@@ -170,8 +175,8 @@ impl FmuInfo {
     }
 
     /// The value reference of the derivative of each state, in the order of `states`. A
-    /// table declares one for every state (the ModelStructure needs it; the brake table's
-    /// test checks it); a state without one is left out rather than a panic.
+    /// table declares one for every state (the ModelStructure needs it; a model's tests
+    /// should check it); a state without one is left out rather than a panic.
     pub fn derivatives(&self) -> Vec<usize> {
         self.states
             .iter()

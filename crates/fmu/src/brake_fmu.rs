@@ -341,6 +341,8 @@ impl<M: Model> Slave for BrakeSlave<M> {
             description: id.description(),
             version,
             guid: stable_guid(&format!("ewb:{}:{version}", id.name())),
+            generation_tool: format!("ewb {version}"),
+            state_magic: *b"EWBFMUS\0",
             variables,
             units: units(),
             enumerations: vec![EnumerationType {

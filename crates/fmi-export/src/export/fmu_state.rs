@@ -8,8 +8,8 @@ use fmi_sys::fmi2::*;
 
 /// Marks a live FMU state, and one that was freed (and is kept until reused or until its
 /// instance is freed), so that a pointer that is neither is refused.
-const STATE_MAGIC: u64 = 0x4557_425f_5354_4154; // "EWB_STAT"
-const FREED_STATE_MAGIC: u64 = 0x4557_425f_4652_4545; // "EWB_FREE"
+const STATE_MAGIC: u64 = 0x4649_5832_5354_4154; // "FIX2STAT"
+const FREED_STATE_MAGIC: u64 = 0x4649_5832_4652_4545; // "FIX2FREE"
 
 /// What an fmi2FMUstate points to.
 #[repr(C)]
@@ -194,7 +194,7 @@ pub unsafe fn serialized_size<S: Slave>(
             if size.is_null() {
                 return null(i, call, "size");
             }
-            *size = snapshot.serialize(i.info().model_identifier).len();
+            *size = snapshot.serialize(i.info()).len();
             Status::Ok
         })
     }
@@ -218,7 +218,7 @@ pub unsafe fn serialize_fmu_state<S: Slave>(
                 Ok(snapshot) => snapshot,
                 Err(e) => return i.fail(call, e),
             };
-            let bytes = snapshot.serialize(i.info().model_identifier);
+            let bytes = snapshot.serialize(i.info());
             if size != bytes.len() {
                 let msg = format!("size = {size}: this FMU state takes {} bytes", bytes.len());
                 return i.fail(call, msg);

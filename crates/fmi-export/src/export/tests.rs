@@ -29,6 +29,8 @@ impl Slave for Panicky {
             description: String::new(),
             version: "0",
             guid: "{panicky}".into(),
+            generation_tool: "test".into(),
+            state_magic: *b"PANICKY\0",
             variables: vec![
                 var("u", Causality::Input, Some(0.0)),
                 var("y", Causality::Output, None),
