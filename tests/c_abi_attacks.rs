@@ -236,7 +236,7 @@ fn stop_time_is_enforced() {
     fmu.free(free_run);
 }
 
-/// The serialised FMU state, parsed by its documented layout (format 2, crates/fmi-export/src/instance.rs):
+/// The serialised FMU state, parsed by its documented layout (format 2, crates/fmi-export/src/snapshot.rs):
 /// magic (8), version (4), model identifier and GUID (u32 length + bytes each), interface (1),
 /// state (1), time (8), stop flag (1) [+ stop and start time (8 + 8)], values (u32 n + n f64), input
 /// derivatives (u32 n + n f64), model flag (1) [+ u32 m + m f64], FNV-1a 64 checksum (8).
