@@ -347,6 +347,7 @@ pub fn model_description(info: &FmuInfo) -> String {
             },
         })
         .collect();
+    let caps = info.capabilities;
     let md = ModelDescription {
         fmi_version: "2.0",
         model_name: &info.model_name,
@@ -362,22 +363,22 @@ pub fn model_description(info: &FmuInfo) -> String {
             completed_step_not_needed: true,
             once_per_process: false,
             no_memory_functions: true,
-            fmu_state: true,
-            serialize: true,
-            directional_derivative: true,
+            fmu_state: caps.can_get_and_set_fmu_state,
+            serialize: caps.can_serialize_fmu_state,
+            directional_derivative: caps.provides_directional_derivative,
         },
         co_simulation: CoSimulation {
             model_identifier: info.model_identifier,
             needs_execution_tool: false,
-            variable_step: true,
-            interpolate_inputs: true,
-            max_output_derivative_order: 1,
+            variable_step: caps.can_handle_variable_communication_step_size,
+            interpolate_inputs: caps.can_interpolate_inputs,
+            max_output_derivative_order: caps.max_output_derivative_order.min(1),
             asynchronous: false,
             once_per_process: false,
             no_memory_functions: true,
-            fmu_state: true,
-            serialize: true,
-            directional_derivative: true,
+            fmu_state: caps.can_get_and_set_fmu_state,
+            serialize: caps.can_serialize_fmu_state,
+            directional_derivative: caps.provides_directional_derivative,
         },
         units: UnitDefinitions {
             units: info

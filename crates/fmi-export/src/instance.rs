@@ -10,7 +10,7 @@ pub use crate::state::{Call, Interface, State, Status};
 pub use crate::time::{ME_STOP_MARGIN, StopTime, TIME_ULPS};
 
 use crate::time::time_tolerance;
-use crate::variables::{BaseType, Causality, FmuInfo};
+use crate::variables::{BaseType, Capabilities, Causality, FmuInfo};
 
 /// What a model must provide to be served as an FMI 2.0 Co-Simulation slave. The model sees
 /// plain values indexed by value reference, never FMI calls or pointers.
@@ -102,8 +102,8 @@ pub struct Instance<S: Slave> {
     /// The stopTime of fmi2SetupExperiment, if defined: no step or time may pass it.
     stop_time: Option<StopTime>,
     logging_on: bool,
-    /// Which debug categories are enabled (index in `LOG_CATEGORIES`).
-    categories: [bool; LOG_CATEGORIES.len()],
+    /// Which of the description's log categories are enabled, in its order.
+    categories: Vec<bool>,
     log: Vec<LogRecord>,
 }
 
@@ -111,6 +111,7 @@ impl<S: Slave> Instance<S> {
     pub fn new(name: &str, interface: Interface, logging_on: bool) -> Self {
         let info = S::info();
         let values = info.start_values();
+        let categories = vec![true; info.log_categories.len()];
         let mut instance = Instance {
             name: name.to_string(),
             interface,
@@ -123,7 +124,7 @@ impl<S: Slave> Instance<S> {
             time: 0.0,
             stop_time: None,
             logging_on,
-            categories: [true; LOG_CATEGORIES.len()],
+            categories,
             log: Vec::new(),
         };
         instance.debug(|| "fmi2Instantiate: instantiated".to_string());
@@ -158,7 +159,7 @@ impl<S: Slave> Instance<S> {
     }
 
     fn debug(&mut self, message: impl FnOnce() -> String) {
-        if self.logging_on && self.categories[LOG_CATEGORIES.len() - 1] {
+        if self.logging_on && self.category_enabled("logAll") {
             self.log.push(LogRecord {
                 status: Status::Ok,
                 category: "logAll",
@@ -238,12 +239,13 @@ impl<S: Slave> Instance<S> {
         if let Err(s) = self.enter(Call::SetDebugLogging) {
             return s;
         }
-        let mut enabled = [categories.is_empty(); LOG_CATEGORIES.len()];
+        let declared = &self.info.log_categories;
+        let mut enabled = vec![categories.is_empty(); declared.len()];
         for c in categories {
-            match LOG_CATEGORIES.iter().position(|(n, _)| n == c) {
+            match declared.iter().position(|(n, _)| n == c) {
                 Some(i) => enabled[i] = true,
                 None => {
-                    let names: Vec<_> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+                    let names: Vec<_> = declared.iter().map(|(n, _)| *n).collect();
                     return self.fail(
                         Call::SetDebugLogging,
                         format!(
@@ -418,20 +420,53 @@ impl<S: Slave> Instance<S> {
     }
 
     /// Only first derivatives are served (canInterpolateInputs, maxOutputDerivativeOrder = 1).
+    /// Derivatives of the orders the description declares (maxOutputDerivativeOrder; this
+    /// layer serves order 1 at most).
     fn expect_first_order(&mut self, call: Call, orders: &[i32]) -> Result<(), Status> {
-        match orders.iter().find(|&&o| o != 1) {
+        let max = self.info.capabilities.max_output_derivative_order.min(1);
+        match orders.iter().find(|&&o| !(1..=max as i32).contains(&o)) {
             None => Ok(()),
             Some(o) => Err(self.fail(
                 call,
-                format!("derivative order {o} is not supported: only order 1 (maxOutputDerivativeOrder = 1)"),
+                format!(
+                    "derivative order {o} is not supported: orders 1 ... {max} \
+                     (maxOutputDerivativeOrder = {max})"
+                ),
             )),
         }
+    }
+
+    /// Refuses a call whose capability (`flag`, picked by `declared`) the description does
+    /// not declare.
+    pub fn require(
+        &mut self,
+        call: Call,
+        flag: &str,
+        declared: impl Fn(&Capabilities) -> bool,
+    ) -> Result<(), Status> {
+        if declared(&self.info.capabilities) {
+            Ok(())
+        } else {
+            Err(self.fail(call, format!("not supported by this FMU ({flag} = false)")))
+        }
+    }
+
+    /// Whether a log category of the description is enabled (false if it declares none such).
+    fn category_enabled(&self, name: &str) -> bool {
+        let declared = &self.info.log_categories;
+        declared
+            .iter()
+            .position(|(n, _)| *n == name)
+            .is_some_and(|k| self.categories[k])
     }
 
     /// fmi2SetRealInputDerivatives: the inputs ramp at these rates over the next step.
     pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
         let call = Call::SetRealInputDerivatives;
-        if let Err(s) = self.enter(call) {
+        if let Err(s) = self
+            .enter(call)
+            .and_then(|_| self.require(call, "canInterpolateInputs", |c| c.can_interpolate_inputs))
+        {
             return s;
         }
         if let Err(s) = self
@@ -503,7 +538,11 @@ impl<S: Slave> Instance<S> {
             return self.me_directional_derivative(unknowns, knowns, seed, out);
         }
         let call = Call::GetDirectionalDerivative;
-        if let Err(s) = self.enter(call) {
+        if let Err(s) = self.enter(call).and_then(|_| {
+            self.require(call, "providesDirectionalDerivative", |c| {
+                c.provides_directional_derivative
+            })
+        }) {
             return s;
         }
         if let Err(s) = self

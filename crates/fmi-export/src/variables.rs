@@ -136,6 +136,23 @@ pub struct Unit {
     pub display: Vec<(&'static str, f64)>,
 }
 
+/// What a model declares that it can do: the capability flags of the modelDescription that
+/// depend on the model. The layer serves a capability only where it is declared (a call of an
+/// undeclared one is refused as not supported). The flags that are facts of the layer itself
+/// (no execution tool, no memory callbacks, any number of instances, no asynchronous steps,
+/// no need of fmi2CompletedIntegratorStep) are written by `description` as they are.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Capabilities {
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
+    /// Co-Simulation: fmi2SetRealInputDerivatives (first order).
+    pub can_interpolate_inputs: bool,
+    /// Co-Simulation: fmi2GetRealOutputDerivatives up to this order (the layer serves 1).
+    pub max_output_derivative_order: u32,
+    pub can_handle_variable_communication_step_size: bool,
+}
+
 /// The fixed facts of an FMU: identity, capabilities and the table of variables.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FmuInfo {
@@ -144,6 +161,7 @@ pub struct FmuInfo {
     pub description: String,
     pub version: &'static str,
     pub guid: String,
+    pub capabilities: Capabilities,
     /// The tool that generated the FMU, for the modelDescription's generationTool.
     pub generation_tool: String,
     /// The first 8 bytes of this FMU's serialised FMU states: they tell its blobs from other

@@ -7,7 +7,8 @@ use ewb_models::parameters::{Actuation, Parameters, REAL_PARAMETERS};
 use ewb_models::stepper::Stepper;
 use fmi_export::instance::Slave;
 use fmi_export::variables::{
-    Causality, EnumerationType, FmuInfo, Kind, Unit, Variability, Variable, stable_guid,
+    Capabilities, Causality, EnumerationType, FmuInfo, Kind, Unit, Variability, Variable,
+    stable_guid,
 };
 use std::marker::PhantomData;
 
@@ -341,6 +342,14 @@ impl<M: Model> Slave for BrakeSlave<M> {
             description: id.description(),
             version,
             guid: stable_guid(&format!("ewb:{}:{version}", id.name())),
+            capabilities: Capabilities {
+                can_get_and_set_fmu_state: true,
+                can_serialize_fmu_state: true,
+                provides_directional_derivative: true,
+                can_interpolate_inputs: true,
+                max_output_derivative_order: 1,
+                can_handle_variable_communication_step_size: true,
+            },
             generation_tool: format!("ewb {version}"),
             state_magic: *b"EWBFMUS\0",
             variables,

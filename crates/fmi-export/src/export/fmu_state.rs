@@ -96,6 +96,11 @@ pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, out: *mut fmi2FMUstate) 
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, |i, states| {
+            if let Err(s) = i.require(call, "canGetAndSetFMUstate", |c| {
+                c.can_get_and_set_fmu_state
+            }) {
+                return s;
+            }
             if out.is_null() {
                 return null(i, call, "FMUstate");
             }
@@ -132,9 +137,16 @@ pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> 
     let call = Call::FmuState("fmi2SetFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        with_states::<S>(c, call, |i, states| match resolve(states, state) {
-            Ok(snapshot) => i.restore(snapshot),
-            Err(e) => i.fail(call, e),
+        with_states::<S>(c, call, |i, states| {
+            if let Err(s) = i.require(call, "canGetAndSetFMUstate", |c| {
+                c.can_get_and_set_fmu_state
+            }) {
+                return s;
+            }
+            match resolve(states, state) {
+                Ok(snapshot) => i.restore(snapshot),
+                Err(e) => i.fail(call, e),
+            }
         })
     }
 }
@@ -148,6 +160,11 @@ pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstat
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, |i, states| {
+            if let Err(s) = i.require(call, "canGetAndSetFMUstate", |c| {
+                c.can_get_and_set_fmu_state
+            }) {
+                return s;
+            }
             if state.is_null() {
                 return null(i, call, "FMUstate");
             }
@@ -187,6 +204,9 @@ pub unsafe fn serialized_size<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, |i, states| {
+            if let Err(s) = i.require(call, "canSerializeFMUstate", |c| c.can_serialize_fmu_state) {
+                return s;
+            }
             let snapshot = match resolve(states, state) {
                 Ok(snapshot) => snapshot,
                 Err(e) => return i.fail(call, e),
@@ -214,6 +234,9 @@ pub unsafe fn serialize_fmu_state<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, |i, states| {
+            if let Err(s) = i.require(call, "canSerializeFMUstate", |c| c.can_serialize_fmu_state) {
+                return s;
+            }
             let snapshot = match resolve(states, state) {
                 Ok(snapshot) => snapshot,
                 Err(e) => return i.fail(call, e),
@@ -248,6 +271,9 @@ pub unsafe fn deserialize_fmu_state<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, |i, states| {
+            if let Err(s) = i.require(call, "canSerializeFMUstate", |c| c.can_serialize_fmu_state) {
+                return s;
+            }
             if out.is_null() {
                 return null(i, call, "FMUstate");
             }

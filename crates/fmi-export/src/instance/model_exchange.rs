@@ -144,7 +144,11 @@ impl<S: Slave> Instance<S> {
         out: &mut [f64],
     ) -> Status {
         let call = Call::GetDirectionalDerivative;
-        if let Err(s) = self.enter(call) {
+        if let Err(s) = self.enter(call).and_then(|_| {
+            self.require(call, "providesDirectionalDerivative", |c| {
+                c.provides_directional_derivative
+            })
+        }) {
             return s;
         }
         let states = &self.info.states;
