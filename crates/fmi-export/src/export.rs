@@ -7,7 +7,7 @@
 //! shared library, so that each FMU's binary serves exactly one model.
 
 use super::instance::{Call, Instance, Interface, LogRecord, Slave, Status};
-use super::variables::BaseType;
+use super::variables::{BaseType, Capabilities};
 use fmi_sys::fmi2::*;
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -175,20 +175,27 @@ unsafe fn checked<S: Slave>(
     }
 }
 
-/// Like [`checked`], with the instance's FMU states beside the instance.
+/// A capability a call needs: its flag's name, and where the description declares it.
+type Needs = (&'static str, fn(&Capabilities) -> bool);
+
+/// Like [`checked`], with the capability the call `needs` checked too, and the instance's FMU
+/// states beside the instance.
 ///
 /// # Safety
 /// As for [`with`].
 unsafe fn with_states<S: Slave>(
     c: fmi2Component,
     call: Call,
+    (flag, declared): Needs,
     f: impl FnOnce(&mut Instance<S>, &mut Vec<Box<StateBox<S>>>) -> Status,
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe {
-        with_parts::<S>(c, call.name(), |i, states| match i.enter(call) {
-            Ok(()) => f(i, states),
-            Err(s) => s,
+        with_parts::<S>(c, call.name(), |i, states| {
+            match i.enter(call).and_then(|_| i.require(call, flag, declared)) {
+                Ok(()) => f(i, states),
+                Err(s) => s,
+            }
         })
     }
 }

@@ -55,6 +55,23 @@ pub struct LogRecord {
     pub message: String,
 }
 
+/// A directional derivative: out[k] = sum_j partial(unknowns[k], knowns[j]) seed[j].
+fn directional(
+    out: &mut [f64],
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+    partial: impl Fn(usize, usize) -> f64,
+) {
+    for (o, &y) in out.iter_mut().zip(unknowns) {
+        *o = knowns
+            .iter()
+            .zip(seed)
+            .map(|(&x, &d)| partial(y as usize, x as usize) * d)
+            .sum();
+    }
+}
+
 /// The model, built from `values` where it is not yet (a function of the two fields, so that
 /// the model and the values can be borrowed together).
 fn built<'a, S: Slave>(slave: &'a mut Option<S>, values: &[f64]) -> Result<&'a mut S, String> {
@@ -555,13 +572,15 @@ impl<S: Slave> Instance<S> {
             Ok(slave) => slave,
             Err(e) => return self.fail(call, e),
         };
-        for (o, &y) in out.iter_mut().zip(unknowns) {
-            *o = knowns
-                .iter()
-                .zip(seed)
-                .map(|(&u, &d)| slave.partial_derivative(y as usize, u as usize, &self.values) * d)
-                .sum();
-        }
+        let values = &self.values;
+        directional(out, unknowns, knowns, seed, |y, u| {
+            slave.partial_derivative(y, u, values)
+        });
+        self.finite_directional(call, unknowns, out)
+    }
+
+    /// The end of both interfaces' directional derivatives: fmi2OK only for finite results.
+    fn finite_directional(&mut self, call: Call, unknowns: &[u32], out: &[f64]) -> Status {
         match self.first_non_finite(unknowns, out) {
             Some((name, v)) => {
                 self.not_finite(call, &format!("the directional derivative of {name}"), v)

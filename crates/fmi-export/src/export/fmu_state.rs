@@ -2,9 +2,13 @@
 //! the instance that made it; freed ones stay allocated, marked, until reused or until the
 //! instance is freed, so that a stale pointer is refused without reading freed memory.
 
-use super::{Header, header, library_tag, null, slice, slice_mut, with_states};
+use super::{Header, Needs, header, library_tag, null, slice, slice_mut, with_states};
 use crate::instance::{Call, Slave, Snapshot, Status};
 use fmi_sys::fmi2::*;
+
+/// The capabilities the state functions need.
+const FMU_STATE: Needs = ("canGetAndSetFMUstate", |c| c.can_get_and_set_fmu_state);
+const SERIALIZE: Needs = ("canSerializeFMUstate", |c| c.can_serialize_fmu_state);
 
 /// Marks a live FMU state, and one that was freed (and is kept until reused or until its
 /// instance is freed), so that a pointer that is neither is refused.
@@ -95,12 +99,7 @@ pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, out: *mut fmi2FMUstate) 
     let call = Call::FmuState("fmi2GetFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        with_states::<S>(c, call, |i, states| {
-            if let Err(s) = i.require(call, "canGetAndSetFMUstate", |c| {
-                c.can_get_and_set_fmu_state
-            }) {
-                return s;
-            }
+        with_states::<S>(c, call, FMU_STATE, |i, states| {
             if out.is_null() {
                 return null(i, call, "FMUstate");
             }
@@ -137,12 +136,7 @@ pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> 
     let call = Call::FmuState("fmi2SetFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        with_states::<S>(c, call, |i, states| {
-            if let Err(s) = i.require(call, "canGetAndSetFMUstate", |c| {
-                c.can_get_and_set_fmu_state
-            }) {
-                return s;
-            }
+        with_states::<S>(c, call, FMU_STATE, |i, states| {
             match resolve(states, state) {
                 Ok(snapshot) => i.restore(snapshot),
                 Err(e) => i.fail(call, e),
@@ -159,12 +153,7 @@ pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstat
     let call = Call::FmuState("fmi2FreeFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        with_states::<S>(c, call, |i, states| {
-            if let Err(s) = i.require(call, "canGetAndSetFMUstate", |c| {
-                c.can_get_and_set_fmu_state
-            }) {
-                return s;
-            }
+        with_states::<S>(c, call, FMU_STATE, |i, states| {
             if state.is_null() {
                 return null(i, call, "FMUstate");
             }
@@ -203,10 +192,7 @@ pub unsafe fn serialized_size<S: Slave>(
     let call = Call::FmuState("fmi2SerializedFMUstateSize");
     // SAFETY: by this function's contract.
     unsafe {
-        with_states::<S>(c, call, |i, states| {
-            if let Err(s) = i.require(call, "canSerializeFMUstate", |c| c.can_serialize_fmu_state) {
-                return s;
-            }
+        with_states::<S>(c, call, SERIALIZE, |i, states| {
             let snapshot = match resolve(states, state) {
                 Ok(snapshot) => snapshot,
                 Err(e) => return i.fail(call, e),
@@ -233,10 +219,7 @@ pub unsafe fn serialize_fmu_state<S: Slave>(
     let call = Call::FmuState("fmi2SerializeFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        with_states::<S>(c, call, |i, states| {
-            if let Err(s) = i.require(call, "canSerializeFMUstate", |c| c.can_serialize_fmu_state) {
-                return s;
-            }
+        with_states::<S>(c, call, SERIALIZE, |i, states| {
             let snapshot = match resolve(states, state) {
                 Ok(snapshot) => snapshot,
                 Err(e) => return i.fail(call, e),
@@ -270,10 +253,7 @@ pub unsafe fn deserialize_fmu_state<S: Slave>(
     let call = Call::FmuState("fmi2DeSerializeFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        with_states::<S>(c, call, |i, states| {
-            if let Err(s) = i.require(call, "canSerializeFMUstate", |c| c.can_serialize_fmu_state) {
-                return s;
-            }
+        with_states::<S>(c, call, SERIALIZE, |i, states| {
             if out.is_null() {
                 return null(i, call, "FMUstate");
             }

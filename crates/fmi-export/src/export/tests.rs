@@ -274,31 +274,9 @@ fn log_categories_are_the_descriptions() {
 
 #[test]
 fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    // SAFETY: valid strings and callbacks; the component is used until it is freed.
+    // SAFETY: valid pointers; the component is used until it is freed.
     unsafe {
-        let c = instantiate::<Panicky>(
-            c"p".as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            c"{panicky}".as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!(
-            setup_experiment::<Panicky>(c, 0, 0.0, 0.0, 0, 0.0),
-            fmi2Status_fmi2OK
-        );
-        assert_eq!(enter_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
-        assert_eq!(exit_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
+        let c = initialised(c"panics");
         assert_eq!(
             set_values::<Panicky, f64>(
                 c,
@@ -312,11 +290,13 @@ fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
             fmi2Status_fmi2OK
         );
         assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 1), fmi2Status_fmi2Fatal);
-        let component = &*(c as *const Component<Panicky>);
-        assert_eq!(
-            component.instance.state(),
-            super::super::instance::State::Fatal
+        assert!(
+            messages(c"panics")
+                .iter()
+                .any(|m| m.contains("internal error: unlucky input"))
         );
+        let component = &*(c as *const Component<Panicky>);
+        assert_eq!(component.instance.state(), crate::instance::State::Fatal);
         // After fmi2Fatal only fmi2FreeInstance is allowed.
         assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2Error);
         free_instance::<Panicky>(c);

@@ -1,7 +1,7 @@
 //! The Model Exchange functions of an instance: the ME state machine's moves, time, the
 //! continuous states, their derivatives and the directional derivatives of A, B, C, D.
 
-use super::{Instance, Slave, built};
+use super::{Instance, Slave, built, directional};
 use crate::state::{Call, State, Status};
 use crate::time::{ME_STOP_MARGIN, StopTime};
 use crate::variables::Causality;
@@ -179,18 +179,9 @@ impl<S: Slave> Instance<S> {
             Ok(slave) => slave,
             Err(e) => return self.fail(call, e),
         };
-        for (o, &y) in out.iter_mut().zip(unknowns) {
-            *o = knowns
-                .iter()
-                .zip(seed)
-                .map(|(&x, &d)| slave.continuous_partial(y as usize, x as usize) * d)
-                .sum();
-        }
-        match self.first_non_finite(unknowns, out) {
-            Some((name, v)) => {
-                self.not_finite(call, &format!("the directional derivative of {name}"), v)
-            }
-            None => Status::Ok,
-        }
+        directional(out, unknowns, knowns, seed, |y, x| {
+            slave.continuous_partial(y, x)
+        });
+        self.finite_directional(call, unknowns, out)
     }
 }
