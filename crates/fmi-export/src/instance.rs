@@ -551,9 +551,6 @@ impl<S: Slave> Instance<S> {
         seed: &[f64],
         out: &mut [f64],
     ) -> Status {
-        if self.interface == Interface::ModelExchange {
-            return self.me_directional_derivative(unknowns, knowns, seed, out);
-        }
         let call = Call::GetDirectionalDerivative;
         if let Err(s) = self.enter(call).and_then(|_| {
             self.require(call, "providesDirectionalDerivative", |c| {
@@ -561,6 +558,9 @@ impl<S: Slave> Instance<S> {
             })
         }) {
             return s;
+        }
+        if self.interface == Interface::ModelExchange {
+            return self.me_directional_derivative(unknowns, knowns, seed, out);
         }
         if let Err(s) = self
             .expect_causality(call, unknowns, Causality::Output)

@@ -135,8 +135,8 @@ impl<S: Slave> Instance<S> {
     }
 
     /// Model Exchange directional derivatives: outputs and derivatives with respect to
-    /// states and inputs.
-    pub fn me_directional_derivative(
+    /// states and inputs (the call and its capability checked by `directional_derivative`).
+    pub(super) fn me_directional_derivative(
         &mut self,
         unknowns: &[u32],
         knowns: &[u32],
@@ -144,13 +144,6 @@ impl<S: Slave> Instance<S> {
         out: &mut [f64],
     ) -> Status {
         let call = Call::GetDirectionalDerivative;
-        if let Err(s) = self.enter(call).and_then(|_| {
-            self.require(call, "providesDirectionalDerivative", |c| {
-                c.provides_directional_derivative
-            })
-        }) {
-            return s;
-        }
         let states = &self.info.states;
         let vars = &self.info.variables;
         let bad_unknown = unknowns.iter().find(|&&u| {
