@@ -6,12 +6,10 @@
 mod common;
 
 use common::ffi::*;
-use ewb::brake_fmu::{VR_ACTUATION, VR_F_C, VR_N_FACES, VR_PARAMETERS, VR_V_M, info};
+use ewb::brake_fmu::info;
 use ewb::fmi::sys::*;
 use ewb::{ModelId, Parameters};
 use std::ffi::{c_char, c_void};
-const K_A: u32 = (VR_PARAMETERS + 7) as u32;
-const MU: u32 = (VR_PARAMETERS + 14) as u32;
 
 #[test]
 fn only_fmi2_functions_are_exported() {
@@ -77,9 +75,9 @@ fn illegal_call_orders_are_refused_until_reset() {
         "fmi2DoStep: illegal call in state Instantiated"
     ));
     // After an error only what the standard allows: Get, Reset, FreeInstance...
-    assert_eq!(fmu.set(c, &[VR_V_M as u32], &[1.0]), ERROR);
+    assert_eq!(fmu.set(c, &[vr("V_m")], &[1.0]), ERROR);
     assert!(logged(name, "fmi2SetReal: illegal call in state Error"));
-    assert_eq!(fmu.get(c, &[VR_V_M as u32]).0, OK);
+    assert_eq!(fmu.get(c, &[vr("V_m")]).0, OK);
     assert_eq!(fmu.one("fmi2Reset", c), OK);
     fmu.initialize(c);
     assert_eq!(fmu.one("fmi2EnterInitializationMode", c), ERROR);
@@ -147,52 +145,52 @@ fn bad_values_are_refused_and_change_nothing() {
     let cases: Vec<(&str, Misuse, &str)> = vec![
         (
             "unknown-vr",
-            Box::new(|c| fmu.set(c, &[VR_V_M as u32, 99], &[5.0, 1.0])),
+            Box::new(|c| fmu.set(c, &[vr("V_m"), 99], &[5.0, 1.0])),
             "unknown value reference 99",
         ),
         (
             "wrong-type",
-            Box::new(|c| fmu.set(c, &[VR_V_M as u32, VR_N_FACES as u32], &[5.0, 1.0])),
+            Box::new(|c| fmu.set(c, &[vr("V_m"), vr("n_faces")], &[5.0, 1.0])),
             "is of type Integer, not Real",
         ),
         (
             "nan-input",
-            Box::new(|c| fmu.set(c, &[VR_V_M as u32], &[f64::NAN])),
+            Box::new(|c| fmu.set(c, &[vr("V_m")], &[f64::NAN])),
             "V_m = NaN is not allowed",
         ),
         (
             "negative-k-a",
-            Box::new(|c| fmu.set(c, &[VR_V_M as u32, K_A], &[5.0, -1.0])),
+            Box::new(|c| fmu.set(c, &[vr("V_m"), vr("K_a")], &[5.0, -1.0])),
             "parameter K_a = -1.0 is not allowed: it must be a finite number > 0",
         ),
         (
             "zero-k-a",
-            Box::new(|c| fmu.set(c, &[K_A], &[0.0])),
+            Box::new(|c| fmu.set(c, &[vr("K_a")], &[0.0])),
             "parameter K_a = 0.0 is not allowed",
         ),
         (
             "zero-d-a",
-            Box::new(|c| fmu.set(c, &[(VR_PARAMETERS + 8) as u32], &[0.0])),
+            Box::new(|c| fmu.set(c, &[vr("D_a")], &[0.0])),
             "D_a = 0.0 is not allowed: it must be > 0 for EwbRom3",
         ),
         (
             "eta",
-            Box::new(|c| fmu.set(c, &[(VR_PARAMETERS + 10) as u32], &[1.5])),
+            Box::new(|c| fmu.set(c, &[vr("eta")], &[1.5])),
             "eta = 1.5 is not allowed",
         ),
         (
             "set-output",
-            Box::new(|c| fmu.set(c, &[VR_F_C as u32], &[1.0])),
+            Box::new(|c| fmu.set(c, &[vr("F_c")], &[1.0])),
             "cannot set F_c",
         ),
         (
             "actuation",
-            Box::new(|c| fmu.set_int(c, &[VR_ACTUATION as u32], &[3])),
+            Box::new(|c| fmu.set_int(c, &[vr("actuation")], &[3])),
             "actuation = 3 is not allowed: it must be one of 1 (tangential), 2 (optimised)",
         ),
         (
             "n-faces",
-            Box::new(|c| fmu.set_int(c, &[VR_N_FACES as u32], &[0])),
+            Box::new(|c| fmu.set_int(c, &[vr("n_faces")], &[0])),
             "n_faces = 0 is not allowed",
         ),
     ];
@@ -201,7 +199,7 @@ fn bad_values_are_refused_and_change_nothing() {
         assert_eq!(call(c), ERROR, "{name}");
         assert!(logged(name, message), "{name}: {:?}", messages(name));
         // Nothing of the refused call was taken.
-        assert_eq!(fmu.get(c, &[VR_V_M as u32, K_A]).1, [0.0, k_a], "{name}");
+        assert_eq!(fmu.get(c, &[vr("V_m"), vr("K_a")]).1, [0.0, k_a], "{name}");
         fmu.free(c);
     }
 }
@@ -250,7 +248,7 @@ fn fixed_parameters_cannot_change_after_initialization() {
     let fmu = Fmu::load(ModelId::Rom2);
     let c = fmu.instantiate("fixed");
     fmu.initialize(c);
-    assert_eq!(fmu.set(c, &[K_A], &[5e8]), ERROR);
+    assert_eq!(fmu.set(c, &[vr("K_a")], &[5e8]), ERROR);
     assert!(logged(
         "fixed",
         "cannot set K_a (value reference 15): it is a fixed parameter"
@@ -262,11 +260,11 @@ fn fixed_parameters_cannot_change_after_initialization() {
 fn self_locking_design_is_a_warning() {
     let fmu = Fmu::load(ModelId::Rom6);
     let c = fmu.instantiate("locking");
-    assert_eq!(fmu.set(c, &[MU], &[0.6]), WARNING);
+    assert_eq!(fmu.set(c, &[vr("mu")], &[0.6]), WARNING);
     assert!(logged("locking", "self-locking"));
     assert_eq!(fmu.setup(c), OK);
     assert_eq!(fmu.one("fmi2EnterInitializationMode", c), OK);
-    assert_eq!(fmu.get(c, &[MU]).1, [0.6]);
+    assert_eq!(fmu.get(c, &[vr("mu")]).1, [0.6]);
     fmu.free(c);
 }
 
@@ -274,14 +272,14 @@ fn self_locking_design_is_a_warning() {
 fn reset_restores_start_values() {
     let fmu = Fmu::load(ModelId::Rom1);
     let c = fmu.instantiate("reset");
-    assert_eq!(fmu.set(c, &[K_A, VR_V_M as u32], &[5e8, 3.0]), OK);
+    assert_eq!(fmu.set(c, &[vr("K_a"), vr("V_m")], &[5e8, 3.0]), OK);
     fmu.initialize(c);
     fmu.run(c, 10);
     assert_eq!(fmu.one("fmi2Reset", c), OK);
     assert_eq!(fmu.setup(c), OK);
     assert_eq!(fmu.one("fmi2EnterInitializationMode", c), OK);
     assert_eq!(
-        fmu.get(c, &[K_A, VR_V_M as u32, VR_F_C as u32]).1,
+        fmu.get(c, &[vr("K_a"), vr("V_m"), vr("F_c")]).1,
         [Parameters::default().k_a, 0.0, 0.0]
     );
     fmu.free(c);

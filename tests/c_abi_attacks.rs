@@ -5,26 +5,19 @@
 mod common;
 
 use common::ffi::*;
-use ewb::brake_fmu::{VR_F_C, VR_V_M, info};
+use ewb::brake_fmu::info;
 use ewb::fmi::sys::*;
 use ewb::models::OUTPUTS;
 use ewb::{ModelId, Parameters};
 use std::sync::mpsc;
 use std::time::Duration;
 
-/// The value reference of a variable, by its name in the modelDescription.
-fn vr(id: ModelId, name: &str) -> u32 {
-    info(id)
-        .value_reference(name)
-        .unwrap_or_else(|| panic!("{id} has no variable {name}")) as u32
-}
-
 /// Every output of the table: F_c, T_b and the model outputs X_w ... I_m.
 fn outputs(id: ModelId) -> Vec<u32> {
     ["F_c", "T_b"]
         .iter()
         .chain(&OUTPUTS[1..])
-        .map(|n| vr(id, n))
+        .map(|n| vr_of(id, n))
         .collect()
 }
 
@@ -45,7 +38,7 @@ fn any_finite_step_size_returns_promptly() {
                 let name = format!("huge-step-{id}-{h:e}");
                 let c = fmu.instantiate(&name);
                 fmu.initialize(c);
-                assert_eq!(fmu.set(c, &[VR_V_M as u32], &[12.0]), OK);
+                assert_eq!(fmu.set(c, &[vr("V_m")], &[12.0]), OK);
                 let status = fmu.step(c, 0.0, h);
                 let read = fmu.get(c, &outputs(id));
                 let explained = messages(&name).iter().any(|m| m.contains("fmi2DoStep"));
@@ -85,7 +78,7 @@ fn into_continuous_time(fmu: &Fmu, c: fmi2Component) {
         .map(|k| 1e-4 * (k as f64 + 1.0))
         .collect();
     assert_eq!(fmu.set_states(c, &x), OK);
-    assert_eq!(fmu.set(c, &[VR_V_M as u32], &[5.0]), OK);
+    assert_eq!(fmu.set(c, &[vr("V_m")], &[5.0]), OK);
 }
 
 #[test]
@@ -308,11 +301,11 @@ fn a_restored_blob_passes_the_checks_of_fmi2_set() {
         let name = format!("blob-{id}");
         let c = fmu.instantiate(&name);
         fmu.initialize(c);
-        assert_eq!(fmu.set(c, &[VR_V_M as u32], &[12.0]), OK);
+        assert_eq!(fmu.set(c, &[vr("V_m")], &[12.0]), OK);
         assert_eq!(fmu.step(c, 0.0, 0.1), OK);
         let state = fmu.new_state(c);
         let blob = Blob::parse(&fmu.serialize(c, state).unwrap());
-        let value_at = |name: &str| blob.values_at + 8 * vr(id, name) as usize;
+        let value_at = |name: &str| blob.values_at + 8 * vr_of(id, name) as usize;
         let mut edits: Vec<(String, Vec<u8>, String)> = Vec::new();
         for v in [2.5, 1000.0, -5.0, 0.0, 1e300] {
             let shown = if v == 1e300 {
@@ -358,7 +351,7 @@ fn a_restored_blob_passes_the_checks_of_fmi2_set() {
             blob.with_byte(blob.interface_at + 1, 7),
             "in state EventMode, which a Co-Simulation instance".into(),
         ));
-        let ramp_of_output = blob.derivatives_at + 8 * vr(id, "F_c") as usize;
+        let ramp_of_output = blob.derivatives_at + 8 * vr_of(id, "F_c") as usize;
         edits.push((
             "derivative".into(),
             blob.with_f64(ramp_of_output, 1.0),
@@ -550,7 +543,7 @@ fn no_call_returns_a_non_finite_number_with_ok() {
             // K_a / M_w ~ 1e9 s^-2 in der(V_w): the exact derivative exceeds double precision.
             assert_eq!(status, fmi2Status_fmi2Discard);
         }
-        let (status, fc) = fmu.get(me, &[VR_F_C as u32]);
+        let (status, fc) = fmu.get(me, &[vr("F_c")]);
         assert!(
             status != OK || fc[0].is_finite(),
             "{id}: F_c = {} with fmi2OK",
@@ -568,7 +561,7 @@ fn no_call_returns_a_non_finite_number_with_ok() {
         let cs_name = format!("huge-cs-{id}");
         let cs = fmu.instantiate(&cs_name);
         let huge = vec![1e308; id.order()];
-        let states: Vec<u32> = id.states().iter().map(|s| vr(id, s)).collect();
+        let states: Vec<u32> = id.states().iter().map(|s| vr_of(id, s)).collect();
         assert_eq!(fmu.set(cs, &states, &huge), OK);
         fmu.initialize(cs);
         let (status, values) = fmu.get(cs, &outputs(id));

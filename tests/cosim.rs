@@ -5,14 +5,14 @@ mod common;
 
 use common::ffi::*;
 use common::{big, big_output, big_step, test_designs};
-use ewb::brake_fmu::{VR_F_C, VR_PARAMETERS, VR_T_B, VR_V_M};
 use ewb::fmi::sys::*;
 use ewb::models::OUTPUTS;
 use ewb::{ModelId, Parameters};
 
-const MU: u32 = (VR_PARAMETERS + 14) as u32;
-/// The outputs after F_c and T_b: X_w, V_w, theta_m, omega_m, I_m (vr 3 ... 7).
-const MODEL_OUTPUTS: [u32; 6] = [1, 3, 4, 5, 6, 7];
+/// F_c and the model outputs after T_b, in the order of `OUTPUTS`.
+fn model_outputs() -> Vec<u32> {
+    vrs(&OUTPUTS)
+}
 
 type Derivs =
     unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32, *const f64) -> fmi2Status;
@@ -36,7 +36,7 @@ fn steps(fmu: &Fmu, c: fmi2Component, t0: f64, n: usize) -> Vec<Vec<f64>> {
             assert_eq!(
                 fmu.set(
                     c,
-                    &[VR_V_M as u32],
+                    &[vr("V_m")],
                     &[if (t * 1e3) as usize % 400 < 200 {
                         12.0
                     } else {
@@ -151,7 +151,7 @@ fn rollback_and_serialised_states_continue_bit_for_bit() {
                     );
                     assert_eq!(target, restored);
                     // The refused blob changed neither the instance's values nor the state.
-                    assert_eq!(fmu.get(victim, &[VR_F_C as u32]).1, [0.0]);
+                    assert_eq!(fmu.get(victim, &[vr("F_c")]).1, [0.0]);
                     fmu.free(victim);
                 }
                 let free: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
@@ -186,13 +186,13 @@ fn an_input_ramp_is_an_exact_first_order_hold() {
             let mut peak = 0f64;
             for k in 0..2000 {
                 let u = slope * k as f64 * 1e-3;
-                assert_eq!(fmu.set(c, &[VR_V_M as u32], &[u]), OK);
+                assert_eq!(fmu.set(c, &[vr("V_m")], &[u]), OK);
                 // SAFETY: one-element arrays.
-                unsafe { assert_eq!(derivs(c, &(VR_V_M as u32), 1, &1, &slope), OK) };
+                unsafe { assert_eq!(derivs(c, &vr("V_m"), 1, &1, &slope), OK) };
                 assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
                 x = r.advance(&x, u, slope);
                 let f_c = big_output(&ss, 0, &x);
-                let got = fmu.get(c, &[VR_F_C as u32, VR_V_M as u32]).1;
+                let got = fmu.get(c, &[vr("F_c"), vr("V_m")]).1;
                 worst = worst.max((got[0] - f_c).abs());
                 peak = peak.max(f_c.abs());
                 // After the step the input is the ramp's end value.
@@ -201,7 +201,7 @@ fn an_input_ramp_is_an_exact_first_order_hold() {
             assert!(worst <= 1e-13 * peak, "{design} {id}: {:e}", worst / peak);
             // Order 2 is refused.
             // SAFETY: one-element arrays.
-            unsafe { assert_eq!(derivs(c, &(VR_V_M as u32), 1, &2, &1.0), ERROR) };
+            unsafe { assert_eq!(derivs(c, &vr("V_m"), 1, &2, &1.0), ERROR) };
             assert!(logged(&name, "derivative order 2 is not supported"));
             fmu.free(c);
         }
@@ -217,14 +217,15 @@ fn output_derivatives_are_exact() {
         let c = fmu.instantiate(&format!("dydt-{id}"));
         fmu.initialize(c);
         steps(&fmu, c, 0.0, 250);
-        let u = fmu.get(c, &[VR_V_M as u32]).1[0];
+        let u = fmu.get(c, &[vr("V_m")]).1[0];
+        let model_outputs = model_outputs();
         let mut dy = [0.0; 6];
         // SAFETY: arrays of six.
         unsafe {
             assert_eq!(
                 out_derivs(
                     c,
-                    MODEL_OUTPUTS.as_ptr(),
+                    model_outputs.as_ptr(),
                     6,
                     [1; 6].as_ptr(),
                     dy.as_mut_ptr()
@@ -234,7 +235,7 @@ fn output_derivatives_are_exact() {
         };
         // The library's matrices at the model's own state: dy/dt = C (A x + B u).
         let ss = id.state_space(&p);
-        let y = fmu.get(c, &MODEL_OUTPUTS).1;
+        let y = fmu.get(c, &model_outputs).1;
         let x: Vec<f64> = id
             .states()
             .iter()
@@ -277,9 +278,9 @@ fn output_derivatives_are_exact() {
         let mut s: fmi2FMUstate = std::ptr::null_mut();
         // SAFETY: valid pointers.
         unsafe { assert_eq!(get(c, &mut s), OK) };
-        let before = fmu.get(c, &[VR_F_C as u32]).1[0];
+        let before = fmu.get(c, &[vr("F_c")]).1[0];
         assert_eq!(fmu.step(c, 0.25, 1e-6), OK);
-        let after = fmu.get(c, &[VR_F_C as u32]).1[0];
+        let after = fmu.get(c, &[vr("F_c")]).1[0];
         let fd = (after - before) / 1e-6;
         assert!(
             (fd - dy[0]).abs() <= 1e-3 * dy[0].abs(),
@@ -306,15 +307,7 @@ fn directional_derivatives_are_the_feed_through() {
         // SAFETY: arrays of the given lengths.
         unsafe {
             assert_eq!(
-                dir(
-                    c,
-                    unknowns.as_ptr(),
-                    7,
-                    &(VR_V_M as u32),
-                    1,
-                    &2.0,
-                    d.as_mut_ptr()
-                ),
+                dir(c, unknowns.as_ptr(), 7, &vr("V_m"), 1, &2.0, d.as_mut_ptr()),
                 OK
             )
         };
@@ -325,11 +318,7 @@ fn directional_derivatives_are_the_feed_through() {
         // the outputs are affine in V_m).
         let base = fmu.get(c, &unknowns).1;
         assert_eq!(
-            fmu.set(
-                c,
-                &[VR_V_M as u32],
-                &[fmu.get(c, &[VR_V_M as u32]).1[0] + 2.0]
-            ),
+            fmu.set(c, &[vr("V_m")], &[fmu.get(c, &[vr("V_m")]).1[0] + 2.0]),
             OK
         );
         let moved = fmu.get(c, &unknowns).1;
@@ -341,12 +330,7 @@ fn directional_derivatives_are_the_feed_through() {
         }
         // Unknowns must be outputs, knowns inputs.
         // SAFETY: as above.
-        unsafe {
-            assert_eq!(
-                dir(c, &(VR_V_M as u32), 1, &1, 1, &1.0, d.as_mut_ptr()),
-                ERROR
-            )
-        };
+        unsafe { assert_eq!(dir(c, &vr("V_m"), 1, &1, 1, &1.0, d.as_mut_ptr()), ERROR) };
         fmu.free(c);
     }
 }
@@ -378,14 +362,14 @@ fn pad_friction_can_change_between_steps() {
             let (mut worst, mut peak) = (0f64, 0f64);
             for k in 0..1000 {
                 if k == 500 {
-                    assert_eq!(fmu.set(c, &[MU], &[0.25]), OK);
+                    assert_eq!(fmu.set(c, &[vr("mu")], &[0.25]), OK);
                 }
                 let (r, s) = if k < 500 { (&r1, &s1) } else { (&r2, &s2) };
-                assert_eq!(fmu.set(c, &[VR_V_M as u32], &[12.0]), OK);
+                assert_eq!(fmu.set(c, &[vr("V_m")], &[12.0]), OK);
                 assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
                 x = r.advance(&x, 12.0, 0.0);
                 let f_c = big_output(s, 0, &x);
-                let got = fmu.get(c, &[VR_F_C as u32, VR_T_B as u32]).1;
+                let got = fmu.get(c, &[vr("F_c"), vr("T_b")]).1;
                 worst = worst.max((got[0] - f_c).abs());
                 peak = peak.max(f_c.abs());
                 let mu = if k < 500 { 0.35 } else { 0.25 };

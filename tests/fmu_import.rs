@@ -1,6 +1,8 @@
 //! The built FMUs (target/fmu, from ./build_fmu.sh) imported with the `fmi` crate, a second
 //! importer besides fmpy: instantiate, set parameters, step, compare with the library.
-use ewb::brake_fmu::{VR_F_C, VR_N_FACES, VR_PARAMETERS, VR_R_EFF, VR_T_B, VR_V_M};
+mod common;
+
+use common::ffi::vr;
 use ewb::{ModelId, Parameters, Stepper};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
@@ -26,8 +28,8 @@ fn every_fmu_steps_like_the_library() {
         mu: 0.3,
         ..Parameters::default()
     };
-    let k_a_vr = (VR_PARAMETERS + 7) as u32;
-    let mu_vr = (VR_PARAMETERS + 14) as u32;
+    let k_a_vr = vr("K_a");
+    let mu_vr = vr("mu");
     for id in ModelId::ALL {
         let import: Fmi2Import = fmi::import::from_path(fmu_path(id)).unwrap();
         assert_eq!(import.model_description().fmi_version, "2.0");
@@ -40,14 +42,12 @@ fn every_fmu_steps_like_the_library() {
         let (mut t, h) = (0.0, 1e-3);
         for k in 0..500 {
             let u = if k < 250 { 12.0 } else { -3.0 };
-            cs.set_real(&[VR_V_M as u32], &[u]).ok().unwrap();
+            cs.set_real(&[vr("V_m")], &[u]).ok().unwrap();
             cs.do_step(t, h, true).ok().unwrap();
             t += h;
             reference.step(u, 0.0, h).unwrap();
             let mut y = [0.0; 2];
-            cs.get_real(&[VR_F_C as u32, VR_T_B as u32], &mut y)
-                .ok()
-                .unwrap();
+            cs.get_real(&[vr("F_c"), vr("T_b")], &mut y).ok().unwrap();
             let f_c = reference.outputs(u)[0];
             assert_eq!(y[0], f_c, "{id} step {k}");
             assert_eq!(
@@ -57,10 +57,10 @@ fn every_fmu_steps_like_the_library() {
             );
         }
         let mut n = [0];
-        cs.get_integer(&[VR_N_FACES as u32], &mut n).ok().unwrap();
+        cs.get_integer(&[vr("n_faces")], &mut n).ok().unwrap();
         assert_eq!(n, [2]);
         let mut r = [0.0];
-        cs.get_real(&[VR_R_EFF as u32], &mut r).ok().unwrap();
+        cs.get_real(&[vr("r_eff")], &mut r).ok().unwrap();
         assert_eq!(r, [ewb::brake_fmu::DEFAULT_R_EFF]);
         cs.terminate().ok().unwrap();
     }

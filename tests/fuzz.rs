@@ -754,10 +754,7 @@ fn clean_run(fmu: &Fmu, c: fmi2Component, me: bool) -> Vec<f64> {
         .flat_map(|k| {
             let x: Vec<f64> = (0..fmu.id.order()).map(|j| 1e-4 * (k + j) as f64).collect();
             assert_eq!(fmu.set_states(c, &x), OK);
-            assert_eq!(
-                fmu.set(c, &[ewb::brake_fmu::VR_V_M as u32], &[k as f64]),
-                OK
-            );
+            assert_eq!(fmu.set(c, &[vr("V_m")], &[k as f64]), OK);
             fmu.derivatives(c).1
         })
         .collect()

@@ -4,16 +4,12 @@ mod common;
 
 use common::ffi::*;
 use ewb::ModelId;
-use ewb::brake_fmu::{VR_ACTUATION, VR_N_FACES, VR_PARAMETERS, VR_R_EFF};
 use ewb::parameters::{REAL_PARAMETERS, Range};
 
 /// F_c of one instance with its own design (K_a differs by instance) over 2000 steps.
 fn run_design(fmu: &Fmu, name: &str, k: usize) -> Vec<f64> {
     let c = fmu.instantiate(name);
-    assert_eq!(
-        fmu.set(c, &[(VR_PARAMETERS + 7) as u32], &[5e8 + 1e7 * k as f64]),
-        OK
-    );
+    assert_eq!(fmu.set(c, &[vr("K_a")], &[5e8 + 1e7 * k as f64]), OK);
     fmu.initialize(c);
     let y = fmu.run(c, 2000);
     fmu.free(c);
@@ -46,7 +42,7 @@ fn every_bad_parameter_is_named_and_reset_recovers() {
     let fmu = Fmu::load(ModelId::Benchmark);
     let mut tried = 0;
     for (k, p) in REAL_PARAMETERS.iter().enumerate() {
-        let vr = (VR_PARAMETERS + k) as u32;
+        let vr = vr(ewb::parameters::REAL_PARAMETERS[k].name);
         let mut bad = vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1.0, -1e300];
         match p.range {
             Range::Positive => bad.push(0.0),
@@ -73,9 +69,9 @@ fn every_bad_parameter_is_named_and_reset_recovers() {
         }
     }
     for (vr, v, what) in [
-        (VR_R_EFF as u32, -0.1, "r_eff"),
-        (VR_R_EFF as u32, 0.0, "r_eff"),
-        (VR_R_EFF as u32, f64::NAN, "r_eff"),
+        (vr("r_eff"), -0.1, "r_eff"),
+        (vr("r_eff"), 0.0, "r_eff"),
+        (vr("r_eff"), f64::NAN, "r_eff"),
     ] {
         let name = format!("bad-{what}-{v}");
         let c = fmu.instantiate(&name);
@@ -85,11 +81,11 @@ fn every_bad_parameter_is_named_and_reset_recovers() {
         tried += 1;
     }
     for (vr, v, what) in [
-        (VR_N_FACES as u32, 0, "n_faces"),
-        (VR_N_FACES as u32, -3, "n_faces"),
-        (VR_N_FACES as u32, 17, "n_faces"),
-        (VR_ACTUATION as u32, 0, "actuation"),
-        (VR_ACTUATION as u32, 3, "actuation"),
+        (vr("n_faces"), 0, "n_faces"),
+        (vr("n_faces"), -3, "n_faces"),
+        (vr("n_faces"), 17, "n_faces"),
+        (vr("actuation"), 0, "actuation"),
+        (vr("actuation"), 3, "actuation"),
     ] {
         let name = format!("bad-{what}-{v}");
         let c = fmu.instantiate(&name);
@@ -104,7 +100,7 @@ fn every_bad_parameter_is_named_and_reset_recovers() {
     }
     // A self-locking wedge is a warning, and the instance runs (its force grows unbounded).
     let c = fmu.instantiate("self-locking");
-    assert_eq!(fmu.set(c, &[(VR_PARAMETERS + 14) as u32], &[0.5]), WARNING);
+    assert_eq!(fmu.set(c, &[vr("mu")], &[0.5]), WARNING);
     assert!(logged("self-locking", "mu = 0.5 >= tan(alpha)"));
     fmu.initialize(c);
     assert!(fmu.run(c, 10).iter().all(|y| y.is_finite()));

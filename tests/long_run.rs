@@ -6,7 +6,6 @@ mod common;
 use common::ffi::*;
 use common::heap::heap_in_use;
 use ewb::ModelId;
-use ewb::brake_fmu::{VR_F_C, VR_V_M};
 use ewb::fmi::sys::*;
 
 type StepFn = unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status;
@@ -42,9 +41,9 @@ fn long_runs_keep_time_memory_and_outputs_in_order() {
                 let mut now = 0.0;
                 // SAFETY: a live component; one-element arrays.
                 unsafe {
-                    assert_eq!(set(c, &(VR_V_M as u32), 1, &u), OK);
+                    assert_eq!(set(c, &vr("V_m"), 1, &u), OK);
                     assert_eq!(step(c, t, h, 1), OK, "{id} step {n}");
-                    assert_eq!(get(c, &(VR_F_C as u32), 1, y.as_mut_ptr()), OK);
+                    assert_eq!(get(c, &vr("F_c"), 1, y.as_mut_ptr()), OK);
                     if n % 997 == 0 || n + 1 == to {
                         assert_eq!(
                             status(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut now),

@@ -8,7 +8,6 @@ mod common;
 
 use common::ffi::*;
 use ewb::ModelId;
-use ewb::brake_fmu::VR_PARAMETERS;
 use ewb::fmi::sys::*;
 
 #[test]
@@ -31,10 +30,7 @@ fn thousand_cycles_per_model() {
             let c = fmu.instantiate(&name);
             // SAFETY: valid arguments.
             unsafe { assert_eq!(debug(c, 1, 0, std::ptr::null()), OK) };
-            assert_eq!(
-                fmu.set(c, &[(VR_PARAMETERS + 7) as u32], &[5e8 + k as f64]),
-                OK
-            );
+            assert_eq!(fmu.set(c, &[vr("K_a")], &[5e8 + k as f64]), OK);
             fmu.initialize(c);
             fmu.run(c, 20);
             let mut state = fmu.new_state(c);

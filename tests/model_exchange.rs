@@ -5,7 +5,7 @@
 mod common;
 
 use common::ffi::*;
-use ewb::brake_fmu::{VR_F_C, VR_V_M, info};
+use ewb::brake_fmu::info;
 use ewb::fmi::sys::*;
 use ewb::models::OUTPUTS;
 use ewb::{ModelId, Parameters, Stepper};
@@ -64,7 +64,7 @@ fn derivatives_and_matrices_come_from_the_fmu() {
         unsafe {
             assert_eq!(set_x(c, x.as_ptr(), n), OK);
             assert_eq!(get_x(c, back.as_mut_ptr(), n), OK);
-            assert_eq!(fmu.set(c, &[VR_V_M as u32], &[7.0]), OK);
+            assert_eq!(fmu.set(c, &[vr("V_m")], &[7.0]), OK);
             assert_eq!(get_dx(c, dx.as_mut_ptr(), n), OK);
             assert_eq!(set_x(c, x.as_ptr(), n + 1), ERROR, "a wrong nx");
         }
@@ -84,7 +84,12 @@ fn derivatives_and_matrices_come_from_the_fmu() {
         let dir: DirDeriv = fmu.sym("fmi2GetDirectionalDerivative");
         let derivatives = info.derivatives();
         let outputs: Vec<u32> = [1usize, 3, 4, 5, 6, 7].iter().map(|&v| v as u32).collect();
-        let knowns: Vec<usize> = info.states.iter().copied().chain([VR_V_M]).collect();
+        let knowns: Vec<usize> = info
+            .states
+            .iter()
+            .copied()
+            .chain([vr("V_m") as usize])
+            .collect();
         for (j, &known) in knowns.iter().enumerate() {
             let unknowns: Vec<u32> = derivatives
                 .iter()
@@ -135,13 +140,13 @@ fn the_initial_state_can_be_set_in_co_simulation_too() {
         let mut x0 = vec![0.0; id.order()];
         x0[id.states().iter().position(|s| *s == "theta_m").unwrap()] = 100.0;
         reference.set_state(&x0);
-        assert_eq!(fmu.get(c, &[VR_F_C as u32]).1[0], reference.outputs(0.0)[0]);
+        assert_eq!(fmu.get(c, &[vr("F_c")]).1[0], reference.outputs(0.0)[0]);
         for k in 0..100 {
-            assert_eq!(fmu.set(c, &[VR_V_M as u32], &[3.0]), OK);
+            assert_eq!(fmu.set(c, &[vr("V_m")], &[3.0]), OK);
             assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
             reference.step(3.0, 0.0, 1e-3).unwrap();
             assert_eq!(
-                fmu.get(c, &[VR_F_C as u32]).1[0],
+                fmu.get(c, &[vr("F_c")]).1[0],
                 reference.outputs(3.0)[0],
                 "{id} step {k}"
             );

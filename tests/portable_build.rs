@@ -5,7 +5,6 @@ mod common;
 
 use common::ffi::*;
 use ewb::ModelId;
-use ewb::brake_fmu::{VR_F_C, VR_V_M};
 
 /// Outputs of a 12 V / -4 V run, ME derivatives at a few states, and a state blob.
 fn behaviour(fmu: &Fmu) -> (Vec<u64>, Vec<u64>, Vec<u8>) {
@@ -26,11 +25,11 @@ fn behaviour(fmu: &Fmu) -> (Vec<u64>, Vec<u64>, Vec<u8>) {
             .map(|j| 1e-4 * (k * 7 + j) as f64)
             .collect();
         assert_eq!(fmu.set_states(me, &x), OK);
-        assert_eq!(fmu.set(me, &[VR_V_M as u32], &[k as f64 - 1.5]), OK);
+        assert_eq!(fmu.set(me, &[vr("V_m")], &[k as f64 - 1.5]), OK);
         let (status, dx) = fmu.derivatives(me);
         assert_eq!(status, OK);
         derivatives.extend(dx.iter().map(|v| v.to_bits()));
-        derivatives.push(fmu.get(me, &[VR_F_C as u32]).1[0].to_bits());
+        derivatives.push(fmu.get(me, &[vr("F_c")]).1[0].to_bits());
     }
     fmu.free(me);
     (run, derivatives, blob)

@@ -6,7 +6,6 @@ mod common;
 use common::ffi::*;
 use common::heap::heap_in_use;
 use ewb::ModelId;
-use ewb::brake_fmu::VR_V_M;
 
 #[test]
 fn states_left_unfreed_are_freed_with_their_instance() {
@@ -16,7 +15,7 @@ fn states_left_unfreed_are_freed_with_their_instance() {
         let c = fmu.instantiate(&name);
         fmu.initialize(c);
         for step in 0..20 {
-            assert_eq!(fmu.set(c, &[VR_V_M as u32], &[12.0]), OK);
+            assert_eq!(fmu.set(c, &[vr("V_m")], &[12.0]), OK);
             assert_eq!(fmu.step(c, step as f64 * 1e-3, 1e-3), OK);
             let _left_unfreed = fmu.new_state(c);
         }

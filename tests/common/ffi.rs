@@ -2,7 +2,7 @@
 //! formats the message, then calls the `log` crate, which this module records).
 
 use ewb::ModelId;
-use ewb::brake_fmu::{VR_F_C, VR_V_M, info};
+use ewb::brake_fmu::info;
 use ewb::fmi::sys::*;
 use libloading::Library;
 use std::collections::BTreeMap;
@@ -212,7 +212,7 @@ impl Fmu {
             .map(|r| (r.get)(p))
             .collect();
         let vrs: Vec<u32> = (0..values.len())
-            .map(|k| (ewb::brake_fmu::VR_PARAMETERS + k) as u32)
+            .map(|k| vr(ewb::parameters::REAL_PARAMETERS[k].name))
             .collect();
         assert!(self.set(c, &vrs, &values) <= WARNING);
         let actuation = if p.actuation == ewb::Actuation::Tangential {
@@ -220,10 +220,7 @@ impl Fmu {
         } else {
             2
         };
-        assert_eq!(
-            self.set_int(c, &[ewb::brake_fmu::VR_ACTUATION as u32], &[actuation]),
-            OK
-        );
+        assert_eq!(self.set_int(c, &[vr("actuation")], &[actuation]), OK);
     }
 
     pub fn initialize(&self, c: fmi2Component) {
@@ -356,12 +353,31 @@ impl Fmu {
         (0..n)
             .map(|k| {
                 let u = if k < n / 2 { 12.0 } else { -4.0 };
-                assert_eq!(self.set(c, &[VR_V_M as u32], &[u]), OK);
+                assert_eq!(self.set(c, &[vr("V_m")], &[u]), OK);
                 assert_eq!(self.step(c, k as f64 * 1e-3, 1e-3), OK);
-                self.get(c, &[VR_F_C as u32]).1[0]
+                self.get(c, &[vr("F_c")]).1[0]
             })
             .collect()
     }
+}
+
+/// The value reference of a variable of the table all seven FMUs share, by its name in the
+/// modelDescription: tests name variables, they never count them.
+pub fn vr(name: &str) -> u32 {
+    vr_of(ModelId::Benchmark, name)
+}
+
+/// The value reference of a variable of one model's FMU (its state derivatives differ).
+pub fn vr_of(id: ModelId, name: &str) -> u32 {
+    let vr = info(id)
+        .value_reference(name)
+        .unwrap_or_else(|| panic!("{id} has no variable {name}"));
+    u32::try_from(vr).expect("value references fit in u32")
+}
+
+/// The value references of several variables of the shared table, by name.
+pub fn vrs(names: &[&str]) -> Vec<u32> {
+    names.iter().map(|n| vr(n)).collect()
 }
 
 pub fn logged(name: &str, text: &str) -> bool {
