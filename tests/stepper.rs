@@ -109,3 +109,51 @@ fn every_step_size_from_10_ns_to_10_s_works() {
         }
     }
 }
+
+#[test]
+fn stepping_coordinates_are_always_invertible() {
+    // Stepper::set_state and retarget solve with P (x = P z) and `expect` it invertible: a
+    // claim for every design. P is unit upper triangular by construction (ROM 3: z = [e,
+    // theta_m, omega_m, I_m], X_w = e + q_1 theta_m + q_2 omega_m); checked here over the
+    // test designs and 200 others spread over decades of every parameter, with a round trip.
+    let mut designs: Vec<ewb::Parameters> = test_designs().into_iter().map(|(_, p)| p).collect();
+    let base = ewb::Parameters::default();
+    for k in 0..200u32 {
+        let scale = |j: u32| 10f64.powf(((k * 7 + j * 13) % 41) as f64 / 10.0 - 2.0);
+        let mut p = base;
+        p.k_a *= scale(1);
+        p.d_a *= scale(2);
+        p.l_a *= scale(3);
+        p.k_cal *= scale(4);
+        p.j_m *= scale(5);
+        p.m_w *= scale(6);
+        if ModelId::Rom3.validate(&p).is_ok() {
+            designs.push(p);
+        }
+    }
+    assert!(designs.len() > 100, "{} valid designs", designs.len());
+    for p in &designs {
+        for id in ModelId::ALL {
+            let Some(to_state) = id.realization(p).to_state else {
+                continue;
+            };
+            let n = to_state.nrows();
+            for i in 0..n {
+                assert_eq!(to_state[(i, i)], 1.0, "{id}");
+                for j in 0..i {
+                    assert_eq!(to_state[(i, j)], 0.0, "{id}");
+                }
+            }
+            let mut stepper = Stepper::new(id.realization(p));
+            let x: Vec<f64> = (0..n).map(|k| 1e-4 * (k as f64 + 1.0)).collect();
+            stepper.set_state(&x);
+            let back = stepper.state();
+            for (a, b) in x.iter().zip(&back) {
+                assert!(
+                    (a - b).abs() <= 1e-12 * a.abs().max(1e-300),
+                    "{id}: {x:?} -> {back:?}"
+                );
+            }
+        }
+    }
+}
