@@ -122,6 +122,9 @@ pub struct Instance<S: Slave> {
     /// Which of the description's log categories are enabled, in its order.
     categories: Vec<bool>,
     log: Vec<LogRecord>,
+    /// The state derivatives' value references, in the order of the states (from the table
+    /// once: fmi2GetDerivatives runs at every right-hand-side evaluation of a solver).
+    derivative_vrs: Vec<usize>,
 }
 
 impl<S: Slave> Instance<S> {
@@ -129,6 +132,7 @@ impl<S: Slave> Instance<S> {
         let info = S::info();
         let values = info.start_values();
         let categories = vec![true; info.log_categories.len()];
+        let derivative_vrs = info.derivatives();
         let mut instance = Instance {
             name: name.to_string(),
             interface,
@@ -143,6 +147,7 @@ impl<S: Slave> Instance<S> {
             logging_on,
             categories,
             log: Vec::new(),
+            derivative_vrs,
         };
         instance.debug(|| "fmi2Instantiate: instantiated".to_string());
         instance

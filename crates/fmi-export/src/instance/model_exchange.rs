@@ -96,13 +96,12 @@ impl<S: Slave> Instance<S> {
             Ok(slave) => slave,
             Err(e) => return self.fail(call, e),
         };
-        let derivatives = self.info.derivatives();
-        for (o, &vr) in out.iter_mut().zip(&derivatives) {
+        for (o, &vr) in out.iter_mut().zip(&self.derivative_vrs) {
             *o = slave.continuous(vr, &self.values);
         }
         match out.iter().position(|v| !v.is_finite()) {
             Some(k) => {
-                let name = self.info.variables[derivatives[k]].name;
+                let name = self.info.variables[self.derivative_vrs[k]].name;
                 self.not_finite(call, name, out[k])
             }
             None => Status::Ok,
