@@ -4,7 +4,6 @@ A x + B u), what it neglects, the contact law, units and signs, the default desi
 exact values, both interfaces' capabilities and solver advice, with an fmpy example that
 runs; model.png is a valid icon."""
 import html
-import json
 import math
 import os
 import re
@@ -21,6 +20,7 @@ import reference as ref
 from test_fmus import ROOT, fmu
 
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import ewb_catalog  # noqa: E402
 import fmu_documentation as doc  # noqa: E402
 
 
@@ -33,9 +33,7 @@ def contents(model):
 
 
 def catalog():
-    out = subprocess.run([os.path.join(ROOT, "target", "release", "ewb"), "models", "--json"],
-                         capture_output=True, text=True, check=True).stdout
-    return {m["model"]: m for m in json.loads(out)}
+    return ewb_catalog.CATALOG
 
 
 def text(page):
