@@ -229,17 +229,32 @@ fn stop_time_is_enforced() {
     fmu.free(free_run);
 }
 
-/// The serialised FMU state, parsed by its documented layout (format 2, crates/fmi-export/src/snapshot.rs):
-/// magic (8), version (4), model identifier and GUID (u32 length + bytes each), interface (1),
-/// state (1), time (8), stop flag (1) [+ stop and start time (8 + 8)], values (u32 n + n f64), input
-/// derivatives (u32 n + n f64), model flag (1) [+ u32 m + m f64], FNV-1a 64 checksum (8).
+/// The serialised FMU state, parsed by its documented layout (format 3,
+/// crates/fmi-export/src/snapshot.rs): magic (8), version (4), model identifier and GUID (u32
+/// length + bytes each), interface (1), state (1), time (8), stop flag (1) [+ stop and start
+/// time (8 + 8)], the values by type: Real (u32 n + n f64), Integer (u32 n + n i32), Boolean
+/// (u32 n + n bytes), String (u32 n + n texts); the Real inputs' rates (u32 n + n f64), model
+/// flag (1) [+ u32 m + m f64], FNV-1a 64 checksum (8).
 struct Blob {
     bytes: Vec<u8>,
     interface_at: usize,
     time_at: usize,
-    values_at: usize,
-    derivatives_at: usize,
+    reals_at: usize,
+    integers_at: usize,
+    rates_at: usize,
     model_at: usize,
+}
+
+/// A variable's position among the variables of its base type: where its value is in the
+/// blob's array of that type.
+fn slot(id: ModelId, name: &str) -> usize {
+    let info = info(id);
+    let vr = info.value_reference(name).unwrap().index();
+    let base = info.variables[vr].kind.base_type();
+    info.variables[..vr]
+        .iter()
+        .filter(|v| v.kind.base_type() == base)
+        .count()
 }
 
 impl Blob {
@@ -253,9 +268,14 @@ impl Blob {
         let time_at = at + 2;
         at += 10;
         at += if bytes[at] == 1 { 17 } else { 1 };
-        let values_at = at + 4;
+        let reals_at = at + 4;
         at += 4 + 8 * u32_at(at);
-        let derivatives_at = at + 4;
+        let integers_at = at + 4;
+        at += 4 + 4 * u32_at(at);
+        at += 4 + u32_at(at);
+        assert_eq!(u32_at(at), 0, "no String variables");
+        at += 4;
+        let rates_at = at + 4;
         at += 4 + 8 * u32_at(at);
         assert_eq!(bytes[at], 1, "a state with a model");
         let model_at = at + 5;
@@ -263,8 +283,9 @@ impl Blob {
             bytes: bytes.to_vec(),
             interface_at,
             time_at,
-            values_at,
-            derivatives_at,
+            reals_at,
+            integers_at,
+            rates_at,
             model_at,
         }
     }
@@ -273,6 +294,13 @@ impl Blob {
     fn with_f64(&self, at: usize, value: f64) -> Vec<u8> {
         let mut b = self.bytes.clone();
         b[at..at + 8].copy_from_slice(&value.to_le_bytes());
+        reseal(b)
+    }
+
+    /// The bytes with one i32 replaced and the checksum recomputed.
+    fn with_i32(&self, at: usize, value: i32) -> Vec<u8> {
+        let mut b = self.bytes.clone();
+        b[at..at + 4].copy_from_slice(&value.to_le_bytes());
         reseal(b)
     }
 
@@ -296,6 +324,7 @@ fn reseal(mut b: Vec<u8>) -> Vec<u8> {
 #[test]
 fn a_restored_blob_passes_the_checks_of_fmi2_set() {
     // Before: n_faces = 2.5 and actuation = 7 were restored; fmi2GetInteger then said 2.
+    // Since format 3 an Integer is an i32 in the blob: 2.5 cannot be written at all.
     for id in [ModelId::Benchmark, ModelId::Rom3, ModelId::Rom6] {
         let fmu = Fmu::load(id);
         let name = format!("blob-{id}");
@@ -305,24 +334,20 @@ fn a_restored_blob_passes_the_checks_of_fmi2_set() {
         assert_eq!(fmu.step(c, 0.0, 0.1), OK);
         let state = fmu.new_state(c);
         let blob = Blob::parse(&fmu.serialize(c, state).unwrap());
-        let value_at = |name: &str| blob.values_at + 8 * vr_of(id, name) as usize;
+        let value_at = |name: &str| blob.reals_at + 8 * slot(id, name);
+        let integer_at = |name: &str| blob.integers_at + 4 * slot(id, name);
         let mut edits: Vec<(String, Vec<u8>, String)> = Vec::new();
-        for v in [2.5, 1000.0, -5.0, 0.0, 1e300] {
-            let shown = if v == 1e300 {
-                "1e300".to_string()
-            } else {
-                format!("{v}")
-            };
+        for v in [1000, -5, 0, i32::MAX] {
             edits.push((
                 format!("n_faces {v}"),
-                blob.with_f64(value_at("n_faces"), v),
-                format!("n_faces = {shown} is not allowed"),
+                blob.with_i32(integer_at("n_faces"), v),
+                format!("n_faces = {v} is not allowed"),
             ));
         }
-        for v in [0.0, 7.0, f64::from(i32::MIN), 1.5] {
+        for v in [0, 7, i32::MIN] {
             edits.push((
                 format!("actuation {v}"),
-                blob.with_f64(value_at("actuation"), v),
+                blob.with_i32(integer_at("actuation"), v),
                 format!("actuation = {v} is not allowed"),
             ));
         }
@@ -351,7 +376,7 @@ fn a_restored_blob_passes_the_checks_of_fmi2_set() {
             blob.with_byte(blob.interface_at + 1, 7),
             "in state EventMode, which a Co-Simulation instance".into(),
         ));
-        let ramp_of_output = blob.derivatives_at + 8 * vr_of(id, "F_c") as usize;
+        let ramp_of_output = blob.rates_at + 8 * slot(id, "F_c");
         edits.push((
             "derivative".into(),
             blob.with_f64(ramp_of_output, 1.0),

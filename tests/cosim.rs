@@ -46,7 +46,11 @@ fn steps(fmu: &Fmu, c: fmi2Component, t0: f64, n: usize) -> Vec<Vec<f64>> {
                 OK
             );
             assert_eq!(fmu.step(c, t, 1e-3), OK);
-            fmu.get(c, &[1, 2, 3, 4, 5, 6, 7]).1
+            fmu.get(
+                c,
+                &vrs(&["F_c", "T_b", "X_w", "V_w", "theta_m", "omega_m", "I_m"]),
+            )
+            .1
         })
         .collect()
 }

@@ -1,6 +1,7 @@
 //! The committed modelDescription files, and the interface the seven FMUs share.
 use ewb::ModelId;
 use ewb::brake_fmu::{info, model_description};
+use ewb::fmi::variables::Value;
 
 #[test]
 fn committed_model_descriptions_are_what_the_code_generates() {
@@ -27,7 +28,7 @@ fn all_seven_share_one_interface() {
         let i = info(id);
         assert_eq!(i.model_identifier, id.name());
         // The common table (vr 0 ... 25); after it, each model's state derivatives (ME).
-        let common = ewb::brake_fmu::VR_ACTUATION + 1;
+        let common = ewb::brake_fmu::common_variables();
         assert_eq!(i.variables.len(), common + id.order());
         for (a, b) in i.variables.iter().zip(&base.variables).take(common) {
             assert_eq!(
@@ -39,14 +40,16 @@ fn all_seven_share_one_interface() {
             let is_state = id.states().contains(&a.name);
             match a.causality {
                 ewb::fmi::variables::Causality::Output => {
-                    assert_eq!(a.start, is_state.then_some(0.0))
+                    assert_eq!(a.start, is_state.then_some(Value::Real(0.0)))
                 }
                 _ => assert_eq!(a.start, b.start, "{id} {}", a.name),
             }
         }
         // Neglected parameters say so.
         for n in id.neglects() {
-            let v = &i.variables[i.value_reference(n.parameter()).unwrap()];
+            let v = i
+                .variable(i.value_reference(n.parameter()).unwrap())
+                .unwrap();
             assert!(
                 v.description.contains("ignored by this model"),
                 "{id} {}",
@@ -70,18 +73,22 @@ fn output_dependencies_follow_the_feed_through() {
             .neglects()
             .contains(&ewb::models::Neglected::MotorInductance);
         let i = info(id);
-        let deps = |vr: usize| {
+        let vr = |name| i.value_reference(name).unwrap();
+        let deps = |name| {
             &i.output_dependencies
                 .iter()
-                .find(|(v, _)| *v == vr)
+                .find(|(v, _)| *v == vr(name))
                 .unwrap()
                 .1
         };
-        // I_m (vr 7) depends on V_m (vr 0) exactly where it feeds through; F_c (vr 1) never
-        // does, but depends on the states that make X_w.
-        assert_eq!(deps(7).contains(&0), feeds, "{id}");
-        assert!(!deps(1).contains(&0) && !deps(1).is_empty(), "{id}");
-        for d in deps(1) {
+        // I_m depends on V_m exactly where it feeds through; F_c never does, but depends on
+        // the states that make X_w.
+        assert_eq!(deps("I_m").contains(&vr("V_m")), feeds, "{id}");
+        assert!(
+            !deps("F_c").contains(&vr("V_m")) && !deps("F_c").is_empty(),
+            "{id}"
+        );
+        for d in deps("F_c") {
             assert!(i.states.contains(d), "{id}: F_c depends on a state");
         }
         assert!(xml.contains("<Derivatives>"), "{id}");
@@ -95,8 +102,12 @@ fn every_state_has_its_derivative_variable() {
         let derivatives = info.derivatives();
         assert_eq!(derivatives.len(), info.states.len(), "{id}");
         for (&state, &der) in info.states.iter().zip(&derivatives) {
-            let name = info.variables[state].name;
-            assert_eq!(info.variables[der].name, format!("der({name})"), "{id}");
+            let name = info.variable(state).unwrap().name;
+            assert_eq!(
+                info.variable(der).unwrap().name,
+                format!("der({name})"),
+                "{id}"
+            );
         }
     }
 }

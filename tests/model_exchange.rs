@@ -83,17 +83,12 @@ fn derivatives_and_matrices_come_from_the_fmu() {
         // A, B, C, D read from the FMU itself, column by column.
         let dir: DirDeriv = fmu.sym("fmi2GetDirectionalDerivative");
         let derivatives = info.derivatives();
-        let outputs: Vec<u32> = [1usize, 3, 4, 5, 6, 7].iter().map(|&v| v as u32).collect();
-        let knowns: Vec<usize> = info
-            .states
-            .iter()
-            .copied()
-            .chain([vr("V_m") as usize])
-            .collect();
+        let outputs = vrs(&OUTPUTS);
+        let knowns: Vec<u32> = info.states.iter().map(|s| s.0).chain([vr("V_m")]).collect();
         for (j, &known) in knowns.iter().enumerate() {
             let unknowns: Vec<u32> = derivatives
                 .iter()
-                .map(|&d| d as u32)
+                .map(|d| d.0)
                 .chain(outputs.iter().copied())
                 .collect();
             let mut col = vec![f64::NAN; unknowns.len()];
@@ -104,7 +99,7 @@ fn derivatives_and_matrices_come_from_the_fmu() {
                         c,
                         unknowns.as_ptr(),
                         unknowns.len(),
-                        &(known as u32),
+                        &known,
                         1,
                         &1.0,
                         col.as_mut_ptr()
@@ -134,7 +129,7 @@ fn the_initial_state_can_be_set_in_co_simulation_too() {
     for id in [ModelId::Benchmark, ModelId::Rom3, ModelId::Rom6] {
         let fmu = Fmu::load(id);
         let c = fmu.instantiate(&format!("x0-{id}"));
-        assert_eq!(fmu.set(c, &[5], &[100.0]), OK);
+        assert_eq!(fmu.set(c, &[vr("theta_m")], &[100.0]), OK);
         fmu.initialize(c);
         let mut reference = Stepper::new(id.realization(&p));
         let mut x0 = vec![0.0; id.order()];
@@ -152,16 +147,10 @@ fn the_initial_state_can_be_set_in_co_simulation_too() {
             );
         }
         // In Co-Simulation der(theta_m) is the rate of theta_m: omega_m, exactly.
-        let i = info(id);
-        let der_theta = i
-            .variables
-            .iter()
-            .position(|v| v.derivative == Some(5))
-            .unwrap() as u32;
-        let got = fmu.get(c, &[der_theta, 6]).1;
+        let got = fmu.get(c, &[vr_of(id, "der(theta_m)"), vr("omega_m")]).1;
         assert_eq!(got[0], got[1], "{id}");
         // After initialization a state is an output like the others.
-        assert_eq!(fmu.set(c, &[5], &[1.0]), ERROR);
+        assert_eq!(fmu.set(c, &[vr("theta_m")], &[1.0]), ERROR);
         fmu.free(c);
     }
 }

@@ -369,10 +369,10 @@ pub fn vr(name: &str) -> u32 {
 
 /// The value reference of a variable of one model's FMU (its state derivatives differ).
 pub fn vr_of(id: ModelId, name: &str) -> u32 {
-    let vr = info(id)
+    info(id)
         .value_reference(name)
-        .unwrap_or_else(|| panic!("{id} has no variable {name}"));
-    u32::try_from(vr).expect("value references fit in u32")
+        .unwrap_or_else(|| panic!("{id} has no variable {name}"))
+        .0
 }
 
 /// The value references of several variables of the shared table, by name.

@@ -1,6 +1,6 @@
 //! modelDescription.xml, written from the same table the FMU's get and set use.
 
-use super::variables::{Causality, FmuInfo, Kind, Variability};
+use super::variables::{Causality, FmuInfo, Kind, Value, ValueReference, Variability};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -251,6 +251,14 @@ enum KindXml<'a> {
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
         start: Option<i32>,
     },
+    Boolean {
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<bool>,
+    },
+    String {
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<&'a str>,
+    },
 }
 
 #[derive(Serialize)]
@@ -285,20 +293,30 @@ struct Unknown {
 
 /// ModelStructure refers to variables by their 1-based position in ModelVariables; no
 /// dependency list means "depends on all knowns".
-fn unknowns<'a>(list: impl IntoIterator<Item = (usize, Option<&'a Vec<usize>>)>) -> Unknowns {
+fn unknowns<'a>(
+    list: impl IntoIterator<Item = (ValueReference, Option<&'a Vec<ValueReference>>)>,
+) -> Unknowns {
     Unknowns {
         unknowns: list
             .into_iter()
             .map(|(vr, deps)| Unknown {
-                index: vr + 1,
+                index: vr.index() + 1,
                 dependencies: deps.map(|deps| {
                     deps.iter()
-                        .map(|d| (d + 1).to_string())
+                        .map(|d| (d.index() + 1).to_string())
                         .collect::<Vec<_>>()
                         .join(" ")
                 }),
             })
             .collect(),
+    }
+}
+
+/// An Integer or Enumeration start value.
+fn integer(start: &Option<Value>) -> Option<i32> {
+    match start {
+        Some(Value::Integer(i)) => Some(*i),
+        _ => None,
     }
 }
 
@@ -321,28 +339,46 @@ pub fn model_description(info: &FmuInfo) -> String {
                 Causality::Output if v.start.is_some() => Some("exact"),
                 _ => None,
             },
-            kind: match v.kind {
-                Kind::Real {
+            kind: match (v.kind, &v.start) {
+                (
+                    Kind::Real {
+                        unit,
+                        display_unit,
+                        min,
+                        max,
+                    },
+                    start,
+                ) => KindXml::Real {
                     unit,
                     display_unit,
+                    derivative: v.derivative.map(|s| s.index() + 1),
                     min,
                     max,
-                } => KindXml::Real {
-                    unit,
-                    display_unit,
-                    derivative: v.derivative.map(|s| s + 1),
-                    min,
-                    max,
-                    start: v.start,
+                    start: match start {
+                        Some(Value::Real(x)) => Some(*x),
+                        _ => None,
+                    },
                 },
-                Kind::Integer { min, max } => KindXml::Integer {
+                (Kind::Integer { min, max }, start) => KindXml::Integer {
                     min,
                     max,
-                    start: v.start.map(|s| s as i32),
+                    start: integer(start),
                 },
-                Kind::Enumeration { declared_type } => KindXml::Enumeration {
+                (Kind::Enumeration { declared_type }, start) => KindXml::Enumeration {
                     declared_type,
-                    start: v.start.map(|s| s as i32),
+                    start: integer(start),
+                },
+                (Kind::Boolean, start) => KindXml::Boolean {
+                    start: match start {
+                        Some(Value::Boolean(b)) => Some(*b),
+                        _ => None,
+                    },
+                },
+                (Kind::String, start) => KindXml::String {
+                    start: match start {
+                        Some(Value::String(s)) => Some(s.as_str()),
+                        _ => None,
+                    },
                 },
             },
         })

@@ -6,8 +6,10 @@
 //! themselves are defined by [`export_fmu!`] in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
-use super::instance::{Call, Instance, Interface, LogRecord, Slave, Status};
-use super::variables::{BaseType, Capabilities};
+use super::instance::{
+    Call, Fault, Instance, Interface, LogRecord, Outcome, Slave, State, Status, value_references,
+};
+use super::variables::{Capabilities, ValueReference};
 use fmi_sys::fmi2::*;
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -156,23 +158,18 @@ unsafe fn with_parts<S: Slave>(
     to_c(status)
 }
 
-/// Like [`with`], after checking that the state allows `call`: an illegal call is refused as
-/// such, whatever its arguments.
+/// Runs one call on the component behind `c`, through [`Instance::run`]: the state check
+/// once, then `body`; its fault is answered and logged there.
 ///
 /// # Safety
 /// As for [`with`].
 unsafe fn checked<S: Slave>(
     c: fmi2Component,
     call: Call,
-    f: impl FnOnce(&mut Instance<S>) -> Status,
+    body: impl FnOnce(&mut Instance<S>) -> Outcome,
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
-    unsafe {
-        with::<S>(c, call.name(), |i| match i.enter(call) {
-            Ok(()) => f(i),
-            Err(s) => s,
-        })
-    }
+    unsafe { with::<S>(c, call.name(), |i| i.run(call, body)) }
 }
 
 /// A capability a call needs: its flag's name, and where the description declares it.
@@ -187,15 +184,15 @@ unsafe fn with_states<S: Slave>(
     c: fmi2Component,
     call: Call,
     (flag, declared): Needs,
-    f: impl FnOnce(&mut Instance<S>, &mut Vec<Box<StateBox<S>>>) -> Status,
+    body: impl FnOnce(&mut Instance<S>, &mut Vec<Box<StateBox<S>>>) -> Outcome,
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe {
         with_parts::<S>(c, call.name(), |i, states| {
-            match i.enter(call).and_then(|_| i.require(call, flag, declared)) {
-                Ok(()) => f(i, states),
-                Err(s) => s,
-            }
+            i.run(call, |i| {
+                i.require(flag, declared)?;
+                body(i, states)
+            })
         })
     }
 }
@@ -247,8 +244,35 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-fn null(instance: &mut Instance<impl Slave>, call: Call, what: &str) -> Status {
-    instance.fail(call, format!("{what} is NULL"))
+/// A C array argument as a slice, or the fault that names it as NULL.
+///
+/// # Safety
+/// As for [`slice`].
+unsafe fn array<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fault> {
+    // SAFETY: by this function's contract.
+    unsafe { slice(p, n) }.ok_or_else(|| Fault::null(what))
+}
+
+/// Like [`array`], for an output array.
+///
+/// # Safety
+/// As for [`slice_mut`].
+unsafe fn array_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Fault> {
+    // SAFETY: by this function's contract.
+    unsafe { slice_mut(p, n) }.ok_or_else(|| Fault::null(what))
+}
+
+/// The value references of a call's `vr[]` argument.
+///
+/// # Safety
+/// As for [`slice`].
+unsafe fn value_refs(
+    p: *const fmi2ValueReference,
+    n: usize,
+    what: &str,
+) -> Result<Vec<ValueReference>, Fault> {
+    // SAFETY: by this function's contract.
+    Ok(value_references(unsafe { array(p, n, what) }?))
 }
 
 /// fmi2Instantiate.
@@ -342,7 +366,7 @@ pub unsafe fn free_instance<S: Slave>(c: fmi2Component) {
         return;
     }
     // SAFETY: by this function's contract; the marker check refuses foreign pointers.
-    let status = unsafe { with::<S>(c, "fmi2FreeInstance", |i| i.free()) };
+    let status = unsafe { checked::<S>(c, Call::FreeInstance, |i| i.free()) };
     if status == fmi2Status_fmi2Error {
         return;
     }
@@ -361,14 +385,14 @@ pub unsafe fn free_instance<S: Slave>(c: fmi2Component) {
 }
 
 macro_rules! forward {
-    ($fn:ident, $name:literal ($($arg:ident: $ty:ty),*) => |$i:ident| $body:expr) => {
-        #[doc = $name]
+    ($fn:ident, $call:expr, ($($arg:ident: $ty:ty),*) => |$i:ident| $body:expr) => {
+        #[doc = concat!("[`", stringify!($call), "`]")]
         ///
         /// # Safety
         /// As for `with`.
         pub unsafe fn $fn<S: Slave>(c: fmi2Component $(, $arg: $ty)*) -> fmi2Status {
             // SAFETY: by this function's contract.
-            unsafe { with::<S>(c, $name, |$i| $body) }
+            unsafe { checked::<S>(c, $call, |$i| $body) }
         }
     };
 }
@@ -386,116 +410,28 @@ pub unsafe fn set_debug_logging<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, Call::SetDebugLogging, |i| {
-            if let Err(s) = i.enter(Call::SetDebugLogging) {
-                return s;
-            }
-            let Some(list) = slice(categories, n) else {
-                return null(i, Call::SetDebugLogging, "categories");
-            };
-            let mut names = Vec::with_capacity(n);
-            for &p in list {
-                match text(p) {
-                    Some(s) => names.push(s),
-                    None => return null(i, Call::SetDebugLogging, "a category"),
-                }
-            }
+            let list = array(categories, n, "categories")?;
+            let names = list
+                .iter()
+                .map(|&p| text(p).ok_or_else(|| Fault::null("a category")))
+                .collect::<Result<Vec<_>, _>>()?;
             i.set_debug_logging(on != 0, &names)
         })
     }
 }
 
-forward!(setup_experiment, "fmi2SetupExperiment"(_tolerance_defined: fmi2Boolean,
+forward!(setup_experiment, Call::SetupExperiment, (_tolerance_defined: fmi2Boolean,
     _tolerance: fmi2Real, start: fmi2Real, stop_defined: fmi2Boolean, stop: fmi2Real)
     => |i| i.setup_experiment(start, (stop_defined != 0).then_some(stop)));
-forward!(enter_initialization_mode, "fmi2EnterInitializationMode"()
-    => |i| i.enter_initialization_mode());
-forward!(exit_initialization_mode, "fmi2ExitInitializationMode"()
+forward!(enter_initialization_mode, Call::EnterInitializationMode, ()
+    => |i| i.transition(Call::EnterInitializationMode, State::InitializationMode));
+forward!(exit_initialization_mode, Call::ExitInitializationMode, ()
     => |i| i.exit_initialization_mode());
-forward!(terminate, "fmi2Terminate"() => |i| i.terminate());
-forward!(reset, "fmi2Reset"() => |i| i.reset());
-forward!(do_step, "fmi2DoStep"(t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean)
+forward!(terminate, Call::Terminate, ()
+    => |i| i.transition(Call::Terminate, State::Terminated));
+forward!(reset, Call::Reset, () => |i| i.reset());
+forward!(do_step, Call::DoStep, (t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean)
     => |i| i.do_step(t, h));
-
-/// fmi2GetReal and fmi2GetInteger, for the C type `T` of the call.
-///
-/// # Safety
-/// As for [`with`]; `vr` and `value` NULL or valid for `n` elements.
-pub unsafe fn get_values<S: Slave, T>(
-    c: fmi2Component,
-    call: Call,
-    base: BaseType,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut T,
-    to_c: fn(f64) -> T,
-) -> fmi2Status {
-    // SAFETY: by this function's contract.
-    unsafe {
-        checked::<S>(c, call, |i| {
-            let Some(vrs) = slice(vr, n) else {
-                return null(i, call, "vr[]");
-            };
-            let Some(out) = slice_mut(value, n) else {
-                return null(i, call, "value[]");
-            };
-            i.get(call, base, vrs, |k, v| out[k] = to_c(v))
-        })
-    }
-}
-
-/// fmi2SetReal and fmi2SetInteger, for the C type `T` of the call.
-///
-/// # Safety
-/// As for [`get_values`].
-pub unsafe fn set_values<S: Slave, T: Copy>(
-    c: fmi2Component,
-    call: Call,
-    base: BaseType,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *const T,
-    from_c: fn(T) -> f64,
-) -> fmi2Status {
-    // SAFETY: by this function's contract.
-    unsafe {
-        checked::<S>(c, call, |i| {
-            let Some(vrs) = slice(vr, n) else {
-                return null(i, call, "vr[]");
-            };
-            let Some(values) = slice(value, n) else {
-                return null(i, call, "value[]");
-            };
-            i.set(call, base, vrs, |k| from_c(values[k]))
-        })
-    }
-}
-
-/// fmi2GetBoolean, fmi2GetString, fmi2SetBoolean, fmi2SetString: there are no such
-/// variables, so only an empty list succeeds.
-///
-/// # Safety
-/// As for [`with`]; `vr` NULL or valid for `n` elements; `values` NULL or valid.
-pub unsafe fn no_such_variables<S: Slave>(
-    c: fmi2Component,
-    call: Call,
-    type_name: &'static str,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    values: *const std::ffi::c_void,
-) -> fmi2Status {
-    // SAFETY: by this function's contract.
-    unsafe {
-        checked::<S>(c, call, |i| {
-            let Some(vrs) = slice(vr, n) else {
-                return null(i, call, "vr[]");
-            };
-            if n > 0 && values.is_null() {
-                return null(i, call, "value[]");
-            }
-            i.no_variables_of_type(call, type_name, vrs)
-        })
-    }
-}
 
 /// An optional function that this FMU does not provide.
 ///
@@ -507,126 +443,7 @@ pub unsafe fn unsupported<S: Slave>(
     flag: &'static str,
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
-    unsafe { with::<S>(c, call.name(), |i| i.unsupported(call, flag)) }
-}
-
-/// The fmi2Get*Status functions: this FMU never computes asynchronously, so the only
-/// answers are the last successful time and "not terminated".
-///
-/// # Safety
-/// As for [`with`]; `value` NULL or valid.
-pub unsafe fn get_status<S: Slave, T>(
-    c: fmi2Component,
-    call: &'static str,
-    kind: fmi2StatusKind,
-    value: *mut T,
-    answer: impl FnOnce(fmi2StatusKind, f64) -> Option<T>,
-) -> fmi2Status {
-    let call = Call::GetStatus(call);
-    // SAFETY: by this function's contract.
-    unsafe {
-        checked::<S>(c, call, |i| {
-            if let Err(s) = i.enter(call) {
-                return s;
-            }
-            if value.is_null() {
-                return null(i, call, "value");
-            }
-            match answer(kind, i.time()) {
-                Some(v) => {
-                    // SAFETY: non-NULL, provided by the caller for one value.
-                    *value = v;
-                    Status::Ok
-                }
-                None => i.discard(
-                    call,
-                    format!(
-                        "status kind {kind} is not available: this FMU never returns fmi2Pending"
-                    ),
-                ),
-            }
-        })
-    }
-}
-
-/// fmi2SetRealInputDerivatives.
-///
-/// # Safety
-/// As for [`with`]; arrays NULL or valid for `n` elements.
-pub unsafe fn set_input_derivatives<S: Slave>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    order: *const fmi2Integer,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    let call = Call::SetRealInputDerivatives;
-    // SAFETY: by this function's contract.
-    unsafe {
-        checked::<S>(c, call, |i| {
-            match (slice(vr, n), slice(order, n), slice(value, n)) {
-                (Some(v), Some(o), Some(x)) => i.set_input_derivatives(v, o, x),
-                _ => null(i, call, "vr[], order[] or value[]"),
-            }
-        })
-    }
-}
-
-/// fmi2GetRealOutputDerivatives.
-///
-/// # Safety
-/// As for [`with`]; arrays NULL or valid for `n` elements.
-pub unsafe fn get_output_derivatives<S: Slave>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    order: *const fmi2Integer,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    let call = Call::GetRealOutputDerivatives;
-    // SAFETY: by this function's contract.
-    unsafe {
-        checked::<S>(c, call, |i| {
-            match (slice(vr, n), slice(order, n), slice_mut(value, n)) {
-                (Some(v), Some(o), Some(x)) => i.get_output_derivatives(v, o, x),
-                _ => null(i, call, "vr[], order[] or value[]"),
-            }
-        })
-    }
-}
-
-/// fmi2GetDirectionalDerivative.
-///
-/// # Safety
-/// As for [`with`]; arrays NULL or valid for their lengths.
-pub unsafe fn directional_derivative<S: Slave>(
-    c: fmi2Component,
-    unknowns: *const fmi2ValueReference,
-    n_unknown: usize,
-    knowns: *const fmi2ValueReference,
-    n_known: usize,
-    seed: *const fmi2Real,
-    out: *mut fmi2Real,
-) -> fmi2Status {
-    let call = Call::GetDirectionalDerivative;
-    // SAFETY: by this function's contract.
-    unsafe {
-        checked::<S>(c, call, |i| {
-            match (
-                slice(unknowns, n_unknown),
-                slice(knowns, n_known),
-                slice(seed, n_known),
-                slice_mut(out, n_unknown),
-            ) {
-                (Some(u), Some(k), Some(d), Some(o)) => i.directional_derivative(u, k, d, o),
-                _ => null(
-                    i,
-                    call,
-                    "vUnknown_ref[], vKnown_ref[], dvKnown[] or dvUnknown[]",
-                ),
-            }
-        })
-    }
+    unsafe { checked::<S>(c, call, |i| i.unsupported(flag)) }
 }
 
 /// The platform and version strings.
@@ -637,6 +454,14 @@ pub fn types_platform() -> *const c_char {
 pub fn version() -> *const c_char {
     fmi2Version.as_ptr() as *const c_char
 }
+
+mod access;
+pub use access::{get_reals, get_strings, get_values, set_strings, set_values};
+
+mod co_simulation;
+pub use co_simulation::{
+    directional_derivative, get_output_derivatives, get_status, set_input_derivatives,
+};
 
 mod model_exchange;
 pub use model_exchange::{

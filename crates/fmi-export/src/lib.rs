@@ -1,8 +1,11 @@
 //! A generic FMI 2.0 export layer (Co-Simulation and Model Exchange): it knows FMI, not
-//! brakes. A model implements [`instance::Slave`] and fills an [`variables::FmuInfo`]; the crate
+//! brakes. A model implements [`slave::Slave`] and fills an [`variables::FmuInfo`]; the crate
 //! that builds an FMU's shared library calls [`export_fmu!`] once.
 //!
 //! - [`variables`]: the table of variables and the FMU's fixed facts;
+//! - [`values`]: an instance's values, typed, and the handles a model reads them through;
+//! - [`slave`]: what a model provides;
+//! - [`fault`]: the one error type of the calls, answered once at the C boundary;
 //! - [`description`]: modelDescription.xml from that table;
 //! - [`state`]: the FMI 2.0 state machines and which call is allowed where;
 //! - [`instance`]: the values, state and log of one instance, in safe Rust (Model Exchange in
@@ -14,11 +17,14 @@
 
 pub mod description;
 pub mod export;
+pub mod fault;
 pub mod instance;
+pub mod slave;
 pub mod snapshot;
 pub mod state;
 mod stubs;
 pub mod time;
+pub mod values;
 pub mod variables;
 
 /// The FMI 2.0 C types (from the standard's headers, by fmi-sys).

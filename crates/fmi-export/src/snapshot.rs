@@ -1,10 +1,11 @@
 //! FMU states (fmi2FMUstate) and their serialised form: a copy of everything an instance is,
 //! and the checks that a blob must pass before it becomes one.
 
-use crate::instance::Slave;
+use crate::slave::Slave;
 use crate::state::{Interface, ModelPresence, State};
 use crate::time::StopTime;
-use crate::variables::{Causality, FmuInfo, Kind};
+use crate::values::{InputRates, Values};
+use crate::variables::{Causality, FmuInfo, Value, ValueReference};
 
 /// An FMU state (fmi2FMUstate): a copy of everything an instance is.
 #[derive(Clone)]
@@ -14,15 +15,16 @@ pub struct Snapshot<S> {
     pub(crate) state: State,
     pub(crate) time: f64,
     pub(crate) stop_time: Option<StopTime>,
-    pub(crate) values: Vec<f64>,
-    pub(crate) derivatives: Vec<f64>,
+    pub(crate) values: Values,
+    pub(crate) rates: InputRates,
     pub(crate) slave: Option<S>,
 }
 
 /// The serialised form: the FMU's magic (`FmuInfo::state_magic`), format version, model
 /// identifier, GUID, the interface, the state, and an FNV-1a checksum of all that precedes it.
-/// Format 2 added the interface and the stop time.
-const STATE_VERSION: u32 = 2;
+/// Format 2 added the interface and the stop time; format 3 holds the values by type (Real,
+/// Integer, Boolean, String) and the input rates of the Real variables only.
+const STATE_VERSION: u32 = 3;
 
 fn fnv64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf29ce484222325, |h, &b| {
@@ -59,8 +61,17 @@ impl<S: Slave> Snapshot<S> {
                 out.extend(start.to_le_bytes());
             }
         }
-        numbers(&mut out, &self.values);
-        numbers(&mut out, &self.derivatives);
+        let (reals, integers, booleans, strings) = self.values.parts();
+        numbers(&mut out, reals);
+        out.extend((integers.len() as u32).to_le_bytes());
+        integers.iter().for_each(|i| out.extend(i.to_le_bytes()));
+        out.extend((booleans.len() as u32).to_le_bytes());
+        out.extend(booleans.iter().map(|&b| u8::from(b)));
+        out.extend((strings.len() as u32).to_le_bytes());
+        strings
+            .iter()
+            .for_each(|s| text(&mut out, &s.to_string_lossy()));
+        numbers(&mut out, self.rates.as_slice());
         match &self.slave {
             None => out.push(0),
             Some(s) => {
@@ -149,8 +160,11 @@ impl<S: Slave> Snapshot<S> {
                 ));
             }
         };
-        let values = r.numbers()?;
-        let derivatives = r.numbers()?;
+        let reals = r.numbers()?;
+        let integers = r.integers()?;
+        let booleans = r.booleans()?;
+        let strings = r.texts()?;
+        let rates = r.numbers()?;
         let saved = match r.byte()? {
             0 => None,
             1 => Some(r.numbers()?),
@@ -173,20 +187,20 @@ impl<S: Slave> Snapshot<S> {
                  its start, or past its time {time}"
             ));
         }
-        let n = info.variables.len();
-        if values.len() != n || derivatives.len() != n {
-            return Err(format!(
-                "the FMU state holds {} values and {} input derivatives; this FMU has {n} variables",
-                values.len(),
-                derivatives.len()
-            ));
-        }
-        for (vr, &value) in values.iter().enumerate() {
-            if let Some(why) = value_error::<S>(info, &values, vr, value) {
+        let values = Values::from_parts(info, reals, integers, booleans, strings)?;
+        let rates = InputRates::from_slice(info, rates)?;
+        for k in 0..info.variables.len() {
+            let vr = ValueReference::at(k);
+            let value = values.get(vr).ok_or("the FMU state holds invalid text")?;
+            if let Some(why) = value_error::<S>(info, &values, vr, &value) {
                 return Err(format!("the FMU state's value is invalid: {why}"));
             }
         }
-        for (v, &d) in info.variables.iter().zip(&derivatives) {
+        let reals = info
+            .variables
+            .iter()
+            .filter(|v| v.kind.base_type() == crate::variables::BaseType::Real);
+        for (v, &d) in reals.zip(rates.as_slice()) {
             if !d.is_finite() || (d != 0.0 && v.causality != Causality::Input) {
                 return Err(format!(
                     "the FMU state's derivative of {} = {d} is not allowed: only inputs ramp, at a finite rate",
@@ -194,7 +208,7 @@ impl<S: Slave> Snapshot<S> {
                 ));
             }
         }
-        S::check(&values).map_err(|e| format!("the FMU state's design is invalid: {e}"))?;
+        S::check(info, &values).map_err(|e| format!("the FMU state's design is invalid: {e}"))?;
         if presence == ModelPresence::Built && saved.is_none() {
             return Err(format!(
                 "the FMU state is in state {} but holds no model state",
@@ -202,7 +216,7 @@ impl<S: Slave> Snapshot<S> {
             ));
         }
         let slave = saved
-            .map(|saved| S::restore(&values, &saved))
+            .map(|saved| S::restore(info, &values, &saved))
             .transpose()
             .map_err(|e| format!("the FMU state's model state is invalid: {e}"))?;
         Ok(Snapshot {
@@ -212,7 +226,7 @@ impl<S: Slave> Snapshot<S> {
             time,
             stop_time,
             values,
-            derivatives,
+            rates,
             slave,
         })
     }
@@ -222,80 +236,35 @@ impl<S: Slave> Snapshot<S> {
 /// check names the rule exactly where it can, e.g. "> 0" where the table only says min = 0).
 pub(crate) fn value_error<S: Slave>(
     info: &FmuInfo,
-    values: &[f64],
-    vr: usize,
-    value: f64,
+    values: &Values,
+    vr: ValueReference,
+    value: &Value,
 ) -> Option<String> {
-    let v = &info.variables[vr];
+    let v = &info.variables[vr.index()];
     // The message is formatted only for a value refused: fmi2SetReal of an input is per step.
-    if !value.is_finite() {
-        let shown = shortest(value);
+    if let &Value::Real(x) = value
+        && !x.is_finite()
+    {
         return Some(format!(
-            "{} = {shown} is not allowed: it must be finite",
-            v.name
+            "{} = {} is not allowed: it must be finite",
+            v.name,
+            value.shown()
         ));
     }
-    let allowed = match v.kind {
-        Kind::Enumeration { declared_type } => info
-            .enumerations
-            .iter()
-            .filter(|e| e.name == declared_type)
-            .flat_map(|e| &e.items)
-            .any(|&(_, item, _)| f64::from(item) == value),
-        Kind::Integer { .. } => value.fract() == 0.0 && v.in_bounds(value),
-        Kind::Real { .. } => v.in_bounds(value),
-    };
-    if allowed {
+    if v.allows(value, &info.enumerations) {
         return None;
     }
-    let mut probe = values.to_vec();
-    probe[vr] = value;
-    Some(match S::check(&probe) {
+    let mut probe = values.clone();
+    probe.set(vr, value.clone());
+    Some(match S::check(info, &probe) {
         Err(e) => e,
         Ok(_) => format!(
             "{} = {} is not allowed: {}",
             v.name,
-            shortest(value),
-            bounds_text(info, vr)
+            value.shown(),
+            v.range_text(&info.enumerations)
         ),
     })
-}
-
-/// A number as a message shows it: whole numbers as integers (3, not 3.0), others in Rust's
-/// shortest round-trip form (2.5, 1e300, not 300 digits).
-fn shortest(value: f64) -> String {
-    if value.fract() == 0.0 && value.abs() < 1e15 {
-        format!("{value}")
-    } else {
-        format!("{value:?}")
-    }
-}
-
-/// The declared range of a variable, in words.
-fn bounds_text(info: &FmuInfo, vr: usize) -> String {
-    let v = &info.variables[vr];
-    match v.kind {
-        Kind::Real { min, max, unit, .. } => match (min, max) {
-            (Some(a), Some(b)) => format!("it must lie in [{a}, {b}] {unit}"),
-            (Some(a), None) => format!("it must be >= {a} {unit}"),
-            (None, Some(b)) => format!("it must be <= {b} {unit}"),
-            (None, None) => "it must be finite".to_string(),
-        },
-        Kind::Integer { min, max } => format!(
-            "it must be an integer in [{}, {}]",
-            min.unwrap_or(i32::MIN),
-            max.unwrap_or(i32::MAX)
-        ),
-        Kind::Enumeration { declared_type } => {
-            let items: Vec<String> = info
-                .enumerations
-                .iter()
-                .filter(|e| e.name == declared_type)
-                .flat_map(|e| e.items.iter().map(|(n, i, _)| format!("{i} ({n})")))
-                .collect();
-            format!("it must be one of {}", items.join(", "))
-        }
-    }
 }
 
 /// Reads the serialised form, refusing to read past its end.
@@ -334,14 +303,42 @@ impl Reader<'_> {
         String::from_utf8(self.take(n)?.to_vec())
             .map_err(|_| "the FMU state holds invalid text".into())
     }
-    fn numbers(&mut self) -> Result<Vec<f64>, String> {
+    /// A count of items of `size` bytes each, checked against what is left before anything
+    /// is allocated for them.
+    fn count(&mut self, size: usize) -> Result<usize, String> {
         let n = self.u32()? as usize;
-        // Checked against what is left before anything is allocated for it.
-        if n.checked_mul(8)
+        if n.checked_mul(size)
             .is_none_or(|bytes| bytes > self.bytes.len() - self.at)
         {
             return Err("the FMU state ends early".into());
         }
+        Ok(n)
+    }
+    fn numbers(&mut self) -> Result<Vec<f64>, String> {
+        let n = self.count(8)?;
         (0..n).map(|_| self.f64()).collect()
+    }
+    fn integers(&mut self) -> Result<Vec<i32>, String> {
+        let n = self.count(4)?;
+        (0..n)
+            .map(|_| Ok(i32::from_le_bytes(self.array()?)))
+            .collect()
+    }
+    fn booleans(&mut self) -> Result<Vec<bool>, String> {
+        let n = self.count(1)?;
+        (0..n)
+            .map(|_| match self.byte()? {
+                0 => Ok(false),
+                1 => Ok(true),
+                other => Err(format!(
+                    "the FMU state's Boolean byte {other} is not 0 or 1"
+                )),
+            })
+            .collect()
+    }
+    fn texts(&mut self) -> Result<Vec<String>, String> {
+        // Each text takes at least its 4-byte length.
+        let n = self.count(4)?;
+        (0..n).map(|_| self.text()).collect()
     }
 }

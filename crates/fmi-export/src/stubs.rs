@@ -13,7 +13,7 @@ macro_rules! export_fmu {
             use $crate::export as x;
             use $crate::instance::{Call, State};
             use $crate::sys::*;
-            use $crate::variables::BaseType;
+            use $crate::variables::{BaseType, Value};
             type S = $slave;
 
             #[unsafe(no_mangle)]
@@ -44,37 +44,37 @@ macro_rules! export_fmu {
                 fmi2Terminate(c: fmi2Component) -> fmi2Status => x::terminate::<S>(c);
                 fmi2Reset(c: fmi2Component) -> fmi2Status => x::reset::<S>(c);
                 fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
-                    v: *mut fmi2Real) -> fmi2Status
-                    => x::get_values::<S, fmi2Real>(c, Call::GetValues("fmi2GetReal"),
-                        BaseType::Real, vr, n, v, |v| v);
+                    v: *mut fmi2Real) -> fmi2Status => x::get_reals::<S>(c, vr, n, v);
                 fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *mut fmi2Integer) -> fmi2Status
                     => x::get_values::<S, fmi2Integer>(c, Call::GetValues("fmi2GetInteger"),
-                        BaseType::Integer, vr, n, v, |v| v as fmi2Integer);
+                        BaseType::Integer, vr, n, v, |v| match v {
+                            Value::Integer(i) => i,
+                            _ => 0,
+                        });
                 fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *mut fmi2Boolean) -> fmi2Status
-                    => x::no_such_variables::<S>(c, Call::GetValues("fmi2GetBoolean"), "Boolean",
-                        vr, n, v as *const _);
+                    => x::get_values::<S, fmi2Boolean>(c, Call::GetValues("fmi2GetBoolean"),
+                        BaseType::Boolean, vr, n, v, |v| {
+                            fmi2Boolean::from(v == Value::Boolean(true))
+                        });
                 fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
-                    v: *mut fmi2String) -> fmi2Status
-                    => x::no_such_variables::<S>(c, Call::GetValues("fmi2GetString"), "String",
-                        vr, n, v as *const _);
+                    v: *mut fmi2String) -> fmi2Status => x::get_strings::<S>(c, vr, n, v);
                 fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *const fmi2Real) -> fmi2Status
                     => x::set_values::<S, fmi2Real>(c, Call::SetValues("fmi2SetReal"),
-                        BaseType::Real, vr, n, v, |v| v);
+                        BaseType::Real, vr, n, v, Value::Real);
                 fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *const fmi2Integer) -> fmi2Status
                     => x::set_values::<S, fmi2Integer>(c, Call::SetValues("fmi2SetInteger"),
-                        BaseType::Integer, vr, n, v, f64::from);
+                        BaseType::Integer, vr, n, v, Value::Integer);
+                // Any non-zero fmi2Boolean is true (fmi2True is 1, but C code passes others).
                 fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *const fmi2Boolean) -> fmi2Status
-                    => x::no_such_variables::<S>(c, Call::SetValues("fmi2SetBoolean"), "Boolean",
-                        vr, n, v as *const _);
+                    => x::set_values::<S, fmi2Boolean>(c, Call::SetValues("fmi2SetBoolean"),
+                        BaseType::Boolean, vr, n, v, |b| Value::Boolean(b != 0));
                 fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
-                    v: *const fmi2String) -> fmi2Status
-                    => x::no_such_variables::<S>(c, Call::SetValues("fmi2SetString"), "String",
-                        vr, n, v as *const _);
+                    v: *const fmi2String) -> fmi2Status => x::set_strings::<S>(c, vr, n, v);
                 fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status
                     => x::get_fmu_state::<S>(c, s);
                 fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status

@@ -1,5 +1,31 @@
 //! The table of variables: one list that feeds both the modelDescription and get/set.
 
+use std::fmt;
+
+/// A value reference (fmi2ValueReference): the variable's position in the table, so that get
+/// and set find it in constant time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ValueReference(pub u32);
+
+impl ValueReference {
+    /// The variable's index in `FmuInfo::variables`.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+
+    /// The value reference of the variable at `index` in the table.
+    pub fn at(index: usize) -> ValueReference {
+        // A table of more than 2^32 variables cannot be described to FMI at all.
+        ValueReference(u32::try_from(index).unwrap_or(u32::MAX))
+    }
+}
+
+impl fmt::Display for ValueReference {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
 /// FMI 2.0 causality.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Causality {
@@ -56,6 +82,8 @@ pub enum Kind {
     Enumeration {
         declared_type: &'static str,
     },
+    Boolean,
+    String,
 }
 
 impl Kind {
@@ -64,6 +92,8 @@ impl Kind {
         match self {
             Kind::Real { .. } => BaseType::Real,
             Kind::Integer { .. } | Kind::Enumeration { .. } => BaseType::Integer,
+            Kind::Boolean => BaseType::Boolean,
+            Kind::String => BaseType::String,
         }
     }
 }
@@ -73,6 +103,8 @@ impl Kind {
 pub enum BaseType {
     Real,
     Integer,
+    Boolean,
+    String,
 }
 
 impl BaseType {
@@ -80,12 +112,45 @@ impl BaseType {
         match self {
             BaseType::Real => "Real",
             BaseType::Integer => "Integer",
+            BaseType::Boolean => "Boolean",
+            BaseType::String => "String",
         }
     }
 }
 
-/// One scalar variable. Its value reference is its index in the table, so that get and set
-/// find it in constant time.
+/// A value of one of the FMI base types (an Enumeration's is its item's Integer value).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+impl Value {
+    pub fn base_type(&self) -> BaseType {
+        match self {
+            Value::Real(_) => BaseType::Real,
+            Value::Integer(_) => BaseType::Integer,
+            Value::Boolean(_) => BaseType::Boolean,
+            Value::String(_) => BaseType::String,
+        }
+    }
+
+    /// The value for a message: whole Reals as integers (3, not 3.0), others in Rust's
+    /// shortest round-trip form (2.5, 1e300, not 300 digits); strings quoted.
+    pub fn shown(&self) -> String {
+        match self {
+            Value::Real(x) if x.fract() == 0.0 && x.abs() < 1e15 => format!("{x}"),
+            Value::Real(x) => format!("{x:?}"),
+            Value::Integer(i) => i.to_string(),
+            Value::Boolean(b) => b.to_string(),
+            Value::String(s) => format!("{s:?}"),
+        }
+    }
+}
+
+/// One scalar variable. Its value reference is its index in the table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Variable {
     pub name: &'static str,
@@ -93,27 +158,58 @@ pub struct Variable {
     pub causality: Causality,
     pub variability: Variability,
     pub kind: Kind,
-    /// The start value (Integer and Enumeration values are exact in f64). An output with a
-    /// start value is a continuous state whose initial value may be set (initial="exact").
-    pub start: Option<f64>,
+    /// The start value, of the variable's base type. An output with a start value is a
+    /// continuous state whose initial value may be set (initial="exact").
+    pub start: Option<Value>,
     /// For a state derivative: the value reference of its state.
-    pub derivative: Option<usize>,
+    pub derivative: Option<ValueReference>,
 }
 
 impl Variable {
-    /// Whether `value` lies within the variable's declared min and max.
-    pub fn in_bounds(&self, value: f64) -> bool {
+    /// Whether `value`, of the variable's base type, lies within its declared range (a
+    /// finite Real within min and max, an Integer within them, an Enumeration's item).
+    pub fn allows(&self, value: &Value, enumerations: &[EnumerationType]) -> bool {
+        match (self.kind, value) {
+            (Kind::Real { min, max, .. }, &Value::Real(x)) => {
+                x.is_finite() && min.is_none_or(|m| x >= m) && max.is_none_or(|m| x <= m)
+            }
+            (Kind::Integer { min, max }, &Value::Integer(i)) => {
+                min.is_none_or(|m| i >= m) && max.is_none_or(|m| i <= m)
+            }
+            (Kind::Enumeration { declared_type }, &Value::Integer(i)) => enumerations
+                .iter()
+                .filter(|e| e.name == declared_type)
+                .flat_map(|e| &e.items)
+                .any(|&(_, item, _)| item == i),
+            (Kind::Boolean, Value::Boolean(_)) | (Kind::String, Value::String(_)) => true,
+            _ => false,
+        }
+    }
+
+    /// The declared range, in words.
+    pub fn range_text(&self, enumerations: &[EnumerationType]) -> String {
         match self.kind {
-            Kind::Real { min, max, .. } => {
-                value.is_finite()
-                    && min.is_none_or(|m| value >= m)
-                    && max.is_none_or(|m| value <= m)
+            Kind::Real { min, max, unit, .. } => match (min, max) {
+                (Some(a), Some(b)) => format!("it must lie in [{a}, {b}] {unit}"),
+                (Some(a), None) => format!("it must be >= {a} {unit}"),
+                (None, Some(b)) => format!("it must be <= {b} {unit}"),
+                (None, None) => "it must be finite".to_string(),
+            },
+            Kind::Integer { min, max } => format!(
+                "it must be an integer in [{}, {}]",
+                min.unwrap_or(i32::MIN),
+                max.unwrap_or(i32::MAX)
+            ),
+            Kind::Enumeration { declared_type } => {
+                let items: Vec<String> = enumerations
+                    .iter()
+                    .filter(|e| e.name == declared_type)
+                    .flat_map(|e| e.items.iter().map(|(n, i, _)| format!("{i} ({n})")))
+                    .collect();
+                format!("it must be one of {}", items.join(", "))
             }
-            Kind::Integer { min, max } => {
-                min.is_none_or(|m| value >= f64::from(m))
-                    && max.is_none_or(|m| value <= f64::from(m))
-            }
-            Kind::Enumeration { .. } => true,
+            Kind::Boolean => "it must be true or false".to_string(),
+            Kind::String => "it must be a string".to_string(),
         }
     }
 }
@@ -174,39 +270,49 @@ pub struct FmuInfo {
     pub log_categories: Vec<(&'static str, &'static str)>,
     /// (start, stop, step) of the default experiment.
     pub default_experiment: (f64, f64, f64),
-    /// For each output (by value reference): the inputs it depends on directly.
-    pub output_dependencies: Vec<(usize, Vec<usize>)>,
+    /// For each output: the inputs it depends on directly.
+    pub output_dependencies: Vec<(ValueReference, Vec<ValueReference>)>,
     /// For each initial unknown: the knowns (inputs, parameters) its initial value depends
     /// on; `None` for "on all of them".
-    pub initial_dependencies: Vec<(usize, Option<Vec<usize>>)>,
-    /// The continuous states (Model Exchange), by value reference, in the model's order; their
-    /// derivatives are the variables whose `derivative` names them.
-    pub states: Vec<usize>,
+    pub initial_dependencies: Vec<(ValueReference, Option<Vec<ValueReference>>)>,
+    /// The continuous states (Model Exchange), in the model's order; their derivatives are
+    /// the variables whose `derivative` names them.
+    pub states: Vec<ValueReference>,
     /// For each state derivative: the states and inputs it depends on.
-    pub derivative_dependencies: Vec<(usize, Vec<usize>)>,
+    pub derivative_dependencies: Vec<(ValueReference, Vec<ValueReference>)>,
 }
 
 impl FmuInfo {
     /// The value reference of a variable by name.
-    pub fn value_reference(&self, name: &str) -> Option<usize> {
-        self.variables.iter().position(|v| v.name == name)
+    pub fn value_reference(&self, name: &str) -> Option<ValueReference> {
+        self.variables
+            .iter()
+            .position(|v| v.name == name)
+            .map(ValueReference::at)
     }
 
-    /// The value reference of the derivative of each state, in the order of `states`. A
-    /// table declares one for every state (the ModelStructure needs it; a model's tests
-    /// should check it); a state without one is left out rather than a panic.
-    pub fn derivatives(&self) -> Vec<usize> {
-        self.states
-            .iter()
-            .filter_map(|&s| self.variables.iter().position(|v| v.derivative == Some(s)))
+    /// The variable behind a value reference, if the table has one.
+    pub fn variable(&self, vr: ValueReference) -> Option<&Variable> {
+        self.variables.get(vr.index())
+    }
+
+    /// The value references of the variables of one causality (a role: the inputs, the
+    /// outputs, the parameters, the state derivatives), in table order.
+    pub fn with_causality(&self, causality: Causality) -> Vec<ValueReference> {
+        (0..self.variables.len())
+            .filter(|&k| self.variables[k].causality == causality)
+            .map(ValueReference::at)
             .collect()
     }
 
-    /// The start values of all variables, indexed by value reference (0 where none).
-    pub fn start_values(&self) -> Vec<f64> {
-        self.variables
+    /// The derivative of each state, in the order of `states`. A table declares one for
+    /// every state (the ModelStructure needs it; a model's tests should check it); a state
+    /// without one is left out rather than a panic.
+    pub fn derivatives(&self) -> Vec<ValueReference> {
+        self.states
             .iter()
-            .map(|v| v.start.unwrap_or(0.0))
+            .filter_map(|&s| self.variables.iter().position(|v| v.derivative == Some(s)))
+            .map(ValueReference::at)
             .collect()
     }
 }

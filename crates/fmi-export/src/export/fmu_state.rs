@@ -2,8 +2,8 @@
 //! the instance that made it; freed ones stay allocated, marked, until reused or until the
 //! instance is freed, so that a stale pointer is refused without reading freed memory.
 
-use super::{Header, Needs, header, library_tag, null, slice, slice_mut, with_states};
-use crate::instance::{Call, Slave, Snapshot, Status};
+use super::{Header, Needs, array, array_mut, header, library_tag, with_states};
+use crate::instance::{Call, Fault, Slave, Snapshot, Status};
 use fmi_sys::fmi2::*;
 
 /// The capabilities the state functions need.
@@ -101,29 +101,25 @@ pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, out: *mut fmi2FMUstate) 
     unsafe {
         with_states::<S>(c, call, FMU_STATE, |i, states| {
             if out.is_null() {
-                return null(i, call, "FMUstate");
+                return Err(Fault::null("FMUstate"));
             }
             let reuse = match (*out).is_null() {
                 true => None,
                 false => match own(states, *out) {
                     Some(k) if states[k].snapshot.is_some() => Some(k),
                     _ => {
-                        return i.fail(
-                            call,
+                        return Err(Fault::error(
                             "*FMUstate is neither NULL nor a live FMU state of this instance",
-                        );
+                        ));
                     }
                 },
             };
-            let snapshot = match i.snapshot() {
-                Ok(snapshot) => snapshot,
-                Err(s) => return s,
-            };
+            let snapshot = i.snapshot();
             match reuse {
                 Some(k) => states[k].snapshot = Some(snapshot),
                 None => *out = store(states, snapshot),
             }
-            Status::Ok
+            Ok(Status::Ok)
         })
     }
 }
@@ -137,10 +133,7 @@ pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> 
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, FMU_STATE, |i, states| {
-            match resolve(states, state) {
-                Ok(snapshot) => i.restore(snapshot),
-                Err(e) => i.fail(call, e),
-            }
+            i.restore(resolve(states, state)?)
         })
     }
 }
@@ -153,27 +146,26 @@ pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstat
     let call = Call::FmuState("fmi2FreeFMUstate");
     // SAFETY: by this function's contract.
     unsafe {
-        with_states::<S>(c, call, FMU_STATE, |i, states| {
+        with_states::<S>(c, call, FMU_STATE, |_, states| {
             if state.is_null() {
-                return null(i, call, "FMUstate");
+                return Err(Fault::null("FMUstate"));
             }
             if (*state).is_null() {
-                return Status::Ok;
+                return Ok(Status::Ok);
             }
             match own(states, *state) {
                 Some(k) if states[k].snapshot.is_some() => {
                     states[k].snapshot = None;
                     states[k].header.magic = FREED_STATE_MAGIC;
                     *state = std::ptr::null_mut();
-                    Status::Ok
+                    Ok(Status::Ok)
                 }
-                Some(_) => i.fail(call, "*FMUstate was already freed"),
+                Some(_) => Err(Fault::error("*FMUstate was already freed")),
                 None => match resolve(states, *state) {
-                    Ok(_) => i.fail(
-                        call,
+                    Ok(_) => Err(Fault::error(
                         "*FMUstate was made by another instance: free it with that instance",
-                    ),
-                    Err(e) => i.fail(call, format!("*{e}")),
+                    )),
+                    Err(e) => Err(Fault::Error(format!("*{e}"))),
                 },
             }
         })
@@ -193,15 +185,12 @@ pub unsafe fn serialized_size<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, SERIALIZE, |i, states| {
-            let snapshot = match resolve(states, state) {
-                Ok(snapshot) => snapshot,
-                Err(e) => return i.fail(call, e),
-            };
+            let snapshot = resolve(states, state)?;
             if size.is_null() {
-                return null(i, call, "size");
+                return Err(Fault::null("size"));
             }
             *size = snapshot.serialize(i.info()).len();
-            Status::Ok
+            Ok(Status::Ok)
         })
     }
 }
@@ -220,20 +209,15 @@ pub unsafe fn serialize_fmu_state<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, SERIALIZE, |i, states| {
-            let snapshot = match resolve(states, state) {
-                Ok(snapshot) => snapshot,
-                Err(e) => return i.fail(call, e),
-            };
-            let bytes = snapshot.serialize(i.info());
+            let bytes = resolve(states, state)?.serialize(i.info());
             if size != bytes.len() {
-                let msg = format!("size = {size}: this FMU state takes {} bytes", bytes.len());
-                return i.fail(call, msg);
+                return Err(Fault::Error(format!(
+                    "size = {size}: this FMU state takes {} bytes",
+                    bytes.len()
+                )));
             }
-            let Some(out) = slice_mut(buffer as *mut u8, size) else {
-                return null(i, call, "serializedState");
-            };
-            out.copy_from_slice(&bytes);
-            Status::Ok
+            array_mut(buffer as *mut u8, size, "serializedState")?.copy_from_slice(&bytes);
+            Ok(Status::Ok)
         })
     }
 }
@@ -255,18 +239,12 @@ pub unsafe fn deserialize_fmu_state<S: Slave>(
     unsafe {
         with_states::<S>(c, call, SERIALIZE, |i, states| {
             if out.is_null() {
-                return null(i, call, "FMUstate");
+                return Err(Fault::null("FMUstate"));
             }
-            let Some(bytes) = slice(buffer as *const u8, size) else {
-                return null(i, call, "serializedState");
-            };
-            match Snapshot::<S>::deserialize(bytes, i.info(), i.interface()) {
-                Ok(snapshot) => {
-                    out.write(store(states, snapshot));
-                    Status::Ok
-                }
-                Err(e) => i.fail(call, e),
-            }
+            let bytes = array(buffer as *const u8, size, "serializedState")?;
+            let snapshot = Snapshot::<S>::deserialize(bytes, i.info(), i.interface())?;
+            out.write(store(states, snapshot));
+            Ok(Status::Ok)
         })
     }
 }

@@ -1,22 +1,22 @@
 //! The Model Exchange C functions: mode changes, time, the state vector, event indicators.
 
-use super::{checked, null, slice_mut, with};
-use crate::instance::{Call, Slave, State, Status};
+use super::{array_mut, checked};
+use crate::instance::{Call, Fault, Slave, State, Status};
 use fmi_sys::fmi2::*;
 
 /// fmi2EnterEventMode, fmi2EnterContinuousTimeMode: moves between the ME modes.
 ///
 /// # Safety
-/// As for [`with`].
+/// As for [`with`](super::with).
 pub unsafe fn transition<S: Slave>(c: fmi2Component, call: Call, to: State) -> fmi2Status {
     // SAFETY: by this function's contract.
-    unsafe { with::<S>(c, call.name(), |i| i.transition(call, to)) }
+    unsafe { checked::<S>(c, call, |i| i.transition(call, to)) }
 }
 
 /// fmi2NewDiscreteStates: this model has no discrete states and no events.
 ///
 /// # Safety
-/// As for [`with`]; `info` NULL or valid.
+/// As for [`with`](super::with); `info` NULL or valid.
 pub unsafe fn new_discrete_states<S: Slave>(
     c: fmi2Component,
     info: *mut fmi2EventInfo,
@@ -25,9 +25,7 @@ pub unsafe fn new_discrete_states<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, call, |i| {
-            let Some(info) = info.as_mut() else {
-                return null(i, call, "fmi2EventInfo");
-            };
+            let info = info.as_mut().ok_or_else(|| Fault::null("fmi2EventInfo"))?;
             *info = fmi2EventInfo::default();
             i.transition(call, State::EventMode)
         })
@@ -37,22 +35,21 @@ pub unsafe fn new_discrete_states<S: Slave>(
 /// fmi2CompletedIntegratorStep: never asks for an event or the end.
 ///
 /// # Safety
-/// As for [`with`]; the flags NULL or valid.
+/// As for [`with`](super::with); the flags NULL or valid.
 pub unsafe fn completed_integrator_step<S: Slave>(
     c: fmi2Component,
     enter_event_mode: *mut fmi2Boolean,
     terminate: *mut fmi2Boolean,
 ) -> fmi2Status {
-    let call = Call::CompletedIntegratorStep;
     // SAFETY: by this function's contract.
     unsafe {
-        checked::<S>(c, call, |i| {
+        checked::<S>(c, Call::CompletedIntegratorStep, |_| {
             if enter_event_mode.is_null() || terminate.is_null() {
-                return null(i, call, "enterEventMode or terminateSimulation");
+                return Err(Fault::null("enterEventMode or terminateSimulation"));
             }
             *enter_event_mode = 0;
             *terminate = 0;
-            Status::Ok
+            Ok(Status::Ok)
         })
     }
 }
@@ -60,17 +57,17 @@ pub unsafe fn completed_integrator_step<S: Slave>(
 /// fmi2SetTime.
 ///
 /// # Safety
-/// As for [`with`].
+/// As for [`with`](super::with).
 pub unsafe fn set_time<S: Slave>(c: fmi2Component, t: fmi2Real) -> fmi2Status {
     // SAFETY: by this function's contract.
-    unsafe { with::<S>(c, "fmi2SetTime", |i| i.set_time(t)) }
+    unsafe { checked::<S>(c, Call::SetTime, |i| i.set_time(t)) }
 }
 
 /// The state-vector functions: fmi2SetContinuousStates, fmi2GetContinuousStates,
 /// fmi2GetDerivatives, fmi2GetNominalsOfContinuousStates.
 ///
 /// # Safety
-/// As for [`with`]; `x` NULL or valid for `n` elements.
+/// As for [`with`](super::with); `x` NULL or valid for `n` elements.
 pub unsafe fn state_vector<S: Slave>(
     c: fmi2Component,
     call: Call,
@@ -80,9 +77,7 @@ pub unsafe fn state_vector<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, call, |i| {
-            let Some(v) = slice_mut(x, n) else {
-                return null(i, call, "the state array");
-            };
+            let v = array_mut(x, n, "the state array")?;
             match call {
                 Call::SetContinuousStates => i.set_continuous_states(v),
                 Call::GetContinuousStates => i.get_continuous_states(v),
@@ -96,8 +91,8 @@ pub unsafe fn state_vector<S: Slave>(
 /// fmi2GetEventIndicators.
 ///
 /// # Safety
-/// As for [`with`].
+/// As for [`with`](super::with).
 pub unsafe fn event_indicators<S: Slave>(c: fmi2Component, n: usize) -> fmi2Status {
     // SAFETY: by this function's contract.
-    unsafe { with::<S>(c, "fmi2GetEventIndicators", |i| i.get_event_indicators(n)) }
+    unsafe { checked::<S>(c, Call::GetEventIndicators, |i| i.get_event_indicators(n)) }
 }

@@ -1,28 +1,45 @@
 //! The C layer on its own, with a small mock model that declares no optional capability
-//! and no log category, and panics when asked to step with the input 13.
+//! and no log category, has a variable of each base type, and panics when asked to step with
+//! the input 13.
 
 use super::*;
-use crate::variables::{Capabilities, Causality, FmuInfo, Kind, Variability, Variable};
+use crate::values::{BooleanVariable, InputRates, RealVariable, StringVariable, Values};
+use crate::variables::{
+    BaseType, Capabilities, Causality, FmuInfo, Kind, Value, Variability, Variable,
+};
 
-/// A slave that panics when asked to step with the input 13.
+/// A slave that panics when asked to step with the input 13. Its output is the input while
+/// `enabled`, else 0; its `label` must not be empty.
 #[derive(Clone)]
-struct Panicky;
+struct Panicky {
+    u: RealVariable,
+    enabled: BooleanVariable,
+}
+
+fn label(info: &FmuInfo) -> Result<StringVariable, String> {
+    info.string("label")
+}
 
 impl Slave for Panicky {
     fn info() -> FmuInfo {
-        let var = |name, causality, start| Variable {
+        let var = |name, causality, kind, start| Variable {
             name,
             description: String::new(),
             causality,
-            variability: Variability::Continuous,
-            kind: Kind::Real {
-                unit: "1",
-                display_unit: None,
-                min: None,
-                max: None,
-            },
+            variability: Variability::Fixed,
+            kind,
             start,
             derivative: None,
+        };
+        let real = Kind::Real {
+            unit: "1",
+            display_unit: None,
+            min: None,
+            max: None,
+        };
+        let continuous = |v: Variable| Variable {
+            variability: Variability::Continuous,
+            ..v
         };
         FmuInfo {
             model_identifier: "Panicky",
@@ -41,8 +58,20 @@ impl Slave for Panicky {
             generation_tool: "test".into(),
             state_magic: *b"PANICKY\0",
             variables: vec![
-                var("u", Causality::Input, Some(0.0)),
-                var("y", Causality::Output, None),
+                continuous(var("u", Causality::Input, real, Some(Value::Real(0.0)))),
+                continuous(var("y", Causality::Output, real, None)),
+                var(
+                    "enabled",
+                    Causality::Parameter,
+                    Kind::Boolean,
+                    Some(Value::Boolean(true)),
+                ),
+                var(
+                    "label",
+                    Causality::Parameter,
+                    Kind::String,
+                    Some(Value::String("brake".into())),
+                ),
             ],
             units: vec![],
             enumerations: vec![],
@@ -54,39 +83,49 @@ impl Slave for Panicky {
             derivative_dependencies: vec![],
         }
     }
-    fn check(_: &[f64]) -> Result<Vec<String>, String> {
-        Ok(vec![])
+    fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {
+        match values.string(label(info)?) {
+            "" => Err("label = \"\" is not allowed: it must not be empty".into()),
+            _ => Ok(vec![]),
+        }
     }
-    fn new(_: &[f64]) -> Result<Self, String> {
-        Ok(Panicky)
+    fn new(info: &FmuInfo, _: &Values) -> Result<Self, String> {
+        Ok(Panicky {
+            u: info.real("u")?,
+            enabled: info.boolean("enabled")?,
+        })
     }
-    fn do_step(&mut self, values: &[f64], _: &[f64], _: f64) -> Result<(), String> {
-        assert!(values[0] != 13.0, "unlucky input");
+    fn do_step(&mut self, values: &Values, _: &InputRates, _: f64) -> Result<(), String> {
+        assert!(values.real(self.u) != 13.0, "unlucky input");
         Ok(())
     }
-    fn output_derivative(&self, _: usize, _: &[f64], _: &[f64]) -> f64 {
+    fn output_derivative(&self, _: ValueReference, _: &Values, _: &InputRates) -> f64 {
         0.0
     }
-    fn partial_derivative(&self, _: usize, _: usize, _: &[f64]) -> f64 {
+    fn partial_derivative(&self, _: ValueReference, _: ValueReference, _: &Values) -> f64 {
         1.0
     }
-    fn retune(&mut self, _: &[f64]) -> Result<(), String> {
+    fn retune(&mut self, _: &FmuInfo, _: &Values) -> Result<(), String> {
         Ok(())
     }
-    fn continuous(&self, _: usize, values: &[f64]) -> f64 {
-        values[0]
+    fn continuous(&self, vr: ValueReference, values: &Values) -> f64 {
+        self.output(vr, values)
     }
-    fn continuous_partial(&self, _: usize, _: usize) -> f64 {
+    fn continuous_partial(&self, _: ValueReference, _: ValueReference) -> f64 {
         1.0
     }
     fn save(&self) -> Vec<f64> {
         vec![]
     }
-    fn restore(_: &[f64], _: &[f64]) -> Result<Self, String> {
-        Ok(Panicky)
+    fn restore(info: &FmuInfo, values: &Values, _: &[f64]) -> Result<Self, String> {
+        Self::new(info, values)
     }
-    fn output(&self, _: usize, values: &[f64]) -> f64 {
-        values[0]
+    fn output(&self, _: ValueReference, values: &Values) -> f64 {
+        if values.boolean(self.enabled) {
+            values.real(self.u)
+        } else {
+            0.0
+        }
     }
 }
 
@@ -114,11 +153,11 @@ impl log::Log for Capture {
     fn flush(&self) {}
 }
 
-/// A Panicky instance named `name` in StepComplete, logging to [`LOGGED`].
+/// A Panicky instance named `name` in Instantiated, logging to [`LOGGED`].
 ///
 /// # Safety
 /// The caller frees it.
-unsafe fn initialised(name: &std::ffi::CStr) -> fmi2Component {
+unsafe fn instantiated(name: &std::ffi::CStr) -> fmi2Component {
     static INIT: std::sync::Once = std::sync::Once::new();
     INIT.call_once(|| {
         log::set_logger(&Capture).unwrap();
@@ -129,8 +168,8 @@ unsafe fn initialised(name: &std::ffi::CStr) -> fmi2Component {
         ..NO_LOGGER
     };
     // SAFETY: valid strings and callbacks (copied by the FMU).
-    unsafe {
-        let c = instantiate::<Panicky>(
+    let c = unsafe {
+        instantiate::<Panicky>(
             name.as_ptr(),
             fmi2Type_fmi2CoSimulation,
             c"{panicky}".as_ptr(),
@@ -138,13 +177,37 @@ unsafe fn initialised(name: &std::ffi::CStr) -> fmi2Component {
             &callbacks,
             0,
             0,
-        );
-        assert!(!c.is_null());
+        )
+    };
+    assert!(!c.is_null());
+    c
+}
+
+/// Takes a Panicky instance from Instantiated into Initialization Mode, where parameters
+/// can be both set and read.
+///
+/// # Safety
+/// `c` is a live Panicky component in Instantiated.
+unsafe fn initialise(c: fmi2Component) {
+    // SAFETY: by this function's contract.
+    unsafe {
         assert_eq!(
             setup_experiment::<Panicky>(c, 0, 0.0, 0.0, 0, 0.0),
             fmi2Status_fmi2OK
         );
         assert_eq!(enter_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
+    }
+}
+
+/// A Panicky instance named `name` in StepComplete, logging to [`LOGGED`].
+///
+/// # Safety
+/// The caller frees it.
+unsafe fn initialised(name: &std::ffi::CStr) -> fmi2Component {
+    // SAFETY: a live component from `instantiated`.
+    unsafe {
+        let c = instantiated(name);
+        initialise(c);
         assert_eq!(exit_initialization_mode::<Panicky>(c), fmi2Status_fmi2OK);
         c
     }
@@ -285,7 +348,7 @@ fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
                 [0].as_ptr(),
                 1,
                 [13.0].as_ptr(),
-                |v| v
+                Value::Real
             ),
             fmi2Status_fmi2OK
         );
@@ -301,4 +364,148 @@ fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
         assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2Error);
         free_instance::<Panicky>(c);
     }
+}
+
+#[test]
+fn boolean_and_string_variables_are_described_with_their_start_values() {
+    let xml = crate::description::model_description(&Panicky::info());
+    assert!(xml.contains("<Boolean start=\"true\"/>"), "{xml}");
+    assert!(xml.contains("<String start=\"brake\"/>"), "{xml}");
+}
+
+/// The value reference of a variable of the mock, by name.
+fn vr(name: &str) -> u32 {
+    Panicky::info().value_reference(name).unwrap().0
+}
+
+/// fmi2GetBoolean of the variable `name`: the status and the value.
+///
+/// # Safety
+/// `c` is a live Panicky component.
+unsafe fn get_boolean(c: fmi2Component, name: &str) -> (fmi2Status, fmi2Boolean) {
+    let mut flag: fmi2Boolean = 7;
+    // SAFETY: valid arrays of one element each.
+    let status = unsafe {
+        get_values::<Panicky, fmi2Boolean>(
+            c,
+            Call::GetValues("fmi2GetBoolean"),
+            BaseType::Boolean,
+            &vr(name),
+            1,
+            &mut flag,
+            |v| fmi2Boolean::from(v == Value::Boolean(true)),
+        )
+    };
+    (status, flag)
+}
+
+/// fmi2GetBoolean and fmi2GetString of the variables `enabled` and `label`.
+///
+/// # Safety
+/// `c` is a live Panicky component.
+unsafe fn read_flag_and_label(c: fmi2Component) -> (fmi2Boolean, String) {
+    let mut text: fmi2String = std::ptr::null();
+    // SAFETY: valid arrays of one element each.
+    unsafe {
+        let (got, flag) = get_boolean(c, "enabled");
+        assert_eq!(got, fmi2Status_fmi2OK);
+        assert_eq!(
+            get_strings::<Panicky>(c, &vr("label"), 1, &mut text),
+            fmi2Status_fmi2OK
+        );
+        assert!(!text.is_null());
+        (flag, CStr::from_ptr(text).to_str().unwrap().to_string())
+    }
+}
+
+#[test]
+fn boolean_and_string_values_round_trip_and_a_refused_set_changes_nothing() {
+    // SAFETY: valid pointers; the component is freed at the end.
+    unsafe {
+        let c = instantiated(c"typed");
+        initialise(c);
+        assert_eq!(read_flag_and_label(c), (1, "brake".to_string()));
+        let set_flag = |c, b: fmi2Boolean| {
+            set_values::<Panicky, fmi2Boolean>(
+                c,
+                Call::SetValues("fmi2SetBoolean"),
+                BaseType::Boolean,
+                &vr("enabled"),
+                1,
+                &b,
+                |b| Value::Boolean(b != 0),
+            )
+        };
+        // Any non-zero fmi2Boolean is true.
+        assert_eq!(set_flag(c, 0), fmi2Status_fmi2OK);
+        assert_eq!(read_flag_and_label(c).0, 0);
+        assert_eq!(set_flag(c, 42), fmi2Status_fmi2OK);
+        assert_eq!(read_flag_and_label(c).0, 1);
+        let names = [c"disc brake".as_ptr()];
+        assert_eq!(
+            set_strings::<Panicky>(c, &vr("label"), 1, names.as_ptr()),
+            fmi2Status_fmi2OK
+        );
+        assert_eq!(read_flag_and_label(c).1, "disc brake");
+        // The model refuses an empty label: nothing changes and the message says why.
+        let empty = [c"".as_ptr()];
+        assert_eq!(
+            set_strings::<Panicky>(c, &vr("label"), 1, empty.as_ptr()),
+            fmi2Status_fmi2Error
+        );
+        assert!(
+            messages(c"typed")
+                .iter()
+                .any(|m| m.contains("fmi2SetString: label = \"\" is not allowed"))
+        );
+        // The Get functions still answer in the Error state.
+        assert_eq!(read_flag_and_label(c), (1, "disc brake".to_string()));
+        assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2OK);
+        initialise(c);
+        assert_eq!(read_flag_and_label(c), (1, "brake".to_string()));
+        free_instance::<Panicky>(c);
+    }
+}
+
+#[test]
+fn typed_calls_refuse_other_types_and_null_strings() {
+    // SAFETY: valid pointers except the NULL string under test; freed at the end.
+    unsafe {
+        let c = instantiated(c"types");
+        initialise(c);
+        // label is a String, not a Boolean.
+        assert_eq!(get_boolean(c, "label").0, fmi2Status_fmi2Error);
+        assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2OK);
+        initialise(c);
+        let null = [std::ptr::null()];
+        assert_eq!(
+            set_strings::<Panicky>(c, &vr("label"), 1, null.as_ptr()),
+            fmi2Status_fmi2Error
+        );
+        let logged = messages(c"types");
+        for expected in [
+            "fmi2GetBoolean: value reference 3 (label) is of type String, not Boolean",
+            "fmi2SetString: value[0] is NULL",
+        ] {
+            assert!(logged.iter().any(|m| m.contains(expected)), "{logged:?}");
+        }
+        assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2OK);
+        initialise(c);
+        assert_eq!(read_flag_and_label(c), (1, "brake".to_string()));
+        free_instance::<Panicky>(c);
+    }
+}
+
+#[test]
+fn handles_name_the_variable_and_its_type() {
+    let info = Panicky::info();
+    assert_eq!(info.real("u").map(|v| v.vr()), Ok(ValueReference(0)));
+    assert_eq!(
+        info.boolean("label"),
+        Err("Panicky variable label is of type String, not Boolean".into())
+    );
+    assert_eq!(
+        info.real("nope"),
+        Err("Panicky has no variable \"nope\"".into())
+    );
 }

@@ -1,0 +1,203 @@
+//! Reading and writing variables: fmi2Get/Set of Real, Integer, Boolean and String, each
+//! checked whole before any value is taken.
+
+use super::{Instance, Slave};
+use crate::fault::{Fault, Outcome};
+use crate::snapshot::value_error;
+use crate::state::{Interface, State, Status};
+use crate::values::Values;
+use crate::variables::{BaseType, Causality, Value, ValueReference, Variability};
+use std::ffi::CStr;
+
+impl<S: Slave> Instance<S> {
+    /// Checks value references against the table and the base type of the call.
+    pub(super) fn lookup(&self, vrs: &[ValueReference], base: BaseType) -> Outcome {
+        for &vr in vrs {
+            match self.info.variable(vr) {
+                None => {
+                    let n = self.info.variables.len();
+                    return Err(Fault::Error(format!(
+                        "unknown value reference {vr}: this FMU has 0 ... {}",
+                        n - 1
+                    )));
+                }
+                Some(v) if v.kind.base_type() != base => {
+                    return Err(Fault::Error(format!(
+                        "value reference {vr} ({}) is of type {}, not {}",
+                        v.name,
+                        v.kind.base_type().name(),
+                        base.name()
+                    )));
+                }
+                Some(_) => {}
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2OK if every computed value is finite. One that is not (states beyond what double
+    /// precision can carry through the model) is fmi2Discard in Model Exchange, where the
+    /// solver may retry with other states, and fmi2Error in Co-Simulation.
+    pub(super) fn all_finite(&self, vrs: &[ValueReference], values: &[f64], what: &str) -> Outcome {
+        let Some((vr, value)) = vrs.iter().zip(values).find(|(_, v)| !v.is_finite()) else {
+            return Ok(Status::Ok);
+        };
+        let name = self.info.variables[vr.index()].name;
+        let message = format!(
+            "{what}{name} = {value} is not a finite number: the states are too large for \
+             double precision (the model is linear, so every value scales with them)"
+        );
+        Err(match self.interface {
+            Interface::ModelExchange => Fault::Discard(message),
+            Interface::CoSimulation => Fault::Error(message),
+        })
+    }
+
+    /// fmi2GetReal: parameters and inputs as set, outputs and derivatives computed.
+    pub fn get_reals(&mut self, vrs: &[ValueReference], out: &mut [f64]) -> Outcome {
+        self.lookup(vrs, BaseType::Real)?;
+        let computed = |c| matches!(c, Causality::Output | Causality::Local);
+        if vrs
+            .iter()
+            .any(|&vr| computed(self.info.variables[vr.index()].causality))
+        {
+            self.slave()?;
+        }
+        let me = self.interface == Interface::ModelExchange;
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            let variable = &self.info.variables[vr.index()];
+            let own = self.values.real_at(vr).unwrap_or(f64::NAN);
+            *o = match (&self.slave, variable.causality) {
+                (Some(slave), Causality::Output | Causality::Local) if me => {
+                    slave.continuous(vr, &self.values)
+                }
+                (Some(slave), Causality::Output) => slave.output(vr, &self.values),
+                // In Co-Simulation a state derivative is the rate of its state output.
+                (Some(slave), Causality::Local) => match variable.derivative {
+                    Some(state) => slave.output_derivative(state, &self.values, &self.rates),
+                    None => own,
+                },
+                _ => own,
+            };
+        }
+        self.all_finite(vrs, out, "")
+    }
+
+    /// fmi2GetInteger, fmi2GetBoolean: the values as set (the model's outputs are Real).
+    pub fn get_values<T>(
+        &mut self,
+        base: BaseType,
+        vrs: &[ValueReference],
+        out: &mut [T],
+        convert: impl Fn(Value) -> T,
+    ) -> Outcome {
+        self.lookup(vrs, base)?;
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            if let Some(v) = self.values.get(vr) {
+                *o = convert(v);
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2GetString: each value as the instance holds it, valid until the next call that
+    /// changes it.
+    pub fn get_strings<'a>(
+        &'a mut self,
+        vrs: &[ValueReference],
+        mut put: impl FnMut(usize, &'a CStr),
+    ) -> Outcome {
+        self.lookup(vrs, BaseType::String)?;
+        let values: &'a Values = &self.values;
+        for (k, &vr) in vrs.iter().enumerate() {
+            put(k, values.string_at(vr).unwrap_or_default());
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2SetReal, fmi2SetInteger, fmi2SetBoolean and fmi2SetString: all values are checked
+    /// before any is taken, so that a refused call changes nothing. `value(k)` is the new
+    /// value of `vrs[k]`, of the call's base type.
+    pub fn set(
+        &mut self,
+        base: BaseType,
+        vrs: &[ValueReference],
+        value: impl Fn(usize) -> Value,
+        call: &str,
+    ) -> Outcome {
+        self.lookup(vrs, base)?;
+        let new = || vrs.iter().enumerate().map(|(k, &vr)| (vr, value(k)));
+        // First every value on its own; nothing is taken yet.
+        let mut parameters_changed = false;
+        let before_end = matches!(self.state, State::Instantiated | State::InitializationMode);
+        for (vr, value) in new() {
+            let v = &self.info.variables[vr.index()];
+            let settable = match (v.causality, v.variability) {
+                // A state's start value, until initialization ends.
+                (Causality::Output, _) if v.start.is_some() && before_end => Ok(()),
+                (Causality::Output, _) => Err("it is an output"),
+                (Causality::Local, _) => Err("it is a state derivative"),
+                (Causality::Input, _) => Ok(()),
+                (Causality::Parameter, Variability::Tunable) => Ok(()),
+                (Causality::Parameter, _) if !before_end => {
+                    Err("it is a fixed parameter, which can only be set before initialization ends")
+                }
+                (Causality::Parameter, _) => Ok(()),
+            };
+            if let Err(why) = settable {
+                return Err(Fault::Error(format!(
+                    "cannot set {} (value reference {vr}): {why}",
+                    v.name
+                )));
+            }
+            if let Some(message) = value_error::<S>(&self.info, &self.values, vr, &value) {
+                return Err(Fault::Error(message));
+            }
+            // A state's start value, too, is part of what the model is built from.
+            parameters_changed |= v.causality != Causality::Input;
+        }
+        if !parameters_changed {
+            // Inputs alone cannot make the design invalid: the per-step fmi2SetReal of an
+            // input costs no check of the design.
+            for (vr, value) in new() {
+                self.values.set(vr, value);
+            }
+            self.debug(|| format!("{call}: {} value(s) set", vrs.len()));
+            return Ok(Status::Ok);
+        }
+        // Then the design as a whole, on a copy.
+        let mut tentative = self.values.clone();
+        for (vr, value) in new() {
+            tentative.set(vr, value);
+        }
+        let warnings = S::check(&self.info, &tentative)?;
+        match self.slave.as_mut() {
+            // Between steps only tunable parameters get here: the model continues from its
+            // state with the new design.
+            Some(slave) if !before_end => {
+                slave.retune(&self.info, &tentative)?;
+                let t = self.time;
+                for (vr, value) in new() {
+                    let name = self.info.variables[vr.index()].name;
+                    let old = self.values.get(vr).map(|v| v.shown()).unwrap_or_default();
+                    self.debug(|| {
+                        format!(
+                            "{call}: {name} changed from {old} to {} at t = {t}",
+                            value.shown()
+                        )
+                    });
+                }
+            }
+            _ => self.slave = None,
+        }
+        self.values = tentative;
+        self.debug(|| format!("{call}: {} value(s) set", vrs.len()));
+        if warnings.is_empty() {
+            return Ok(Status::Ok);
+        }
+        for w in warnings {
+            self.warn(format!("{call}: {w}"));
+        }
+        Ok(Status::Warning)
+    }
+}

@@ -1,0 +1,166 @@
+//! The Co-Simulation calls of an instance: the step, input derivatives, output derivatives
+//! and the directional derivatives of outputs with respect to inputs.
+
+use super::{Instance, Slave, directional};
+use crate::fault::{Fault, Outcome};
+use crate::state::{Interface, Status};
+use crate::time::{StopTime, time_tolerance};
+use crate::variables::{Causality, ValueReference};
+
+impl<S: Slave> Instance<S> {
+    /// The latest time the instance may reach with a step of h; infinite without stopTime.
+    pub(super) fn stop_limit(&self, h: f64) -> f64 {
+        self.stop_time
+            .map_or(f64::INFINITY, |s| s.limit(self.interface, h))
+    }
+
+    /// fmi2DoStep.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Fault::Error(format!(
+                "communicationStepSize = {h} is not allowed: it must be finite and > 0"
+            )));
+        }
+        let tolerance = time_tolerance(t.abs().max(self.time.abs()), h);
+        if !t.is_finite() || (t - self.time).abs() > tolerance {
+            return Err(Fault::Error(format!(
+                "currentCommunicationPoint = {t} is not this FMU's time {} (it can neither \
+                 skip nor repeat time)",
+                self.time
+            )));
+        }
+        if let Some(StopTime { stop, .. }) = self.stop_time
+            && t + h > self.stop_limit(h)
+        {
+            return Err(Fault::Error(format!(
+                "the step from {t} over {h} s ends at {} s, past stopTime = {stop} s \
+                 (fmi2SetupExperiment)",
+                t + h
+            )));
+        }
+        self.slave()?;
+        let Instance {
+            slave,
+            values,
+            rates,
+            ..
+        } = self;
+        if let Some(slave) = slave {
+            slave.do_step(values, rates, h)?;
+        }
+        // A ramped input ends the step at its end value; its rate served this step.
+        if self.ramping {
+            self.values.ramp(&mut self.rates, h);
+            self.ramping = false;
+        }
+        // The master's clock is the reference: the new time is its point plus the step.
+        self.time = t + h;
+        self.debug(|| format!("fmi2DoStep: {t} + {h} s"));
+        Ok(Status::Ok)
+    }
+
+    /// Checks that every value reference names a Real variable of the given causality.
+    fn expect_causality(&self, vrs: &[ValueReference], causality: Causality) -> Outcome {
+        self.lookup(vrs, crate::variables::BaseType::Real)?;
+        for &vr in vrs {
+            let v = &self.info.variables[vr.index()];
+            if v.causality != causality {
+                return Err(Fault::Error(format!(
+                    "{} (value reference {vr}) is not an {}",
+                    v.name,
+                    causality.name()
+                )));
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// Derivatives of the orders the description declares (maxOutputDerivativeOrder; this
+    /// layer serves order 1 at most).
+    fn expect_first_order(&self, orders: &[i32]) -> Outcome {
+        let max = self.info.capabilities.max_output_derivative_order.min(1);
+        match orders.iter().find(|&&o| !(1..=max as i32).contains(&o)) {
+            None => Ok(Status::Ok),
+            Some(o) => Err(Fault::Error(format!(
+                "derivative order {o} is not supported: orders 1 ... {max} \
+                 (maxOutputDerivativeOrder = {max})"
+            ))),
+        }
+    }
+
+    /// fmi2SetRealInputDerivatives: the inputs ramp at these rates over the next step.
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[ValueReference],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Outcome {
+        self.require("canInterpolateInputs", |c| c.can_interpolate_inputs)?;
+        self.expect_causality(vrs, Causality::Input)?;
+        self.expect_first_order(orders)?;
+        if let Some((vr, v)) = vrs.iter().zip(values).find(|(_, v)| !v.is_finite()) {
+            let name = self.info.variables[vr.index()].name;
+            return Err(Fault::Error(format!(
+                "the derivative of {name} = {v} is not finite"
+            )));
+        }
+        for (&vr, &v) in vrs.iter().zip(values) {
+            if let Some(slot) = self.values.real_slot(vr) {
+                self.rates.set_slot(slot, v);
+            }
+            self.ramping |= v != 0.0;
+        }
+        self.debug(|| {
+            format!(
+                "fmi2SetRealInputDerivatives: {} input(s) ramp over the next step",
+                vrs.len()
+            )
+        });
+        Ok(Status::Ok)
+    }
+
+    /// fmi2GetRealOutputDerivatives: the exact dy/dt at the communication point.
+    pub fn get_output_derivatives(
+        &mut self,
+        vrs: &[ValueReference],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Outcome {
+        self.expect_causality(vrs, Causality::Output)?;
+        self.expect_first_order(orders)?;
+        self.slave()?;
+        if let Some(slave) = &self.slave {
+            for (o, &vr) in out.iter_mut().zip(vrs) {
+                *o = slave.output_derivative(vr, &self.values, &self.rates);
+            }
+        }
+        self.all_finite(vrs, out, "the derivative of ")
+    }
+
+    /// fmi2GetDirectionalDerivative: d(unknowns) = (d unknowns / d knowns) d(knowns), with
+    /// outputs as unknowns and inputs as knowns (Co-Simulation; Model Exchange has its own).
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[ValueReference],
+        knowns: &[ValueReference],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Outcome {
+        self.require("providesDirectionalDerivative", |c| {
+            c.provides_directional_derivative
+        })?;
+        if self.interface == Interface::ModelExchange {
+            return self.me_directional_derivative(unknowns, knowns, seed, out);
+        }
+        self.expect_causality(unknowns, Causality::Output)?;
+        self.expect_causality(knowns, Causality::Input)?;
+        self.slave()?;
+        if let Some(slave) = &self.slave {
+            let values = &self.values;
+            directional(out, unknowns, knowns, seed, |y, u| {
+                slave.partial_derivative(y, u, values)
+            });
+        }
+        self.all_finite(unknowns, out, "the directional derivative of ")
+    }
+}

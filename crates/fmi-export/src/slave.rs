@@ -1,0 +1,46 @@
+//! What a model provides to be served as an FMU: [`Slave`]. The model sees typed values and
+//! value references, never FMI calls, states or pointers.
+
+use crate::values::{InputRates, Values};
+use crate::variables::{FmuInfo, ValueReference};
+
+/// A model served as an FMI 2.0 FMU (Co-Simulation and Model Exchange). Its outputs are Real;
+/// its Integer, Boolean and String variables are parameters or inputs, which the layer keeps.
+/// A model finds its variables in `info` by name, once, in `check` and `new`.
+pub trait Slave: Sized + Clone {
+    /// The FMU's fixed facts and table of variables.
+    fn info() -> FmuInfo;
+    /// Checks a complete set of values (parameters and inputs) as a whole. Returns warnings
+    /// for a usable set, or an error that names the offending variable.
+    fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String>;
+    /// The model at the start time, for a set of values that passed `check`.
+    fn new(info: &FmuInfo, values: &Values) -> Result<Self, String>;
+    /// Advances the model over h with the inputs in `values`, each changing at its rate in
+    /// `rates`. On error nothing changes.
+    fn do_step(&mut self, values: &Values, rates: &InputRates, h: f64) -> Result<(), String>;
+    /// The Real output `vr` for the current state and the inputs in `values` (computed on
+    /// request, so that a master pays only for what it reads).
+    fn output(&self, vr: ValueReference, values: &Values) -> f64;
+    /// The time derivative of output `vr` for inputs changing at `rates`.
+    fn output_derivative(&self, vr: ValueReference, values: &Values, rates: &InputRates) -> f64;
+    /// The partial derivative of output `output` with respect to input `input` (its direct
+    /// feed-through) at the current point.
+    fn partial_derivative(
+        &self,
+        output: ValueReference,
+        input: ValueReference,
+        values: &Values,
+    ) -> f64;
+    /// Continues with changed tunable parameters (checked by `check`) from the current state.
+    fn retune(&mut self, info: &FmuInfo, values: &Values) -> Result<(), String>;
+    /// Model Exchange: the output or state derivative `vr` for the continuous states and
+    /// inputs in `values`.
+    fn continuous(&self, vr: ValueReference, values: &Values) -> f64;
+    /// Model Exchange: the partial derivative of an output or state derivative with respect
+    /// to a continuous state or an input.
+    fn continuous_partial(&self, unknown: ValueReference, known: ValueReference) -> f64;
+    /// The model's exact state as numbers, for serialised FMU states.
+    fn save(&self) -> Vec<f64>;
+    /// The model for `values` in a state from `save`.
+    fn restore(info: &FmuInfo, values: &Values, saved: &[f64]) -> Result<Self, String>;
+}

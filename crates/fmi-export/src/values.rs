@@ -1,0 +1,308 @@
+//! The values of an instance, typed as the table declares them, and the handles a model
+//! reads them through.
+//!
+//! Each base type has its own array; a variable's slot is its position among the variables of
+//! its type. A model finds its variables by name once ([`FmuInfo::real`] and its siblings) and
+//! reads them through the handles at every step, with neither a search nor a type test.
+
+use crate::variables::{BaseType, FmuInfo, Kind, Value, ValueReference};
+use std::ffi::{CStr, CString};
+use std::sync::Arc;
+
+/// Where a variable's value lives: its base type and its index in that type's array.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Slot {
+    base: BaseType,
+    index: usize,
+}
+
+/// The slots of a table's variables, by value reference.
+fn slots(info: &FmuInfo) -> Vec<Slot> {
+    let mut count = [0usize; 4];
+    info.variables
+        .iter()
+        .map(|v| {
+            let base = v.kind.base_type();
+            let n = &mut count[base as usize];
+            *n += 1;
+            Slot {
+                base,
+                index: *n - 1,
+            }
+        })
+        .collect()
+}
+
+macro_rules! handle {
+    ($(#[$doc:meta])* $name:ident, $base:ident, $find:ident) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub struct $name {
+            vr: ValueReference,
+            slot: usize,
+        }
+
+        impl $name {
+            /// The variable's value reference.
+            pub fn vr(self) -> ValueReference {
+                self.vr
+            }
+        }
+
+        impl FmuInfo {
+            #[doc = concat!("The ", stringify!($base), " variable `name`, or an error naming it.")]
+            pub fn $find(&self, name: &str) -> Result<$name, String> {
+                let vr = self.value_reference(name).ok_or_else(|| {
+                    format!("{} has no variable {name:?}", self.model_identifier)
+                })?;
+                let slot = slots(self)[vr.index()];
+                if slot.base != BaseType::$base {
+                    return Err(format!(
+                        "{} variable {name} is of type {}, not {}",
+                        self.model_identifier,
+                        slot.base.name(),
+                        BaseType::$base.name()
+                    ));
+                }
+                Ok($name { vr, slot: slot.index })
+            }
+        }
+    };
+}
+
+handle!(
+    /// A Real variable of a table.
+    RealVariable, Real, real
+);
+handle!(
+    /// An Integer or Enumeration variable of a table.
+    IntegerVariable, Integer, integer
+);
+handle!(
+    /// A Boolean variable of a table.
+    BooleanVariable, Boolean, boolean
+);
+handle!(
+    /// A String variable of a table.
+    StringVariable, String, string
+);
+
+/// The current value of every variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Values {
+    reals: Vec<f64>,
+    integers: Vec<i32>,
+    booleans: Vec<bool>,
+    /// NUL-terminated, so that fmi2GetString can hand them out as they are.
+    strings: Vec<CString>,
+    slots: Arc<[Slot]>,
+}
+
+/// A default of a type for a variable without a start value (an output, a derivative).
+fn default_of(base: BaseType) -> Value {
+    match base {
+        BaseType::Real => Value::Real(0.0),
+        BaseType::Integer => Value::Integer(0),
+        BaseType::Boolean => Value::Boolean(false),
+        BaseType::String => Value::String(String::new()),
+    }
+}
+
+/// A string as FMI passes it; a NUL inside (which a C string cannot hold) is written `\0`.
+fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "\\0")).unwrap_or_default()
+}
+
+impl Values {
+    /// The start values of a table (a variable without one starts at 0, false or "").
+    pub fn start(info: &FmuInfo) -> Values {
+        let slots: Arc<[Slot]> = slots(info).into();
+        let mut values = Values {
+            reals: Vec::new(),
+            integers: Vec::new(),
+            booleans: Vec::new(),
+            strings: Vec::new(),
+            slots,
+        };
+        for v in &info.variables {
+            let base = v.kind.base_type();
+            match v.start.clone().filter(|s| s.base_type() == base) {
+                Some(s) => values.push(s),
+                None => values.push(default_of(base)),
+            }
+        }
+        values
+    }
+
+    fn push(&mut self, value: Value) {
+        match value {
+            Value::Real(x) => self.reals.push(x),
+            Value::Integer(i) => self.integers.push(i),
+            Value::Boolean(b) => self.booleans.push(b),
+            Value::String(s) => self.strings.push(c_string(&s)),
+        }
+    }
+
+    pub fn real(&self, v: RealVariable) -> f64 {
+        self.reals[v.slot]
+    }
+
+    pub fn integer(&self, v: IntegerVariable) -> i32 {
+        self.integers[v.slot]
+    }
+
+    pub fn boolean(&self, v: BooleanVariable) -> bool {
+        self.booleans[v.slot]
+    }
+
+    pub fn string(&self, v: StringVariable) -> &str {
+        self.strings[v.slot].to_str().unwrap_or("")
+    }
+
+    /// The number of variables.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+
+    /// The value of any variable (`None` for a value reference the table does not have).
+    pub fn get(&self, vr: ValueReference) -> Option<Value> {
+        let slot = self.slots.get(vr.index())?;
+        Some(match slot.base {
+            BaseType::Real => Value::Real(self.reals[slot.index]),
+            BaseType::Integer => Value::Integer(self.integers[slot.index]),
+            BaseType::Boolean => Value::Boolean(self.booleans[slot.index]),
+            BaseType::String => Value::String(self.string_at(vr)?.to_str().ok()?.to_string()),
+        })
+    }
+
+    /// A Real variable's value by value reference (`None` if it is not one).
+    pub(crate) fn real_at(&self, vr: ValueReference) -> Option<f64> {
+        let slot = self.slots.get(vr.index())?;
+        (slot.base == BaseType::Real).then(|| self.reals[slot.index])
+    }
+
+    /// A String variable's value by value reference, as C reads it.
+    pub(crate) fn string_at(&self, vr: ValueReference) -> Option<&CStr> {
+        let slot = self.slots.get(vr.index())?;
+        (slot.base == BaseType::String).then(|| self.strings[slot.index].as_c_str())
+    }
+
+    /// Sets a variable; a value of another type than the variable's is refused (`false`).
+    pub fn set(&mut self, vr: ValueReference, value: Value) -> bool {
+        let Some(&slot) = self.slots.get(vr.index()) else {
+            return false;
+        };
+        match (slot.base, value) {
+            (BaseType::Real, Value::Real(x)) => self.reals[slot.index] = x,
+            (BaseType::Integer, Value::Integer(i)) => self.integers[slot.index] = i,
+            (BaseType::Boolean, Value::Boolean(b)) => self.booleans[slot.index] = b,
+            (BaseType::String, Value::String(s)) => self.strings[slot.index] = c_string(&s),
+            _ => return false,
+        }
+        true
+    }
+
+    /// A Real variable's slot, for its input rate.
+    pub(crate) fn real_slot(&self, vr: ValueReference) -> Option<usize> {
+        let slot = self.slots.get(vr.index())?;
+        (slot.base == BaseType::Real).then_some(slot.index)
+    }
+
+    /// The end of a step with ramped inputs: each Real moves on by its rate times h, and the
+    /// rates are spent (they hold for one step).
+    pub(crate) fn ramp(&mut self, rates: &mut InputRates, h: f64) {
+        for (x, r) in self.reals.iter_mut().zip(rates.rates.iter_mut()) {
+            *x += *r * h;
+            *r = 0.0;
+        }
+    }
+
+    /// The values of each base type, for the serialised FMU state.
+    pub(crate) fn parts(&self) -> (&[f64], &[i32], &[bool], &[CString]) {
+        (&self.reals, &self.integers, &self.booleans, &self.strings)
+    }
+
+    /// Values of the table `info` from the arrays of each type (a serialised FMU state), if
+    /// their lengths fit the table.
+    pub(crate) fn from_parts(
+        info: &FmuInfo,
+        reals: Vec<f64>,
+        integers: Vec<i32>,
+        booleans: Vec<bool>,
+        strings: Vec<String>,
+    ) -> Result<Values, String> {
+        let mut values = Values::start(info);
+        let expected = (
+            values.reals.len(),
+            values.integers.len(),
+            values.booleans.len(),
+            values.strings.len(),
+        );
+        let got = (reals.len(), integers.len(), booleans.len(), strings.len());
+        if got != expected {
+            return Err(format!(
+                "the FMU state holds {got:?} (Real, Integer, Boolean, String) values; this FMU \
+                 has {expected:?}"
+            ));
+        }
+        values.reals = reals;
+        values.integers = integers;
+        values.booleans = booleans;
+        values.strings = strings.iter().map(|s| c_string(s)).collect();
+        Ok(values)
+    }
+}
+
+/// The rate at which each Real input changes over the next step (fmi2SetRealInputDerivatives;
+/// 0 holds the input), by the Real slot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InputRates {
+    rates: Vec<f64>,
+}
+
+impl InputRates {
+    /// No input changing: one rate (0) for each Real variable of the table.
+    pub fn hold(info: &FmuInfo) -> InputRates {
+        let n = info
+            .variables
+            .iter()
+            .filter(|v| matches!(v.kind, Kind::Real { .. }))
+            .count();
+        InputRates {
+            rates: vec![0.0; n],
+        }
+    }
+
+    pub fn rate(&self, v: RealVariable) -> f64 {
+        self.rates[v.slot]
+    }
+
+    /// Whether any input ramps.
+    pub fn any(&self) -> bool {
+        self.rates.iter().any(|r| *r != 0.0)
+    }
+
+    pub(crate) fn set_slot(&mut self, slot: usize, rate: f64) {
+        self.rates[slot] = rate;
+    }
+
+    pub(crate) fn as_slice(&self) -> &[f64] {
+        &self.rates
+    }
+
+    pub(crate) fn from_slice(info: &FmuInfo, rates: Vec<f64>) -> Result<InputRates, String> {
+        let hold = InputRates::hold(info);
+        if rates.len() != hold.rates.len() {
+            return Err(format!(
+                "the FMU state holds {} input rates; this FMU has {} Real variables",
+                rates.len(),
+                hold.rates.len()
+            ));
+        }
+        Ok(InputRates { rates })
+    }
+}

@@ -1,0 +1,245 @@
+//! The one table of variables all seven brake FMUs share, with its units and enumeration.
+
+use ewb_models::models::{Model, OUTPUT_UNITS, OUTPUTS};
+use ewb_models::parameters::{Actuation, Parameters, REAL_PARAMETERS};
+use fmi_export::variables::{
+    Causality, EnumerationType, Kind, Unit, Value, ValueReference, Variability, Variable,
+};
+
+/// The default effective friction radius of the disc [m]. The paper stops at the clamping
+/// force and its design gives no disc; 0.12 m is an assumption: a typical passenger-car front
+/// disc of about 300 mm diameter with the pads' centre of pressure at 0.8 of its radius.
+pub const DEFAULT_R_EFF: f64 = 0.12;
+
+/// The declared type of the `actuation` parameter.
+pub const ACTUATION_TYPE: &str = "Actuation";
+
+/// The items of the Actuation enumeration: the model's value, its item's value and meaning
+/// (the item's name is the model's name for it).
+pub const ACTUATIONS: [(Actuation, i32, &str); 2] = [
+    (
+        Actuation::Tangential,
+        1,
+        "beta = 0: the screw acts parallel to the disc",
+    ),
+    (
+        Actuation::Optimised,
+        2,
+        "beta = alpha: the screw acts along the wedge",
+    ),
+];
+
+/// The Actuation enumeration as the modelDescription declares it.
+pub fn actuation_type() -> EnumerationType {
+    EnumerationType {
+        name: ACTUATION_TYPE,
+        items: ACTUATIONS
+            .iter()
+            .map(|&(a, value, meaning)| (a.name(), value, meaning))
+            .collect(),
+    }
+}
+
+/// The enumeration item of an actuation.
+fn actuation_item(actuation: Actuation) -> i32 {
+    ACTUATIONS
+        .iter()
+        .find(|(a, ..)| *a == actuation)
+        .map_or(0, |&(_, value, _)| value)
+}
+
+/// Name, unit and meaning of the time derivative of each output that can be a state, in
+/// the order of `OUTPUTS` (F_c is never a state).
+const DERIVATIVES: [(&str, &str, &str); 6] = [
+    ("", "", ""),
+    ("der(X_w)", "m/s", "Wedge displacement"),
+    ("der(V_w)", "m/s2", "Wedge speed"),
+    ("der(theta_m)", "rad/s", "Motor angle"),
+    ("der(omega_m)", "rad/s2", "Motor speed"),
+    ("der(I_m)", "A/s", "Motor current"),
+];
+
+pub fn units() -> Vec<Unit> {
+    // Exponents of kg, m, s, A, K, mol, cd, rad.
+    let u = |name, base, display: Vec<(&'static str, f64)>| Unit {
+        name,
+        base,
+        display,
+    };
+    vec![
+        u("V", [1, 2, -3, -1, 0, 0, 0, 0], vec![]),
+        u("N", [1, 1, -2, 0, 0, 0, 0, 0], vec![("kN", 1e-3)]),
+        u("N.m", [1, 2, -2, 0, 0, 0, 0, 0], vec![]),
+        u("m", [0, 1, 0, 0, 0, 0, 0, 0], vec![("mm", 1e3)]),
+        u("m/s", [0, 1, -1, 0, 0, 0, 0, 0], vec![("mm/s", 1e3)]),
+        u(
+            "rad",
+            [0, 0, 0, 0, 0, 0, 0, 1],
+            vec![("deg", 180.0 / std::f64::consts::PI)],
+        ),
+        u(
+            "rad/s",
+            [0, 0, -1, 0, 0, 0, 0, 1],
+            vec![("rpm", 30.0 / std::f64::consts::PI)],
+        ),
+        u("A", [0, 0, 0, 1, 0, 0, 0, 0], vec![]),
+        u("Ohm", [1, 2, -3, -2, 0, 0, 0, 0], vec![]),
+        u("H", [1, 2, -2, -2, 0, 0, 0, 0], vec![("mH", 1e3)]),
+        u("V.s/rad", [1, 2, -2, -1, 0, 0, 0, -1], vec![]),
+        u("N.m/A", [1, 2, -2, -1, 0, 0, 0, 0], vec![]),
+        u("kg.m2", [1, 2, 0, 0, 0, 0, 0, 0], vec![]),
+        u("N.m.s/rad", [1, 2, -1, 0, 0, 0, 0, -1], vec![]),
+        u("N/m", [1, 0, -2, 0, 0, 0, 0, 0], vec![]),
+        u("N.s/m", [1, 0, -1, 0, 0, 0, 0, 0], vec![]),
+        u("kg", [1, 0, 0, 0, 0, 0, 0, 0], vec![]),
+        u("1", [0, 0, 0, 0, 0, 0, 0, 0], vec![]),
+        u("m/s2", [0, 1, -2, 0, 0, 0, 0, 0], vec![]),
+        u("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1], vec![]),
+        u("A/s", [0, 0, -1, 1, 0, 0, 0, 0], vec![]),
+    ]
+}
+
+fn real(unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
+    Kind::Real {
+        unit,
+        display_unit: None,
+        min,
+        max,
+    }
+}
+
+/// The table of variables, identical in all seven FMUs except for the descriptions of the
+/// parameters a model neglects, and the state derivatives (Model Exchange) after it.
+pub fn variables<M: Model>() -> Vec<Variable> {
+    let p = Parameters::default();
+    let mut v = vec![Variable {
+        name: "V_m",
+        description: "Motor voltage, held over each communication step".into(),
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        kind: real("V", None, None),
+        start: Some(Value::Real(0.0)),
+        derivative: None,
+    }];
+    let output = |name, unit, description: &str| Variable {
+        name,
+        description: description.to_string(),
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        kind: real(unit, None, None),
+        // A state starts from its start value (0: the brake released and at rest).
+        start: M::STATES.contains(&name).then_some(Value::Real(0.0)),
+        derivative: None,
+    };
+    v.push(output("F_c", "N", "Clamping force, eq. (7)"));
+    v.push(output(
+        "T_b",
+        "N.m",
+        "Brake torque n_faces * mu * r_eff * F_c",
+    ));
+    for (i, &name) in OUTPUTS.iter().enumerate().skip(1) {
+        let how = if M::STATES.contains(&name) {
+            "a state of this model"
+        } else {
+            "computed from this model's states by the relations its reduction used"
+        };
+        let meaning = DERIVATIVES[i].2;
+        v.push(output(name, OUTPUT_UNITS[i], &format!("{meaning} ({how})")));
+    }
+    for rp in &REAL_PARAMETERS {
+        let neglected = M::NEGLECTS.iter().find(|n| n.parameter() == rp.name);
+        let description = match neglected {
+            Some(n) => format!(
+                "{} (ignored by this model, which neglects the {})",
+                rp.description,
+                n.describe()
+            ),
+            None => rp.description.to_string(),
+        };
+        let (min, max) = rp.range.bounds();
+        // Pad friction changes during a braking manoeuvre: mu may change between steps.
+        let variability = if rp.name == "mu" {
+            Variability::Tunable
+        } else {
+            Variability::Fixed
+        };
+        let mut kind = real(rp.unit, Some(min), max);
+        if let Kind::Real { display_unit, .. } = &mut kind {
+            *display_unit = (rp.name == "alpha").then_some("deg");
+        }
+        v.push(Variable {
+            name: rp.name,
+            description,
+            causality: Causality::Parameter,
+            variability,
+            kind,
+            start: Some(Value::Real((rp.get)(&p))),
+            derivative: None,
+        });
+    }
+    v.push(Variable {
+        name: "r_eff",
+        description: format!(
+            "Effective friction radius of the disc, for T_b. The paper gives none: the default \
+             {DEFAULT_R_EFF} m assumes a typical passenger-car disc of 300 mm diameter"
+        ),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        kind: real("m", Some(0.0), None),
+        start: Some(Value::Real(DEFAULT_R_EFF)),
+        derivative: None,
+    });
+    v.push(Variable {
+        name: "n_faces",
+        description: "Number of friction faces (pads) acting on the disc, for T_b".into(),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        kind: Kind::Integer {
+            min: Some(1),
+            max: Some(16),
+        },
+        start: Some(Value::Integer(2)),
+        derivative: None,
+    });
+    v.push(Variable {
+        name: "actuation",
+        description: "Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)"
+            .into(),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        kind: Kind::Enumeration {
+            declared_type: ACTUATION_TYPE,
+        },
+        start: Some(Value::Integer(actuation_item(p.actuation))),
+        derivative: None,
+    });
+    // Model Exchange: the derivative of each state of this model, after the common table.
+    for &state in M::STATES {
+        let (k, of) = (output_index(state), v.iter().position(|x| x.name == state));
+        let (name, unit, _) = DERIVATIVES[k];
+        v.push(Variable {
+            name,
+            description: format!("Time derivative of {state} (Model Exchange)"),
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            kind: real(unit, None, None),
+            start: None,
+            derivative: of.map(ValueReference::at),
+        });
+    }
+    v
+}
+
+/// The position of a model output in `OUTPUTS` (0, F_c, for a name that is none).
+pub fn output_index(name: &str) -> usize {
+    OUTPUTS.iter().position(|o| *o == name).unwrap_or(0)
+}
+
+/// The actuation of an Actuation enumeration value (the optimised one, the default, for a
+/// value that is no item: the table's check refuses those before a model sees them).
+pub fn actuation_of(item: i32) -> Actuation {
+    ACTUATIONS
+        .iter()
+        .find(|&&(_, value, _)| value == item)
+        .map_or(Actuation::Optimised, |&(a, ..)| a)
+}
