@@ -23,7 +23,6 @@ import tomllib
 import numpy as np
 
 from ewb_catalog import MODELS, NEGLECTS, ORDER, ROOT
-ACTUATION = {"tangential": 1, "optimised": 2}
 # The FMUs' F_c is exact to within 5e-15 of its peak (tests/accuracy.rs, test_fmus.py); the
 # difference of two models is resolved to twice that. A smaller RMSE cannot be told from 0.
 RESOLUTION = 1e-14
@@ -77,6 +76,11 @@ def fmu_path(fmu_dir, model):
     return path
 
 
+def enumeration_items(variable):
+    """Item name -> value of an Enumeration variable, from the modelDescription."""
+    return {item.name: int(item.value) for item in variable.declaredType.items}
+
+
 def read_design(args, variables):
     """The design as {FMU parameter name: value}, from --design and --set, checked against the
     FMU's parameters."""
@@ -100,14 +104,15 @@ def read_design(args, variables):
         if k not in parameters:
             raise UsageError(f"unknown parameter {k!r}: the parameters are "
                              f"{', '.join(parameters)}")
-        if k == "actuation":
-            if isinstance(v, str) and v in ACTUATION:
-                design[k] = ACTUATION[v]
-            elif v in (1, 2):
+        if parameters[k].type == "Enumeration":
+            items = enumeration_items(parameters[k])
+            if isinstance(v, str) and v in items:
+                design[k] = items[v]
+            elif not isinstance(v, bool) and v in items.values():
                 design[k] = int(v)
             else:
-                raise UsageError(f"actuation = {v!r} is not allowed: it must be tangential or "
-                                 "optimised")
+                allowed = " or ".join(f"{n} ({i})" for n, i in items.items())
+                raise UsageError(f"{k} = {v!r} is not allowed: it must be {allowed}")
             continue
         try:
             x = float(v) if parameters[k].type == "Real" else int(v)
@@ -185,15 +190,19 @@ def simulate(path, args, signal, start_values, progress):
     return result["time"], result["F_c"], warnings
 
 
-def ewb_matrices(model, full_design):
+def ewb_matrices(model, full_design, variables):
     exe = os.path.join(ROOT, "target", "release", "ewb")
     if not os.path.exists(exe):
         raise UsageError(f"{exe} is missing: build it with ./build_fmu.sh")
     cmd = [exe, "matrices", "--model", model]
+    parameters = {v.name: v for v in variables}
     for k, v in full_design.items():
         if k in ("r_eff", "n_faces"):
             continue  # they scale T_b only
-        value = {1: "tangential", 2: "optimised"}[v] if k == "actuation" else repr(float(v))
+        if parameters[k].type == "Enumeration":
+            value = {i: n for n, i in enumeration_items(parameters[k]).items()}[v]
+        else:
+            value = repr(float(v))
         cmd += ["--set", f"{k}={value}"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
@@ -275,7 +284,8 @@ def main(argv=None):
     peak = float(np.max(np.abs(bench)))
     w = np.logspace(-2, 6, 641)
     print("compare_roms: frequency responses (30-digit solves)", flush=True)
-    responses = {m: frequency_response(ewb_matrices(m, full), w) for m in MODELS}
+    responses = {m: frequency_response(ewb_matrices(m, full, md.modelVariables), w)
+                 for m in MODELS}
     in_band = w <= args.bandwidth
     rows = []
     for model in MODELS:

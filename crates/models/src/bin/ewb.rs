@@ -1,20 +1,26 @@
 //! `ewb`: the EWB models from the command line.
 
+use ewb_models::parameters::Actuation;
 use ewb_models::{ModelId, OUTPUTS, Parameters, models::INPUT};
 use serde_json::json;
 use std::process::ExitCode;
 
-const USAGE: &str = "\
+/// The usage text, with the model IDs and actuation names from the models' own tables.
+fn usage() -> String {
+    let models: Vec<&str> = ModelId::ALL.iter().map(|m| m.name()).collect();
+    let actuations: Vec<String> = Actuation::NAMES.iter().map(|n| format!("{n:?}")).collect();
+    format!(
+        "\
 usage: ewb matrices --model ID [--design FILE.toml] [--set NAME=VALUE]...
        ewb models [--json]
 
 Prints the continuous-time state-space matrices of one model as JSON:
-{\"model\", \"states\", \"inputs\", \"outputs\", \"A\", \"B\", \"C\", \"D\"} (row-major).
+{{\"model\", \"states\", \"inputs\", \"outputs\", \"A\", \"B\", \"C\", \"D\"}} (row-major).
 
-  --model ID         EwbBenchmark, EwbRom1, EwbRom2, EwbRom3, EwbRom4, EwbRom5, EwbRom6
-  --design FILE      a TOML design file: any of the parameters by name (SI units, alpha in
-                     rad, actuation = \"tangential\" | \"optimised\"); the others keep the
-                     paper design's values
+  --model ID         {models}
+  --design FILE      a TOML design file: any of the parameters by name (SI units, alpha
+                     in rad, actuation = {actuations});
+                     the others keep the paper design's values
   --set NAME=VALUE   overrides one parameter (after --design); repeatable
 
 (The FMUs' modelDescription.xml files come from `ewb-fmu model-description`.)
@@ -22,7 +28,11 @@ Prints the continuous-time state-space matrices of one model as JSON:
 models prints the model IDs, one a line; with --json, each model's order, states, what it
 neglects and why, its equations, and facts of the paper design (eigenvalues, stiffness,
 the longest stable explicit-Euler step, F_c of a 12 V step).
-";
+",
+        models = models.join(", "),
+        actuations = actuations.join(" | ")
+    )
+}
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -32,7 +42,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(Failure::Usage(msg)) => {
-            eprintln!("ewb: {msg}\n\n{USAGE}");
+            eprintln!("ewb: {msg}\n\n{}", usage());
             ExitCode::from(2)
         }
         Err(Failure::Input(msg)) => {
@@ -61,7 +71,7 @@ fn run(args: &[String]) -> Result<String, Failure> {
                 .into(),
         )),
         "models" => models(rest),
-        "-h" | "--help" | "help" => Ok(USAGE.trim_end().to_string()),
+        "-h" | "--help" | "help" => Ok(usage().trim_end().to_string()),
         other => Err(Failure::Usage(format!(
             "unknown command {other:?}: the commands are matrices and models"
         ))),
