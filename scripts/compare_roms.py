@@ -353,10 +353,14 @@ def main(argv=None):
     return report
 
 
-STYLE = {"EwbBenchmark": dict(color="black", lw=2.5),
-         "EwbRom1": dict(color="tab:red", ls="--"), "EwbRom2": dict(color="tab:blue", ls=":"),
-         "EwbRom3": dict(color="tab:green", ls="-."), "EwbRom4": dict(color="tab:orange", ls="--"),
-         "EwbRom5": dict(color="tab:purple", ls="-."), "EwbRom6": dict(color="tab:brown", ls=":")}
+# The reference model (the first of the catalog) bold and black; the ROMs in the catalog's
+# order, each a colour and a dash pattern of its own.
+_COLOURS = ["tab:red", "tab:blue", "tab:green", "tab:orange", "tab:purple", "tab:brown",
+            "tab:pink", "tab:olive", "tab:cyan"]
+_DASHES = ["--", ":", "-."]
+STYLE = {m: (dict(color="black", lw=2.5) if k == 0 else
+             dict(color=_COLOURS[(k - 1) % len(_COLOURS)], ls=_DASHES[(k - 1) % len(_DASHES)]))
+         for k, m in enumerate(MODELS)}
 
 
 def label(model):
