@@ -6,9 +6,7 @@
 //! themselves are defined by [`export_fmu!`] in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
-use super::instance::{
-    Call, Fault, Instance, Interface, LogRecord, Outcome, Slave, State, Status, value_references,
-};
+use super::instance::{Call, Fault, Instance, Interface, LogRecord, Outcome, Slave, State, Status};
 use super::variables::{Capabilities, ValueReference};
 use fmi_sys::fmi2::*;
 use std::ffi::{CStr, CString, c_char};
@@ -262,17 +260,20 @@ unsafe fn array_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T
     unsafe { slice_mut(p, n) }.ok_or_else(|| Fault::null(what))
 }
 
-/// The value references of a call's `vr[]` argument.
+/// The value references of a call's `vr[]` argument, read in place (no copy: a call per
+/// step of a master allocates nothing here).
 ///
 /// # Safety
 /// As for [`slice`].
-unsafe fn value_refs(
+unsafe fn value_refs<'a>(
     p: *const fmi2ValueReference,
     n: usize,
     what: &str,
-) -> Result<Vec<ValueReference>, Fault> {
-    // SAFETY: by this function's contract.
-    Ok(value_references(unsafe { array(p, n, what) }?))
+) -> Result<&'a [ValueReference], Fault> {
+    // SAFETY: by this function's contract, p is NULL or points to n fmi2ValueReference
+    // (u32); ValueReference is a repr(transparent) u32, so the same memory is n of them.
+    let vrs = unsafe { array(p as *const ValueReference, n, what) }?;
+    Ok(vrs)
 }
 
 /// fmi2Instantiate.

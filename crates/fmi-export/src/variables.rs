@@ -3,8 +3,10 @@
 use std::fmt;
 
 /// A value reference (fmi2ValueReference): the variable's position in the table, so that get
-/// and set find it in constant time.
+/// and set find it in constant time. Transparent: an array of fmi2ValueReference is read as an
+/// array of these, with no copy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[repr(transparent)]
 pub struct ValueReference(pub u32);
 
 impl ValueReference {

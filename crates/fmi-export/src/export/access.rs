@@ -20,7 +20,7 @@ pub unsafe fn get_reals<S: Slave>(
     unsafe {
         checked::<S>(c, Call::GetValues("fmi2GetReal"), |i| {
             let vrs = value_refs(vr, n, "vr[]")?;
-            i.get_reals(&vrs, array_mut(value, n, "value[]")?)
+            i.get_reals(vrs, array_mut(value, n, "value[]")?)
         })
     }
 }
@@ -42,7 +42,7 @@ pub unsafe fn get_values<S: Slave, T>(
     unsafe {
         checked::<S>(c, call, |i| {
             let vrs = value_refs(vr, n, "vr[]")?;
-            i.get_values(base, &vrs, array_mut(value, n, "value[]")?, to_c)
+            i.get_values(base, vrs, array_mut(value, n, "value[]")?, to_c)
         })
     }
 }
@@ -62,7 +62,7 @@ pub unsafe fn get_strings<S: Slave>(
         checked::<S>(c, Call::GetValues("fmi2GetString"), |i| {
             let vrs = value_refs(vr, n, "vr[]")?;
             let out = array_mut(value, n, "value[]")?;
-            i.get_strings(&vrs, |k, s| out[k] = s.as_ptr())
+            i.get_strings(vrs, |k, s| out[k] = s.as_ptr())
         })
     }
 }
@@ -85,7 +85,7 @@ pub unsafe fn set_values<S: Slave, T: Copy>(
         checked::<S>(c, call, |i| {
             let vrs = value_refs(vr, n, "vr[]")?;
             let values = array(value, n, "value[]")?;
-            i.set(base, &vrs, |k| from_c(values[k]), call.name())
+            i.set(base, vrs, |k| from_c(values[k]), call.name())
         })
     }
 }
@@ -116,7 +116,7 @@ pub unsafe fn set_strings<S: Slave>(
                 .collect::<Result<Vec<_>, _>>()?;
             i.set(
                 BaseType::String,
-                &vrs,
+                vrs,
                 |k| Value::String(strings[k].clone()),
                 call.name(),
             )

@@ -57,7 +57,7 @@ pub unsafe fn set_input_derivatives<S: Slave>(
                 array(order, n, what)?,
                 array(value, n, what)?,
             );
-            i.set_input_derivatives(&vrs, orders, values)
+            i.set_input_derivatives(vrs, orders, values)
         })
     }
 }
@@ -82,7 +82,7 @@ pub unsafe fn get_output_derivatives<S: Slave>(
                 array(order, n, what)?,
                 array_mut(value, n, what)?,
             );
-            i.get_output_derivatives(&vrs, orders, out)
+            i.get_output_derivatives(vrs, orders, out)
         })
     }
 }
@@ -110,7 +110,7 @@ pub unsafe fn directional_derivative<S: Slave>(
                 array(seed, n_known, what)?,
                 array_mut(out, n_unknown, what)?,
             );
-            i.directional_derivative(&u, &k, d, o)
+            i.directional_derivative(u, k, d, o)
         })
     }
 }
