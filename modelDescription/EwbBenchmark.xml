@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EwbBenchmark" guid="{60434c8f-abc9-3242-ba28-fbd506f54e95}" description="EWB benchmark model (order 5, eqs. 1-7 of Che Hasan et al. 2023): motor, lead screw and wedge dynamics, nothing neglected" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EwbBenchmark" guid="{60434c8f-abc9-3242-ba28-fbd506f54e95}" description="EWB benchmark model (order 5, eqs. 1-7 of Che Hasan et al. 2023): motor, lead screw and wedge dynamics, nothing neglected" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="1">
   <ModelExchange modelIdentifier="EwbBenchmark" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="EwbBenchmark" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -80,6 +80,12 @@
         <Item name="optimised" value="2" description="beta = alpha: the screw acts along the wedge"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="Contact">
+      <Enumeration>
+        <Item name="linear" value="1" description="the paper's equations for every X_w: the brake can pull (F_c &lt; 0)"/>
+        <Item name="unilateral" value="2" description="no force while the pads are lifted off the disc (X_w &lt; 0)"/>
+      </Enumeration>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the call succeeded, but the user should know why"/>
@@ -114,73 +120,85 @@
     <ScalarVariable name="I_m" valueReference="7" description="Motor current (a state of this model)" causality="output" variability="continuous" initial="exact">
       <Real unit="A" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="R_m" valueReference="8" description="Motor resistance" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="V_drive" valueReference="8" description="The voltage applied to the motor: V_m clamped to [-V_max, V_max]" causality="output" variability="continuous">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <ScalarVariable name="R_m" valueReference="9" description="Motor resistance" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Ohm" min="0" start="0.4781"/>
     </ScalarVariable>
-    <ScalarVariable name="L_m" valueReference="9" description="Motor inductance" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L_m" valueReference="10" description="Motor inductance" causality="parameter" variability="fixed" initial="exact">
       <Real unit="H" min="0" start="0.023"/>
     </ScalarVariable>
-    <ScalarVariable name="K_e" valueReference="10" description="Motor back-EMF constant" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K_e" valueReference="11" description="Motor back-EMF constant" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/rad" min="0" start="0.0158"/>
     </ScalarVariable>
-    <ScalarVariable name="K_t" valueReference="11" description="Motor torque constant" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K_t" valueReference="12" description="Motor torque constant" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m/A" min="0" start="0.0156"/>
     </ScalarVariable>
-    <ScalarVariable name="J_m" valueReference="12" description="Motor (and reflected) inertia" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="J_m" valueReference="13" description="Motor (and reflected) inertia" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.007094"/>
     </ScalarVariable>
-    <ScalarVariable name="D_m" valueReference="13" description="Motor viscous friction" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="D_m" valueReference="14" description="Motor viscous friction" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0" start="0.000019175"/>
     </ScalarVariable>
-    <ScalarVariable name="N_a" valueReference="14" description="Reduction gear ratio" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="N_a" valueReference="15" description="Reduction gear ratio" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" start="0.041666666666666664"/>
     </ScalarVariable>
-    <ScalarVariable name="K_a" valueReference="15" description="Lead-screw axial stiffness" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K_a" valueReference="16" description="Lead-screw axial stiffness" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" min="0" start="750000000"/>
     </ScalarVariable>
-    <ScalarVariable name="D_a" valueReference="16" description="Lead-screw axial damping" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="D_a" valueReference="17" description="Lead-screw axial damping" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0" start="0.000093279"/>
     </ScalarVariable>
-    <ScalarVariable name="L_a" valueReference="17" description="Lead-screw lead (per revolution)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L_a" valueReference="18" description="Lead-screw lead (per revolution)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.003"/>
     </ScalarVariable>
-    <ScalarVariable name="eta" valueReference="18" description="Lead-screw efficiency" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="eta" valueReference="19" description="Lead-screw efficiency" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" max="1" start="0.63"/>
     </ScalarVariable>
-    <ScalarVariable name="M_w" valueReference="19" description="Wedge mass" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="M_w" valueReference="20" description="Wedge mass" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="alpha" valueReference="20" description="Wedge angle" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="alpha" valueReference="21" description="Wedge angle" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.4276056667386107"/>
     </ScalarVariable>
-    <ScalarVariable name="K_cal" valueReference="21" description="Caliper stiffness" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K_cal" valueReference="22" description="Caliper stiffness" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" min="0" start="44838500"/>
     </ScalarVariable>
-    <ScalarVariable name="mu" valueReference="22" description="Pad friction coefficient" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="mu" valueReference="23" description="Pad friction coefficient" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0" start="0.35"/>
     </ScalarVariable>
-    <ScalarVariable name="r_eff" valueReference="23" description="Effective friction radius of the disc, for T_b. The paper gives none: the default 0.12 m assumes a typical passenger-car disc of 300 mm diameter" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="r_eff" valueReference="24" description="Effective friction radius of the disc, for T_b. The paper gives none: the default 0.12 m assumes a typical passenger-car disc of 300 mm diameter" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.12"/>
     </ScalarVariable>
-    <ScalarVariable name="n_faces" valueReference="24" description="Number of friction faces (pads) acting on the disc, for T_b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="n_faces" valueReference="25" description="Number of friction faces (pads) acting on the disc, for T_b" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="16" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="actuation" valueReference="25" description="Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="actuation" valueReference="26" description="Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Actuation" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="der(X_w)" valueReference="26" description="Time derivative of X_w (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="contact" valueReference="27" description="How the pads meet the disc: linear (the paper's equations for every X_w) or unilateral (no force while lifted, X_w &lt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Contact" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_gap" valueReference="28" description="Clearance: at rest the pads stand x_gap off the disc (the start state is then X_w = -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="V_max" valueReference="29" description="Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver saturates; default 12 V)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V" min="0" start="12"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(X_w)" valueReference="30" description="Time derivative of X_w (Model Exchange)" causality="local" variability="continuous">
       <Real unit="m/s" derivative="4"/>
     </ScalarVariable>
-    <ScalarVariable name="der(V_w)" valueReference="27" description="Time derivative of V_w (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(V_w)" valueReference="31" description="Time derivative of V_w (Model Exchange)" causality="local" variability="continuous">
       <Real unit="m/s2" derivative="5"/>
     </ScalarVariable>
-    <ScalarVariable name="der(theta_m)" valueReference="28" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(theta_m)" valueReference="32" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="rad/s" derivative="6"/>
     </ScalarVariable>
-    <ScalarVariable name="der(omega_m)" valueReference="29" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(omega_m)" valueReference="33" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="rad/s2" derivative="7"/>
     </ScalarVariable>
-    <ScalarVariable name="der(I_m)" valueReference="30" description="Time derivative of I_m (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(I_m)" valueReference="34" description="Time derivative of I_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="A/s" derivative="8"/>
     </ScalarVariable>
   </ModelVariables>
@@ -193,22 +211,24 @@
       <Unknown index="6" dependencies="6"/>
       <Unknown index="7" dependencies="7"/>
       <Unknown index="8" dependencies="8"/>
+      <Unknown index="9" dependencies="4"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="27" dependencies="5"/>
-      <Unknown index="28" dependencies="4 5 6 7"/>
-      <Unknown index="29" dependencies="7"/>
-      <Unknown index="30" dependencies="4 5 6 7 8"/>
-      <Unknown index="31" dependencies="1 7 8"/>
+      <Unknown index="31" dependencies="5"/>
+      <Unknown index="32" dependencies="4 5 6 7"/>
+      <Unknown index="33" dependencies="7"/>
+      <Unknown index="34" dependencies="4 5 6 7 8"/>
+      <Unknown index="35" dependencies="1 7 8"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="2"/>
       <Unknown index="3"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
+      <Unknown index="9"/>
       <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

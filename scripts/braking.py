@@ -6,7 +6,9 @@ quarter-vehicle: vehicle mass, wheel inertia, a tyre force from slip by Burckhar
 the FMU's brake torque T_b, and a PI clamping-force controller with anti-windup and a
 +/-12 V voltage limit that tracks a requested force profile. Running it with each of the
 seven FMUs (the same code for all) shows what a simpler brake model costs in stopping
-distance. Writes braking.json and braking.png into --out.
+distance. The FMUs' unilateral contact law holds: the pads push, never pull (F_c >= 0, and
+the brake torque T_b >= 0 acts against the wheel's rotation). Writes braking.json (the
+summary and the time traces) and braking.png into --out.
 
     .venv/bin/python scripts/braking.py --out target/braking
 """
@@ -36,6 +38,21 @@ ROADS = {
 
 class UsageError(Exception):
     pass
+
+
+# fmpy's logger proxy (fmpy.logging) formats the FMU's printf arguments in C and calls the
+# Python logger registered last, for every instance of the process. So the logger of a run
+# is kept alive after it, and fmpy's own printer is registered again when the run ends.
+_LOGGERS = []
+
+
+def _restore_fmpy_printer():
+    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, printLogMessage
+    from fmpy.logging import addLoggerProxy
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(printLogMessage)
+    _LOGGERS.append(callbacks)
+    addLoggerProxy(byref(callbacks))
 
 
 class Vehicle:
@@ -127,6 +144,7 @@ def run(fmu_path, road, speed_kmh, args, start_values):
     callbacks.freeMemory = defaultCallbacks.freeMemory
     # fmpy's proxy formats the logger's printf arguments in C before calling `log` (ctypes
     # callbacks cannot read C varargs).
+    _LOGGERS.append(callbacks)
     addLoggerProxy(byref(callbacks))
     wall = time.perf_counter()
     try:
@@ -146,16 +164,21 @@ def run(fmu_path, road, speed_kmh, args, start_values):
         w = v / car.R
         pi = PI(args.kp, args.ki, args.kw)
         t, distance, h = 0.0, 0.0, args.step
-        trace = {k: [] for k in ("t", "v", "slip", "F_c", "F_req", "V_m")}
+        trace = {k: [] for k in ("t", "v", "omega_wheel", "slip", "F_req", "F_c", "T_b",
+                                 "V_drive")}
         peak_slip, sq_error, n = 0.0, 0.0, 0
         u = 0.0
         while v > args.stop_speed and t < args.max_time:
-            f_c, t_b, omega = fmu.getReal([vr["F_c"], vr["T_b"], vr["omega_m"]])
+            f_c, t_b, omega, v_drive = fmu.getReal(
+                [vr["F_c"], vr["T_b"], vr["omega_m"], vr["V_drive"]])
             f_req = requested_force(t, args.force, args.rise)
             slip = car.slip(v, w)
-            for key, val in zip(trace, (t, v, slip, f_c, f_req, u)):
+            for key, val in zip(trace, (t, v, w, slip, f_req, f_c, t_b, v_drive)):
                 trace[key].append(val)
-            peak_slip = max(peak_slip, slip)
+            # The slip of the last steps before standstill is an artefact of the steps (it
+            # changes with the step size): the peak counts above --slip-speed only.
+            if v > args.slip_speed:
+                peak_slip = max(peak_slip, slip)
             sq_error += (f_c - f_req) ** 2
             n += 1
             u = pi(f_req - f_c, omega, h)
@@ -179,6 +202,10 @@ def run(fmu_path, road, speed_kmh, args, start_values):
     finally:
         fmu.freeInstance()
         shutil.rmtree(unzipped, ignore_errors=True)
+        _restore_fmpy_printer()
+    for status, message in messages:
+        if status == 1:
+            print(f"\n    warning from {md.coSimulation.modelIdentifier}: {message}", end="")
     return {
         "model": md.coSimulation.modelIdentifier,
         "road": road,
@@ -186,9 +213,19 @@ def run(fmu_path, road, speed_kmh, args, start_values):
         "stopping_time_s": t,
         "peak_slip": peak_slip,
         "force_rms_error_N": math.sqrt(sq_error / max(n, 1)),
+        "min_F_c_N": min(trace["F_c"]),
         "wall_s": time.perf_counter() - wall,
         "stopped": v <= args.stop_speed,
+        "warnings": [m for st, m in messages if st == 1],
     }, trace
+
+
+def thin(trace, every):
+    """Every `every`-th sample of a trace (and the last), to 7 significant digits: the traces
+    in braking.json are for plots and checks, the summary keeps full precision."""
+    n = len(trace["t"])
+    keep = sorted(set(range(0, n, every)) | {n - 1}) if n else []
+    return {k: [float(f"{v[i]:.7g}") for i in keep] for k, v in trace.items()}
 
 
 def parse_args(argv):
@@ -207,6 +244,10 @@ def parse_args(argv):
     ap.add_argument("--ki", type=float, default=2e-3, help="PI integral gain [V/(N s)] (2e-3)")
     ap.add_argument("--kw", type=float, default=2.0, help="motor-speed damping [V/(rad/s)] (2)")
     ap.add_argument("--stop-speed", type=float, default=0.1, help="speed taken as stopped [m/s] (0.1)")
+    ap.add_argument("--trace-every", type=int, default=5,
+                    help="braking.json keeps every N-th sample of the traces (5)")
+    ap.add_argument("--slip-speed", type=float, default=2.0,
+                    help="the peak slip counts above this speed [m/s] (2)")
     ap.add_argument("--max-time", type=float, default=20.0, help="give up after [s] (20)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                     help="brake parameter (FMU name); repeatable; actuation=tangential|optimised")
@@ -214,12 +255,14 @@ def parse_args(argv):
     ap.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"))
     ap.add_argument("--no-plot", action="store_true")
     a = ap.parse_args(argv)
-    for name in ("speed", "force", "rise", "step", "stop_speed", "max_time", "kp"):
+    for name in ("speed", "force", "rise", "step", "stop_speed", "max_time", "kp", "slip_speed"):
         v = getattr(a, name)
         if not (math.isfinite(v) and (v > 0 or (name == "rise" and v == 0))):
             ap.error(f"--{name.replace('_', '-')} = {v} is not allowed: it must be a finite number > 0")
     if a.substeps < 1:
         ap.error(f"--substeps = {a.substeps} is not allowed: it must be >= 1")
+    if a.trace_every < 1:
+        ap.error(f"--trace-every = {a.trace_every} is not allowed: it must be >= 1")
     a.models = [m.strip() for m in a.models.split(",") if m.strip()]
     for m in a.models:
         if m not in MODELS:
@@ -240,9 +283,13 @@ def main(argv=None):
         raise UsageError(f"{first} is missing: build the FMUs with ./build_fmu.sh")
     try:
         # The same design files and --set as the ROM report, checked against the FMU.
-        values, _ = read_design(args, read_model_description(first).modelVariables)
+        variables = read_model_description(first).modelVariables
+        values, full = read_design(args, variables)
     except DesignError as e:
         raise UsageError(str(e))
+    from compare_roms import contact_law
+    contact = contact_law(full, variables)
+    print(f"braking: {contact} contact law, from {args.speed:g} km/h")
     os.makedirs(args.out, exist_ok=True)
     runs, traces = [], {}
     total = len(args.models) * len(args.roads)
@@ -268,7 +315,12 @@ def main(argv=None):
             r["distance_diff_m"] = r["stopping_distance_m"] - base["stopping_distance_m"]
             r["time_diff_s"] = r["stopping_time_s"] - base["stopping_time_s"]
     with open(os.path.join(args.out, "braking.json"), "w") as f:
-        json.dump({"speed_kmh": args.speed, "requested_force_N": args.force, "runs": runs}, f, indent=2)
+        json.dump({"speed_kmh": args.speed, "requested_force_N": args.force,
+                   "peak_slip_above_m_s": args.slip_speed, "contact_law": contact,
+                   "runs": runs, "trace_every": args.trace_every,
+                   "traces": [{"model": m, "road": r, **thin(tr, args.trace_every)}
+                              for (m, r), tr in traces.items()]},
+                  f)
     print(f"\n{'model':13} {'road':4} {'distance [m]':>12} {'diff [m]':>10} {'time [s]':>9} "
           f"{'peak slip':>9} {'F_c RMS err [N]':>15} {'wall [s]':>8}")
     for r in runs:
@@ -294,7 +346,7 @@ def plot(args, traces):
             axes[0][col].plot(tr["t"], np.array(tr["v"]) * 3.6, label=model, **style)
             axes[1][col].plot(tr["t"], tr["slip"], **style)
             axes[2][col].plot(tr["t"], np.array(tr["F_c"]) / 1e3, **style)
-            axes[3][col].plot(tr["t"], tr["V_m"], **style)
+            axes[3][col].plot(tr["t"], tr["V_drive"], **style)
         axes[2][col].plot(tr["t"], np.array(tr["F_req"]) / 1e3, color="gray", lw=0.8,
                           label="requested")
         axes[2][col].legend(handles=axes[2][col].lines[-1:], fontsize=8, loc="lower right")

@@ -190,6 +190,19 @@ def simulate(path, args, signal, start_values, progress):
     return result["time"], result["F_c"], warnings
 
 
+# FMU parameters the matrices of the pads in contact do not depend on: r_eff and n_faces
+# scale T_b; the contact law, the clearance and the supply limit shape the nonlinear brake,
+# while the frequency response is that of the paper's linear model (the pads on the disc).
+NOT_IN_MATRICES = ("r_eff", "n_faces", "contact", "x_gap", "V_max")
+
+
+def contact_law(full_design, variables):
+    """The name of the contact law the time-domain runs used (the FMUs' `contact`)."""
+    parameters = {v.name: v for v in variables}
+    items = {i: n for n, i in enumeration_items(parameters["contact"]).items()}
+    return items[int(full_design["contact"])]
+
+
 def ewb_matrices(model, full_design, variables):
     exe = os.path.join(ROOT, "target", "release", "ewb")
     if not os.path.exists(exe):
@@ -197,8 +210,8 @@ def ewb_matrices(model, full_design, variables):
     cmd = [exe, "matrices", "--model", model]
     parameters = {v.name: v for v in variables}
     for k, v in full_design.items():
-        if k in ("r_eff", "n_faces"):
-            continue  # they scale T_b only
+        if k in NOT_IN_MATRICES:
+            continue
         if parameters[k].type == "Enumeration":
             value = {i: n for n, i in enumeration_items(parameters[k]).items()}[v]
         else:
@@ -265,7 +278,8 @@ def main(argv=None):
     os.makedirs(args.out, exist_ok=True)
 
     print(f"compare_roms: {len(MODELS)} FMUs, {args.input} input {args.voltage:g} V, "
-          f"{args.duration:g} s at {args.step:g} s")
+          f"{args.duration:g} s at {args.step:g} s, {contact_law(full, md.modelVariables)} "
+          f"contact")
     runs, warnings = {}, set()
     for k, model in enumerate(MODELS, 1):
         t0 = time.perf_counter()
@@ -308,8 +322,10 @@ def main(argv=None):
             "dc_gain_N_per_V": float(np.abs(responses[model][0])),
         })
     recommended, reason = recommend(rows, args.tolerance_pct, args.bandwidth)
+    law = contact_law(full, md.modelVariables)
     report = {
         "design": full,
+        "contact_law": law,
         "input": {"kind": args.input, "voltage_V": args.voltage, "duration_s": args.duration,
                   "step_s": args.step, "samples": len(t),
                   **({"seed": args.seed} if args.input == "random" else {})},

@@ -251,7 +251,10 @@ fn fixed_parameters_cannot_change_after_initialization() {
     assert_eq!(fmu.set(c, &[vr("K_a")], &[5e8]), ERROR);
     assert!(logged(
         "fixed",
-        "cannot set K_a (value reference 15): it is a fixed parameter"
+        &format!(
+            "cannot set K_a (value reference {}): it is a fixed parameter",
+            vr("K_a")
+        )
     ));
     fmu.free(c);
 }

@@ -306,7 +306,7 @@ fn directional_derivatives_are_the_feed_through() {
         let c = fmu.instantiate(&format!("dir-{id}"));
         fmu.initialize(c);
         steps(&fmu, c, 0.0, 10);
-        let unknowns = [1u32, 2, 3, 4, 5, 6, 7];
+        let unknowns = vrs(&["F_c", "T_b", "X_w", "V_w", "theta_m", "omega_m", "I_m"]);
         let mut d = [f64::NAN; 7];
         // SAFETY: arrays of the given lengths.
         unsafe {
@@ -321,14 +321,15 @@ fn directional_derivatives_are_the_feed_through() {
         // The same by a difference of the outputs for two inputs at the same state (exact:
         // the outputs are affine in V_m).
         let base = fmu.get(c, &unknowns).1;
+        // 2 V less (12 V is the supply limit, beyond which nothing moves).
         assert_eq!(
-            fmu.set(c, &[vr("V_m")], &[fmu.get(c, &[vr("V_m")]).1[0] + 2.0]),
+            fmu.set(c, &[vr("V_m")], &[fmu.get(c, &[vr("V_m")]).1[0] - 2.0]),
             OK
         );
         let moved = fmu.get(c, &unknowns).1;
         for k in 0..7 {
             assert!(
-                (moved[k] - base[k] - d[k]).abs() <= 1e-12 * base[k].abs().max(1.0),
+                (base[k] - moved[k] - d[k]).abs() <= 1e-12 * base[k].abs().max(1.0),
                 "{id} {k}"
             );
         }

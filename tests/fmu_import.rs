@@ -36,6 +36,8 @@ fn every_fmu_steps_like_the_library() {
         let mut cs = import.instantiate_cs("ewb-test", false, true).unwrap();
         cs.setup_experiment(None, 0.0, None).ok().unwrap();
         cs.set_real(&[k_a_vr, mu_vr], &[p.k_a, p.mu]).ok().unwrap();
+        // The paper's equations for every X_w, as the library's linear stepper.
+        cs.set_integer(&[vr("contact")], &[1]).ok().unwrap();
         cs.enter_initialization_mode().ok().unwrap();
         cs.exit_initialization_mode().ok().unwrap();
         let mut reference = Stepper::new(id.realization(&p));

@@ -31,7 +31,8 @@ fn long_runs_keep_time_memory_and_outputs_in_order() {
         );
         let c = fmu.instantiate(&format!("long-{id}"));
         fmu.initialize(c);
-        // Warm up (the step cache), then measure the heap.
+        // Warm up (the step caches of both contact modes fill at the first lift-off and
+        // re-contact, with the odd step sizes a switch cuts), then measure the heap.
         let run = |from: u64, to: u64| {
             for n in from..to {
                 // The master's clock, as fmpy keeps it: t_n = start + n h.
@@ -57,9 +58,9 @@ fn long_runs_keep_time_memory_and_outputs_in_order() {
                 assert!(y[0].is_finite(), "{id} F_c at step {n}");
             }
         };
-        run(0, 1000);
+        run(0, 20_000);
         let heap = heap_in_use();
-        run(1000, steps);
+        run(20_000, steps);
         let grown = heap_in_use() as i64 - heap as i64;
         assert!(
             grown.abs() < 4096,

@@ -130,6 +130,8 @@ fn the_initial_state_can_be_set_in_co_simulation_too() {
         let fmu = Fmu::load(id);
         let c = fmu.instantiate(&format!("x0-{id}"));
         assert_eq!(fmu.set(c, &[vr("theta_m")], &[100.0]), OK);
+        // The paper's equations for every X_w, as the library's linear stepper.
+        assert_eq!(fmu.set_int(c, &[vr("contact")], &[1]), OK);
         fmu.initialize(c);
         let mut reference = Stepper::new(id.realization(&p));
         let mut x0 = vec![0.0; id.order()];

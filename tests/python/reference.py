@@ -14,18 +14,19 @@ MODELS = ["EwbBenchmark", "EwbRom1", "EwbRom2", "EwbRom3", "EwbRom4", "EwbRom5",
 OUTPUTS = ["F_c", "X_w", "V_w", "theta_m", "omega_m", "I_m"]
 
 
-def matrices(model, design):
-    """Continuous A, B, C (rows: OUTPUTS), D of a model, as mpmath matrices."""
-    p = {k: mp.mpf(v) for k, v in design.items()}
+def matrices(model, design, lifted=False):
+    """Continuous A, B, C (rows: OUTPUTS), D of a model, as mpmath matrices; `lifted`: the
+    pads off the disc, where the caliper exerts no force (a_1 = 0, F_c = 0)."""
+    p = {k: mp.mpf(v) for k, v in design.items() if k in PAPER}
     ta = mp.tan(p["alpha"])
     beta = mp.mpf(0) if int(design["actuation"]) == 1 else p["alpha"]
-    a1 = p["K_cal"] * ta * (ta - p["mu"])
+    a1 = mp.mpf(0) if lifted else p["K_cal"] * ta * (ta - p["mu"])
     a2 = p["M_w"] * (ta ** 2 + 1)
     a3 = p["L_a"] * p["N_a"] / (2 * mp.pi)
     a4 = mp.cos(beta)
     Ka, Da, Jm, eta = p["K_a"], p["D_a"], p["J_m"], p["eta"]
     Rm, Lm, Ke, Kt, Dm = p["R_m"], p["L_m"], p["K_e"], p["K_t"], p["D_m"]
-    kc = p["K_cal"] * ta
+    kc = mp.mpf(0) if lifted else p["K_cal"] * ta
     L_m_neglected = model in ("EwbRom1", "EwbRom4", "EwbRom6")
     D_a = mp.mpf(0) if model in ("EwbRom2", "EwbRom4", "EwbRom5", "EwbRom6") else Da
     massless = model in ("EwbRom3", "EwbRom5", "EwbRom6")
@@ -134,3 +135,167 @@ def simulate(model, design, times, inputs):
     torque = float(design["n_faces"]) * design["mu"] * design["r_eff"]
     result["T_b"] = [torque * f for f in result["F_c"]]
     return result
+
+
+class Mode:
+    """One contact mode of a model in modal form, at 40 digits: q = V^-1 x evolves as
+    q_k(t) = e^{l_k t} q_k + b_k u phi(l_k, t), phi = (e^{l t} - 1)/l, with b = V^-1 B; X_w is
+    w q with w = c V (c: the X_w row of C). Also in complex128, for dense sign scans."""
+
+    def __init__(self, A, B, C, D):
+        self.C, self.D = C, D
+        self.l, self.V = mp.eig(A)
+        self.Vi = mp.inverse(self.V)
+        self.b = self.Vi * B
+        self.w = C[OUTPUTS.index("X_w"), :] * self.V
+        n = len(self.l)
+        self.n = n
+        self.l_np = [complex(x) for x in self.l]
+        self.b_np = [complex(self.b[k]) for k in range(n)]
+        self.w_np = [complex(self.w[k]) for k in range(n)]
+        self.omega = max(abs(x.imag) for x in self.l_np)
+
+    def phi(self, l, t):
+        z = l * t
+        return t * (1 + z / 2 + z * z / 6) if abs(z) < mp.mpf(10) ** -12 else mp.expm1(z) / l
+
+    def amplitudes(self, x):
+        return self.Vi * x
+
+    def advance(self, q, u, t):
+        return mp.matrix([mp.exp(self.l[k] * t) * q[k] + self.b[k] * u * self.phi(self.l[k], t)
+                          for k in range(self.n)])
+
+    def travel(self, q):
+        return mp.re(sum(self.w[k] * q[k] for k in range(self.n)))
+
+    def state(self, q):
+        return (self.V * q).apply(mp.re)
+
+    def reach(self, q, u, t):
+        """A bound on |X_w(s) - X_w(0)| for s in [0, t] (ZOH input u)."""
+        total = mp.mpf(0)
+        for k in range(self.n):
+            l, lt = self.l[k], abs(self.l[k]) * t
+            if lt < 1:
+                move = mp.exp(lt) * (lt * abs(q[k]) + t * abs(self.b[k] * u))
+            else:
+                move = min(2, lt) * abs(q[k] + self.b[k] * u / l)
+            total += abs(self.w[k]) * move
+        return total * (1 + mp.mpf(10) ** -20) + mp.mpf(10) ** -30 * sum(
+            abs(self.w[k] * q[k]) for k in range(self.n))
+
+    def travel_np(self, q, u, times):
+        """X_w at many times, in complex128 (for finding where to look)."""
+        import numpy as np
+        t = np.asarray(times)
+        total = np.zeros(len(t))
+        for k in range(self.n):
+            l, qk = self.l_np[k], complex(q[k])
+            e = np.exp(l * t)
+            ph = np.where(np.abs(l * t) < 1e-12, t, (e - 1) / (l if l != 0 else 1))
+            total += np.real(self.w_np[k] * (e * qk + self.b_np[k] * u * ph))
+        return total
+
+
+def hybrid_simulate(model, design, times, inputs, law="unilateral", v_max=12.0, x_gap=0.0):
+    """Like `simulate`, with the pads lifting off the disc (X_w < 0: no caliper force) and
+    touching it again, and the voltage clamped to [-v_max, v_max]. Each communication step is
+    searched for crossings of X_w = 0 on the exact solution (modal bound, then a dense scan,
+    then a 40-digit root); the state is carried through every switch. Returns the outputs
+    (with T_b and V_drive), and the number of switches as result["switches"]."""
+    modes = {False: Mode(*matrices(model, design)), True: Mode(*matrices(model, design, True))}
+    n = modes[False].n
+    states = _states(model)
+    x = mp.zeros(n, 1)
+    if x_gap:
+        p = {k: mp.mpf(v) for k, v in design.items() if k in PAPER}
+        beta = mp.mpf(0) if int(design["actuation"]) == 1 else p["alpha"]
+        a3a4 = p["L_a"] * p["N_a"] / (2 * mp.pi) * mp.cos(beta)
+        for i, s in enumerate(states):
+            x[i] = {"X_w": -mp.mpf(x_gap), "theta_m": -mp.mpf(x_gap) / a3a4}.get(s, 0)
+    unilateral = law == "unilateral"
+    lifted = unilateral and modes[False].travel(modes[False].amplitudes(x)) < 0
+    switches = 0
+    ys = []
+
+    def sample(u):
+        m = modes[lifted]
+        y = m.C * x + m.D * u
+        ys.append([float(y[i, 0]) for i in range(len(OUTPUTS))] + [float(u)])
+
+    def clamp(v):
+        return mp.mpf(max(-v_max, min(v_max, v)))
+
+    sample(clamp(inputs[0]))
+    for k in range(len(times) - 1):
+        u = clamp(inputs[k])
+        rest = mp.mpf(float(times[k + 1])) - mp.mpf(float(times[k]))
+        while True:
+            m = modes[lifted]
+            q = m.amplitudes(x)
+            root = _first_crossing(m, q, u, rest, lifted) if unilateral else None
+            if root is None:
+                x = m.state(m.advance(q, u, rest))
+                break
+            x = m.state(m.advance(q, u, root))
+            rest -= root
+            lifted = not lifted
+            switches += 1
+        sample(u)
+    names = OUTPUTS + ["V_drive"]
+    result = {name: [y[i] for y in ys] for i, name in enumerate(names)}
+    torque = float(design["n_faces"]) * design["mu"] * design["r_eff"]
+    result["T_b"] = [torque * f for f in result["F_c"]]
+    result["switches"] = switches
+    return result
+
+
+def _states(model):
+    massless = model in ("EwbRom3", "EwbRom5", "EwbRom6")
+    no_l = model in ("EwbRom1", "EwbRom4", "EwbRom6")
+    no_d = model in ("EwbRom2", "EwbRom4", "EwbRom5", "EwbRom6")
+    if not massless:
+        return ["X_w", "V_w", "theta_m", "omega_m"] + ([] if no_l else ["I_m"])
+    if not no_d:
+        return ["X_w", "theta_m", "omega_m", "I_m"]
+    return ["theta_m", "omega_m"] + ([] if no_l else ["I_m"])
+
+
+def _first_crossing(m, q, u, length, lifted):
+    """The first time in (0, length] at which X_w reaches the other side (below 0 from
+    contact, 0 or above when lifted), or None."""
+    import numpy as np
+    s0 = m.travel(q)
+    reach = m.reach(q, u, length)
+    if (not lifted and s0 - reach >= 0) or (lifted and s0 + reach < 0):
+        return None
+    cells = max(64, int(np.ceil(32 * float(length) * m.omega / (2 * np.pi))))
+    grid = np.linspace(0.0, float(length), cells + 1)
+    values = m.travel_np(q, float(u), grid)
+    noise = 1e-9 * max(np.max(np.abs(values)), 1e-300)
+    other = (lambda v: v < 0) if not lifted else (lambda v: v >= 0)
+    for i in range(1, cells + 1):
+        # Where the double-precision scan is near or beyond zero, decide at 40 digits (every
+        # earlier grid point is on this side).
+        if not (other(values[i]) or abs(values[i]) < noise):
+            continue
+        a, b = mp.mpf(grid[i - 1]), (mp.mpf(grid[i]) if i < cells else length)
+        if other(m.travel(m.advance(q, u, b))):
+            return _root(m, q, u, a, b, other)
+        mids = [a + (b - a) * j / 16 for j in range(1, 16)]
+        for lo, hi in zip([a] + mids, mids):
+            if other(m.travel(m.advance(q, u, hi))):
+                return _root(m, q, u, lo, hi, other)
+    return None
+
+
+def _root(m, q, u, a, b, other):
+    """Bisection to 40 digits between a (this side) and b (the other side)."""
+    for _ in range(140):
+        mid = (a + b) / 2
+        if other(m.travel(m.advance(q, u, mid))):
+            b = mid
+        else:
+            a = mid
+    return b

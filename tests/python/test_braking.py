@@ -63,3 +63,32 @@ def test_bad_options_get_clear_messages(tmp_path, args, message):
                        capture_output=True, text=True)
     assert p.returncode == 2, p.stdout + p.stderr
     assert message in p.stderr, p.stderr
+
+
+def test_the_brake_never_pulls_and_the_traces_are_written(tmp_path):
+    """The unilateral law: F_c >= 0 and T_b >= 0 in every run, also when the PI controller
+    undershoots on release (it drove F_c to -1.9 kN under the linear law); braking.json
+    holds the traces."""
+    import json
+    runs = braking.main(["--out", str(tmp_path), "--roads", "dry,wet", "--speed", "60",
+                         "--models", "EwbBenchmark,EwbRom6", "--no-plot"])
+    assert all(r["min_F_c_N"] >= 0.0 for r in runs), runs
+    data = json.loads((tmp_path / "braking.json").read_text())
+    assert data["contact_law"] == "unilateral"
+    assert len(data["traces"]) == 4
+    for tr in data["traces"]:
+        assert set(tr) >= {"t", "v", "omega_wheel", "slip", "F_req", "F_c", "T_b", "V_drive"}
+        assert min(tr["F_c"]) >= 0.0 and min(tr["T_b"]) >= 0.0
+        assert max(abs(v) for v in tr["V_drive"]) <= 12.0
+
+
+def test_the_peak_slip_does_not_depend_on_the_step_size(tmp_path):
+    """Counted above 2 m/s, the wet road's peak slip is a property of the manoeuvre; the last
+    steps before standstill (where the slip of one step says little) do not count."""
+    peaks = []
+    for step in ("1e-3", "5e-4"):
+        run = braking.main(["--out", str(tmp_path), "--roads", "wet", "--speed", "60",
+                            "--models", "EwbBenchmark", "--no-plot", "--step", step])[0]
+        peaks.append(run["peak_slip"])
+    assert abs(peaks[0] - peaks[1]) <= 0.02 * peaks[0], peaks
+    assert 0.03 < peaks[0] < 0.06, peaks

@@ -69,8 +69,11 @@ def test_random_voltage_at_random_step_sizes(model):
     jumps = np.concatenate([[0.0], np.sort(rng.uniform(0.0, 0.6, 12))])
     values = list(rng.uniform(-12.0, 12.0, len(jumps)))
     interval = float(rng.uniform(0.5e-3, 3e-3))
+    # The paper's linear law (the unilateral one, which lifts the pads here, is
+    # test_contact.py's).
     result = simulate_fmu(fmu(model), stop_time=0.6, output_interval=interval,
-                          input=signal(list(jumps), values), output=ALL_OUTPUTS)
+                          input=signal(list(jumps), values), output=ALL_OUTPUTS,
+                          start_values={"contact": 1})
     times = result["time"]
     steps = np.diff(times)
     assert steps.min() < 0.5 * steps.max(), "the jumps must force partial steps"

@@ -3,7 +3,7 @@ PyPI, built on FMI Library; it passes a NULL resource location) steps all seven 
 its results are compared with fmpy's."""
 import numpy as np
 import pytest
-from fmpy import simulate_fmu
+from fmpy import read_model_description, simulate_fmu
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimManipulator import CosimManipulator
@@ -25,14 +25,15 @@ def libcosim_run(path, steps=1000):
     execution.add_observer(observer=observer)
     manipulator = CosimManipulator.create_override()
     execution.add_manipulator(manipulator=manipulator)
-    execution.real_initial_value(index, 0, 12.0)
-    execution.real_initial_value(index, 22, 0.3)  # mu, a parameter set before initialisation
+    vr = {v.name: v.valueReference for v in read_model_description(path).modelVariables}
+    execution.real_initial_value(index, vr["V_m"], 12.0)
+    execution.real_initial_value(index, vr["mu"], 0.3)  # set before initialisation
     out = []
     for k in range(steps):
         if k == steps // 2:
-            manipulator.slave_real_values(index, [0], [-6.0])
+            manipulator.slave_real_values(index, [vr["V_m"]], [-6.0])
         assert execution.step()
-        out.append(observer.last_real_values(index, [1])[0])
+        out.append(observer.last_real_values(index, [vr["F_c"]])[0])
     return np.array(out)
 
 

@@ -43,6 +43,9 @@ def test_paper_design_reproduces_the_papers_findings(paper):
     # The paper's choice: ROM 5, the simplest acceptable model (ROM 6 fails on accuracy).
     assert report["recommended"] == "EwbRom5"
     assert "EwbRom6 (order 2) fails" in report["reason"]
+    # The FMUs' default law; its 12 V step never lifts the pads (test_contact.py), so the
+    # numbers are those of the paper's linear equations.
+    assert report["contact_law"] == "unilateral"
     # ROMs 3 and 5 leave the benchmark's Bode curve on the skirt of the wedge/screw
     # resonance near 5e4 rad/s (1 dB where the benchmark's 1/(1 - (w/wn)^2) reaches 1 dB).
     for k in ("EwbRom3", "EwbRom5"):

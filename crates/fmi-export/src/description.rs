@@ -392,7 +392,7 @@ pub fn model_description(info: &FmuInfo) -> String {
         version: info.version,
         generation_tool: info.generation_tool.clone(),
         naming: "flat",
-        event_indicators: 0,
+        event_indicators: info.event_indicators as u32,
         model_exchange: ModelExchange {
             model_identifier: info.model_identifier,
             needs_execution_tool: false,

@@ -245,6 +245,17 @@ impl<S: Slave> Instance<S> {
         }
     }
 
+    /// Logs the model's notes on its inputs as warnings (the call's status is its own).
+    fn take_notes(&mut self, call: &str) {
+        let notes = match &mut self.slave {
+            Some(slave) => slave.notes(&self.values),
+            None => return,
+        };
+        for note in notes {
+            self.warn(format!("{call}: {note}"));
+        }
+    }
+
     /// Whether a log category of the description is enabled (false if it declares none such).
     fn category_enabled(&self, name: &str) -> bool {
         let declared = &self.info.log_categories;
@@ -314,9 +325,16 @@ impl<S: Slave> Instance<S> {
         Ok(Status::Ok)
     }
 
-    /// fmi2ExitInitializationMode: the model is built from the values set until now.
+    /// fmi2ExitInitializationMode: the model is built from the values set until now, and
+    /// sets the values it starts from.
     pub fn exit_initialization_mode(&mut self) -> Outcome {
         self.slave()?;
+        if let Some(slave) = &self.slave {
+            for (vr, value) in slave.initial_values(&self.values) {
+                self.values.set(vr, value);
+            }
+        }
+        self.take_notes("fmi2ExitInitializationMode");
         self.state = match self.interface {
             Interface::CoSimulation => State::StepComplete,
             Interface::ModelExchange => State::EventMode,

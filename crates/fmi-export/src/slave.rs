@@ -2,7 +2,7 @@
 //! value references, never FMI calls, states or pointers.
 
 use crate::values::{InputRates, Values};
-use crate::variables::{FmuInfo, ValueReference};
+use crate::variables::{FmuInfo, Value, ValueReference};
 
 /// A model served as an FMI 2.0 FMU (Co-Simulation and Model Exchange). Its outputs are Real;
 /// its Integer, Boolean and String variables are parameters or inputs, which the layer keeps.
@@ -37,10 +37,35 @@ pub trait Slave: Sized + Clone {
     /// inputs in `values`.
     fn continuous(&self, vr: ValueReference, values: &Values) -> f64;
     /// Model Exchange: the partial derivative of an output or state derivative with respect
-    /// to a continuous state or an input.
-    fn continuous_partial(&self, unknown: ValueReference, known: ValueReference) -> f64;
+    /// to a continuous state or an input, at the point in `values`.
+    fn continuous_partial(
+        &self,
+        unknown: ValueReference,
+        known: ValueReference,
+        values: &Values,
+    ) -> f64;
     /// The model's exact state as numbers, for serialised FMU states.
     fn save(&self) -> Vec<f64>;
     /// The model for `values` in a state from `save`.
     fn restore(info: &FmuInfo, values: &Values, saved: &[f64]) -> Result<Self, String>;
+
+    /// Values the model sets when initialization ends (its continuous states, where they
+    /// start elsewhere than at their start values); by default none.
+    fn initial_values(&self, _values: &Values) -> Vec<(ValueReference, Value)> {
+        Vec::new()
+    }
+
+    /// Messages for the user about the inputs in `values` (logged as warnings, while the
+    /// call answers as it would without them); by default none.
+    fn notes(&mut self, _values: &Values) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// Model Exchange: the event indicators (`FmuInfo::event_indicators` of them) for the
+    /// continuous states and inputs in `values`; by default none.
+    fn event_indicators(&self, _values: &Values, _out: &mut [f64]) {}
+
+    /// Model Exchange, in Event Mode: updates the discrete state (a mode) for the continuous
+    /// states in `values`; by default there is none.
+    fn update_discrete(&mut self, _values: &Values) {}
 }

@@ -122,9 +122,8 @@ macro_rules! export_fmu {
                 fmi2GetNominalsOfContinuousStates(c: fmi2Component, v: *mut fmi2Real, n: usize)
                     -> fmi2Status
                     => x::state_vector::<S>(c, Call::GetNominalsOfContinuousStates, v, n);
-                // With n = 0 nothing is written.
-                fmi2GetEventIndicators(c: fmi2Component, _v: *mut fmi2Real, n: usize)
-                    -> fmi2Status => x::event_indicators::<S>(c, n);
+                fmi2GetEventIndicators(c: fmi2Component, v: *mut fmi2Real, n: usize)
+                    -> fmi2Status => x::event_indicators::<S>(c, v, n);
                 fmi2CancelStep(c: fmi2Component) -> fmi2Status
                     => x::unsupported::<S>(c, Call::CancelStep, "canRunAsynchronuously = false");
                 fmi2GetStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Status)

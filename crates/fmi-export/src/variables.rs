@@ -282,6 +282,8 @@ pub struct FmuInfo {
     pub states: Vec<ValueReference>,
     /// For each state derivative: the states and inputs it depends on.
     pub derivative_dependencies: Vec<(ValueReference, Vec<ValueReference>)>,
+    /// The number of event indicators (Model Exchange).
+    pub event_indicators: usize,
 }
 
 impl FmuInfo {

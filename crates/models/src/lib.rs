@@ -8,15 +8,20 @@
 //! - [`discretize`]: the exact step matrices, accurate to double precision even for ROM 3's
 //!   14 decades of eigenvalues;
 //! - [`stepper`]: a model's state stepped with cached discretisations;
+//! - [`hybrid`]: the pads lifting off and touching the disc, and the supply limit, stepped
+//!   exactly across every switch; [`modal`]: where within a step a switch may lie;
 //! - [`catalog`]: the models' metadata and design facts as data, for tools and documentation.
 
 pub mod catalog;
 pub mod discretize;
+pub mod hybrid;
+pub mod modal;
 pub mod models;
 pub mod parameters;
 pub mod stepper;
 
 pub use discretize::{Discretization, DiscretizeError, discretize};
+pub use hybrid::{ContactLaw, HybridStepper};
 pub use models::{Model, ModelId, OUTPUTS, Realization, StateSpace};
-pub use parameters::{Actuation, Parameters};
+pub use parameters::{Actuation, Pads, Parameters};
 pub use stepper::Stepper;

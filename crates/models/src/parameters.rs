@@ -241,6 +241,14 @@ impl fmt::Display for Warning {
     }
 }
 
+/// Whether the pads touch the disc. The paper's equations hold in contact (X_w >= 0); with
+/// the wedge retracted past the disc (X_w < 0) the caliper exerts no force.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Pads {
+    Contact,
+    Lifted,
+}
+
 /// The paper's auxiliary terms a_1 ... a_4 (section 2.1) and the gains built from them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
@@ -272,16 +280,29 @@ impl Parameters {
         }
     }
 
+    /// The coefficients with the pads on the disc (the paper's equations).
     pub fn coefficients(&self) -> Coefficients {
+        self.coefficients_in(Pads::Contact)
+    }
+
+    /// The coefficients with the pads on the disc or lifted off it. Lifted, the caliper
+    /// exerts no force: its net force on the wedge, a_1 X_w, and the clamping force
+    /// K_cal tan(alpha) X_w of eq. (7) vanish, so a_1 = 0 and F_c = 0; the screw (K_a, D_a),
+    /// the wedge mass and the motor stay.
+    pub fn coefficients_in(&self, pads: Pads) -> Coefficients {
         let tan_a = self.alpha.tan();
-        let a1 = self.k_cal * tan_a * (tan_a - self.mu);
+        let touching = match pads {
+            Pads::Contact => 1.0,
+            Pads::Lifted => 0.0,
+        };
+        let a1 = touching * self.k_cal * tan_a * (tan_a - self.mu);
         let a4 = self.beta().cos();
         Coefficients {
             a1,
             a2: self.m_w * (tan_a * tan_a + 1.0),
             a3: self.l_a * self.n_a / (2.0 * std::f64::consts::PI),
             a4,
-            force_per_travel: self.k_cal * tan_a,
+            force_per_travel: touching * self.k_cal * tan_a,
             wedge_stiffness: self.k_a + a1 * a4 * a4,
         }
     }

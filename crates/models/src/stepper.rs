@@ -230,6 +230,40 @@ impl Stepper {
         self.x_lo = x_lo;
     }
 
+    /// Takes over the state of `other`, a stepper of the same model in other stepping
+    /// coordinates (the other contact mode): z = z_o + P^-1 (P_o - P) z_o, which keeps every
+    /// digit (hi and lo) when the coordinates are the same and nearly all when they are close.
+    pub fn carry_state_from(&mut self, other: &Stepper) {
+        let n = self.n;
+        self.x = other.x;
+        self.x_lo = other.x_lo;
+        if self.to_state == other.to_state {
+            return;
+        }
+        let p = |s: &Stepper| {
+            s.to_state
+                .clone()
+                .unwrap_or_else(|| nalgebra::DMatrix::identity(n, n))
+        };
+        let (p_other, p_self) = (p(other), p(self));
+        if let Some(correction) = p_self.clone().lu().solve(&(p_other - &p_self)) {
+            let z = DVector::from_row_slice(&other.x[..n]);
+            let dz = correction * z;
+            for (x, d) in self.x.iter_mut().zip(dz.iter()) {
+                *x += d;
+            }
+        }
+    }
+
+    /// The state after a step over h, leaving this stepper's state as it is (but keeping
+    /// the step matrices for h in its cache).
+    pub fn advanced(&mut self, u: f64, du: f64, h: f64) -> Result<Stepper, DiscretizeError> {
+        self.prepare(h)?;
+        let mut next = self.clone();
+        next.step(u, du, h)?;
+        Ok(next)
+    }
+
     /// How many discretisations have been computed (cache misses).
     pub fn discretizations(&self) -> u64 {
         self.discretizations

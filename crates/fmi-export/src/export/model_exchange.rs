@@ -13,7 +13,7 @@ pub unsafe fn transition<S: Slave>(c: fmi2Component, call: Call, to: State) -> f
     unsafe { checked::<S>(c, call, |i| i.transition(call, to)) }
 }
 
-/// fmi2NewDiscreteStates: this model has no discrete states and no events.
+/// fmi2NewDiscreteStates: the model's mode is updated; no further iteration, no time event.
 ///
 /// # Safety
 /// As for [`with`](super::with); `info` NULL or valid.
@@ -26,8 +26,9 @@ pub unsafe fn new_discrete_states<S: Slave>(
     unsafe {
         checked::<S>(c, call, |i| {
             let info = info.as_mut().ok_or_else(|| Fault::null("fmi2EventInfo"))?;
+            let status = i.new_discrete_states()?;
             *info = fmi2EventInfo::default();
-            i.transition(call, State::EventMode)
+            Ok(status)
         })
     }
 }
@@ -91,8 +92,16 @@ pub unsafe fn state_vector<S: Slave>(
 /// fmi2GetEventIndicators.
 ///
 /// # Safety
-/// As for [`with`](super::with).
-pub unsafe fn event_indicators<S: Slave>(c: fmi2Component, n: usize) -> fmi2Status {
+/// As for [`with`](super::with); `z` NULL or valid for `n` elements.
+pub unsafe fn event_indicators<S: Slave>(
+    c: fmi2Component,
+    z: *mut fmi2Real,
+    n: usize,
+) -> fmi2Status {
     // SAFETY: by this function's contract.
-    unsafe { checked::<S>(c, Call::GetEventIndicators, |i| i.get_event_indicators(n)) }
+    unsafe {
+        checked::<S>(c, Call::GetEventIndicators, |i| {
+            i.get_event_indicators(array_mut(z, n, "eventIndicators[]")?)
+        })
+    }
 }

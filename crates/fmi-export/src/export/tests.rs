@@ -81,6 +81,7 @@ impl Slave for Panicky {
             initial_dependencies: vec![],
             states: vec![],
             derivative_dependencies: vec![],
+            event_indicators: 0,
         }
     }
     fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {
@@ -111,7 +112,7 @@ impl Slave for Panicky {
     fn continuous(&self, vr: ValueReference, values: &Values) -> f64 {
         self.output(vr, values)
     }
-    fn continuous_partial(&self, _: ValueReference, _: ValueReference) -> f64 {
+    fn continuous_partial(&self, _: ValueReference, _: ValueReference, _: &Values) -> f64 {
         1.0
     }
     fn save(&self) -> Vec<f64> {

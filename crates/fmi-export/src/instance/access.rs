@@ -162,6 +162,7 @@ impl<S: Slave> Instance<S> {
             for (vr, value) in new() {
                 self.values.set(vr, value);
             }
+            self.take_notes(call);
             self.debug(|| format!("{call}: {} value(s) set", vrs.len()));
             return Ok(Status::Ok);
         }

@@ -53,6 +53,7 @@ impl<S: Slave> Instance<S> {
             self.values.ramp(&mut self.rates, h);
             self.ramping = false;
         }
+        self.take_notes("fmi2DoStep");
         // The master's clock is the reference: the new time is its point plus the step.
         self.time = t + h;
         self.debug(|| format!("fmi2DoStep: {t} + {h} s"));

@@ -3,7 +3,7 @@
 
 use super::{Instance, Slave, directional};
 use crate::fault::{Fault, Outcome};
-use crate::state::Status;
+use crate::state::{State, Status};
 use crate::time::{ME_STOP_MARGIN, StopTime};
 use crate::variables::{Causality, Value, ValueReference};
 
@@ -81,13 +81,42 @@ impl<S: Slave> Instance<S> {
         Ok(Status::Ok)
     }
 
-    /// fmi2GetEventIndicators: this model has none.
-    pub fn get_event_indicators(&mut self, n: usize) -> Outcome {
-        if n != 0 {
+    /// fmi2GetEventIndicators.
+    pub fn get_event_indicators(&mut self, out: &mut [f64]) -> Outcome {
+        let ni = self.info.event_indicators;
+        if out.len() != ni {
             return Err(Fault::Error(format!(
-                "ni = {n}: this model has no event indicators"
+                "ni = {}: this model has {ni} event indicators",
+                out.len()
             )));
         }
+        if ni == 0 {
+            return Ok(Status::Ok);
+        }
+        self.slave()?;
+        if let Some(slave) = &self.slave {
+            slave.event_indicators(&self.values, out);
+        }
+        match out.iter().position(|z| !z.is_finite()) {
+            None => Ok(Status::Ok),
+            Some(k) => Err(Fault::Discard(format!(
+                "event indicator {k} = {} is not a finite number: the states are too large \
+                 for double precision",
+                out[k]
+            ))),
+        }
+    }
+
+    /// fmi2NewDiscreteStates: the model updates its discrete state (its mode) for the
+    /// continuous states as they are; this layer's models need no further event iteration
+    /// and define no time events.
+    pub fn new_discrete_states(&mut self) -> Outcome {
+        self.slave()?;
+        if let Some(slave) = &mut self.slave {
+            slave.update_discrete(&self.values);
+        }
+        self.state = State::EventMode;
+        self.debug(|| "fmi2NewDiscreteStates".to_string());
         Ok(Status::Ok)
     }
 
@@ -119,8 +148,9 @@ impl<S: Slave> Instance<S> {
         }
         self.slave()?;
         if let Some(slave) = &self.slave {
+            let values = &self.values;
             directional(out, unknowns, knowns, seed, |y, x| {
-                slave.continuous_partial(y, x)
+                slave.continuous_partial(y, x, values)
             });
         }
         self.all_finite(unknowns, out, "the directional derivative of ")

@@ -5,14 +5,14 @@
 
 mod table;
 
-pub use table::{ACTUATIONS, DEFAULT_R_EFF};
+pub use table::{ACTUATIONS, CONTACTS, DEFAULT_R_EFF, DEFAULT_V_MAX};
 
+use ewb_models::hybrid::{ContactLaw, HybridStepper, drive};
 use ewb_models::models::{Model, ModelId, StateSpace};
-use ewb_models::parameters::{Parameters, REAL_PARAMETERS};
-use ewb_models::stepper::Stepper;
+use ewb_models::parameters::{Pads, Parameters, REAL_PARAMETERS};
 use fmi_export::slave::Slave;
 use fmi_export::values::{InputRates, IntegerVariable, RealVariable, Values};
-use fmi_export::variables::{Capabilities, Causality, FmuInfo, ValueReference, stable_guid};
+use fmi_export::variables::{Capabilities, Causality, FmuInfo, Value, ValueReference, stable_guid};
 use std::marker::PhantomData;
 use std::sync::Arc;
 
@@ -23,6 +23,8 @@ enum Role {
     Output { row: usize, torque: bool },
     /// The time derivative of the model's state `k`.
     Derivative(usize),
+    /// The voltage the motor sees.
+    Drive,
     /// A parameter or the input: a value, not a model quantity.
     Value,
 }
@@ -35,6 +37,9 @@ struct Layout {
     r_eff: RealVariable,
     n_faces: IntegerVariable,
     actuation: IntegerVariable,
+    contact: IntegerVariable,
+    x_gap: RealVariable,
+    v_max: RealVariable,
     /// The model's states, in its order.
     states: Vec<RealVariable>,
     /// The role of each variable, by value reference.
@@ -51,6 +56,7 @@ impl Layout {
             .variables
             .iter()
             .map(|v| match (v.causality, v.derivative) {
+                (Causality::Output, _) if v.name == "V_drive" => Role::Drive,
                 (Causality::Output, _) => Role::Output {
                     row: table::output_index(v.name),
                     torque: v.name == "T_b",
@@ -71,9 +77,35 @@ impl Layout {
             r_eff: info.real("r_eff")?,
             n_faces: info.integer("n_faces")?,
             actuation: info.integer("actuation")?,
+            contact: info.integer("contact")?,
+            x_gap: info.real("x_gap")?,
+            v_max: info.real("V_max")?,
             states,
             roles,
         })
+    }
+
+    fn law(&self, values: &Values) -> ContactLaw {
+        table::contact_of(values.integer(self.contact))
+    }
+
+    /// The start state: the lifted rest state x_gap off the disc (X_w = -x_gap,
+    /// theta_m = -x_gap/(a_3 a_4), all else 0; in ROMs 5, 6 theta_m alone), or the states'
+    /// start values.
+    fn start_state(&self, names: &[&str], values: &Values, p: &Parameters) -> Vec<f64> {
+        let x_gap = values.real(self.x_gap);
+        if x_gap == 0.0 {
+            return self.states.iter().map(|&s| values.real(s)).collect();
+        }
+        let c = p.coefficients();
+        names
+            .iter()
+            .map(|&name| match name {
+                "X_w" => -x_gap,
+                "theta_m" => -x_gap / (c.a3 * c.a4),
+                _ => 0.0,
+            })
+            .collect()
     }
 
     /// The design from the values of the parameter variables.
@@ -94,9 +126,17 @@ impl Layout {
 
 /// An EWB model served as an FMI 2.0 slave (Co-Simulation and Model Exchange).
 pub struct BrakeSlave<M: Model> {
-    stepper: Stepper,
-    /// The model in its own coordinates, for Model Exchange.
-    paper: StateSpace,
+    /// Co-Simulation: the model stepped exactly, across lift-off and re-contact.
+    stepper: HybridStepper,
+    /// Model Exchange: the model in its own coordinates with the pads in contact and lifted,
+    /// and which of them holds (switched in Event Mode).
+    paper: [StateSpace; 2],
+    pads: Pads,
+    law: ContactLaw,
+    /// The supply limit [V].
+    v_max: f64,
+    /// Whether the instance has warned that V_m exceeds the supply limit (once).
+    warned: bool,
     layout: Arc<Layout>,
     /// n_faces * mu * r_eff [m]
     torque_per_force: f64,
@@ -109,6 +149,10 @@ impl<M: Model> Clone for BrakeSlave<M> {
         BrakeSlave {
             stepper: self.stepper.clone(),
             paper: self.paper.clone(),
+            pads: self.pads,
+            law: self.law,
+            v_max: self.v_max,
+            warned: self.warned,
             layout: self.layout.clone(),
             torque_per_force: self.torque_per_force,
             model: PhantomData,
@@ -135,7 +179,36 @@ impl<M: Model> BrakeSlave<M> {
             .map(|(a, &s)| a * values.real(s))
             .sum()
     }
+
+    /// Model Exchange: the model of the current mode.
+    fn me_model(&self) -> &StateSpace {
+        &self.paper[usize::from(self.pads == Pads::Lifted)]
+    }
+
+    /// The voltage the motor sees for the input in `values`, and d(V_drive)/d(V_m): 1 up to
+    /// the supply limit, which is the paper's own 12 V input (the limit is inclusive), and 0
+    /// beyond it.
+    fn drive(&self, values: &Values) -> (f64, f64) {
+        let v_m = values.real(self.layout.v_m);
+        (
+            drive(v_m, self.v_max),
+            f64::from(u8::from(v_m.abs() <= self.v_max)),
+        )
+    }
+
+    /// Model Exchange: X_w of the current mode (g theta_m in ROMs 5, 6, whose sign is
+    /// theta_m's).
+    fn me_travel(&self, values: &Values) -> f64 {
+        let ss = self.me_model();
+        self.times_states(ss.c.row(TRAVEL).iter().copied(), values)
+    }
 }
+
+/// How far beyond the supply limit (relative) V_m must be for the warning.
+const SATURATION_NOTICE: f64 = 1e-9;
+
+/// The row of X_w in the model outputs.
+const TRAVEL: usize = 1;
 
 /// For each of some variables, the variables it depends on.
 type Dependencies = Vec<(ValueReference, Vec<ValueReference>)>;
@@ -203,13 +276,15 @@ impl<M: Model> Slave for BrakeSlave<M> {
             state_magic: *b"EWBFMUS\0",
             variables,
             units: table::units(),
-            enumerations: vec![table::actuation_type()],
+            enumerations: vec![table::actuation_type(), table::contact_type()],
             log_categories: fmi_export::instance::LOG_CATEGORIES.to_vec(),
             default_experiment: (0.0, 2.0, 1e-3),
             output_dependencies: vec![],
             initial_dependencies: vec![],
             states: vec![],
             derivative_dependencies: vec![],
+            // X_w (theta_m in ROMs 5, 6): where the pads touch the disc.
+            event_indicators: 1,
         };
         info.states = M::STATES
             .iter()
@@ -234,12 +309,37 @@ impl<M: Model> Slave for BrakeSlave<M> {
     fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {
         let layout = Layout::of::<M>(info)?;
         let warnings = M::validate(&layout.parameters(values)).map_err(|e| e.to_string())?;
-        // r_eff has passed its bounds check (finite, >= 0); zero makes no torque.
-        let r_eff = values.real(layout.r_eff);
-        if r_eff <= 0.0 {
-            return Err(format!(
-                "parameter r_eff = {r_eff:?} is not allowed: it must be a finite number > 0 (m)"
-            ));
+        // r_eff and V_max have passed their bounds checks (finite, >= 0); zero makes no
+        // torque, or no voltage at all.
+        for (name, v, unit) in [("r_eff", layout.r_eff, "m"), ("V_max", layout.v_max, "V")] {
+            let value = values.real(v);
+            if value <= 0.0 {
+                return Err(format!(
+                    "parameter {name} = {value:?} is not allowed: it must be a finite number > 0 ({unit})"
+                ));
+            }
+        }
+        let x_gap = values.real(layout.x_gap);
+        if x_gap > 0.0 {
+            if layout.law(values) == ContactLaw::Linear {
+                return Err(format!(
+                    "x_gap = {x_gap:?} m is not allowed with contact = linear: a clearance needs \
+                     the unilateral contact law (contact = 2)"
+                ));
+            }
+            // One rule for the start: the clearance defines it, or the start values do.
+            if let Some((name, value)) = M::STATES
+                .iter()
+                .zip(&layout.states)
+                .map(|(n, &s)| (n, values.real(s)))
+                .find(|(_, v)| *v != 0.0)
+            {
+                return Err(format!(
+                    "x_gap = {x_gap:?} m and the start value {name} = {value:?} are not allowed \
+                     together: with a clearance the brake starts at rest x_gap off the disc; set \
+                     either x_gap or the start values"
+                ));
+            }
         }
         Ok(warnings.iter().map(|w| w.to_string()).collect())
     }
@@ -248,15 +348,23 @@ impl<M: Model> Slave for BrakeSlave<M> {
         let layout = Layout::of::<M>(info)?;
         let p = layout.parameters(values);
         M::validate(&p).map_err(|e| e.to_string())?;
-        let mut stepper = Stepper::new(M::realization(&p));
-        // The states' start values (0 unless set before initialization).
-        let x0: Vec<f64> = layout.states.iter().map(|&s| values.real(s)).collect();
+        let (law, v_max) = (layout.law(values), values.real(layout.v_max));
+        let mut stepper = HybridStepper::new(M::ID, &p, law, v_max).map_err(|e| e.to_string())?;
+        // The start: the clearance, or the states' start values (0 unless set).
+        let x0 = layout.start_state(M::STATES, values, &p);
         if x0.iter().any(|&x| x != 0.0) {
             stepper.set_state(&x0);
         }
         Ok(BrakeSlave {
+            pads: stepper.pads(),
             stepper,
-            paper: M::state_space(&p),
+            paper: [
+                M::state_space_in(&p, Pads::Contact),
+                M::state_space_in(&p, Pads::Lifted),
+            ],
+            law,
+            v_max,
+            warned: false,
             torque_per_force: layout.torque_per_force(values, &p),
             layout: Arc::new(layout),
             model: PhantomData,
@@ -271,76 +379,186 @@ impl<M: Model> Slave for BrakeSlave<M> {
     }
 
     fn output(&self, vr: ValueReference, values: &Values) -> f64 {
+        if self.layout.roles.get(vr.index()) == Some(&Role::Drive) {
+            return self.drive(values).0;
+        }
         let (row, factor) = self.output_row(vr);
         factor * self.stepper.output(row, values.real(self.layout.v_m))
     }
 
     fn output_derivative(&self, vr: ValueReference, values: &Values, rates: &InputRates) -> f64 {
-        let (row, factor) = self.output_row(vr);
         let v_m = self.layout.v_m;
+        if self.layout.roles.get(vr.index()) == Some(&Role::Drive) {
+            // d(V_drive)/dt: the input's rate within the limit, 0 beyond it.
+            return self.drive(values).1 * rates.rate(v_m);
+        }
+        let (row, factor) = self.output_row(vr);
         factor
             * self
                 .stepper
                 .output_derivative(row, values.real(v_m), rates.rate(v_m))
     }
 
-    fn partial_derivative(&self, output: ValueReference, _: ValueReference, _: &Values) -> f64 {
-        // V_m is the only input.
+    fn partial_derivative(
+        &self,
+        output: ValueReference,
+        _: ValueReference,
+        values: &Values,
+    ) -> f64 {
+        // V_m is the only input; beyond the supply limit nothing depends on it.
+        let slope = self.drive(values).1;
+        if self.layout.roles.get(output.index()) == Some(&Role::Drive) {
+            return slope;
+        }
         let (row, factor) = self.output_row(output);
-        factor * self.stepper.model().d[row]
+        factor * self.stepper.stepper().model().d[row] * slope
     }
 
     fn retune(&mut self, info: &FmuInfo, values: &Values) -> Result<(), String> {
         let p = self.layout.parameters(values);
         M::validate(&p).map_err(|e| e.to_string())?;
         debug_assert_eq!(info.variables.len(), self.layout.roles.len());
-        self.stepper.retarget(M::realization(&p));
-        self.paper = M::state_space(&p);
+        let mut stepper = self.stepper.clone();
+        stepper.retarget(M::ID, &p).map_err(|e| e.to_string())?;
+        self.stepper = stepper;
+        self.paper = [
+            M::state_space_in(&p, Pads::Contact),
+            M::state_space_in(&p, Pads::Lifted),
+        ];
         self.torque_per_force = self.layout.torque_per_force(values, &p);
         Ok(())
     }
 
     fn continuous(&self, vr: ValueReference, values: &Values) -> f64 {
-        let u = values.real(self.layout.v_m);
+        let (u, _) = self.drive(values);
+        let ss = self.me_model();
         match self.layout.roles.get(vr.index()) {
             // der(state k) = A_k x + B_k u
             Some(&Role::Derivative(k)) => {
-                self.times_states(self.paper.a.row(k).iter().copied(), values) + self.paper.b[k] * u
+                self.times_states(ss.a.row(k).iter().copied(), values) + ss.b[k] * u
             }
+            Some(&Role::Drive) => u,
             _ => {
                 let (row, factor) = self.output_row(vr);
-                let y = self.times_states(self.paper.c.row(row).iter().copied(), values);
-                factor * (y + self.paper.d[row] * u)
+                let y = self.times_states(ss.c.row(row).iter().copied(), values);
+                factor * (y + ss.d[row] * u)
             }
         }
     }
 
-    fn continuous_partial(&self, unknown: ValueReference, known: ValueReference) -> f64 {
+    fn continuous_partial(
+        &self,
+        unknown: ValueReference,
+        known: ValueReference,
+        values: &Values,
+    ) -> f64 {
         let column = self.layout.states.iter().position(|s| s.vr() == known);
+        // With respect to V_m: through the clamp, whose slope is 1 within the supply limit
+        // and 0 beyond it.
+        let ss = self.me_model();
+        let slope = self.drive(values).1;
         match self.layout.roles.get(unknown.index()) {
             Some(&Role::Derivative(k)) => match column {
-                Some(j) => self.paper.a[(k, j)],
-                None => self.paper.b[k],
+                Some(j) => ss.a[(k, j)],
+                None => ss.b[k] * slope,
+            },
+            Some(&Role::Drive) => match column {
+                Some(_) => 0.0,
+                None => slope,
             },
             _ => {
                 let (row, factor) = self.output_row(unknown);
                 factor
                     * match column {
-                        Some(j) => self.paper.c[(row, j)],
-                        None => self.paper.d[row],
+                        Some(j) => ss.c[(row, j)],
+                        None => ss.d[row] * slope,
                     }
             }
         }
     }
 
+    /// The mode (contact 0, lifted 1) for Model Exchange, then the stepper's exact state and
+    /// mode.
     fn save(&self) -> Vec<f64> {
-        self.stepper.save()
+        let mut saved = vec![f64::from(u8::from(self.pads == Pads::Lifted))];
+        saved.extend(self.stepper.save());
+        saved
     }
 
     fn restore(info: &FmuInfo, values: &Values, saved: &[f64]) -> Result<Self, String> {
         let mut slave = Self::new(info, values)?;
-        slave.stepper.restore(saved)?;
+        let (&code, rest) = saved
+            .split_first()
+            .ok_or("a saved state holds at least its mode")?;
+        slave.pads = if code == 0.0 {
+            Pads::Contact
+        } else if code == 1.0 && slave.law == ContactLaw::Unilateral {
+            Pads::Lifted
+        } else {
+            return Err(format!(
+                "the saved Model Exchange mode {code} is neither 0 (pads in contact) nor, under \
+                 the unilateral law, 1 (lifted)"
+            ));
+        };
+        slave.stepper.restore(rest)?;
         Ok(slave)
+    }
+
+    fn initial_values(&self, _: &Values) -> Vec<(ValueReference, Value)> {
+        // The states as the stepper starts from them (the clearance, or the start values).
+        self.layout
+            .states
+            .iter()
+            .zip(self.stepper.state())
+            .map(|(s, x)| (s.vr(), Value::Real(x)))
+            .collect()
+    }
+
+    fn notes(&mut self, values: &Values) -> Vec<String> {
+        let v_m = values.real(self.layout.v_m);
+        // Beyond a rounding of the limit itself (an importer's interpolation of a 12 V input
+        // may give 12.000000000000002 V): the clamp applies either way.
+        if self.warned || v_m.abs() <= self.v_max * (1.0 + SATURATION_NOTICE) {
+            return Vec::new();
+        }
+        self.warned = true;
+        vec![format!(
+            "V_m = {v_m} V exceeds the supply limit V_max = {} V: the motor sees {} V (the \
+             driver saturates; said once per instance)",
+            self.v_max,
+            drive(v_m, self.v_max)
+        )]
+    }
+
+    fn event_indicators(&self, values: &Values, out: &mut [f64]) {
+        if let Some(z) = out.first_mut() {
+            *z = self.me_travel(values);
+        }
+    }
+
+    fn update_discrete(&mut self, values: &Values) {
+        if self.law == ContactLaw::Linear {
+            return;
+        }
+        let travel = self.me_travel(values);
+        // On the surface itself, the side the state is moving to.
+        let moving = || {
+            let ss = self.me_model();
+            let (u, _) = self.drive(values);
+            let dx: Vec<f64> = (0..ss.order())
+                .map(|k| self.times_states(ss.a.row(k).iter().copied(), values) + ss.b[k] * u)
+                .collect();
+            ss.c.row(TRAVEL)
+                .iter()
+                .zip(&dx)
+                .map(|(c, d)| c * d)
+                .sum::<f64>()
+        };
+        self.pads = if travel < 0.0 || (travel == 0.0 && moving() < 0.0) {
+            Pads::Lifted
+        } else {
+            Pads::Contact
+        };
     }
 }
 
@@ -400,6 +618,7 @@ mod tests {
                     (Causality::Output, Role::Output { row, torque }) => {
                         ewb_models::models::OUTPUTS[row] == if torque { "F_c" } else { v.name }
                     }
+                    (Causality::Output, Role::Drive) => v.name == "V_drive",
                     (Causality::Local, Role::Derivative(k)) => {
                         v.name == format!("der({})", id.states()[k])
                     }

@@ -1,5 +1,6 @@
 //! The one table of variables all seven brake FMUs share, with its units and enumeration.
 
+use ewb_models::hybrid::ContactLaw;
 use ewb_models::models::{Model, OUTPUT_UNITS, OUTPUTS};
 use ewb_models::parameters::{Actuation, Parameters, REAL_PARAMETERS};
 use fmi_export::variables::{
@@ -39,6 +40,56 @@ pub fn actuation_type() -> EnumerationType {
             .collect(),
     }
 }
+
+/// The declared type of the `contact` parameter.
+pub const CONTACT_TYPE: &str = "Contact";
+
+/// The items of the Contact enumeration: the law, its item's value, name and meaning.
+pub const CONTACTS: [(ContactLaw, i32, &str, &str); 2] = [
+    (
+        ContactLaw::Linear,
+        1,
+        "linear",
+        "the paper's equations for every X_w: the brake can pull (F_c < 0)",
+    ),
+    (
+        ContactLaw::Unilateral,
+        2,
+        "unilateral",
+        "no force while the pads are lifted off the disc (X_w < 0)",
+    ),
+];
+
+/// The Contact enumeration as the modelDescription declares it.
+pub fn contact_type() -> EnumerationType {
+    EnumerationType {
+        name: CONTACT_TYPE,
+        items: CONTACTS
+            .iter()
+            .map(|&(_, value, name, meaning)| (name, value, meaning))
+            .collect(),
+    }
+}
+
+/// The contact law of a Contact enumeration value (unilateral, the default, for a value
+/// that is no item: the table's check refuses those before a model sees them).
+pub fn contact_of(item: i32) -> ContactLaw {
+    CONTACTS
+        .iter()
+        .find(|&&(_, value, ..)| value == item)
+        .map_or(ContactLaw::Unilateral, |&(law, ..)| law)
+}
+
+/// The enumeration item of a contact law.
+fn contact_item(law: ContactLaw) -> i32 {
+    CONTACTS
+        .iter()
+        .find(|(l, ..)| *l == law)
+        .map_or(0, |&(_, value, ..)| value)
+}
+
+/// The default supply limit [V]: the paper's 12 V step input is the supply voltage.
+pub const DEFAULT_V_MAX: f64 = 12.0;
 
 /// The enumeration item of an actuation.
 fn actuation_item(actuation: Actuation) -> i32 {
@@ -146,6 +197,11 @@ pub fn variables<M: Model>() -> Vec<Variable> {
         let meaning = DERIVATIVES[i].2;
         v.push(output(name, OUTPUT_UNITS[i], &format!("{meaning} ({how})")));
     }
+    v.push(output(
+        "V_drive",
+        "V",
+        "The voltage applied to the motor: V_m clamped to [-V_max, V_max]",
+    ));
     for rp in &REAL_PARAMETERS {
         let neglected = M::NEGLECTS.iter().find(|n| n.parameter() == rp.name);
         let description = match neglected {
@@ -211,6 +267,42 @@ pub fn variables<M: Model>() -> Vec<Variable> {
             declared_type: ACTUATION_TYPE,
         },
         start: Some(Value::Integer(actuation_item(p.actuation))),
+        derivative: None,
+    });
+    v.push(Variable {
+        name: "contact",
+        description: "How the pads meet the disc: linear (the paper's equations for every \
+                      X_w) or unilateral (no force while lifted, X_w < 0)"
+            .into(),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        kind: Kind::Enumeration {
+            declared_type: CONTACT_TYPE,
+        },
+        start: Some(Value::Integer(contact_item(ContactLaw::Unilateral))),
+        derivative: None,
+    });
+    v.push(Variable {
+        name: "x_gap",
+        description: "Clearance: at rest the pads stand x_gap off the disc (the start state \
+                      is then X_w = -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)"
+            .into(),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        kind: real("m", Some(0.0), None),
+        start: Some(Value::Real(0.0)),
+        derivative: None,
+    });
+    v.push(Variable {
+        name: "V_max",
+        description: format!(
+            "Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver \
+             saturates; default {DEFAULT_V_MAX} V)"
+        ),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        kind: real("V", Some(0.0), None),
+        start: Some(Value::Real(DEFAULT_V_MAX)),
         derivative: None,
     });
     // Model Exchange: the derivative of each state of this model, after the common table.

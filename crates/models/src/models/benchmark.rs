@@ -1,5 +1,5 @@
 use super::{Model, ModelId, Neglected, StateSpace, output_matrix, unit};
-use crate::parameters::Parameters;
+use crate::parameters::{Pads, Parameters};
 use nalgebra::{DMatrix, DVector};
 
 /// The 5th-order benchmark model, eqs. (1)-(7); x = [X_w, V_w, theta_m, omega_m, I_m].
@@ -21,6 +21,18 @@ use nalgebra::{DMatrix, DVector};
 /// ```
 /// Eq. (14) prints a_4 a_2^2 for a_2 a_4^2 in its first denominator: a typo. Every output
 /// but F_c is a state.
+///
+/// # Pads lifted (X_w < 0)
+/// The caliper exerts no force: a_1 = 0 and F_c = 0 (see `Parameters::coefficients_in`), so
+/// the wedge is held by the screw alone:
+/// ```text
+/// dV_w/dt    = -K_a/(a_2 a_4^2) X_w - D_a/(a_2 a_4^2) V_w
+///              + K_a a_3/(a_2 a_4) theta_m + D_a a_3/(a_2 a_4) omega_m
+/// F_c        = 0
+/// ```
+/// and the other rows are unchanged. Nothing restores the motor angle: A is singular (the
+/// motor and wedge turn and slide together freely), so a held negative V_m retracts the
+/// wedge without bound (the model has no retraction stop).
 pub struct Benchmark;
 
 impl Model for Benchmark {
@@ -37,8 +49,8 @@ impl Model for Benchmark {
         "F_c = K_cal tan(alpha) X_w",
     ];
 
-    fn state_space(p: &Parameters) -> StateSpace {
-        let c = p.coefficients();
+    fn state_space_in(p: &Parameters, pads: Pads) -> StateSpace {
+        let c = p.coefficients_in(pads);
         let (a2, a3, a4) = (c.a2, c.a3, c.a4);
         let ej = p.eta * p.j_m;
         #[rustfmt::skip]

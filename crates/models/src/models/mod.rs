@@ -22,7 +22,7 @@ pub use rom4::Rom4;
 pub use rom5::Rom5;
 pub use rom6::Rom6;
 
-use crate::parameters::{ParameterError, Parameters, Warning};
+use crate::parameters::{Pads, ParameterError, Parameters, Warning};
 use nalgebra::{DMatrix, DVector};
 use std::fmt;
 
@@ -142,22 +142,34 @@ pub trait Model {
     /// `a_3^2` is a_3 squared, juxtaposition multiplies; Greek letters by name.
     const EQUATIONS: &'static [&'static str];
 
-    /// Continuous-time matrices for a design. The design must have passed
-    /// [`Model::validate`]; otherwise entries may be infinite or NaN.
-    fn state_space(p: &Parameters) -> StateSpace;
+    /// Continuous-time matrices for a design, with the pads in contact or lifted (the same
+    /// model with a_1 = 0 and F_c = 0, see [`Parameters::coefficients_in`]). The design
+    /// must have passed [`Model::validate`]; otherwise entries may be infinite or NaN.
+    fn state_space_in(p: &Parameters, pads: Pads) -> StateSpace;
+
+    /// The paper's model: the pads in contact.
+    fn state_space(p: &Parameters) -> StateSpace {
+        Self::state_space_in(p, Pads::Contact)
+    }
 
     /// The coordinates to step the model in; by default its own state.
-    fn realization(p: &Parameters) -> Realization {
+    fn realization_in(p: &Parameters, pads: Pads) -> Realization {
         Realization {
-            ss: Self::state_space(p),
+            ss: Self::state_space_in(p, pads),
             to_state: None,
         }
+    }
+
+    /// The stepping coordinates of the paper's model (the pads in contact).
+    fn realization(p: &Parameters) -> Realization {
+        Self::realization_in(p, Pads::Contact)
     }
 
     /// Checks the design for this model (the general rules plus this model's own).
     fn validate(p: &Parameters) -> Result<Vec<Warning>, ParameterError> {
         let warnings = p.validate()?;
-        finite_matrices(&Self::realization(p), p)?;
+        finite_matrices(&Self::realization_in(p, Pads::Contact), p)?;
+        finite_matrices(&Self::realization_in(p, Pads::Lifted), p)?;
         Ok(warnings)
     }
 }
@@ -256,11 +268,21 @@ impl ModelId {
     }
 
     pub fn state_space(self, p: &Parameters) -> StateSpace {
-        (self.dispatch().state_space)(p)
+        (self.dispatch().state_space)(p, Pads::Contact)
     }
 
     pub fn realization(self, p: &Parameters) -> Realization {
-        (self.dispatch().realization)(p)
+        (self.dispatch().realization)(p, Pads::Contact)
+    }
+
+    /// The model with the pads in contact or lifted.
+    pub fn state_space_in(self, p: &Parameters, pads: Pads) -> StateSpace {
+        (self.dispatch().state_space)(p, pads)
+    }
+
+    /// The stepping coordinates with the pads in contact or lifted.
+    pub fn realization_in(self, p: &Parameters, pads: Pads) -> Realization {
+        (self.dispatch().realization)(p, pads)
     }
 
     pub fn validate(self, p: &Parameters) -> Result<Vec<Warning>, ParameterError> {
@@ -314,8 +336,8 @@ struct Dispatch {
     states: &'static [&'static str],
     neglects: &'static [Neglected],
     equations: &'static [&'static str],
-    state_space: fn(&Parameters) -> StateSpace,
-    realization: fn(&Parameters) -> Realization,
+    state_space: fn(&Parameters, Pads) -> StateSpace,
+    realization: fn(&Parameters, Pads) -> Realization,
     validate: fn(&Parameters) -> Result<Vec<Warning>, ParameterError>,
 }
 
@@ -325,8 +347,8 @@ impl Dispatch {
             states: M::STATES,
             neglects: M::NEGLECTS,
             equations: M::EQUATIONS,
-            state_space: M::state_space,
-            realization: M::realization,
+            state_space: M::state_space_in,
+            realization: M::realization_in,
             validate: M::validate,
         }
     }

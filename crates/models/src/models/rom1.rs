@@ -1,5 +1,5 @@
 use super::{Model, ModelId, Neglected, StateSpace, output_matrix, unit};
-use crate::parameters::Parameters;
+use crate::parameters::{Pads, Parameters};
 use nalgebra::{DMatrix, DVector};
 
 /// Case 1, motor inductance neglected (L_m = 0); x = [X_w, V_w, theta_m, omega_m].
@@ -16,6 +16,11 @@ use nalgebra::{DMatrix, DVector};
 /// The wedge follows eq. (14) as in the benchmark. Eq. (15) as printed lists the fourth row
 /// of A as a fifth column of B: a typo. Outputs: F_c by eq. (7); I_m by eq. (8), so I_m
 /// feeds through from V_m (D = 1/R_m).
+///
+/// # Pads lifted (X_w < 0)
+/// a_1 = 0 and F_c = 0: the wedge row becomes
+/// dV_w/dt = (-K_a X_w - D_a V_w)/(a_2 a_4^2) + (K_a theta_m + D_a omega_m) a_3/(a_2 a_4),
+/// the rest is unchanged; the motor angle has no restoring force.
 pub struct Rom1;
 
 impl Model for Rom1 {
@@ -32,8 +37,8 @@ impl Model for Rom1 {
         "F_c = K_cal tan(alpha) X_w",
     ];
 
-    fn state_space(p: &Parameters) -> StateSpace {
-        let c = p.coefficients();
+    fn state_space_in(p: &Parameters, pads: Pads) -> StateSpace {
+        let c = p.coefficients_in(pads);
         let (a2, a3, a4) = (c.a2, c.a3, c.a4);
         let ej = p.eta * p.j_m;
         #[rustfmt::skip]

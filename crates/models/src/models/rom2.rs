@@ -1,5 +1,5 @@
 use super::{Model, ModelId, Neglected, StateSpace, output_matrix, unit};
-use crate::parameters::Parameters;
+use crate::parameters::{Pads, Parameters};
 use nalgebra::{DMatrix, DVector};
 
 /// Case 2, axial damping neglected (D_a = 0); x = [X_w, V_w, theta_m, omega_m, I_m].
@@ -14,6 +14,10 @@ use nalgebra::{DMatrix, DVector};
 /// ```
 /// The current follows eq. (1). Eq. (18) as printed has six entries in the last row of A:
 /// a typo. The order stays 5; D_a is ignored.
+///
+/// # Pads lifted (X_w < 0)
+/// a_1 = 0 and F_c = 0: the wedge row becomes -K_a/(a_2 a_4^2) X_w + K_a a_3/(a_2 a_4)
+/// theta_m, the rest is unchanged; the motor angle has no restoring force.
 pub struct Rom2;
 
 impl Model for Rom2 {
@@ -30,8 +34,8 @@ impl Model for Rom2 {
         "F_c = K_cal tan(alpha) X_w",
     ];
 
-    fn state_space(p: &Parameters) -> StateSpace {
-        let c = p.coefficients();
+    fn state_space_in(p: &Parameters, pads: Pads) -> StateSpace {
+        let c = p.coefficients_in(pads);
         let (a2, a3, a4) = (c.a2, c.a3, c.a4);
         let ej = p.eta * p.j_m;
         #[rustfmt::skip]

@@ -1,5 +1,5 @@
 use super::{Model, ModelId, Neglected, Realization, StateSpace, output_matrix, unit};
-use crate::parameters::{ParameterError, Parameters, Warning};
+use crate::parameters::{Pads, ParameterError, Parameters, Warning};
 use nalgebra::{DMatrix, DVector};
 
 /// Case 3, wedge mass neglected (M_w = 0); x = [X_w, theta_m, omega_m, I_m].
@@ -30,6 +30,12 @@ use nalgebra::{DMatrix, DVector};
 ///             - q_2 K_t/J_m I_m
 /// domega/dt = -k (e + q_1 theta_m + q_2 omega_m) - D_m/J_m omega_m + K_t/J_m I_m
 /// ```
+///
+/// # Pads lifted (X_w < 0)
+/// a_1 = 0 and F_c = 0: the massless wedge follows the damped screw alone,
+/// dX_w/dt = -K_a/D_a X_w + K_a a_3 a_4/D_a theta_m + a_3 a_4 omega_m, and the screw torque
+/// vanishes (k = 0 in the stepping coordinates, lambda = K_a/D_a, q_1 = a_3 a_4,
+/// q_2 = D_a a_3 a_4/K_a). The motor then turns freely against its own damping.
 pub struct Rom3;
 
 impl Model for Rom3 {
@@ -45,8 +51,8 @@ impl Model for Rom3 {
         "F_c = K_cal tan(alpha) X_w",
     ];
 
-    fn state_space(p: &Parameters) -> StateSpace {
-        let c = p.coefficients();
+    fn state_space_in(p: &Parameters, pads: Pads) -> StateSpace {
+        let c = p.coefficients_in(pads);
         let (a1, a3, a4) = (c.a1, c.a3, c.a4);
         let ej = p.eta * p.j_m;
         let wedge_row = [
@@ -82,8 +88,8 @@ impl Model for Rom3 {
         }
     }
 
-    fn realization(p: &Parameters) -> Realization {
-        let c = p.coefficients();
+    fn realization_in(p: &Parameters, pads: Pads) -> Realization {
+        let c = p.coefficients_in(pads);
         let lambda = c.wedge_stiffness / p.d_a;
         let q1 = p.k_a * c.a3 * c.a4 / c.wedge_stiffness;
         let q2 = p.d_a * c.a3 * c.a4 / c.wedge_stiffness;

@@ -1,5 +1,5 @@
 use super::{Model, ModelId, Neglected, StateSpace, output_matrix, unit};
-use crate::parameters::Parameters;
+use crate::parameters::{Pads, Parameters};
 use nalgebra::{DMatrix, DVector};
 
 /// Case 4, motor inductance and axial damping neglected; x = [X_w, V_w, theta_m, omega_m].
@@ -12,6 +12,10 @@ use nalgebra::{DMatrix, DVector};
 /// ```
 /// Eq. (23) as printed writes tan(infinity) for tan(alpha) in C. Outputs: F_c by eq. (7);
 /// I_m by eq. (8), fed through from V_m (D = 1/R_m).
+///
+/// # Pads lifted (X_w < 0)
+/// a_1 = 0 and F_c = 0: the wedge row becomes -K_a/(a_2 a_4^2) X_w + K_a a_3/(a_2 a_4)
+/// theta_m, the rest is unchanged; the motor angle has no restoring force.
 pub struct Rom4;
 
 impl Model for Rom4 {
@@ -28,8 +32,8 @@ impl Model for Rom4 {
         "F_c = K_cal tan(alpha) X_w",
     ];
 
-    fn state_space(p: &Parameters) -> StateSpace {
-        let c = p.coefficients();
+    fn state_space_in(p: &Parameters, pads: Pads) -> StateSpace {
+        let c = p.coefficients_in(pads);
         let (a2, a3, a4) = (c.a2, c.a3, c.a4);
         let ej = p.eta * p.j_m;
         #[rustfmt::skip]

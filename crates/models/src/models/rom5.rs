@@ -1,5 +1,5 @@
 use super::{Model, ModelId, Neglected, StateSpace, output_matrix, unit};
-use crate::parameters::Parameters;
+use crate::parameters::{Pads, Parameters};
 use nalgebra::{DMatrix, DVector};
 
 /// Case 5, axial damping and wedge mass neglected; x = [theta_m, omega_m, I_m].
@@ -15,6 +15,13 @@ use nalgebra::{DMatrix, DVector};
 /// Eq. (25) writes the theta_m coefficient as K_a^2 a_3^2/(eta J_m (K_a + a_1 a_4^2))
 /// minus K_a a_3^2/(eta J_m), which is the same. The current follows eq. (1). Outputs:
 /// X_w = g theta_m and V_w = g omega_m.
+///
+/// # Pads lifted (theta_m < 0, i.e. X_w < 0)
+/// a_1 = 0 and F_c = 0: the wedge follows the screw rigidly, g = a_3 a_4, and the theta_m
+/// term of eq. (25) vanishes, so the motor turns freely against its own damping. Since g > 0
+/// in both modes, X_w = g theta_m changes sign with theta_m: the switching surface is
+/// theta_m = 0. There X_w = 0 in both modes, but the output V_w = g omega_m jumps by the
+/// change of g, a factor K_a/(K_a + a_1 a_4^2) (about 0.2 % for the paper design).
 pub struct Rom5;
 
 impl Model for Rom5 {
@@ -31,8 +38,8 @@ impl Model for Rom5 {
         "F_c = K_cal tan(alpha) g theta_m",
     ];
 
-    fn state_space(p: &Parameters) -> StateSpace {
-        let c = p.coefficients();
+    fn state_space_in(p: &Parameters, pads: Pads) -> StateSpace {
+        let c = p.coefficients_in(pads);
         let g = p.k_a * c.a3 * c.a4 / c.wedge_stiffness;
         #[rustfmt::skip]
         let a = DMatrix::from_row_slice(3, 3, &[

@@ -1,5 +1,5 @@
 use super::{Model, ModelId, Neglected, StateSpace, output_matrix, unit};
-use crate::parameters::Parameters;
+use crate::parameters::{Pads, Parameters};
 use nalgebra::{DMatrix, DVector};
 
 /// Case 6, motor inductance, axial damping and wedge mass neglected; x = [theta_m, omega_m].
@@ -13,6 +13,11 @@ use nalgebra::{DMatrix, DVector};
 /// ```
 /// The theta_m coefficient equals a_1 a_3 a_4 g/(eta J_m); eq. (28) prints K_theta for K_e.
 /// Outputs: F_c by eq. (26); X_w = g theta_m; V_w = g omega_m; I_m by eq. (8), fed through.
+///
+/// # Pads lifted (theta_m < 0, i.e. X_w < 0)
+/// a_1 = 0 and F_c = 0: g = a_3 a_4 and the theta_m term of domega/dt vanishes, so the motor
+/// turns freely against its own damping. The switching surface is theta_m = 0; there the
+/// output V_w = g omega_m jumps by the change of g (about 0.2 % for the paper design).
 pub struct Rom6;
 
 impl Model for Rom6 {
@@ -33,8 +38,8 @@ impl Model for Rom6 {
         "F_c = K_cal tan(alpha) g theta_m",
     ];
 
-    fn state_space(p: &Parameters) -> StateSpace {
-        let c = p.coefficients();
+    fn state_space_in(p: &Parameters, pads: Pads) -> StateSpace {
+        let c = p.coefficients_in(pads);
         let g = p.k_a * c.a3 * c.a4 / c.wedge_stiffness;
         #[rustfmt::skip]
         let a = DMatrix::from_row_slice(2, 2, &[

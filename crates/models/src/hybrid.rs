@@ -1,0 +1,583 @@
+//! Exact stepping of a brake whose pads can lift off the disc, with a supply limit.
+//!
+//! The paper's equations hold while the pads touch the disc (X_w >= 0). Lifted (X_w < 0)
+//! the caliper exerts no force: the same model with a_1 = 0 and F_c = 0
+//! ([`Parameters::coefficients_in`]). The vector field is continuous at X_w = 0, so the
+//! state is continuous at a switch; the mode is a function of the state: lifted exactly when
+//! X_w < 0 (at rest at X_w = 0 the pads touch).
+//!
+//! A step is cut where the held or ramped input meets the supply limit and where the pads
+//! touch or leave the disc. Within each piece the step is the exact ZOH/FOH solution of one
+//! mode. A piece that the modal bound ([`Modal::reach`]) proves free of crossings (most of
+//! them) costs one bound; the others are scanned on the modal form, at least 8 points per
+//! period of the fastest oscillation and at least 16 per piece, and each crossing found is
+//! placed on the exact solution: the stepper steps exactly to it, corrects it by Newton's
+//! method on the exact X_w and its rate, and continues in the other mode from there. A dip
+//! through zero and back within less than 1/64 of the fastest period can be missed: such a
+//! dip moves F_c by less than 1e-12 of its peak on the designs tested.
+
+use crate::discretize::DiscretizeError;
+use crate::modal::Modal;
+use crate::models::ModelId;
+use crate::parameters::{Pads, Parameters};
+use crate::stepper::Stepper;
+use std::fmt;
+
+/// The output that decides contact: X_w (in ROMs 5 and 6 X_w = g theta_m with g > 0 in both
+/// modes, so the surface is theta_m = 0).
+const TRAVEL: usize = 1;
+
+/// At most this many contact events (switches, and crossings the exact solution did not
+/// confirm) within one step.
+pub const MAX_EVENTS_PER_STEP: usize = 64;
+
+/// How the pads meet the disc.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactLaw {
+    /// The paper's equations for every X_w: the brake can pull (F_c < 0).
+    Linear,
+    /// No force while lifted (X_w < 0).
+    Unilateral,
+}
+
+/// Why a hybrid step failed; the state is unchanged.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HybridError {
+    Step(DiscretizeError),
+    /// More than [`MAX_EVENTS_PER_STEP`] events within one step.
+    Chatter {
+        h: f64,
+    },
+    /// The modal form of a mode could not be built (a defective A).
+    NotDiagonalisable(Pads),
+}
+
+impl fmt::Display for HybridError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            HybridError::Step(e) => e.fmt(f),
+            HybridError::Chatter { h } => write!(
+                f,
+                "the pads touched and left the disc more than {MAX_EVENTS_PER_STEP} times \
+                 within one step of {h} s: use a shorter step"
+            ),
+            HybridError::NotDiagonalisable(pads) => write!(
+                f,
+                "the {} model of this design has a defective A (coinciding eigenvalues), for \
+                 which the contact events cannot be bounded: use contact = linear, or change \
+                 the design slightly",
+                if *pads == Pads::Contact {
+                    "contact"
+                } else {
+                    "lifted"
+                }
+            ),
+        }
+    }
+}
+
+impl std::error::Error for HybridError {}
+
+impl From<DiscretizeError> for HybridError {
+    fn from(e: DiscretizeError) -> Self {
+        HybridError::Step(e)
+    }
+}
+
+/// One mode: its exact stepper and its modal form.
+#[derive(Clone, Debug, PartialEq)]
+struct Mode {
+    stepper: Stepper,
+    modal: Option<Modal>,
+}
+
+/// A brake model stepped exactly across lift-off and re-contact, with the motor voltage
+/// clamped to the supply limit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HybridStepper {
+    contact: Mode,
+    lifted: Mode,
+    pads: Pads,
+    law: ContactLaw,
+    v_max: f64,
+    switches: u64,
+    /// How many pieces of steps the modal bound could not clear and were scanned.
+    scans: u64,
+}
+
+/// The voltage the motor sees: V_m clamped to [-v_max, v_max].
+pub fn drive(v_m: f64, v_max: f64) -> f64 {
+    v_m.clamp(-v_max, v_max)
+}
+
+impl HybridStepper {
+    /// The model `id` for design `p`, at rest with the pads touching (X_w = 0).
+    pub fn new(
+        id: ModelId,
+        p: &Parameters,
+        law: ContactLaw,
+        v_max: f64,
+    ) -> Result<Self, HybridError> {
+        let mode = |pads| -> Result<Mode, HybridError> {
+            let r = id.realization_in(p, pads);
+            let modal = match law {
+                ContactLaw::Linear => None,
+                ContactLaw::Unilateral => {
+                    Some(Modal::new(&r.ss, TRAVEL).ok_or(HybridError::NotDiagonalisable(pads))?)
+                }
+            };
+            Ok(Mode {
+                stepper: Stepper::new(r),
+                modal,
+            })
+        };
+        Ok(HybridStepper {
+            contact: mode(Pads::Contact)?,
+            lifted: mode(Pads::Lifted)?,
+            pads: Pads::Contact,
+            law,
+            v_max,
+            switches: 0,
+            scans: 0,
+        })
+    }
+
+    pub fn pads(&self) -> Pads {
+        self.pads
+    }
+
+    pub fn law(&self) -> ContactLaw {
+        self.law
+    }
+
+    pub fn v_max(&self) -> f64 {
+        self.v_max
+    }
+
+    /// How many times the pads touched or left the disc.
+    pub fn switches(&self) -> u64 {
+        self.switches
+    }
+
+    /// How many pieces of steps were scanned for a crossing (the modal bound could not
+    /// rule one out): the slow path.
+    pub fn scans(&self) -> u64 {
+        self.scans
+    }
+
+    fn active(&self) -> &Mode {
+        match self.pads {
+            Pads::Contact => &self.contact,
+            Pads::Lifted => &self.lifted,
+        }
+    }
+
+    fn active_mut(&mut self) -> &mut Mode {
+        match self.pads {
+            Pads::Contact => &mut self.contact,
+            Pads::Lifted => &mut self.lifted,
+        }
+    }
+
+    /// The stepper of the current mode.
+    pub fn stepper(&self) -> &Stepper {
+        &self.active().stepper
+    }
+
+    /// The mode a state belongs to: lifted exactly when X_w < 0 (unilateral law).
+    fn pads_for(&self, travel: f64) -> Pads {
+        match self.law {
+            ContactLaw::Unilateral if travel < 0.0 => Pads::Lifted,
+            _ => Pads::Contact,
+        }
+    }
+
+    /// Starts from the model's own state x (the paper's state vector), in the mode it
+    /// belongs to.
+    pub fn set_state(&mut self, x: &[f64]) {
+        self.contact.stepper.set_state(x);
+        let travel = self.contact.stepper.output(TRAVEL, 0.0);
+        self.pads = self.pads_for(travel);
+        if self.pads == Pads::Lifted {
+            self.lifted.stepper.set_state(x);
+        }
+    }
+
+    /// The model's own state x.
+    pub fn state(&self) -> Vec<f64> {
+        self.stepper().state()
+    }
+
+    /// The exact state and mode: the mode (0 contact, 1 lifted) and the stepper's state.
+    pub fn save(&self) -> Vec<f64> {
+        let mut saved = vec![match self.pads {
+            Pads::Contact => 0.0,
+            Pads::Lifted => 1.0,
+        }];
+        saved.extend(self.stepper().save());
+        saved
+    }
+
+    /// Restores a state from `save`: refuses an unknown mode and a mode the state does not
+    /// belong to (lifted with X_w >= 0, in contact with X_w < 0, lifted under the linear law).
+    pub fn restore(&mut self, saved: &[f64]) -> Result<(), String> {
+        let (&code, rest) = saved
+            .split_first()
+            .ok_or("a saved state holds at least its mode")?;
+        let pads = if code == 0.0 {
+            Pads::Contact
+        } else if code == 1.0 {
+            Pads::Lifted
+        } else {
+            return Err(format!(
+                "the saved mode {code} is neither 0 (pads in contact) nor 1 (lifted)"
+            ));
+        };
+        let mut trial = self.clone();
+        trial.pads = pads;
+        trial.active_mut().stepper.restore(rest)?;
+        let travel = trial.stepper().output(TRAVEL, 0.0);
+        if trial.pads_for(travel) != pads {
+            return Err(format!(
+                "the saved mode ({}) does not fit the saved state (X_w = {travel:e}): the pads \
+                 are lifted exactly when X_w < 0, and never under the linear contact law",
+                if pads == Pads::Lifted {
+                    "lifted"
+                } else {
+                    "in contact"
+                }
+            ));
+        }
+        *self = trial;
+        Ok(())
+    }
+
+    /// Continues with a changed design (a tunable parameter), from the same state and mode.
+    pub fn retarget(&mut self, id: ModelId, p: &Parameters) -> Result<(), HybridError> {
+        let mut next = HybridStepper::new(id, p, self.law, self.v_max)?;
+        next.pads = self.pads;
+        next.switches = self.switches;
+        let (from, to) = (self.stepper(), &mut next.active_mut().stepper);
+        to.carry_state_from(from);
+        *self = next;
+        Ok(())
+    }
+
+    /// X_w from the exact state.
+    fn travel(&self) -> f64 {
+        self.stepper().output(TRAVEL, 0.0)
+    }
+
+    /// Output `i` (in the order of `OUTPUTS`) for the current state and the voltage V_m.
+    pub fn output(&self, i: usize, v_m: f64) -> f64 {
+        self.stepper().output(i, drive(v_m, self.v_max))
+    }
+
+    /// The time derivative of output `i` for V_m changing at dv_m.
+    pub fn output_derivative(&self, i: usize, v_m: f64, dv_m: f64) -> f64 {
+        let (u, du) = self.drive_and_rate(v_m, dv_m);
+        self.stepper().output_derivative(i, u, du)
+    }
+
+    /// The clamped voltage and its rate (0 beyond the limit, and at it when moving out).
+    fn drive_and_rate(&self, v_m: f64, dv_m: f64) -> (f64, f64) {
+        let u = drive(v_m, self.v_max);
+        let outward = (v_m >= self.v_max && dv_m > 0.0) || (v_m <= -self.v_max && dv_m < 0.0);
+        let du = if v_m.abs() > self.v_max || outward {
+            0.0
+        } else {
+            dv_m
+        };
+        (u, du)
+    }
+
+    /// The pieces of a step over which the clamped input is one line: (length, start
+    /// value, rate), cut where V_m + dv_m t meets +-v_max.
+    fn pieces(&self, v_m: f64, dv_m: f64, h: f64) -> Vec<(f64, f64, f64)> {
+        let mut cuts = vec![0.0];
+        if dv_m != 0.0 {
+            for limit in [-self.v_max, self.v_max] {
+                let t = (limit - v_m) / dv_m;
+                if t > 0.0 && t < h {
+                    cuts.push(t);
+                }
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.push(h);
+        cuts.windows(2)
+            .filter(|w| w[1] > w[0])
+            .map(|w| {
+                let mid = v_m + dv_m * 0.5 * (w[0] + w[1]);
+                let start = v_m + dv_m * w[0];
+                if mid.abs() >= self.v_max {
+                    (w[1] - w[0], drive(mid, self.v_max), 0.0)
+                } else {
+                    (w[1] - w[0], start, dv_m)
+                }
+            })
+            .collect()
+    }
+
+    /// Advances over h with V_m + dv_m t, the motor seeing it clamped to the supply limit.
+    /// On error nothing changes.
+    pub fn step(&mut self, v_m: f64, dv_m: f64, h: f64) -> Result<(), HybridError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(DiscretizeError::BadStep(h).into());
+        }
+        let (u, du) = self.drive_and_rate(v_m, dv_m);
+        let (end, limit) = (v_m + dv_m * h, self.v_max);
+        let one_piece = dv_m == 0.0
+            || (v_m.abs() <= limit && end.abs() <= limit)
+            || (v_m >= limit && end >= limit)
+            || (v_m <= -limit && end <= -limit);
+        // The fast path: one piece the modal bound clears, stepped in place (the stepper
+        // changes nothing on error).
+        if one_piece && !self.may_cross(u, du, h) {
+            return Ok(self.active_mut().stepper.step(u, du, h)?);
+        }
+        let mut next = self.clone();
+        let mut events = 0;
+        for (length, u, du) in self.pieces(v_m, dv_m, h) {
+            next.step_piece(u, du, length, h, &mut events)?;
+        }
+        *self = next;
+        Ok(())
+    }
+
+    /// Whether the modal bound leaves a crossing possible within h.
+    fn may_cross(&self, u: f64, du: f64, h: f64) -> bool {
+        let Some(modal) = &self.active().modal else {
+            return false;
+        };
+        modal.may_cross(self.stepper().stepping_state(), u, du, h, self.pads)
+    }
+
+    /// One piece of a step with the input u + du t over `length`, switching modes where the
+    /// pads touch or leave the disc.
+    fn step_piece(
+        &mut self,
+        u: f64,
+        du: f64,
+        length: f64,
+        h: f64,
+        events: &mut usize,
+    ) -> Result<(), HybridError> {
+        let mut done = 0.0;
+        loop {
+            let rest = length - done;
+            let u_now = u + du * done;
+            let scanned = self.may_cross(u_now, du, rest);
+            let crossing = match &self.active().modal {
+                Some(modal) if scanned => {
+                    let (z, exact) = (self.stepper().stepping_state(), self.travel());
+                    scan(modal, z, exact, u_now, du, rest, self.pads)
+                }
+                _ => None,
+            };
+            self.scans += u64::from(scanned);
+            let Some(t) = crossing else {
+                self.active_mut().stepper.step(u_now, du, rest)?;
+                return Ok(());
+            };
+            *events += 1;
+            if *events > MAX_EVENTS_PER_STEP {
+                return Err(HybridError::Chatter { h });
+            }
+            let (trial, confirmed) = self.to_crossing(u_now, du, t, rest)?;
+            let at = trial.h;
+            self.active_mut().stepper = trial.stepper;
+            done += at;
+            if confirmed {
+                let other = match self.pads {
+                    Pads::Contact => Pads::Lifted,
+                    Pads::Lifted => Pads::Contact,
+                };
+                let from = self.active().stepper.clone();
+                self.pads = other;
+                self.active_mut().stepper.carry_state_from(&from);
+                self.switches += 1;
+            }
+            if done >= length {
+                return Ok(());
+            }
+        }
+    }
+
+    /// Steps exactly to a crossing the modal form found at t, corrected by Newton's method
+    /// on the exact X_w until the state lies on the other side. Returns the stepper there
+    /// and whether the crossing is real; an unconfirmed one (the modal form's rounding near
+    /// a graze) is stepped to and passed.
+    fn to_crossing(
+        &self,
+        u: f64,
+        du: f64,
+        t: f64,
+        rest: f64,
+    ) -> Result<(Trial, bool), HybridError> {
+        let leaving = self.pads == Pads::Contact;
+        let on_other_side = |x: f64| if leaving { x < 0.0 } else { x >= 0.0 };
+        // The work copy keeps the discretisations made on the way.
+        let mut work = self.active().stepper.clone();
+        let mut at = t;
+        for _ in 0..8 {
+            let trial = work.advanced(u, du, at)?;
+            let travel = trial.output(TRAVEL, 0.0);
+            if on_other_side(travel) {
+                return Ok((
+                    Trial {
+                        stepper: trial,
+                        h: at,
+                    },
+                    true,
+                ));
+            }
+            let rate = trial.output_derivative(TRAVEL, u + du * at, du);
+            let newton = -travel / rate;
+            // Past the root by a few ulps of the step, so as to land on the other side.
+            let next = at + newton + 4.0 * f64::EPSILON * at;
+            // Newton's method from the modal form's estimate: a correction of up to a tenth
+            // of the time already travelled, within the piece.
+            if !(newton.is_finite() && next > 0.0 && next <= rest && newton.abs() <= 0.1 * at) {
+                // Not a crossing that Newton's method reaches: a graze.
+                return Ok((
+                    Trial {
+                        stepper: trial,
+                        h: at,
+                    },
+                    false,
+                ));
+            }
+            at = next;
+        }
+        let trial = work.advanced(u, du, at)?;
+        Ok((
+            Trial {
+                stepper: trial,
+                h: at,
+            },
+            false,
+        ))
+    }
+}
+
+/// A stepper advanced by h.
+struct Trial {
+    stepper: Stepper,
+    h: f64,
+}
+
+/// The first time in (0, length] at which, on the modal form, X_w crosses to the other side
+/// of the disc (below 0 from contact, to 0 or above when lifted); `None` if the scan finds
+/// none. The amplitudes are stepped through the cells by one propagator (multiplications
+/// only); a cell the bound cannot clear is looked into at 8 points.
+fn scan(
+    modal: &Modal,
+    z: &[f64],
+    exact: f64,
+    u: f64,
+    du: f64,
+    length: f64,
+    pads: Pads,
+) -> Option<f64> {
+    let n = modal.modes();
+    let other = |x: f64| match pads {
+        Pads::Contact => x < 0.0,
+        Pads::Lifted => x >= 0.0,
+    };
+    // Clearly on the other side: beyond the modal form's rounding (a crossing within it is
+    // left to the exact solution at the next step's start).
+    let beyond = |(x, noise): (f64, f64)| match pads {
+        Pads::Contact => x < -noise,
+        Pads::Lifted => x > noise,
+    };
+    let periods = length * modal.omega_max / std::f64::consts::TAU;
+    let cells = ((8.0 * periods).ceil() as usize).clamp(16, 4096);
+    let dt = length / cells as f64;
+    let (cell, sub) = (modal.propagator(dt), modal.propagator(dt / 8.0));
+    let mut q = modal.amplitudes_array(z);
+    // The modal form's rounding as a bias, taken out where it is known: at the start, where
+    // the exact X_w is.
+    let bias = exact - modal.travel(&q[..n]);
+    let with_bias = |(x, noise): (f64, f64)| (x + bias, noise);
+    for i in 0..cells {
+        let t = dt * i as f64;
+        let (start, u_start) = (q, u + du * t);
+        modal.propagate(&mut q, &cell, u_start, du);
+        // Within the cell, X_w from its start's amplitudes (for the bisection).
+        let within = |s: f64| modal.travel(&modal.advance(&start[..n], u_start, du, s - t)) + bias;
+        if beyond(with_bias(modal.travel_and_noise(&q[..n]))) {
+            return Some(bisect(&within, &other, t, t + dt));
+        }
+        let reach = modal.reach_with(&start[..n], u_start, du, &cell);
+        if !Modal::clear(modal.travel(&start[..n]) + bias, reach, pads) {
+            let mut inner = start;
+            for j in 1..8 {
+                let tj = t + dt * (j - 1) as f64 / 8.0;
+                modal.propagate(&mut inner, &sub, u + du * tj, du);
+                if beyond(with_bias(modal.travel_and_noise(&inner[..n]))) {
+                    return Some(bisect(&within, &other, tj, tj + dt / 8.0));
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The first time, to a few ulps, at which `at` is on the other side, given that it is not
+/// at `lo` and is at `hi`.
+fn bisect(at: &impl Fn(f64) -> f64, other: &impl Fn(f64) -> bool, lo: f64, hi: f64) -> f64 {
+    let (mut lo, mut hi) = (lo, hi);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if other(at(mid)) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_clamped_input_is_cut_where_it_meets_the_limit() {
+        let s = HybridStepper::new(
+            ModelId::Rom6,
+            &Parameters::default(),
+            ContactLaw::Linear,
+            12.0,
+        )
+        .unwrap();
+        // 10 V rising at 4000 V/s meets 12 V at 0.5 ms.
+        let pieces = s.pieces(10.0, 4000.0, 1e-3);
+        assert_eq!(pieces.len(), 2);
+        assert!((pieces[0].0 - 5e-4).abs() < 1e-15);
+        assert_eq!((pieces[0].1, pieces[0].2), (10.0, 4000.0));
+        assert_eq!((pieces[1].1, pieces[1].2), (12.0, 0.0));
+        assert_eq!(s.pieces(20.0, 0.0, 1e-3), vec![(1e-3, 12.0, 0.0)]);
+    }
+
+    #[test]
+    fn a_saved_mode_must_fit_its_state() {
+        let mut s = HybridStepper::new(
+            ModelId::Benchmark,
+            &Parameters::default(),
+            ContactLaw::Unilateral,
+            12.0,
+        )
+        .unwrap();
+        let mut saved = s.save();
+        assert_eq!(saved[0], 0.0, "at rest the pads touch");
+        saved[0] = 1.0;
+        assert!(s.restore(&saved).unwrap_err().contains("does not fit"));
+        saved[0] = 0.5;
+        assert!(s.restore(&saved).unwrap_err().contains("neither 0"));
+    }
+}

@@ -1,0 +1,329 @@
+//! The modal form of a model's wedge travel X_w: where, within a step, the pads may touch or
+//! leave the disc.
+//!
+//! With A = V diag(lambda) V^-1, the modal amplitudes q = V^-1 x evolve independently:
+//! for the input u + du t,
+//! ```text
+//! q_k(t) = e^{lambda_k t} q_k(0) + beta_k (u phi_1(lambda_k, t) + du phi_2(lambda_k, t)),
+//! phi_1 = (e^{lambda t} - 1)/lambda,  phi_2 = (e^{lambda t} - 1 - lambda t)/lambda^2,
+//! ```
+//! with beta = V^-1 B, and X_w(t) = sum_k w_k q_k(t), w = c V (c: the X_w row of C). This
+//! gives X_w at any time for the price of n complex exponentials, and a bound on how far
+//! X_w can move within a step:
+//! ```text
+//! q_k(t) - q_k(0) = (e^{lambda t} - 1) a_k - beta_k du t/lambda,
+//! a_k = q_k(0) + beta_k u/lambda + beta_k du/lambda^2,
+//! |e^{lambda t} - 1| <= min(2, |lambda| t)      (Re lambda <= 0),
+//! ```
+//! which vanishes at an equilibrium (a = 0 there), so that a brake held at a steady force
+//! is proven free of crossings with a few multiplications. The modal form is evaluated in
+//! double precision and only decides where to look: every switch is confirmed and placed on
+//! the exact solution by the stepper (`hybrid`).
+
+use crate::models::{MAX_ORDER, StateSpace};
+use crate::parameters::Pads;
+use nalgebra::{Complex, DMatrix, DVector};
+
+type C64 = Complex<f64>;
+
+/// Below this |lambda t| the phi functions are summed as series (no cancellation).
+const SERIES_BELOW: f64 = 1e-3;
+
+/// Modal amplitudes in a fixed array (the first `Modal::modes` are used).
+pub type Amplitudes = [C64; MAX_ORDER];
+
+/// What a cell of length dt does to each mode (see [`Modal::propagator`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Propagator {
+    dt: f64,
+    e: [C64; MAX_ORDER],
+    forced_hold: [C64; MAX_ORDER],
+    forced_ramp: [C64; MAX_ORDER],
+    /// min(2, |lambda| dt) for a decaying mode with |lambda| dt >= 1; else 0 (the other
+    /// form of the bound is used).
+    swing: [f64; MAX_ORDER],
+    /// e^{|lambda| dt} for a mode with |lambda| dt < 1; else 0.
+    grow: [f64; MAX_ORDER],
+    /// Infinite for a growing fast mode, for which the bound does not hold.
+    growing: bool,
+}
+
+/// The modal form of one mode (contact or lifted) of a model, for the X_w output.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Modal {
+    n: usize,
+    lambda: Vec<C64>,
+    /// Each mode's weight in X_w, times the number of modes it stands for (2 for a complex
+    /// pair, of which only the one with Im lambda > 0 is kept).
+    w: Vec<C64>,
+    /// V^-1 (the rows of the kept modes), applied to the stepping state.
+    v_inv: DMatrix<C64>,
+    beta: Vec<C64>,
+    /// The largest |Im lambda| [rad/s]: the fastest oscillation.
+    pub omega_max: f64,
+    /// |w|, |lambda|, |beta|, beta/lambda and beta/lambda^2 of each mode, for the bound.
+    w_norm: Vec<f64>,
+    lambda_norm: Vec<f64>,
+    beta_norm: Vec<f64>,
+    beta_by_lambda: Vec<C64>,
+    beta_by_lambda2: Vec<C64>,
+    /// The relative error allowed for in the bound (from the conditioning of V).
+    slack: f64,
+    /// The relative rounding of a modal sum (from the conditioning of V).
+    noise: f64,
+}
+
+/// phi_1 and phi_2 of lambda t.
+fn phi(lambda: C64, t: f64) -> (C64, C64) {
+    let z = lambda * t;
+    if z.norm() < SERIES_BELOW {
+        // t (1 + z/2 + z^2/6 + z^3/24), t^2 (1/2 + z/6 + z^2/24 + z^3/120)
+        let p1 = C64::new(t, 0.0) * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)));
+        let p2 = C64::new(t * t, 0.0) * (0.5 + z * (1.0 / 6.0 + z * (1.0 / 24.0 + z / 120.0)));
+        (p1, p2)
+    } else {
+        let e = z.exp();
+        ((e - 1.0) / lambda, (e - 1.0 - z) / (lambda * lambda))
+    }
+}
+
+impl Modal {
+    /// The modal form of `ss` for the output row `row` of C, or `None` if A is not safely
+    /// diagonalisable (a defective or nearly defective A, which the brake designs here do
+    /// not have).
+    pub fn new(ss: &StateSpace, row: usize) -> Option<Modal> {
+        let n = ss.order();
+        // Balanced first (an exact similarity, A_b = D^-1 A D): the entries span 20 decades.
+        let mut a = ss.a.clone();
+        let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut a);
+        let mut eigenvalues = a.complex_eigenvalues();
+        let ac: DMatrix<C64> = a.map(|x| C64::new(x, 0.0));
+        let scale = a.norm().max(f64::MIN_POSITIVE);
+        // Each eigenpair refined by inverse iteration on A_b - sigma I: x = (A_b - sigma I)^-1 v
+        // is v / (lambda - sigma) along the eigenvector, so lambda = sigma + (x^H v)/(x^H x).
+        // QR leaves the slow eigenvalues of a stiff A an absolute error of eps ||A||; the
+        // refinement makes them accurate to their own size.
+        let mut v = DMatrix::<C64>::zeros(n, n);
+        for k in 0..n {
+            let mut x = DVector::<C64>::from_fn(n, |i, _| C64::new(1.0 + 0.1 * i as f64, 0.3));
+            for _ in 0..4 {
+                let l = eigenvalues[k];
+                // A shift off the eigenvalue, so that A_b - sigma I is not singular (a
+                // lifted brake has lambda = 0).
+                let off = (l.norm() * 1e-9).max(scale * 1e-15);
+                let sigma = l + C64::new(off, off);
+                let m = &ac - DMatrix::<C64>::identity(n, n) * sigma;
+                let y = m.lu().solve(&x)?;
+                let norm = y.norm();
+                if !(norm.is_finite() && norm > 0.0) {
+                    return None;
+                }
+                eigenvalues[k] = sigma + y.dotc(&x) / y.dotc(&y);
+                x = y / C64::new(norm, 0.0);
+            }
+            v.set_column(k, &x);
+        }
+        let v_inv_b = v.clone().try_inverse()?;
+        // The decomposition must reproduce A_b.
+        let lambda_diag = DMatrix::from_diagonal(&eigenvalues);
+        let error = (&v * lambda_diag * &v_inv_b - &ac).norm() / scale;
+        let condition = v.norm() * v_inv_b.norm();
+        if !(error < 1e-9 && condition.is_finite() && condition < 1e10) {
+            return None;
+        }
+        // Back to the stepping coordinates: x = D x_b, so q = V_b^-1 D^-1 x, w = c D V_b.
+        let d_inv = DMatrix::from_diagonal(&d.map(|s| C64::new(1.0 / s, 0.0)));
+        let dc = DMatrix::from_diagonal(&d.map(|s| C64::new(s, 0.0)));
+        let v_inv = &v_inv_b * d_inv;
+        let c: DMatrix<C64> = ss.c.rows(row, 1).map(|x| C64::new(x, 0.0));
+        let w_all = c * dc * &v;
+        let b: DVector<C64> = ss.b.map(|x| C64::new(x, 0.0));
+        let beta_all = &v_inv * b;
+        // Keep the real modes and one of each complex pair (the other is its conjugate).
+        let tiny = 1e-12 * scale;
+        let (mut lambda, mut w, mut beta, mut rows) = (vec![], vec![], vec![], vec![]);
+        for k in 0..n {
+            let l = eigenvalues[k];
+            if l.im < -tiny {
+                continue;
+            }
+            let pair = if l.im > tiny { 2.0 } else { 1.0 };
+            lambda.push(l);
+            w.push(w_all[(0, k)] * pair);
+            beta.push(beta_all[k]);
+            rows.push(k);
+        }
+        let v_inv = DMatrix::from_fn(rows.len(), n, |i, j| v_inv[(rows[i], j)]);
+        let omega_max = eigenvalues.iter().map(|l| l.im.abs()).fold(0.0, f64::max);
+        let safe_div = |b: C64, l: C64| {
+            if l.norm() > 0.0 {
+                b / l
+            } else {
+                C64::new(0.0, 0.0)
+            }
+        };
+        Some(Modal {
+            n,
+            w_norm: w.iter().map(|w| w.norm()).collect(),
+            lambda_norm: lambda.iter().map(|l| l.norm()).collect(),
+            beta_norm: beta.iter().map(|b| b.norm()).collect(),
+            beta_by_lambda: beta
+                .iter()
+                .zip(&lambda)
+                .map(|(&b, &l)| safe_div(b, l))
+                .collect(),
+            beta_by_lambda2: beta
+                .iter()
+                .zip(&lambda)
+                .map(|(&b, &l)| safe_div(b, l * l))
+                .collect(),
+            lambda,
+            w,
+            v_inv,
+            beta,
+            omega_max,
+            slack: 1e-6 + condition * 1e-14,
+            noise: 1e-12 + condition * 1e-15,
+        })
+    }
+
+    /// The modal amplitudes of a state in the stepping coordinates.
+    pub fn amplitudes(&self, z: &[f64]) -> Vec<C64> {
+        let mut q = [C64::new(0.0, 0.0); MAX_ORDER];
+        self.amplitudes_into(z, &mut q);
+        q[..self.lambda.len()].to_vec()
+    }
+
+    fn amplitudes_into(&self, z: &[f64], q: &mut [C64; MAX_ORDER]) {
+        for (k, qk) in q.iter_mut().enumerate().take(self.lambda.len()) {
+            *qk = (0..self.n).fold(C64::new(0.0, 0.0), |acc, j| acc + self.v_inv[(k, j)] * z[j]);
+        }
+    }
+
+    /// No crossing to the other side is possible if X_w = s cannot move by `reach` onto
+    /// it (at rest at X_w = 0, in contact, the reach is 0: the pads stay).
+    pub fn clear(s: f64, reach: f64, pads: Pads) -> bool {
+        match pads {
+            Pads::Contact => s - reach >= 0.0,
+            Pads::Lifted => s + reach < 0.0,
+        }
+    }
+
+    /// Whether the bound leaves a crossing possible within h from the stepping state z with
+    /// the input u + du t (allocates nothing: it runs at every step).
+    pub fn may_cross(&self, z: &[f64], u: f64, du: f64, h: f64, pads: Pads) -> bool {
+        let mut q = [C64::new(0.0, 0.0); MAX_ORDER];
+        self.amplitudes_into(z, &mut q);
+        let q = &q[..self.lambda.len()];
+        !Modal::clear(self.travel(q), self.reach(q, u, du, h), pads)
+    }
+
+    /// The propagator over dt: e^{lambda dt}, phi_1 and phi_2 of each mode, so that a scan
+    /// steps the amplitudes through equal cells with multiplications only.
+    pub fn propagator(&self, dt: f64) -> Propagator {
+        let mut p = Propagator {
+            dt,
+            e: [C64::new(0.0, 0.0); MAX_ORDER],
+            forced_hold: [C64::new(0.0, 0.0); MAX_ORDER],
+            forced_ramp: [C64::new(0.0, 0.0); MAX_ORDER],
+            swing: [0.0; MAX_ORDER],
+            grow: [0.0; MAX_ORDER],
+            growing: false,
+        };
+        for k in 0..self.lambda.len() {
+            let l = self.lambda[k];
+            let (p1, p2) = phi(l, dt);
+            p.e[k] = (l * dt).exp();
+            p.forced_hold[k] = self.beta[k] * p1;
+            p.forced_ramp[k] = self.beta[k] * p2;
+            let lh = l.norm() * dt;
+            if lh < 1.0 {
+                p.grow[k] = lh.exp();
+            } else if l.re <= 0.0 {
+                p.swing[k] = lh.min(2.0);
+            } else {
+                p.growing = true;
+            }
+        }
+        p
+    }
+
+    /// Steps amplitudes by a propagator's dt, for the input u + du t from the cell's start.
+    pub fn propagate(&self, q: &mut Amplitudes, p: &Propagator, u: f64, du: f64) {
+        for (k, qk) in q.iter_mut().enumerate().take(self.lambda.len()) {
+            *qk = p.e[k] * *qk + p.forced_hold[k] * u + p.forced_ramp[k] * du;
+        }
+    }
+
+    /// The amplitudes of a state in a fixed array.
+    pub fn amplitudes_array(&self, z: &[f64]) -> Amplitudes {
+        let mut q = [C64::new(0.0, 0.0); MAX_ORDER];
+        self.amplitudes_into(z, &mut q);
+        q
+    }
+
+    /// The number of modes kept (a complex pair counts once).
+    pub fn modes(&self) -> usize {
+        self.lambda.len()
+    }
+
+    /// The amplitudes t after `q`, for the input u + du t.
+    pub fn advance(&self, q: &[C64], u: f64, du: f64, t: f64) -> Vec<C64> {
+        q.iter()
+            .enumerate()
+            .map(|(k, &qk)| {
+                let (p1, p2) = phi(self.lambda[k], t);
+                (self.lambda[k] * t).exp() * qk + self.beta[k] * (p1 * u + p2 * du)
+            })
+            .collect()
+    }
+
+    /// X_w for modal amplitudes q.
+    pub fn travel(&self, q: &[C64]) -> f64 {
+        q.iter().zip(&self.w).map(|(q, w)| (q * w).re).sum()
+    }
+
+    /// X_w for modal amplitudes q, and how far from the exact X_w it may be: the rounding of
+    /// the modal sum, whose terms can be far larger than their sum.
+    pub fn travel_and_noise(&self, q: &[C64]) -> (f64, f64) {
+        let (mut sum, mut size) = (0.0, 0.0);
+        for (q, w) in q.iter().zip(&self.w) {
+            let term = q * w;
+            sum += term.re;
+            size += term.norm();
+        }
+        (sum, size * self.noise)
+    }
+
+    /// A bound on |X_w(t) - X_w(0)| for t in [0, h], starting from amplitudes q with the
+    /// input u + du t; infinite where the modal bound does not hold (a growing mode).
+    pub fn reach(&self, q: &[C64], u: f64, du: f64, h: f64) -> f64 {
+        self.reach_with(q, u, du, &self.propagator(h))
+    }
+
+    /// [`Modal::reach`] over a propagator's dt, with its factors computed once.
+    pub fn reach_with(&self, q: &[C64], u: f64, du: f64, p: &Propagator) -> f64 {
+        if p.growing {
+            return f64::INFINITY;
+        }
+        let h = p.dt;
+        let mut bound = 0.0;
+        let mut size = 0.0;
+        for (k, qk) in q.iter().enumerate() {
+            let weight = self.w_norm[k];
+            let qn = qk.norm();
+            size += weight * qn;
+            let move_k = if p.swing[k] == 0.0 {
+                // |e^{lt} - 1| <= |l| t e^{|l| t}, |phi_1| <= t e^{|l| t}, |phi_2| <= t^2 e^{|l| t}/2
+                let lh = self.lambda_norm[k] * h;
+                p.grow[k] * self.beta_norm[k] * (h * u.abs() + 0.5 * h * h * du.abs())
+                    + p.grow[k] * lh * qn
+            } else {
+                let a = qk + self.beta_by_lambda[k] * u + self.beta_by_lambda2[k] * du;
+                p.swing[k] * a.norm() + self.beta_by_lambda[k].norm() * du.abs() * h
+            };
+            bound += weight * move_k;
+        }
+        bound * (1.0 + 1e-6) + self.slack * size
+    }
+}
