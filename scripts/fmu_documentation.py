@@ -172,14 +172,30 @@ voltage <code>V_m</code>.</p>
 {neglects}
 
 <h2>Contact law and validity</h2>
-<p>The paper's equations are linear: they hold while the pads touch the disc, that is while
-<code>X_w</code> ≥ 0 and so <code>F_c</code> ≥ 0. This version applies them for every
-<code>X_w</code>: a negative <code>F_c</code> (the caliper pulling the pads) is outside the
-model's validity, and so is a release that overshoots below zero; keep the voltage such that
-<code>F_c</code> stays ≥ 0, or limit the force in the vehicle model. The model further assumes
-linear screw and caliper stiffness, a constant friction coefficient between steps (<code>mu</code>
-is tunable), no clearance and no supply limit on <code>V_m</code>. A design with
-mu ≥ tan(alpha) is self-locking (an unstable linear model): it is accepted with a warning.</p>
+<p>The paper's equations hold while the pads touch the disc, that is while
+<code>X_w</code> ≥ 0. With <code>contact</code> = unilateral (2, the default) the FMU applies
+them there, and while the pads are lifted (<code>X_w</code> &lt; 0) the caliper exerts no
+force: the same equations with a<sub>1</sub> = 0 and <code>F_c</code> = 0, the screw, the wedge
+mass and the motor unchanged. So <code>F_c</code> ≥ 0 and <code>T_b</code> ≥ 0 always: the
+brake pushes, it never pulls. The state is continuous at a switch; where X_w is computed from
+theta_m (ROMs 5, 6: X_w = g theta_m, so the switching surface is theta_m = 0),
+<code>V_w</code> = g omega_m jumps by the change of g (about 0.2 % for the paper design). At
+rest at exactly X_w = 0 the pads touch. With <code>contact</code> = linear (1) the paper's
+equations hold for every X_w, and a negative F_c (the caliper pulling the pads) is possible,
+as in the paper.</p>
+<p>Lifted, nothing restores the motor angle: with V_m = 0 the motor stays where it is, and a
+held negative V_m retracts the wedge without bound (the model has no retraction stop; a
+force-controlled actuator should hold a rest position). <code>x_gap</code> (m, ≥ 0) is a
+clearance: at rest the pads stand x_gap off the disc, the start state is X_w = −x_gap,
+theta_m = −x_gap/(a<sub>3</sub> a<sub>4</sub>) (in ROMs 5, 6 theta_m only), all else 0. It
+needs the unilateral law, and it defines the start: setting a state's start value as well is
+refused. <code>V_max</code> (V, &gt; 0, default 12) is the supply limit: the motor sees V_m
+clamped to [−V_max, V_max] (the output <code>V_drive</code>); exceeding it is the driver
+saturating, not an error: the call returns fmi2OK and the FMU logs a warning (category
+logStatusWarning) once per instance. The model further assumes linear screw and caliper
+stiffness and a constant friction coefficient between steps (<code>mu</code> is tunable). A
+design with mu ≥ tan(alpha) is self-locking (an unstable model): it is accepted with a
+warning.</p>
 
 <h2>Units and sign conventions</h2>
 <p>All values in SI units (<code>alpha</code> in rad, displayed in degrees). A positive
@@ -227,10 +243,15 @@ from another state.</p>
 <h2>Interfaces</h2>
 <h3>Co-Simulation</h3><ul>{capability("CoSimulation")}</ul>
 <p>Each step holds <code>V_m</code> (or ramps it, after fmi2SetRealInputDerivatives) over the
-communication step and advances the state by the exact solution of the linear model.</p>
+communication step and advances the state by the exact solution: within a contact mode the
+exact ZOH/FOH solution, every lift-off and re-contact located on the exact solution (to a few
+ulps of the step) and the step continued in the other mode from there. Several switches
+within one step all count; more than 64 in one step are refused as chatter.</p>
 <h3>Model Exchange</h3><ul>{capability("ModelExchange")}</ul>
 <p>The continuous states are the model's states; the directional derivatives give the exact
-A, B, C, D matrices.</p>
+A, B, C, D matrices of the current contact mode. X_w is the event indicator: the solver
+locates its zero, and the mode switches in Event Mode (fmi2NewDiscreteStates; on the surface
+itself, by the direction the state moves).</p>
 </body></html>""")
 
 

@@ -157,3 +157,46 @@ fn stepping_coordinates_are_always_invertible() {
         }
     }
 }
+
+/// A part of a step stepped by the halvings of h (the binary digits of tau/h) equals the
+/// step over tau by its own discretisation, and the two parts of a step equal the step.
+#[test]
+fn a_part_step_by_halvings_is_the_exact_step() {
+    for (_, p) in test_designs() {
+        for id in ModelId::ALL {
+            let h = 1e-3;
+            let mut warm = Stepper::new(id.realization(&p));
+            for _ in 0..300 {
+                warm.step(12.0, 0.0, h).unwrap();
+            }
+            for tau in [0.37 * h, h / 3.0, 1e-7, h * (1.0 - 1e-6)] {
+                let (mut direct, mut halves) = (warm.clone(), warm.clone());
+                direct.step(-6.0, 2000.0, tau).unwrap();
+                halves.step_within(-6.0, 2000.0, tau, h).unwrap();
+                let (a, b) = (direct.outputs(0.0), halves.outputs(0.0));
+                // Each output against its own size (the warm state's).
+                let scale = warm.outputs(0.0);
+                for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+                    let size = scale[i].abs().max(x.abs());
+                    assert!((x - y).abs() <= 2e-11 * size, "{id} {tau} {i}: {x} {y}");
+                }
+                let mut whole = warm.clone();
+                whole.step(-6.0, 0.0, h).unwrap();
+                halves = warm.clone();
+                halves.step_within(-6.0, 0.0, tau, h).unwrap();
+                halves.step_within(-6.0, 0.0, h - tau, h).unwrap();
+                // (V_w of the models with wedge mass carries the rounding of its barely damped
+                // 50,000 rad/s mode at about 1e-11 of itself; see the README.)
+                for (i, (x, y)) in whole
+                    .outputs(0.0)
+                    .iter()
+                    .zip(halves.outputs(0.0))
+                    .enumerate()
+                {
+                    let size = scale[i].abs().max(x.abs());
+                    assert!((x - y).abs() <= 2e-11 * size, "{id} {tau} {i}: {x} {y}");
+                }
+            }
+        }
+    }
+}

@@ -198,12 +198,14 @@ class Mode:
         return total
 
 
-def hybrid_simulate(model, design, times, inputs, law="unilateral", v_max=12.0, x_gap=0.0):
+def hybrid_simulate(model, design, times, inputs, law="unilateral", v_max=12.0, x_gap=0.0,
+                    start=None):
     """Like `simulate`, with the pads lifting off the disc (X_w < 0: no caliper force) and
     touching it again, and the voltage clamped to [-v_max, v_max]. Each communication step is
     searched for crossings of X_w = 0 on the exact solution (modal bound, then a dense scan,
     then a 40-digit root); the state is carried through every switch. Returns the outputs
-    (with T_b and V_drive), and the number of switches as result["switches"]."""
+    (with T_b and V_drive), and the number of switches as result["switches"]. `start`: start
+    values of states by name (the brake at rest otherwise)."""
     modes = {False: Mode(*matrices(model, design)), True: Mode(*matrices(model, design, True))}
     n = modes[False].n
     states = _states(model)
@@ -214,6 +216,8 @@ def hybrid_simulate(model, design, times, inputs, law="unilateral", v_max=12.0, 
         a3a4 = p["L_a"] * p["N_a"] / (2 * mp.pi) * mp.cos(beta)
         for i, s in enumerate(states):
             x[i] = {"X_w": -mp.mpf(x_gap), "theta_m": -mp.mpf(x_gap) / a3a4}.get(s, 0)
+    for name, value in (start or {}).items():
+        x[states.index(name)] = mp.mpf(value)
     unilateral = law == "unilateral"
     lifted = unilateral and modes[False].travel(modes[False].amplitudes(x)) < 0
     switches = 0

@@ -56,6 +56,21 @@ def test_lift_off_and_re_contact_match_the_hybrid_reference(model, design):
     assert lifted.any() and np.all(np.asarray(result["F_c"])[lifted] == 0.0)
 
 
+@pytest.mark.parametrize("start", [{"X_w": 1e-7, "V_w": 0.05}, {"X_w": 2e-6, "V_w": -0.05}])
+@pytest.mark.parametrize("model", ["EwbBenchmark", "EwbRom1", "EwbRom2", "EwbRom4"])
+def test_a_bouncing_wedge_switches_many_times_within_each_step(model, start):
+    """Started just on the disc with a fast wedge, the barely damped 50,000 rad/s wedge mode
+    bounces the pads on and off the disc about 16 times per 1 ms step: every switch counts."""
+    result = run(model, [0.0], [0.0], 0.01, 1e-3, start)
+    times = result["time"]
+    expected = ref.hybrid_simulate(model, ref.PAPER, times, [0.0] * len(times), start=start)
+    errors = worst(result, expected)
+    assert max(errors.values()) <= 1e-9, errors
+    assert expected["switches"] >= 10 * (len(times) - 1), expected["switches"]
+    assert np.min(result["F_c"]) >= 0.0
+    SWITCHES.append(expected["switches"])
+
+
 @pytest.mark.parametrize("model", ref.MODELS)
 def test_random_voltage_at_random_step_sizes_across_contact(model):
     """Random voltages held over random spans, read at a random output interval: partial
@@ -132,5 +147,5 @@ def test_model_exchange_switches_at_its_events_and_agrees_with_co_simulation(mod
 
 def test_the_tests_saw_switches():
     """The number of lift-offs and re-contacts the hybrid tests above went through."""
-    assert sum(SWITCHES) >= 30, SWITCHES
+    assert sum(SWITCHES) >= 1000, SWITCHES
     print(f"switches in the contact tests: {sum(SWITCHES)} over {len(SWITCHES)} runs")

@@ -55,6 +55,15 @@ def test_the_page_names_every_variable_and_has_every_section(model):
         for flag in description.find(tag).attrib:
             assert f"<code>{flag}</code>" in page.split(f">{'Co-Simulation' if tag == 'CoSimulation' else 'Model Exchange'}<")[1], flag
     assert "against the wheel's rotation" in words
+    # The contact law: which holds, the lifted model, the clearance and supply limit rules.
+    contact = " ".join(
+        words.split("Contact law and validity")[1].split("Units and sign conventions")[0].split())
+    for fact in ("unilateral (2, the default)", "it never pulls", "retracts the wedge without bound",
+                 "setting a state's start value as well is refused", "once per instance"):
+        assert fact in contact, fact
+    default = next(v for v in description.find("ModelVariables") if v.get("name") == "contact")
+    assert default.find("Enumeration").get("start") == "2"
+    assert description.get("numberOfEventIndicators") == "1"
     assert "earasteh/ElectronicWedgeBrake" in words
     # N_a = 1/24 in its short form, with the exact double beside it.
     assert "0.0416667" in words and "exactly 0.041666666666666664" in words

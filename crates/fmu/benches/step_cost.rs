@@ -10,6 +10,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use ewb::fmi::sys::*;
+use ewb::hybrid::{ContactLaw, HybridStepper};
 use ewb::{ModelId, Parameters, Stepper, discretize};
 use libloading::Library;
 use std::ffi::CString;
@@ -22,6 +23,7 @@ type OneFn = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
 type RealFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
 type GetFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;
 type StepFn = unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status;
+type IntFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status;
 type InstFn = unsafe extern "C" fn(
     fmi2String,
     fmi2Type,
@@ -41,6 +43,7 @@ struct Api {
     enter: OneFn,
     exit: OneFn,
     set_real: RealFn,
+    set_integer: IntFn,
     get_real: GetFn,
     do_step: StepFn,
     free: FreeFn,
@@ -75,6 +78,7 @@ impl Api {
                 enter: sym!(b"fmi2EnterInitializationMode"),
                 exit: sym!(b"fmi2ExitInitializationMode"),
                 set_real: sym!(b"fmi2SetReal"),
+                set_integer: sym!(b"fmi2SetInteger"),
                 get_real: sym!(b"fmi2GetReal"),
                 do_step: sym!(b"fmi2DoStep"),
                 free: sym!(b"fmi2FreeInstance"),
@@ -93,6 +97,11 @@ impl Api {
 
     /// An instance in StepComplete at t = 0.
     fn start(&self) -> fmi2Component {
+        self.start_with(None)
+    }
+
+    /// An instance in StepComplete at t = 0, with the contact law item set if given.
+    fn start_with(&self, contact: Option<i32>) -> fmi2Component {
         // SAFETY: valid strings and callbacks; FMI calls in the standard's order.
         unsafe {
             let c = (self.instantiate)(
@@ -105,6 +114,13 @@ impl Api {
                 0,
             );
             assert!(!c.is_null());
+            if let Some(item) = contact {
+                let vr = ewb::brake_fmu::info(ModelId::Benchmark)
+                    .value_reference("contact")
+                    .unwrap()
+                    .0;
+                assert_eq!((self.set_integer)(c, &vr, 1, &item), 0);
+            }
             assert_eq!((self.setup)(c, 0, 0.0, 0.0, 0, 0.0), 0);
             assert_eq!((self.enter)(c), 0);
             assert_eq!((self.exit)(c), 0);
@@ -162,6 +178,78 @@ fn fixed_step_ns(api: &Api, h: f64) -> f64 {
     // SAFETY: a component from start().
     unsafe { (api.free)(c) };
     ns
+}
+
+/// ns per FMU step of a held brake (12 V, after 2 s: no contact event possible), with the
+/// contact law item given (1 linear, 2 unilateral).
+fn held_step_ns(api: &Api, contact: i32) -> f64 {
+    let c = api.start_with(Some(contact));
+    let h = 1e-3;
+    for k in 0..2000 {
+        api.step(c, k as f64 * h, h, 12.0);
+    }
+    let steps = 1_000_000;
+    let mut k0 = 2000;
+    let ns = ns_per(steps, || {
+        let mut y = 0.0;
+        for k in k0..k0 + steps {
+            y = api.step(c, k as f64 * h, h, 12.0);
+        }
+        k0 += steps;
+        black_box(y);
+    });
+    // SAFETY: a component from start_with().
+    unsafe { (api.free)(c) };
+    ns
+}
+
+/// The cost of the unilateral law's steps, in process: every step of an apply, retract,
+/// apply manoeuvre (12 V to 0.1 s, -12 V to 0.35 s, 12 V to 1 s; the pads leave the disc and
+/// touch it again), classified by what it did. The first run makes the halvings of h in both
+/// modes (its switches are reported apart); five more from rest measure the steps. Returns
+/// (the first run's slowest switch [us]; scanned steps without a switch: count, mean us;
+/// steps with a switch: count, mean us, max us).
+fn contact_step_costs(id: ModelId) -> (f64, u64, f64, u64, f64, f64) {
+    let p = Parameters::default();
+    let manoeuvre = |s: &mut HybridStepper, stats: &mut [f64; 5]| {
+        for k in 0..1000 {
+            let u = if k < 100 {
+                12.0
+            } else if k < 350 {
+                -12.0
+            } else {
+                12.0
+            };
+            let (scans, switches) = (s.scans(), s.switches());
+            let t = Instant::now();
+            s.step(u, 0.0, 1e-3).unwrap();
+            let took = t.elapsed().as_secs_f64();
+            if s.switches() > switches {
+                stats[2] += 1.0;
+                stats[3] += took;
+                stats[4] = stats[4].max(took);
+            } else if s.scans() > scans {
+                stats[0] += 1.0;
+                stats[1] += took;
+            }
+        }
+    };
+    let mut template = HybridStepper::new(id, &p, ContactLaw::Unilateral, 12.0).unwrap();
+    let mut first = [0.0; 5];
+    manoeuvre(&mut template, &mut first);
+    template.set_state(&vec![0.0; id.order()]);
+    let mut warm = [0.0; 5];
+    for _ in 0..5 {
+        manoeuvre(&mut template.clone(), &mut warm);
+    }
+    (
+        first[4] * 1e6,
+        (warm[0] / 5.0) as u64,
+        warm[1] / warm[0].max(1.0) * 1e6,
+        (warm[2] / 5.0) as u64,
+        warm[3] / warm[2].max(1.0) * 1e6,
+        warm[4] * 1e6,
+    )
 }
 
 /// The library stepper alone, without the FMI layer: step + outputs.
@@ -459,6 +547,27 @@ fn main() {
     writeln!(fleet, "\nOne EwbBenchmark instance per thread on all {cores} cores: {total:.2e} steps per second in all.").unwrap();
     println!("{fleet}");
 
+    // 8. The contact law.
+    let mut contact = String::new();
+    writeln!(contact, "\n## Unilateral contact\n\nThe FMUs' default law lifts the pads off the disc at X_w < 0 (issue 12). A step the modal bound proves free of crossings (a held brake, a brake far off the disc) costs one bound on top of the linear step; a step near X_w = 0 is scanned on the modal form; a step with a switch also steps exactly to the switch, corrects it by Newton's method and steps the rest of the step in the other mode, both by sums of the exact steps of h/2, h/4, ... (the binary digits of the times), which each mode makes once per step size h: the first switches at a new h pay for them (the column *first switch*).\n").unwrap();
+    writeln!(contact, "| model | held brake, linear law [ns] | held brake, unilateral law [ns] | unilateral / linear | scanned steps without a switch (per 1000 steps) | their mean [us] | steps with a switch | their mean [us] | their max [us] | first switch at a new h [us] |").unwrap();
+    writeln!(contact, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    let (mut worst_held, mut worst_switch) = (0f64, 0f64);
+    for id in ModelId::ALL {
+        let api = Api::load(id);
+        let linear = held_step_ns(&api, 1);
+        let unilateral = held_step_ns(&api, 2);
+        let (first_us, n_scan, scan_us, n_switch, switch_us, switch_max) = contact_step_costs(id);
+        worst_held = worst_held.max(unilateral / linear);
+        worst_switch = worst_switch.max(switch_max);
+        let row = format!(
+            "| {id} | {linear:.0} | {unilateral:.0} | {:.2} | {n_scan} | {scan_us:.1} | {n_switch} | {switch_us:.1} | {switch_max:.1} | {first_us:.0} |",
+            unilateral / linear
+        );
+        println!("{row}");
+        writeln!(contact, "{row}").unwrap();
+    }
+
     let worst_ratio = ratios.iter().map(|r| r.1).fold(0f64, f64::max);
     let best_ratio = ratios.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
     let rk_benchmark = ratios[0].2.unwrap_or(f64::NAN);
@@ -478,6 +587,8 @@ fn main() {
     )
     .unwrap();
     writeln!(goals, "- A new discretisation under 20 us: **met for ROMs 5 and 6 only, {slowest:.0} us at worst (ROM 3)**. What stands in the way: the double-double Taylor series and squarings of the augmented 6x6 or 7x7 matrix (the first-order-hold column included); twofloat's arithmetic calls the C library's fma, which is not inlined in a portable x86-64 build: built with `-C target-feature=+fma` the benchmark model's discretisation measured 36 us instead of 57 us (once, on this machine). Masters re-discretise only when h changes by more than 1e-9 (relative).").unwrap();
+    writeln!(goals, "- A step with no switch within 1.5x of the linear step (a held brake): **{worst_held:.2}x at worst, {}**.", if worst_held <= 1.5 { "met" } else { "not met" }).unwrap();
+    writeln!(goals, "- A step with a switch under 50 us: **{worst_switch:.0} us at worst, {}**, once each mode has the halvings of the step size; the first switch at a new step size makes them (the column *first switch*, a one-off per step size and mode, like a new discretisation). Steps near X_w = 0 that the bound cannot clear are scanned without a switch (the column *scanned steps*); they are neither, and cost what the table says.", if worst_switch < 50.0 { "met" } else { "not met" }).unwrap();
     let rustc = std::process::Command::new("rustc")
         .arg("--version")
         .output()
@@ -500,7 +611,7 @@ fn main() {
          (the limit of the approach; the FMU additionally keeps its state in double-double).\n\
          - **RK4**: classic fixed-step RK4 of the continuous model, with the fewest sub-steps per \
          ms (powers of two, from the stability limit up) that keep F_c within 1e-6 of its peak \
-         over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}\n{goals}"
+         over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}{contact}\n{goals}"
     );
     std::fs::write(
         concat!(env!("CARGO_MANIFEST_DIR"), "/../../BENCHMARKS.md"),

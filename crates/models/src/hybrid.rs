@@ -12,12 +12,14 @@
 //! them) costs one bound; the others are scanned on the modal form, at least 8 points per
 //! period of the fastest oscillation and at least 16 per piece, and each crossing found is
 //! placed on the exact solution: the stepper steps exactly to it, corrects it by Newton's
-//! method on the exact X_w and its rate, and continues in the other mode from there. A dip
+//! method on the exact X_w and its rate, and continues in the other mode from there. Those
+//! part-steps are sums of exact steps of h/2, h/4, ... (the binary digits of the time),
+//! made once per step size h ([`Stepper::step_within`]). A dip
 //! through zero and back within less than 1/64 of the fastest period can be missed: such a
 //! dip moves F_c by less than 1e-12 of its peak on the designs tested.
 
 use crate::discretize::DiscretizeError;
-use crate::modal::Modal;
+use crate::modal::{Modal, PROPAGATOR_TOLERANCE, Propagator};
 use crate::models::ModelId;
 use crate::parameters::{Pads, Parameters};
 use crate::stepper::Stepper;
@@ -84,11 +86,21 @@ impl From<DiscretizeError> for HybridError {
     }
 }
 
-/// One mode: its exact stepper and its modal form.
-#[derive(Clone, Debug, PartialEq)]
+/// One mode: its exact stepper, its modal form, and the bound's factors for the last step
+/// size (computed once per step size, like the stepper's matrices).
+#[derive(Clone, Debug)]
 struct Mode {
     stepper: Stepper,
-    modal: Option<Modal>,
+    /// Shared by copies: it does not change.
+    modal: Option<std::sync::Arc<Modal>>,
+    bound: Option<Propagator>,
+}
+
+impl PartialEq for Mode {
+    fn eq(&self, other: &Self) -> bool {
+        // The bound's factors are a cache.
+        self.stepper == other.stepper && self.modal == other.modal
+    }
 }
 
 /// A brake model stepped exactly across lift-off and re-contact, with the motor voltage
@@ -122,13 +134,14 @@ impl HybridStepper {
             let r = id.realization_in(p, pads);
             let modal = match law {
                 ContactLaw::Linear => None,
-                ContactLaw::Unilateral => {
-                    Some(Modal::new(&r.ss, TRAVEL).ok_or(HybridError::NotDiagonalisable(pads))?)
-                }
+                ContactLaw::Unilateral => Some(std::sync::Arc::new(
+                    Modal::new(&r.ss, TRAVEL).ok_or(HybridError::NotDiagonalisable(pads))?,
+                )),
             };
             Ok(Mode {
                 stepper: Stepper::new(r),
                 modal,
+                bound: None,
             })
         };
         Ok(HybridStepper {
@@ -346,11 +359,20 @@ impl HybridStepper {
     }
 
     /// Whether the modal bound leaves a crossing possible within h.
-    fn may_cross(&self, u: f64, du: f64, h: f64) -> bool {
-        let Some(modal) = &self.active().modal else {
+    fn may_cross(&mut self, u: f64, du: f64, h: f64) -> bool {
+        let pads = self.pads;
+        let mode = self.active_mut();
+        let Some(modal) = &mode.modal else {
             return false;
         };
-        modal.may_cross(self.stepper().stepping_state(), u, du, h, self.pads)
+        let cached = mode
+            .bound
+            .filter(|p| (h - p.dt).abs() <= PROPAGATOR_TOLERANCE * p.dt);
+        let bound = match cached {
+            Some(p) => p,
+            None => *mode.bound.insert(modal.propagator(h)),
+        };
+        modal.may_cross(mode.stepper.stepping_state(), u, du, &bound, pads)
     }
 
     /// One piece of a step with the input u + du t over `length`, switching modes where the
@@ -377,14 +399,15 @@ impl HybridStepper {
             };
             self.scans += u64::from(scanned);
             let Some(t) = crossing else {
-                self.active_mut().stepper.step(u_now, du, rest)?;
+                // The rest of a step after a switch or a cut: by the halvings of h.
+                self.active_mut().stepper.step_within(u_now, du, rest, h)?;
                 return Ok(());
             };
             *events += 1;
             if *events > MAX_EVENTS_PER_STEP {
                 return Err(HybridError::Chatter { h });
             }
-            let (trial, confirmed) = self.to_crossing(u_now, du, t, rest)?;
+            let (trial, confirmed) = self.to_crossing(u_now, du, t, rest, h)?;
             let at = trial.h;
             self.active_mut().stepper = trial.stepper;
             done += at;
@@ -414,6 +437,7 @@ impl HybridStepper {
         du: f64,
         t: f64,
         rest: f64,
+        h: f64,
     ) -> Result<(Trial, bool), HybridError> {
         let leaving = self.pads == Pads::Contact;
         let on_other_side = |x: f64| if leaving { x < 0.0 } else { x >= 0.0 };
@@ -421,7 +445,7 @@ impl HybridStepper {
         let mut work = self.active().stepper.clone();
         let mut at = t;
         for _ in 0..8 {
-            let trial = work.advanced(u, du, at)?;
+            let trial = work.advanced_within(u, du, at, h)?;
             let travel = trial.output(TRAVEL, 0.0);
             if on_other_side(travel) {
                 return Ok((
@@ -450,7 +474,7 @@ impl HybridStepper {
             }
             at = next;
         }
-        let trial = work.advanced(u, du, at)?;
+        let trial = work.advanced_within(u, du, at, h)?;
         Ok((
             Trial {
                 stepper: trial,
@@ -524,11 +548,11 @@ fn scan(
     None
 }
 
-/// The first time, to a few ulps, at which `at` is on the other side, given that it is not
-/// at `lo` and is at `hi`.
+/// The first time at which `at` is on the other side, given that it is not at `lo` and is at
+/// `hi`, to 2^-40 of the bracket (Newton's method on the exact solution takes it from there).
 fn bisect(at: &impl Fn(f64) -> f64, other: &impl Fn(f64) -> bool, lo: f64, hi: f64) -> f64 {
     let (mut lo, mut hi) = (lo, hi);
-    for _ in 0..200 {
+    for _ in 0..40 {
         let mid = 0.5 * (lo + hi);
         if mid <= lo || mid >= hi {
             break;

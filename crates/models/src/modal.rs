@@ -24,6 +24,10 @@ use crate::models::{MAX_ORDER, StateSpace};
 use crate::parameters::Pads;
 use nalgebra::{Complex, DMatrix, DVector};
 
+/// A propagator kept for a step size serves step sizes within this relative difference of its
+/// own (a master's jittered h); the bound's factor 1 + 1e-6 covers the difference.
+pub const PROPAGATOR_TOLERANCE: f64 = 1e-9;
+
 type C64 = Complex<f64>;
 
 /// Below this |lambda t| the phi functions are summed as series (no cancellation).
@@ -35,7 +39,8 @@ pub type Amplitudes = [C64; MAX_ORDER];
 /// What a cell of length dt does to each mode (see [`Modal::propagator`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Propagator {
-    dt: f64,
+    /// The length of the cell.
+    pub dt: f64,
     e: [C64; MAX_ORDER],
     forced_hold: [C64; MAX_ORDER],
     forced_ramp: [C64; MAX_ORDER],
@@ -57,7 +62,7 @@ pub struct Modal {
     /// pair, of which only the one with Im lambda > 0 is kept).
     w: Vec<C64>,
     /// V^-1 (the rows of the kept modes), applied to the stepping state.
-    v_inv: DMatrix<C64>,
+    v_inv: [[C64; MAX_ORDER]; MAX_ORDER],
     beta: Vec<C64>,
     /// The largest |Im lambda| [rad/s]: the fastest oscillation.
     pub omega_max: f64,
@@ -67,10 +72,17 @@ pub struct Modal {
     beta_norm: Vec<f64>,
     beta_by_lambda: Vec<C64>,
     beta_by_lambda2: Vec<C64>,
+    beta_by_lambda_norm: Vec<f64>,
     /// The relative error allowed for in the bound (from the conditioning of V).
     slack: f64,
     /// The relative rounding of a modal sum (from the conditioning of V).
     noise: f64,
+}
+
+/// |z|, without hypot's care for overflow (the amplitudes here are far from it): the bound
+/// runs at every step.
+fn abs(z: C64) -> f64 {
+    (z.re * z.re + z.im * z.im).sqrt()
 }
 
 /// phi_1 and phi_2 of lambda t.
@@ -153,7 +165,12 @@ impl Modal {
             beta.push(beta_all[k]);
             rows.push(k);
         }
-        let v_inv = DMatrix::from_fn(rows.len(), n, |i, j| v_inv[(rows[i], j)]);
+        let mut v_inv_kept = [[C64::new(0.0, 0.0); MAX_ORDER]; MAX_ORDER];
+        for (i, &r) in rows.iter().enumerate() {
+            for j in 0..n {
+                v_inv_kept[i][j] = v_inv[(r, j)];
+            }
+        }
         let omega_max = eigenvalues.iter().map(|l| l.im.abs()).fold(0.0, f64::max);
         let safe_div = |b: C64, l: C64| {
             if l.norm() > 0.0 {
@@ -172,6 +189,11 @@ impl Modal {
                 .zip(&lambda)
                 .map(|(&b, &l)| safe_div(b, l))
                 .collect(),
+            beta_by_lambda_norm: beta
+                .iter()
+                .zip(&lambda)
+                .map(|(&b, &l)| safe_div(b, l).norm())
+                .collect(),
             beta_by_lambda2: beta
                 .iter()
                 .zip(&lambda)
@@ -179,7 +201,7 @@ impl Modal {
                 .collect(),
             lambda,
             w,
-            v_inv,
+            v_inv: v_inv_kept,
             beta,
             omega_max,
             slack: 1e-6 + condition * 1e-14,
@@ -195,8 +217,12 @@ impl Modal {
     }
 
     fn amplitudes_into(&self, z: &[f64], q: &mut [C64; MAX_ORDER]) {
-        for (k, qk) in q.iter_mut().enumerate().take(self.lambda.len()) {
-            *qk = (0..self.n).fold(C64::new(0.0, 0.0), |acc, j| acc + self.v_inv[(k, j)] * z[j]);
+        for (qk, row) in q.iter_mut().zip(&self.v_inv).take(self.lambda.len()) {
+            *qk = row
+                .iter()
+                .zip(z)
+                .take(self.n)
+                .fold(C64::new(0.0, 0.0), |acc, (v, &x)| acc + v * x);
         }
     }
 
@@ -209,13 +235,14 @@ impl Modal {
         }
     }
 
-    /// Whether the bound leaves a crossing possible within h from the stepping state z with
-    /// the input u + du t (allocates nothing: it runs at every step).
-    pub fn may_cross(&self, z: &[f64], u: f64, du: f64, h: f64, pads: Pads) -> bool {
+    /// Whether the bound leaves a crossing possible within the propagator's dt from the
+    /// stepping state z with the input u + du t (allocates nothing: it runs at every step;
+    /// the propagator is the caller's, kept per step size).
+    pub fn may_cross(&self, z: &[f64], u: f64, du: f64, p: &Propagator, pads: Pads) -> bool {
         let mut q = [C64::new(0.0, 0.0); MAX_ORDER];
         self.amplitudes_into(z, &mut q);
         let q = &q[..self.lambda.len()];
-        !Modal::clear(self.travel(q), self.reach(q, u, du, h), pads)
+        !Modal::clear(self.travel(q), self.reach_with(q, u, du, p), pads)
     }
 
     /// The propagator over dt: e^{lambda dt}, phi_1 and phi_2 of each mode, so that a scan
@@ -278,6 +305,18 @@ impl Modal {
             .collect()
     }
 
+    /// X_w t after amplitudes q, for the input u + du t (allocates nothing).
+    pub fn travel_after(&self, q: &[C64], u: f64, du: f64, t: f64) -> f64 {
+        q.iter()
+            .enumerate()
+            .map(|(k, &qk)| {
+                let (p1, p2) = phi(self.lambda[k], t);
+                let qt = (self.lambda[k] * t).exp() * qk + self.beta[k] * (p1 * u + p2 * du);
+                (qt * self.w[k]).re
+            })
+            .sum()
+    }
+
     /// X_w for modal amplitudes q.
     pub fn travel(&self, q: &[C64]) -> f64 {
         q.iter().zip(&self.w).map(|(q, w)| (q * w).re).sum()
@@ -311,7 +350,7 @@ impl Modal {
         let mut size = 0.0;
         for (k, qk) in q.iter().enumerate() {
             let weight = self.w_norm[k];
-            let qn = qk.norm();
+            let qn = abs(*qk);
             size += weight * qn;
             let move_k = if p.swing[k] == 0.0 {
                 // |e^{lt} - 1| <= |l| t e^{|l| t}, |phi_1| <= t e^{|l| t}, |phi_2| <= t^2 e^{|l| t}/2
@@ -320,7 +359,7 @@ impl Modal {
                     + p.grow[k] * lh * qn
             } else {
                 let a = qk + self.beta_by_lambda[k] * u + self.beta_by_lambda2[k] * du;
-                p.swing[k] * a.norm() + self.beta_by_lambda[k].norm() * du.abs() * h
+                p.swing[k] * abs(a) + self.beta_by_lambda_norm[k] * du.abs() * h
             };
             bound += weight * move_k;
         }

@@ -70,11 +70,25 @@ struct Continuous {
     d: [f64; OUTPUTS.len()],
 }
 
+/// How many halvings of a step are kept: any time in (0, h] is a sum of h/2, h/4, ...,
+/// h/2^64 (its binary digits), to below an ulp of it.
+const HALVINGS: usize = 64;
+
+/// Exact steps of h/2, h/4, ... of one step size h, each made (by `discretize`) when first
+/// needed: a switch at an arbitrary time within a step is stepped to, and from, by sums of
+/// them (multiplications), not by a new discretisation each time.
+#[derive(Clone, Debug, PartialEq)]
+struct Halvings {
+    h: f64,
+    steps: Vec<Option<Step>>,
+}
+
 /// A model's state, stepped exactly for inputs held (or ramped) over each step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stepper {
-    model: StateSpace,
-    to_state: Option<nalgebra::DMatrix<f64>>,
+    /// Shared by copies (a hybrid step copies the stepper to try a crossing).
+    model: std::sync::Arc<StateSpace>,
+    to_state: Option<std::sync::Arc<nalgebra::DMatrix<f64>>>,
     continuous: Continuous,
     n: usize,
     /// The state in double-double: x = x + x_lo, |x_lo| <= ulp(x) / 2.
@@ -83,6 +97,8 @@ pub struct Stepper {
     cache: Vec<Step>,
     uses: u64,
     discretizations: u64,
+    /// Shared by the copies a hybrid step makes (it only grows, copied on write).
+    halvings: Option<std::sync::Arc<Halvings>>,
 }
 
 impl Stepper {
@@ -113,8 +129,8 @@ impl Stepper {
             c.d[i] = model.d[i];
         }
         Stepper {
-            model,
-            to_state,
+            model: std::sync::Arc::new(model),
+            to_state: to_state.map(std::sync::Arc::new),
             continuous: c,
             n,
             x: [0.0; MAX_ORDER],
@@ -122,6 +138,7 @@ impl Stepper {
             cache: Vec::with_capacity(CACHE_SIZE),
             uses: 0,
             discretizations: 0,
+            halvings: None,
         }
     }
 
@@ -135,7 +152,7 @@ impl Stepper {
         let z = DVector::from_row_slice(self.stepping_state());
         match &self.to_state {
             None => z.as_slice().to_vec(),
-            Some(p) => (p * z).as_slice().to_vec(),
+            Some(p) => (&**p * z).as_slice().to_vec(),
         }
     }
 
@@ -151,7 +168,7 @@ impl Stepper {
         let x = DVector::from_row_slice(x);
         let z = match &self.to_state {
             None => x,
-            Some(p) => p.clone().lu().solve(&x).expect("P is invertible"),
+            Some(p) => (**p).clone().lu().solve(&x).expect("P is invertible"),
         };
         self.x[..self.n].copy_from_slice(z.as_slice());
         self.x_lo = [0.0; MAX_ORDER];
@@ -207,7 +224,11 @@ impl Stepper {
         let n = self.n;
         assert_eq!(realization.ss.order(), n, "a retarget keeps the model");
         let identity = nalgebra::DMatrix::<f64>::identity(n, n);
-        let p_old = self.to_state.clone().unwrap_or_else(|| identity.clone());
+        let p_old = self
+            .to_state
+            .as_deref()
+            .cloned()
+            .unwrap_or_else(|| identity.clone());
         let p_new = realization
             .to_state
             .clone()
@@ -242,7 +263,8 @@ impl Stepper {
         }
         let p = |s: &Stepper| {
             s.to_state
-                .clone()
+                .as_deref()
+                .cloned()
                 .unwrap_or_else(|| nalgebra::DMatrix::identity(n, n))
         };
         let (p_other, p_self) = (p(other), p(self));
@@ -253,15 +275,6 @@ impl Stepper {
                 *x += d;
             }
         }
-    }
-
-    /// The state after a step over h, leaving this stepper's state as it is (but keeping
-    /// the step matrices for h in its cache).
-    pub fn advanced(&mut self, u: f64, du: f64, h: f64) -> Result<Stepper, DiscretizeError> {
-        self.prepare(h)?;
-        let mut next = self.clone();
-        next.step(u, du, h)?;
-        Ok(next)
     }
 
     /// How many discretisations have been computed (cache misses).
@@ -306,7 +319,91 @@ impl Stepper {
     /// du = 0, a first-order hold otherwise. On error the state is unchanged.
     pub fn step(&mut self, u: f64, du: f64, h: f64) -> Result<(), DiscretizeError> {
         let i = self.prepare(h)?;
-        let s = &self.cache[i];
+        let (hi, lo) = self.advanced_state(&self.cache[i], u, du, h)?;
+        self.x = hi;
+        self.x_lo = lo;
+        Ok(())
+    }
+
+    /// Advances the state over tau, a part of a step of h (0 < tau <= h), by the exact steps
+    /// of the binary digits of tau/h (h/2, h/4, ...; each made once per h): exact for any
+    /// tau, at the cost of a few dozen multiplications of the state once the halvings of h
+    /// exist. On error the state is unchanged.
+    pub fn step_within(
+        &mut self,
+        u: f64,
+        du: f64,
+        tau: f64,
+        h: f64,
+    ) -> Result<(), DiscretizeError> {
+        if !(tau.is_finite() && tau > 0.0 && tau <= h) {
+            return Err(DiscretizeError::BadStep(tau));
+        }
+        if (h - tau).abs() <= STEP_TOLERANCE * h {
+            return self.step(u, du, tau);
+        }
+        let mut table = match self.halvings.take() {
+            Some(t) if t.h == h => t,
+            _ => std::sync::Arc::new(Halvings {
+                h,
+                steps: vec![None; HALVINGS],
+            }),
+        };
+        let result = self.step_by_halvings(&mut table, u, du, tau);
+        self.halvings = Some(table);
+        result
+    }
+
+    fn step_by_halvings(
+        &mut self,
+        table: &mut std::sync::Arc<Halvings>,
+        u: f64,
+        du: f64,
+        tau: f64,
+    ) -> Result<(), DiscretizeError> {
+        let (mut hi, mut lo) = (self.x, self.x_lo);
+        let (mut rest, mut at) = (tau, 0.0);
+        let mut piece = table.h;
+        for j in 0..HALVINGS {
+            if rest <= 0.0 {
+                break;
+            }
+            piece *= 0.5;
+            if rest < piece {
+                continue;
+            }
+            if table.steps[j].is_none() {
+                let d = discretize(&self.model.a, &self.model.b, piece)?;
+                self.discretizations += 1;
+                std::sync::Arc::make_mut(table).steps[j] = Some(Step::new(&d, 0));
+            }
+            if let Some(step) = table.steps[j].as_ref() {
+                let (x, x_lo) = (self.x, self.x_lo);
+                self.x = hi;
+                self.x_lo = lo;
+                let advanced = self.advanced_state(step, u + du * at, du, piece);
+                self.x = x;
+                self.x_lo = x_lo;
+                (hi, lo) = advanced?;
+            }
+            rest -= piece;
+            at += piece;
+        }
+        self.x = hi;
+        self.x_lo = lo;
+        Ok(())
+    }
+
+    /// The state after the cached step `s` serves a step of h (within the cache's tolerance
+    /// of its own), in double-double; the stepper is unchanged.
+    #[inline]
+    fn advanced_state(
+        &self,
+        s: &Step,
+        u: f64,
+        du: f64,
+        h: f64,
+    ) -> Result<([f64; MAX_ORDER], [f64; MAX_ORDER]), DiscretizeError> {
         let n = self.n;
         // The increment over the cached step h_c: (e^{A h_c} - I) x + B_hold u + B_ramp du.
         let mut delta = [0.0; MAX_ORDER];
@@ -345,9 +442,22 @@ impl Stepper {
         if hi[..n].iter().chain(&lo[..n]).any(|v| !v.is_finite()) {
             return Err(DiscretizeError::Overflow { h });
         }
-        self.x = hi;
-        self.x_lo = lo;
-        Ok(())
+        Ok((hi, lo))
+    }
+
+    /// The state after a step over tau within a step of h (see [`Stepper::step_within`]),
+    /// leaving this stepper's state as it is (but keeping the halvings it made).
+    pub fn advanced_within(
+        &mut self,
+        u: f64,
+        du: f64,
+        tau: f64,
+        h: f64,
+    ) -> Result<Stepper, DiscretizeError> {
+        let mut next = self.clone();
+        next.step_within(u, du, tau, h)?;
+        self.halvings.clone_from(&next.halvings);
+        Ok(next)
     }
 
     /// Output `i` (in the order of `OUTPUTS`) for the current state and input u.
