@@ -5,6 +5,7 @@ use super::{Instance, Slave, directional};
 use crate::fault::{Fault, Outcome};
 use crate::state::{Interface, Status};
 use crate::time::{StopTime, time_tolerance};
+use crate::values::Values;
 use crate::variables::{Causality, ValueReference};
 
 impl<S: Slave> Instance<S> {
@@ -155,11 +156,24 @@ impl<S: Slave> Instance<S> {
         }
         self.expect_causality(unknowns, Causality::Output)?;
         self.expect_causality(knowns, Causality::Input)?;
+        self.directional_by(unknowns, knowns, seed, out, S::partial_derivative)
+    }
+
+    /// The end of both interfaces' directional derivatives: the model's partials applied to
+    /// the seed; fmi2OK only for finite results.
+    pub(super) fn directional_by(
+        &mut self,
+        unknowns: &[ValueReference],
+        knowns: &[ValueReference],
+        seed: &[f64],
+        out: &mut [f64],
+        partial: impl Fn(&S, ValueReference, ValueReference, &Values) -> f64,
+    ) -> Outcome {
         self.slave()?;
         if let Some(slave) = &self.slave {
             let values = &self.values;
-            directional(out, unknowns, knowns, seed, |y, u| {
-                slave.partial_derivative(y, u, values)
+            directional(out, unknowns, knowns, seed, |y, x| {
+                partial(slave, y, x, values)
             });
         }
         self.all_finite(unknowns, out, "the directional derivative of ")

@@ -1,7 +1,7 @@
 //! The Model Exchange calls of an instance: time, the continuous states, their derivatives
 //! and the directional derivatives of A, B, C, D.
 
-use super::{Instance, Slave, directional};
+use super::{Instance, Slave};
 use crate::fault::{Fault, Outcome};
 use crate::state::{State, Status};
 use crate::time::{ME_STOP_MARGIN, StopTime};
@@ -146,13 +146,6 @@ impl<S: Slave> Instance<S> {
                 "value reference {k} is neither an input nor a continuous state"
             )));
         }
-        self.slave()?;
-        if let Some(slave) = &self.slave {
-            let values = &self.values;
-            directional(out, unknowns, knowns, seed, |y, x| {
-                slave.continuous_partial(y, x, values)
-            });
-        }
-        self.all_finite(unknowns, out, "the directional derivative of ")
+        self.directional_by(unknowns, knowns, seed, out, S::continuous_partial)
     }
 }
