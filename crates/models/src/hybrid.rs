@@ -8,7 +8,7 @@
 //!
 //! A step is cut where the held or ramped input meets the supply limit and where the pads
 //! touch or leave the disc. Within each piece the step is the exact ZOH/FOH solution of one
-//! mode. A piece that the modal bound ([`Modal::reach`]) proves free of crossings (most of
+//! mode. A piece that the modal bound ([`Modal::reach_with`]) proves free of crossings (most of
 //! them) costs one bound; the others are scanned on the modal form, at least 8 points per
 //! period of the fastest oscillation and at least 16 per piece, and each crossing found is
 //! placed on the exact solution: the stepper steps exactly to it, corrects it by Newton's
@@ -529,7 +529,7 @@ fn scan(
         let (start, u_start) = (q, u + du * t);
         modal.propagate(&mut q, &cell, u_start, du);
         // Within the cell, X_w from its start's amplitudes (for the bisection).
-        let within = |s: f64| modal.travel(&modal.advance(&start[..n], u_start, du, s - t)) + bias;
+        let within = |s: f64| modal.travel_after(&start[..n], u_start, du, s - t) + bias;
         if beyond(with_bias(modal.travel_and_noise(&q[..n]))) {
             return Some(bisect(&within, &other, t, t + dt));
         }

@@ -210,12 +210,6 @@ impl Modal {
     }
 
     /// The modal amplitudes of a state in the stepping coordinates.
-    pub fn amplitudes(&self, z: &[f64]) -> Vec<C64> {
-        let mut q = [C64::new(0.0, 0.0); MAX_ORDER];
-        self.amplitudes_into(z, &mut q);
-        q[..self.lambda.len()].to_vec()
-    }
-
     fn amplitudes_into(&self, z: &[f64], q: &mut [C64; MAX_ORDER]) {
         for (qk, row) in q.iter_mut().zip(&self.v_inv).take(self.lambda.len()) {
             *qk = row
@@ -239,8 +233,7 @@ impl Modal {
     /// stepping state z with the input u + du t (allocates nothing: it runs at every step;
     /// the propagator is the caller's, kept per step size).
     pub fn may_cross(&self, z: &[f64], u: f64, du: f64, p: &Propagator, pads: Pads) -> bool {
-        let mut q = [C64::new(0.0, 0.0); MAX_ORDER];
-        self.amplitudes_into(z, &mut q);
+        let q = self.amplitudes_array(z);
         let q = &q[..self.lambda.len()];
         !Modal::clear(self.travel(q), self.reach_with(q, u, du, p), pads)
     }
@@ -294,17 +287,6 @@ impl Modal {
         self.lambda.len()
     }
 
-    /// The amplitudes t after `q`, for the input u + du t.
-    pub fn advance(&self, q: &[C64], u: f64, du: f64, t: f64) -> Vec<C64> {
-        q.iter()
-            .enumerate()
-            .map(|(k, &qk)| {
-                let (p1, p2) = phi(self.lambda[k], t);
-                (self.lambda[k] * t).exp() * qk + self.beta[k] * (p1 * u + p2 * du)
-            })
-            .collect()
-    }
-
     /// X_w t after amplitudes q, for the input u + du t (allocates nothing).
     pub fn travel_after(&self, q: &[C64], u: f64, du: f64, t: f64) -> f64 {
         q.iter()
@@ -334,13 +316,9 @@ impl Modal {
         (sum, size * self.noise)
     }
 
-    /// A bound on |X_w(t) - X_w(0)| for t in [0, h], starting from amplitudes q with the
-    /// input u + du t; infinite where the modal bound does not hold (a growing mode).
-    pub fn reach(&self, q: &[C64], u: f64, du: f64, h: f64) -> f64 {
-        self.reach_with(q, u, du, &self.propagator(h))
-    }
-
-    /// [`Modal::reach`] over a propagator's dt, with its factors computed once.
+    /// A bound on |X_w(t) - X_w(0)| for t in [0, p.dt], starting from amplitudes q with the
+    /// input u + du t; infinite where the modal bound does not hold (a growing mode). The
+    /// propagator holds the bound's factors for its dt, computed once.
     pub fn reach_with(&self, q: &[C64], u: f64, du: f64, p: &Propagator) -> f64 {
         if p.growing {
             return f64::INFINITY;
