@@ -14,6 +14,20 @@ MODELS = ["EwbBenchmark", "EwbRom1", "EwbRom2", "EwbRom3", "EwbRom4", "EwbRom5",
 OUTPUTS = ["F_c", "X_w", "V_w", "theta_m", "omega_m", "I_m"]
 
 
+def model_states(model):
+    """The state vector of a model: the wedge (X_w, V_w) unless it is massless, X_w alone
+    if the massless wedge keeps its axial damping, the motor (theta_m, omega_m), and I_m
+    unless the inductance is neglected."""
+    massless = model in ("EwbRom3", "EwbRom5", "EwbRom6")
+    no_l = model in ("EwbRom1", "EwbRom4", "EwbRom6")
+    no_d = model in ("EwbRom2", "EwbRom4", "EwbRom5", "EwbRom6")
+    if not massless:
+        return ["X_w", "V_w", "theta_m", "omega_m"] + ([] if no_l else ["I_m"])
+    if not no_d:
+        return ["X_w", "theta_m", "omega_m", "I_m"]
+    return ["theta_m", "omega_m"] + ([] if no_l else ["I_m"])
+
+
 def matrices(model, design, lifted=False):
     """Continuous A, B, C (rows: OUTPUTS), D of a model, as mpmath matrices; `lifted`: the
     pads off the disc, where the caliper exerts no force (a_1 = 0, F_c = 0)."""
@@ -34,12 +48,7 @@ def matrices(model, design, lifted=False):
     # Motor current: eq. (1), or eq. (8) without inductance.
     # Screw force, eq. (3): F_m = Ka (a3 th - Xw/a4) + Da (a3 w - Vw/a4); torque eq. (4).
     # Wedge, eq. (6): a2 dVw = -a1 Xw + F_m/a4, or with M_w = 0, eq. (12): F_m = a1 a4 Xw.
-    if not massless:
-        states = ["X_w", "V_w", "theta_m", "omega_m"] + ([] if L_m_neglected else ["I_m"])
-    elif D_a != 0:
-        states = ["X_w", "theta_m", "omega_m", "I_m"]
-    else:
-        states = ["theta_m", "omega_m"] + ([] if L_m_neglected else ["I_m"])
+    states = model_states(model)
     n = len(states)
     ix = {s: i for i, s in enumerate(states)}
     A = mp.zeros(n, n)
@@ -208,7 +217,7 @@ def hybrid_simulate(model, design, times, inputs, law="unilateral", v_max=12.0, 
     values of states by name (the brake at rest otherwise)."""
     modes = {False: Mode(*matrices(model, design)), True: Mode(*matrices(model, design, True))}
     n = modes[False].n
-    states = _states(model)
+    states = model_states(model)
     x = mp.zeros(n, 1)
     if x_gap:
         p = {k: mp.mpf(v) for k, v in design.items() if k in PAPER}
@@ -253,17 +262,6 @@ def hybrid_simulate(model, design, times, inputs, law="unilateral", v_max=12.0, 
     result["T_b"] = [torque * f for f in result["F_c"]]
     result["switches"] = switches
     return result
-
-
-def _states(model):
-    massless = model in ("EwbRom3", "EwbRom5", "EwbRom6")
-    no_l = model in ("EwbRom1", "EwbRom4", "EwbRom6")
-    no_d = model in ("EwbRom2", "EwbRom4", "EwbRom5", "EwbRom6")
-    if not massless:
-        return ["X_w", "V_w", "theta_m", "omega_m"] + ([] if no_l else ["I_m"])
-    if not no_d:
-        return ["X_w", "theta_m", "omega_m", "I_m"]
-    return ["theta_m", "omega_m"] + ([] if no_l else ["I_m"])
 
 
 def _first_crossing(m, q, u, length, lifted):

@@ -6,7 +6,7 @@ import pytest
 from fmpy import simulate_fmu
 
 import reference as ref
-from test_fmus import fmu, input_at, signal
+from test_fmus import fmu, input_at, signal, worst_relative_error
 
 OUTPUTS = ["F_c", "T_b", "X_w", "V_w", "theta_m", "omega_m", "I_m", "V_drive"]
 # A design nobody tuned to (as in test_fmus.py).
@@ -19,13 +19,8 @@ SWITCHES = []
 
 
 def worst(result, expected):
-    """Per output: the largest deviation over all samples, relative to the output's peak."""
-    errors = {}
-    for name in OUTPUTS:
-        got, want = np.asarray(result[name]), np.asarray(expected[name])
-        peak = np.max(np.abs(want))
-        errors[name] = np.max(np.abs(got - want)) / peak if peak > 0 else np.max(np.abs(got))
-    return errors
+    """Per output (V_drive included): the largest deviation, relative to the output's peak."""
+    return worst_relative_error(result, expected, OUTPUTS)
 
 
 def run(model, jumps, values, stop, interval, start_values=None, **kw):

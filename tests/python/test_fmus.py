@@ -30,10 +30,10 @@ def signal(times, values):
     return np.array(rows, dtype=[("time", np.float64), ("V_m", np.float64)])
 
 
-def worst_relative_error(result, expected):
+def worst_relative_error(result, expected, names=ALL_OUTPUTS):
     """Per output: the largest deviation over all samples, relative to the output's peak."""
     errors = {}
-    for name in ALL_OUTPUTS:
+    for name in names:
         got = np.asarray(result[name])
         want = np.asarray(expected[name])
         peak = np.max(np.abs(want))
