@@ -81,6 +81,11 @@ def enumeration_items(variable):
     return {item.name: int(item.value) for item in variable.declaredType.items}
 
 
+def item_name(variable, value):
+    """The name of an Enumeration variable's item of the given value."""
+    return {i: n for n, i in enumeration_items(variable).items()}[int(value)]
+
+
 def read_design(args, variables):
     """The design as {FMU parameter name: value}, from --design and --set, checked against the
     FMU's parameters."""
@@ -199,8 +204,7 @@ NOT_IN_MATRICES = ("r_eff", "n_faces", "contact", "x_gap", "V_max")
 def contact_law(full_design, variables):
     """The name of the contact law the time-domain runs used (the FMUs' `contact`)."""
     parameters = {v.name: v for v in variables}
-    items = {i: n for n, i in enumeration_items(parameters["contact"]).items()}
-    return items[int(full_design["contact"])]
+    return item_name(parameters["contact"], full_design["contact"])
 
 
 def ewb_matrices(model, full_design, variables):
@@ -213,7 +217,7 @@ def ewb_matrices(model, full_design, variables):
         if k in NOT_IN_MATRICES:
             continue
         if parameters[k].type == "Enumeration":
-            value = {i: n for n, i in enumeration_items(parameters[k]).items()}[v]
+            value = item_name(parameters[k], v)
         else:
             value = repr(float(v))
         cmd += ["--set", f"{k}={value}"]
