@@ -50,7 +50,8 @@ pub enum HybridError {
     Chatter {
         h: f64,
     },
-    /// The modal form of a mode could not be built (a defective A).
+    /// The modal form of a mode could not be built (a defective A, or eigenvalues that do
+    /// not converge).
     NotDiagonalisable(Pads),
 }
 
@@ -65,9 +66,10 @@ impl fmt::Display for HybridError {
             ),
             HybridError::NotDiagonalisable(pads) => write!(
                 f,
-                "the {} model of this design has a defective A (coinciding eigenvalues), for \
-                 which the contact events cannot be bounded: use contact = linear, or change \
-                 the design slightly",
+                "the modal form of the {} model of this design cannot be computed (a \
+                 defective A, with coinciding eigenvalues, or an eigenvalue iteration that \
+                 does not converge for such extreme parameters), so the contact events \
+                 cannot be bounded: use contact = linear, or change the design slightly",
                 if *pads == Pads::Contact {
                     "contact"
                 } else {

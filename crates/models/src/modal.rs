@@ -30,6 +30,9 @@ pub const PROPAGATOR_TOLERANCE: f64 = 1e-9;
 
 type C64 = Complex<f64>;
 
+/// At most this many QR iterations for the eigenvalues (a 5 x 5 matrix needs a few dozen).
+const SCHUR_ITERATIONS: usize = 10_000;
+
 /// Below this |lambda t| the phi functions are summed as series (no cancellation).
 const SERIES_BELOW: f64 = 1e-3;
 
@@ -108,7 +111,11 @@ impl Modal {
         // Balanced first (an exact similarity, A_b = D^-1 A D): the entries span 20 decades.
         let mut a = ss.a.clone();
         let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut a);
-        let mut eigenvalues = a.complex_eigenvalues();
+        // Bounded: nalgebra's own complex_eigenvalues iterates without limit, and an extreme
+        // (valid) design can keep the QR iteration from converging.
+        let mut eigenvalues =
+            nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, SCHUR_ITERATIONS)?
+                .complex_eigenvalues();
         let ac: DMatrix<C64> = a.map(|x| C64::new(x, 0.0));
         let scale = a.norm().max(f64::MIN_POSITIVE);
         // Each eigenpair refined by inverse iteration on A_b - sigma I: x = (A_b - sigma I)^-1 v
