@@ -146,6 +146,11 @@ def main(description_path, catalog_path):
     capability = lambda tag: "".join(
         f"<li><code>{k}</code> = {e(v)}</li>" for k, v in root.find(tag).attrib.items())
     states = ", ".join(f"<code>{e(s)}</code>" for s in model["states"])
+    catalog = json.load(open(catalog_path))
+    states_across = "; ".join(
+        f"{e(m['model'])}: {', '.join(m['states'])}" for m in catalog)
+    common = ", ".join(f"<code>{e(s)}</code>" for s in catalog[0]["states"]
+                       if all(s in m["states"] for m in catalog))
     print(f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{name}</title>
 <style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;line-height:1.4}}
@@ -196,6 +201,37 @@ logStatusWarning) once per instance. The model further assumes linear screw and 
 stiffness and a constant friction coefficient between steps (<code>mu</code> is tunable). A
 design with mu ≥ tan(alpha) is self-locking (an unstable model): it is accepted with a
 warning.</p>
+
+<h2>Force-request mode</h2>
+<p>Vehicle tools command a brake by a force request. With <code>control</code> = force (2;
+the default is voltage, 1) the brake ECU's digital controller drives the motor so that
+<code>F_c</code> tracks the input <code>F_req</code> (N), and <code>V_m</code> is ignored. At
+the instants t<sub>k</sub> = t<sub>start</sub> + k <code>T_ctrl</code>, with
+e = F_req(t<sub>k</sub>) − F_c(t<sub>k</sub>) and w = omega_m(t<sub>k</sub>):
+v = Kp e + Ki z − Kw w; unless |v| ≥ V_max in the direction of e (anti-windup),
+z += T_ctrl e and v is computed again. The motor voltage clamp(v, −V_max, V_max) is held until
+t<sub>k+1</sub> (the output <code>V_drive</code>). On release (F_req(t<sub>k</sub>) ≤ 0) the
+ECU holds the motor at its rest angle, v = −K_theta (theta_m − theta_rest) − Kw w with
+theta_rest = −x_gap/(a<sub>3</sub> a<sub>4</sub>), and resets z to 0: once the pads lift the
+force error says nothing, and a frozen integrator would retract the wedge without bound.</p>
+<p>Instant 0 runs at fmi2ExitInitializationMode with the inputs set then. Every later instant
+runs in the communication step [t, t+h] with t ≤ t<sub>k</sub> &lt; t+h (an instant within
+1e-9 T_ctrl of t+h belongs to the next step), with that step's F_req (ramped by its input
+derivative, if set): any step size gives the same result, and between instants the plant is
+stepped exactly, lift-off included. z, the held voltage and the clock are part of the FMU
+state. In Model Exchange the instants are time events (fmi2EventInfo.nextEventTime); the
+ECU samples in Event Mode. The defaults (Kp 2e-2 V/N, Ki 2e-3 V/(N s), Kw 2 V s/rad,
+K_theta 7 V/rad, T_ctrl 1 ms) suit the paper's design; K_theta = 7 V/rad puts the three slowest
+poles of the sampled loop with the pads lifted at a decay rate of about 6.9 1/s each (damping
+ratio 0.70): a release without overshoot to speak of.</p>
+
+<h2>Start values across models</h2>
+<p>Every parameter, input and output has the same name and value reference in all seven
+FMUs, but the states differ: {states_across}. Start values of states therefore carry across
+models only for {common}; a system description meant for any brake model should start the
+brake with <code>x_gap</code> (a parameter of all seven) rather than with state start values.
+A start value set for a variable that is not a state of this model (such as
+<code>X_w</code> in ROMs 5, 6) is refused by fmi2SetReal.</p>
 
 <h2>Units and sign conventions</h2>
 <p>All values in SI units (<code>alpha</code> in rad, displayed in degrees). A positive

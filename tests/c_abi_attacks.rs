@@ -382,32 +382,39 @@ fn a_restored_blob_passes_the_checks_of_fmi2_set() {
             blob.with_f64(ramp_of_output, 1.0),
             "derivative of F_c = 1 is not allowed".into(),
         ));
-        // The model's numbers: the Model Exchange mode, the stepper's mode, then the
-        // stepper's state (n high parts, n low parts).
+        // The model's numbers: the Model Exchange mode, the controller's four (zeros in
+        // voltage mode), the stepper's mode, then the stepper's state (n high parts, n low
+        // parts).
+        let stepper_at = blob.model_at + 8 * 5;
         edits.push((
             "ME mode".into(),
             blob.with_f64(blob.model_at, 7.0),
             "the saved Model Exchange mode 7 is neither 0".into(),
         ));
         edits.push((
+            "controller in voltage mode".into(),
+            blob.with_f64(blob.model_at + 16, 3.0),
+            "is not allowed in voltage mode".into(),
+        ));
+        edits.push((
             "mode".into(),
-            blob.with_f64(blob.model_at + 8, 0.5),
+            blob.with_f64(stepper_at, 0.5),
             "the saved mode 0.5 is neither 0".into(),
         ));
         edits.push((
             "lifted at rest".into(),
-            blob.with_f64(blob.model_at + 8, 1.0),
+            blob.with_f64(stepper_at, 1.0),
             "the saved mode (lifted) does not fit the saved state".into(),
         ));
         edits.push((
             "model inf".into(),
-            blob.with_f64(blob.model_at + 16 + 8, f64::INFINITY),
+            blob.with_f64(stepper_at + 8 + 8, f64::INFINITY),
             "number 1 of the saved state is inf: it must be finite".into(),
         ));
         let n = id.order();
         edits.push((
             "model lo".into(),
-            blob.with_f64(blob.model_at + 16 + 8 * n, 1.0),
+            blob.with_f64(stepper_at + 8 + 8 * n, 1.0),
             "state 0 of the saved state".into(),
         ));
         for (what, bytes, message) in &edits {

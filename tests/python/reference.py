@@ -207,61 +207,138 @@ class Mode:
         return total
 
 
+class Hybrid:
+    """The hybrid plant at 40 digits: the model's state and whether the pads are lifted
+    (X_w < 0, no caliper force, unilateral law), advanced exactly over an interval with the
+    voltage held, every crossing of X_w = 0 found on the exact solution (modal bound, then a
+    dense scan, then a 40-digit root) and the state carried through it. `start`: start values
+    of states by name; `x_gap`: the brake at rest x_gap off the disc."""
+
+    def __init__(self, model, design, law="unilateral", x_gap=0.0, start=None):
+        self.modes = {False: Mode(*matrices(model, design)),
+                      True: Mode(*matrices(model, design, True))}
+        states = model_states(model)
+        x = mp.zeros(self.modes[False].n, 1)
+        if x_gap:
+            for i, s in enumerate(states):
+                x[i] = {"X_w": -mp.mpf(x_gap), "theta_m": rest_angle(design, x_gap)}.get(s, 0)
+        for name, value in (start or {}).items():
+            x[states.index(name)] = mp.mpf(value)
+        self.x = x
+        self.unilateral = law == "unilateral"
+        self.lifted = self.unilateral and self.modes[False].travel(self.modes[False].amplitudes(x)) < 0
+        self.switches = 0
+
+    def outputs(self, u):
+        """OUTPUTS for the held voltage u, in mpmath."""
+        m = self.modes[self.lifted]
+        y = m.C * self.x + m.D * u
+        return [y[i, 0] for i in range(len(OUTPUTS))]
+
+    def advance(self, u, length):
+        rest = mp.mpf(length)
+        while True:
+            m = self.modes[self.lifted]
+            q = m.amplitudes(self.x)
+            root = _first_crossing(m, q, u, rest, self.lifted) if self.unilateral else None
+            if root is None:
+                self.x = m.state(m.advance(q, u, rest))
+                return
+            self.x = m.state(m.advance(q, u, root))
+            rest -= root
+            self.lifted = not self.lifted
+            self.switches += 1
+
+
+def rest_angle(design, x_gap):
+    """theta_m at rest x_gap off the disc: -x_gap / (a_3 a_4)."""
+    p = {k: mp.mpf(v) for k, v in design.items() if k in PAPER}
+    beta = mp.mpf(0) if int(design["actuation"]) == 1 else p["alpha"]
+    return -mp.mpf(x_gap) / (p["L_a"] * p["N_a"] / (2 * mp.pi) * mp.cos(beta))
+
+
+def _result(ys, design, plant):
+    names = OUTPUTS + ["V_drive"]
+    result = {name: [float(y[i]) for y in ys] for i, name in enumerate(names)}
+    torque = float(design["n_faces"]) * design["mu"] * design["r_eff"]
+    result["T_b"] = [torque * f for f in result["F_c"]]
+    result["switches"] = plant.switches
+    return result
+
+
 def hybrid_simulate(model, design, times, inputs, law="unilateral", v_max=12.0, x_gap=0.0,
                     start=None):
-    """Like `simulate`, with the pads lifting off the disc (X_w < 0: no caliper force) and
-    touching it again, and the voltage clamped to [-v_max, v_max]. Each communication step is
-    searched for crossings of X_w = 0 on the exact solution (modal bound, then a dense scan,
-    then a 40-digit root); the state is carried through every switch. Returns the outputs
-    (with T_b and V_drive), and the number of switches as result["switches"]. `start`: start
-    values of states by name (the brake at rest otherwise)."""
-    modes = {False: Mode(*matrices(model, design)), True: Mode(*matrices(model, design, True))}
-    n = modes[False].n
-    states = model_states(model)
-    x = mp.zeros(n, 1)
-    if x_gap:
-        p = {k: mp.mpf(v) for k, v in design.items() if k in PAPER}
-        beta = mp.mpf(0) if int(design["actuation"]) == 1 else p["alpha"]
-        a3a4 = p["L_a"] * p["N_a"] / (2 * mp.pi) * mp.cos(beta)
-        for i, s in enumerate(states):
-            x[i] = {"X_w": -mp.mpf(x_gap), "theta_m": -mp.mpf(x_gap) / a3a4}.get(s, 0)
-    for name, value in (start or {}).items():
-        x[states.index(name)] = mp.mpf(value)
-    unilateral = law == "unilateral"
-    lifted = unilateral and modes[False].travel(modes[False].amplitudes(x)) < 0
-    switches = 0
+    """Like `simulate`, with the pads lifting off the disc and touching it again (`Hybrid`),
+    and the voltage clamped to [-v_max, v_max]. Returns the outputs (with T_b and V_drive),
+    and the number of switches as result["switches"]."""
+    plant = Hybrid(model, design, law, x_gap, start)
     ys = []
-
-    def sample(u):
-        m = modes[lifted]
-        y = m.C * x + m.D * u
-        ys.append([float(y[i, 0]) for i in range(len(OUTPUTS))] + [float(u)])
 
     def clamp(v):
         return mp.mpf(max(-v_max, min(v_max, v)))
 
-    sample(clamp(inputs[0]))
+    ys.append(plant.outputs(clamp(inputs[0])) + [clamp(inputs[0])])
     for k in range(len(times) - 1):
         u = clamp(inputs[k])
-        rest = mp.mpf(float(times[k + 1])) - mp.mpf(float(times[k]))
-        while True:
-            m = modes[lifted]
-            q = m.amplitudes(x)
-            root = _first_crossing(m, q, u, rest, lifted) if unilateral else None
-            if root is None:
-                x = m.state(m.advance(q, u, rest))
-                break
-            x = m.state(m.advance(q, u, root))
-            rest -= root
-            lifted = not lifted
-            switches += 1
-        sample(u)
-    names = OUTPUTS + ["V_drive"]
-    result = {name: [y[i] for y in ys] for i, name in enumerate(names)}
-    torque = float(design["n_faces"]) * design["mu"] * design["r_eff"]
-    result["T_b"] = [torque * f for f in result["F_c"]]
-    result["switches"] = switches
-    return result
+        plant.advance(u, mp.mpf(float(times[k + 1])) - mp.mpf(float(times[k])))
+        ys.append(plant.outputs(u) + [u])
+    return _result(ys, design, plant)
+
+
+# The brake ECU's defaults (force-request mode), as the FMUs declare them.
+GAINS = dict(Kp=2e-2, Ki=2e-3, Kw=2.0, K_theta=7.0, T_ctrl=1e-3)
+
+
+def ecu_simulate(model, design, times, request, gains=GAINS, law="unilateral", v_max=12.0,
+                 x_gap=0.0):
+    """The sampled-data loop of force-request mode at 40 digits, written from the issue's
+    definition: at t_k = times[0] + k T_ctrl, e = F_req(t_k) - F_c(t_k), w = omega_m(t_k);
+    v = Kp e + Ki z - Kw w; unless |v| >= V_max in the direction of e, z += T_ctrl e and v
+    again; on release (F_req <= 0) v = -K_theta (theta_m - theta_rest) - Kw w and z = 0; the
+    voltage clamp(v) held until t_(k+1), the plant advanced exactly in between. `request(t)`:
+    F_req at an mpmath time. Outputs at `times` (a communication point's outputs come before
+    its own instant, as an FMU's after the step that ends there)."""
+    plant = Hybrid(model, design, law, x_gap)
+    g = {k: mp.mpf(v) for k, v in gains.items()}
+    theta_rest = rest_angle(design, x_gap) if x_gap else mp.mpf(0)
+    vmax = mp.mpf(v_max)
+    t0 = mp.mpf(float(times[0]))
+    z, held, k = mp.mpf(0), mp.mpf(0), 0
+    same = mp.mpf(1e-9) * g["T_ctrl"]
+
+    def instant(t):
+        nonlocal z, held
+        y = plant.outputs(held)
+        f_req = request(t)
+        f_c, theta, w = (y[OUTPUTS.index(n)] for n in ("F_c", "theta_m", "omega_m"))
+        if f_req <= 0:
+            z = mp.mpf(0)
+            v = -g["K_theta"] * (theta - theta_rest) - g["Kw"] * w
+        else:
+            e = f_req - f_c
+            v = g["Kp"] * e + g["Ki"] * z - g["Kw"] * w
+            if not (abs(v) >= vmax and (v >= 0) == (e >= 0)):
+                z += g["T_ctrl"] * e
+                v = g["Kp"] * e + g["Ki"] * z - g["Kw"] * w
+        held = max(-vmax, min(vmax, v))
+
+    instant(t0)
+    k = 1
+    ys = [plant.outputs(held) + [held]]
+    now = t0
+    for j in range(len(times) - 1):
+        end = mp.mpf(float(times[j + 1]))
+        while t0 + k * g["T_ctrl"] < end - same:
+            tk = t0 + k * g["T_ctrl"]
+            if tk > now:
+                plant.advance(held, tk - now)
+                now = tk
+            instant(tk)
+            k += 1
+        plant.advance(held, end - now)
+        now = end
+        ys.append(plant.outputs(held) + [held])
+    return _result(ys, design, plant)
 
 
 def _first_crossing(m, q, u, length, lifted):

@@ -48,7 +48,8 @@ def test_the_page_names_every_variable_and_has_every_section(model):
     for v in description.find("ModelVariables"):
         assert f"<code>{html.escape(v.get('name'))}</code>" in page, v.get("name")
     for heading in ["Equations", "What it neglects, and why", "Contact law and validity",
-                    "Units and sign conventions", "Simulating it", "A minimal fmpy example",
+                    "Force-request mode", "Start values across models", "Units and sign conventions",
+                    "Simulating it", "A minimal fmpy example",
                     "Parameters: the default design", "Co-Simulation", "Model Exchange"]:
         assert f">{heading}<" in page, heading
     for tag in ("CoSimulation", "ModelExchange"):
@@ -64,6 +65,17 @@ def test_the_page_names_every_variable_and_has_every_section(model):
     default = next(v for v in description.find("ModelVariables") if v.get("name") == "contact")
     assert default.find("Enumeration").get("start") == "2"
     assert description.get("numberOfEventIndicators") == "1"
+    # Force-request mode names its controller's every setting, and which start values
+    # carry across models: the states all seven share.
+    force = words.split("Force-request mode")[1].split("Start values across models")[0]
+    for name in ("F_req", "Kp", "Ki", "Kw", "K_theta", "T_ctrl", "nextEventTime", "anti-windup"):
+        assert name in force, name
+    shared = [s for s in catalog()["EwbBenchmark"]["states"]
+              if all(s in m["states"] for m in catalog().values())]
+    assert shared == ["theta_m", "omega_m"]
+    across = re.sub(r"\s+([,;])", r"\1",
+                    " ".join(words.split("Start values across models")[1].split()))
+    assert f"carry across models only for {', '.join(shared)};" in across, across
     assert "earasteh/ElectronicWedgeBrake" in words
     # N_a = 1/24 in its short form, with the exact double beside it.
     assert "0.0416667" in words and "exactly 0.041666666666666664" in words

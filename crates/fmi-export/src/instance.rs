@@ -329,7 +329,8 @@ impl<S: Slave> Instance<S> {
     /// sets the values it starts from.
     pub fn exit_initialization_mode(&mut self) -> Outcome {
         self.slave()?;
-        if let Some(slave) = &self.slave {
+        if let Some(slave) = &mut self.slave {
+            slave.start(&self.values, self.time);
             for (vr, value) in slave.initial_values(&self.values) {
                 self.values.set(vr, value);
             }

@@ -15,9 +15,15 @@ pub trait Slave: Sized + Clone {
     fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String>;
     /// The model at the start time, for a set of values that passed `check`.
     fn new(info: &FmuInfo, values: &Values) -> Result<Self, String>;
-    /// Advances the model over h with the inputs in `values`, each changing at its rate in
-    /// `rates`. On error nothing changes.
-    fn do_step(&mut self, values: &Values, rates: &InputRates, h: f64) -> Result<(), String>;
+    /// Advances the model over the communication step [t, t + h] with the inputs in `values`,
+    /// each changing at its rate in `rates`. On error nothing changes.
+    fn do_step(
+        &mut self,
+        values: &Values,
+        rates: &InputRates,
+        t: f64,
+        h: f64,
+    ) -> Result<(), String>;
     /// The Real output `vr` for the current state and the inputs in `values` (computed on
     /// request, so that a master pays only for what it reads).
     fn output(&self, vr: ValueReference, values: &Values) -> f64;
@@ -49,6 +55,10 @@ pub trait Slave: Sized + Clone {
     /// The model for `values` in a state from `save`.
     fn restore(info: &FmuInfo, values: &Values, saved: &[f64]) -> Result<Self, String>;
 
+    /// Initialization ends at `time` with the inputs in `values`: the model's clock starts
+    /// (a sampled controller runs its first instant); by default nothing happens.
+    fn start(&mut self, _values: &Values, _time: f64) {}
+
     /// Values the model sets when initialization ends (its continuous states, where they
     /// start elsewhere than at their start values); by default none.
     fn initial_values(&self, _values: &Values) -> Vec<(ValueReference, Value)> {
@@ -65,7 +75,10 @@ pub trait Slave: Sized + Clone {
     /// continuous states and inputs in `values`; by default none.
     fn event_indicators(&self, _values: &Values, _out: &mut [f64]) {}
 
-    /// Model Exchange, in Event Mode: updates the discrete state (a mode) for the continuous
-    /// states in `values`; by default there is none.
-    fn update_discrete(&mut self, _values: &Values) {}
+    /// Model Exchange, in Event Mode at `time`: updates the discrete state (a mode, a sampled
+    /// controller's output) for the continuous states in `values`, and returns the time of
+    /// the next time event, if any; by default there is no discrete state.
+    fn update_discrete(&mut self, _values: &Values, _time: f64) -> Option<f64> {
+        None
+    }
 }

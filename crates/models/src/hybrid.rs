@@ -53,6 +53,12 @@ pub enum HybridError {
     /// The modal form of a mode could not be built (a defective A, or eigenvalues that do
     /// not converge).
     NotDiagonalisable(Pads),
+    /// A step holding more than [`MAX_INSTANTS_PER_STEP`](crate::ecu::MAX_INSTANTS_PER_STEP)
+    /// controller instants.
+    TooManyInstants {
+        step: f64,
+        period: f64,
+    },
 }
 
 impl fmt::Display for HybridError {
@@ -75,6 +81,12 @@ impl fmt::Display for HybridError {
                 } else {
                     "lifted"
                 }
+            ),
+            HybridError::TooManyInstants { step, period } => write!(
+                f,
+                "a step of {step} s holds more than {} controller instants of T_ctrl = \
+                 {period} s: use shorter steps or a longer T_ctrl",
+                crate::ecu::MAX_INSTANTS_PER_STEP
             ),
         }
     }

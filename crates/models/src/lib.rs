@@ -10,10 +10,12 @@
 //! - [`stepper`]: a model's state stepped with cached discretisations;
 //! - [`hybrid`]: the pads lifting off and touching the disc, and the supply limit, stepped
 //!   exactly across every switch; [`modal`]: where within a step a switch may lie;
+//! - [`ecu`]: the brake ECU's sampled force controller (force-request mode);
 //! - [`catalog`]: the models' metadata and design facts as data, for tools and documentation.
 
 pub mod catalog;
 pub mod discretize;
+pub mod ecu;
 pub mod hybrid;
 pub mod modal;
 pub mod models;

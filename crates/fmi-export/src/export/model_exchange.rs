@@ -13,7 +13,8 @@ pub unsafe fn transition<S: Slave>(c: fmi2Component, call: Call, to: State) -> f
     unsafe { checked::<S>(c, call, |i| i.transition(call, to)) }
 }
 
-/// fmi2NewDiscreteStates: the model's mode is updated; no further iteration, no time event.
+/// fmi2NewDiscreteStates: the model's discrete state is updated; no further iteration; the
+/// model's next time event, if it has one.
 ///
 /// # Safety
 /// As for [`with`](super::with); `info` NULL or valid.
@@ -26,8 +27,12 @@ pub unsafe fn new_discrete_states<S: Slave>(
     unsafe {
         checked::<S>(c, call, |i| {
             let info = info.as_mut().ok_or_else(|| Fault::null("fmi2EventInfo"))?;
-            let status = i.new_discrete_states()?;
+            let (status, next) = i.new_discrete_states()?;
             *info = fmi2EventInfo::default();
+            if let Some(t) = next {
+                info.nextEventTimeDefined = 1;
+                info.nextEventTime = t;
+            }
             Ok(status)
         })
     }

@@ -96,7 +96,7 @@ impl Slave for Panicky {
             enabled: info.boolean("enabled")?,
         })
     }
-    fn do_step(&mut self, values: &Values, _: &InputRates, _: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &Values, _: &InputRates, _: f64, _: f64) -> Result<(), String> {
         assert!(values.real(self.u) != 13.0, "unlucky input");
         Ok(())
     }

@@ -47,7 +47,7 @@ impl<S: Slave> Instance<S> {
             ..
         } = self;
         if let Some(slave) = slave {
-            slave.do_step(values, rates, h)?;
+            slave.do_step(values, rates, t, h)?;
         }
         // A ramped input ends the step at its end value; its rate served this step.
         if self.ramping {

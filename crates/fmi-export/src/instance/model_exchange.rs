@@ -107,17 +107,20 @@ impl<S: Slave> Instance<S> {
         }
     }
 
-    /// fmi2NewDiscreteStates: the model updates its discrete state (its mode) for the
-    /// continuous states as they are; this layer's models need no further event iteration
-    /// and define no time events.
-    pub fn new_discrete_states(&mut self) -> Outcome {
+    /// fmi2NewDiscreteStates: the model updates its discrete state (its mode, a sampled
+    /// controller) for the continuous states as they are, and says when its next time event
+    /// is; this layer's models need no further event iteration. Returns the status and the
+    /// next time event.
+    pub fn new_discrete_states(&mut self) -> Result<(Status, Option<f64>), Fault> {
         self.slave()?;
-        if let Some(slave) = &mut self.slave {
-            slave.update_discrete(&self.values);
-        }
+        let time = self.time;
+        let next = self
+            .slave
+            .as_mut()
+            .and_then(|slave| slave.update_discrete(&self.values, time));
         self.state = State::EventMode;
-        self.debug(|| "fmi2NewDiscreteStates".to_string());
-        Ok(Status::Ok)
+        self.debug(|| format!("fmi2NewDiscreteStates at t = {time}: next time event {next:?}"));
+        Ok((Status::Ok, next))
     }
 
     /// Model Exchange directional derivatives: outputs and derivatives with respect to

@@ -5,8 +5,9 @@
 
 mod table;
 
-pub use table::{ACTUATIONS, CONTACTS, DEFAULT_R_EFF, DEFAULT_V_MAX};
+pub use table::{ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_R_EFF, DEFAULT_V_MAX};
 
+use ewb_models::ecu::{Ecu, GAINS, Gains, Reading};
 use ewb_models::hybrid::{ContactLaw, HybridStepper, drive};
 use ewb_models::models::{Model, ModelId, StateSpace};
 use ewb_models::parameters::{Pads, Parameters, REAL_PARAMETERS};
@@ -25,6 +26,8 @@ enum Role {
     Derivative(usize),
     /// The voltage the motor sees.
     Drive,
+    /// The requested clamping force (force-request mode).
+    Request,
     /// A parameter or the input: a value, not a model quantity.
     Value,
 }
@@ -33,6 +36,10 @@ enum Role {
 #[derive(Clone, Debug)]
 struct Layout {
     v_m: RealVariable,
+    f_req: RealVariable,
+    control: IntegerVariable,
+    /// The ECU's settings, in the order of `GAINS`.
+    gains: Vec<RealVariable>,
     parameters: Vec<RealVariable>,
     r_eff: RealVariable,
     n_faces: IntegerVariable,
@@ -57,6 +64,7 @@ impl Layout {
             .iter()
             .map(|v| match (v.causality, v.derivative) {
                 (Causality::Output, _) if v.name == "V_drive" => Role::Drive,
+                (Causality::Input, _) if v.name == "F_req" => Role::Request,
                 (Causality::Output, _) => Role::Output {
                     row: table::output_index(v.name),
                     torque: v.name == "T_b",
@@ -70,6 +78,12 @@ impl Layout {
             .collect();
         Ok(Layout {
             v_m: info.real("V_m")?,
+            f_req: info.real("F_req")?,
+            control: info.integer("control")?,
+            gains: GAINS
+                .iter()
+                .map(|g| info.real(g.name))
+                .collect::<Result<_, _>>()?,
             parameters: REAL_PARAMETERS
                 .iter()
                 .map(|rp| info.real(rp.name))
@@ -87,6 +101,27 @@ impl Layout {
 
     fn law(&self, values: &Values) -> ContactLaw {
         table::contact_of(values.integer(self.contact))
+    }
+
+    fn control(&self, values: &Values) -> Control {
+        table::control_of(values.integer(self.control))
+    }
+
+    /// The ECU's settings from the values of their variables.
+    fn gains(&self, values: &Values) -> Gains {
+        let mut g = Gains::default();
+        for (gain, &v) in GAINS.iter().zip(&self.gains) {
+            (gain.set)(&mut g, values.real(v));
+        }
+        g
+    }
+
+    /// The ECU of force-request mode (none in voltage mode), holding 0 V until it starts.
+    fn ecu(&self, values: &Values, p: &Parameters) -> Option<Ecu> {
+        let c = p.coefficients();
+        let theta_rest = -values.real(self.x_gap) / (c.a3 * c.a4);
+        (self.control(values) == Control::Force)
+            .then(|| Ecu::new(self.gains(values), theta_rest, values.real(self.v_max)))
     }
 
     /// The start state: the lifted rest state x_gap off the disc (X_w = -x_gap,
@@ -140,6 +175,8 @@ pub struct BrakeSlave<M: Model> {
     layout: Arc<Layout>,
     /// n_faces * mu * r_eff [m]
     torque_per_force: f64,
+    /// Force-request mode: the brake ECU that drives the motor.
+    ecu: Option<Ecu>,
     model: PhantomData<M>,
 }
 
@@ -155,6 +192,7 @@ impl<M: Model> Clone for BrakeSlave<M> {
             warned: self.warned,
             layout: self.layout.clone(),
             torque_per_force: self.torque_per_force,
+            ecu: self.ecu.clone(),
             model: PhantomData,
         }
     }
@@ -187,13 +225,47 @@ impl<M: Model> BrakeSlave<M> {
 
     /// The voltage the motor sees for the input in `values`, and d(V_drive)/d(V_m): 1 up to
     /// the supply limit, which is the paper's own 12 V input (the limit is inclusive), and 0
-    /// beyond it.
+    /// beyond it. In force-request mode the ECU's held voltage, on which no input acts
+    /// directly.
     fn drive(&self, values: &Values) -> (f64, f64) {
+        if let Some(ecu) = &self.ecu {
+            return (ecu.held(), 0.0);
+        }
         let v_m = values.real(self.layout.v_m);
         (
             drive(v_m, self.v_max),
             f64::from(u8::from(v_m.abs() <= self.v_max)),
         )
+    }
+
+    /// The voltage input of the stepper: V_m (which it clamps), or the ECU's held voltage.
+    fn stepper_input(&self, values: &Values) -> f64 {
+        self.ecu
+            .as_ref()
+            .map_or_else(|| values.real(self.layout.v_m), Ecu::held)
+    }
+
+    /// The input's rate as the stepper sees it (the held voltage does not change).
+    fn stepper_rate(&self, rates: &InputRates) -> f64 {
+        if self.ecu.is_some() {
+            0.0
+        } else {
+            rates.rate(self.layout.v_m)
+        }
+    }
+
+    /// Model Exchange: what the ECU reads from the continuous states in `values`.
+    fn me_reading(&self, values: &Values) -> Reading {
+        let ss = self.me_model();
+        let (u, _) = self.drive(values);
+        let output =
+            |row: usize| self.times_states(ss.c.row(row).iter().copied(), values) + ss.d[row] * u;
+        Reading {
+            f_req: values.real(self.layout.f_req),
+            f_c: output(ewb_models::models::F_C),
+            theta_m: output(ewb_models::models::THETA_M),
+            omega_m: output(ewb_models::models::OMEGA_M),
+        }
     }
 
     /// Model Exchange: X_w of the current mode (g theta_m in ROMs 5, 6, whose sign is
@@ -203,6 +275,9 @@ impl<M: Model> BrakeSlave<M> {
         self.times_states(ss.c.row(TRAVEL).iter().copied(), values)
     }
 }
+
+/// How many numbers the ECU's state takes in a saved state.
+const ECU_SAVED: usize = 4;
 
 /// How far beyond the supply limit (relative) V_m must be for the warning.
 const SATURATION_NOTICE: f64 = 1e-9;
@@ -276,7 +351,11 @@ impl<M: Model> Slave for BrakeSlave<M> {
             state_magic: *b"EWBFMUS\0",
             variables,
             units: table::units(),
-            enumerations: vec![table::actuation_type(), table::contact_type()],
+            enumerations: vec![
+                table::actuation_type(),
+                table::contact_type(),
+                table::control_type(),
+            ],
             log_categories: fmi_export::instance::LOG_CATEGORIES.to_vec(),
             default_experiment: (0.0, 2.0, 1e-3),
             output_dependencies: vec![],
@@ -318,6 +397,12 @@ impl<M: Model> Slave for BrakeSlave<M> {
                     "parameter {name} = {value:?} is not allowed: it must be a finite number > 0 ({unit})"
                 ));
             }
+        }
+        let period = values.real(layout.gains[GAINS.len() - 1]);
+        if period <= 0.0 {
+            return Err(format!(
+                "parameter T_ctrl = {period:?} is not allowed: it must be a finite number > 0 (s)"
+            ));
         }
         let x_gap = values.real(layout.x_gap);
         if x_gap > 0.0 {
@@ -366,16 +451,36 @@ impl<M: Model> Slave for BrakeSlave<M> {
             v_max,
             warned: false,
             torque_per_force: layout.torque_per_force(values, &p),
+            ecu: layout.ecu(values, &p),
             layout: Arc::new(layout),
             model: PhantomData,
         })
     }
 
-    fn do_step(&mut self, values: &Values, rates: &InputRates, h: f64) -> Result<(), String> {
-        let v_m = self.layout.v_m;
-        self.stepper
-            .step(values.real(v_m), rates.rate(v_m), h)
-            .map_err(|e| e.to_string())
+    fn do_step(
+        &mut self,
+        values: &Values,
+        rates: &InputRates,
+        t: f64,
+        h: f64,
+    ) -> Result<(), String> {
+        let result = match &mut self.ecu {
+            Some(ecu) => {
+                let f_req = self.layout.f_req;
+                ecu.step(
+                    &mut self.stepper,
+                    t,
+                    h,
+                    values.real(f_req),
+                    rates.rate(f_req),
+                )
+            }
+            None => {
+                let v_m = self.layout.v_m;
+                self.stepper.step(values.real(v_m), rates.rate(v_m), h)
+            }
+        };
+        result.map_err(|e| e.to_string())
     }
 
     fn output(&self, vr: ValueReference, values: &Values) -> f64 {
@@ -383,29 +488,34 @@ impl<M: Model> Slave for BrakeSlave<M> {
             return self.drive(values).0;
         }
         let (row, factor) = self.output_row(vr);
-        factor * self.stepper.output(row, values.real(self.layout.v_m))
+        factor * self.stepper.output(row, self.stepper_input(values))
     }
 
     fn output_derivative(&self, vr: ValueReference, values: &Values, rates: &InputRates) -> f64 {
-        let v_m = self.layout.v_m;
         if self.layout.roles.get(vr.index()) == Some(&Role::Drive) {
-            // d(V_drive)/dt: the input's rate within the limit, 0 beyond it.
-            return self.drive(values).1 * rates.rate(v_m);
+            // d(V_drive)/dt: the input's rate within the limit, 0 beyond it and when held.
+            return self.drive(values).1 * rates.rate(self.layout.v_m);
         }
         let (row, factor) = self.output_row(vr);
         factor
-            * self
-                .stepper
-                .output_derivative(row, values.real(v_m), rates.rate(v_m))
+            * self.stepper.output_derivative(
+                row,
+                self.stepper_input(values),
+                self.stepper_rate(rates),
+            )
     }
 
     fn partial_derivative(
         &self,
         output: ValueReference,
-        _: ValueReference,
+        input: ValueReference,
         values: &Values,
     ) -> f64 {
-        // V_m is the only input; beyond the supply limit nothing depends on it.
+        // F_req acts only at the ECU's instants, never directly.
+        if self.layout.roles.get(input.index()) == Some(&Role::Request) {
+            return 0.0;
+        }
+        // Beyond the supply limit, and in force-request mode, nothing depends on V_m.
         let slope = self.drive(values).1;
         if self.layout.roles.get(output.index()) == Some(&Role::Drive) {
             return slope;
@@ -452,6 +562,9 @@ impl<M: Model> Slave for BrakeSlave<M> {
         known: ValueReference,
         values: &Values,
     ) -> f64 {
+        if self.layout.roles.get(known.index()) == Some(&Role::Request) {
+            return 0.0;
+        }
         let column = self.layout.states.iter().position(|s| s.vr() == known);
         // With respect to V_m: through the clamp, whose slope is 1 within the supply limit
         // and 0 beyond it.
@@ -477,10 +590,11 @@ impl<M: Model> Slave for BrakeSlave<M> {
         }
     }
 
-    /// The mode (contact 0, lifted 1) for Model Exchange, then the stepper's exact state and
-    /// mode.
+    /// The mode (contact 0, lifted 1) for Model Exchange, the ECU's state (four zeros in
+    /// voltage mode), then the stepper's exact state and mode.
     fn save(&self) -> Vec<f64> {
         let mut saved = vec![f64::from(u8::from(self.pads == Pads::Lifted))];
+        saved.extend(self.ecu.as_ref().map_or([0.0; ECU_SAVED], Ecu::save));
         saved.extend(self.stepper.save());
         saved
     }
@@ -500,8 +614,28 @@ impl<M: Model> Slave for BrakeSlave<M> {
                  the unilateral law, 1 (lifted)"
             ));
         };
+        if rest.len() < ECU_SAVED {
+            return Err("a saved state holds the controller's state after its mode".into());
+        }
+        let (ecu, rest) = rest.split_at(ECU_SAVED);
+        match &mut slave.ecu {
+            Some(saved) => saved.restore(ecu)?,
+            None if ecu.iter().any(|&x| x != 0.0) => {
+                return Err(format!(
+                    "the saved controller state {ecu:?} is not allowed in voltage mode                      (control = voltage has no controller: it must be zeros)"
+                ));
+            }
+            None => {}
+        }
         slave.stepper.restore(rest)?;
         Ok(slave)
+    }
+
+    fn start(&mut self, values: &Values, time: f64) {
+        if let Some(ecu) = &mut self.ecu {
+            let f_req = values.real(self.layout.f_req);
+            ecu.start(time, Reading::of(&self.stepper, ecu.held(), f_req));
+        }
     }
 
     fn initial_values(&self, _: &Values) -> Vec<(ValueReference, Value)> {
@@ -515,6 +649,9 @@ impl<M: Model> Slave for BrakeSlave<M> {
     }
 
     fn notes(&mut self, values: &Values) -> Vec<String> {
+        if self.ecu.is_some() {
+            return Vec::new();
+        }
         let v_m = values.real(self.layout.v_m);
         // Beyond a rounding of the limit itself (an importer's interpolation of a 12 V input
         // may give 12.000000000000002 V): the clamp applies either way.
@@ -536,10 +673,20 @@ impl<M: Model> Slave for BrakeSlave<M> {
         }
     }
 
-    fn update_discrete(&mut self, values: &Values) {
-        if self.law == ContactLaw::Linear {
-            return;
+    fn update_discrete(&mut self, values: &Values, time: f64) -> Option<f64> {
+        if self.law == ContactLaw::Unilateral {
+            self.update_pads(values);
         }
+        let reading = self.me_reading(values);
+        let ecu = self.ecu.as_mut()?;
+        ecu.sample_due(time, reading);
+        Some(ecu.next_instant())
+    }
+}
+
+impl<M: Model> BrakeSlave<M> {
+    /// Model Exchange: the pads' mode for the continuous states in `values`.
+    fn update_pads(&mut self, values: &Values) {
         let travel = self.me_travel(values);
         // On the surface itself, the side the state is moving to.
         let moving = || {
@@ -622,6 +769,7 @@ mod tests {
                     (Causality::Local, Role::Derivative(k)) => {
                         v.name == format!("der({})", id.states()[k])
                     }
+                    (Causality::Input, Role::Request) => v.name == "F_req",
                     (Causality::Input | Causality::Parameter, Role::Value) => true,
                     _ => false,
                 };

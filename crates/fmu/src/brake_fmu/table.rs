@@ -1,5 +1,6 @@
 //! The one table of variables all seven brake FMUs share, with its units and enumeration.
 
+use ewb_models::ecu::{GAINS, Gains};
 use ewb_models::hybrid::ContactLaw;
 use ewb_models::models::{Model, OUTPUT_UNITS, OUTPUTS};
 use ewb_models::parameters::{Actuation, Parameters, REAL_PARAMETERS};
@@ -88,6 +89,62 @@ fn contact_item(law: ContactLaw) -> i32 {
         .map_or(0, |&(_, value, ..)| value)
 }
 
+/// How the motor is commanded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    /// The input V_m drives the motor.
+    Voltage,
+    /// The brake ECU's sampled controller drives the motor to track the input F_req.
+    Force,
+}
+
+/// The declared type of the `control` parameter.
+pub const CONTROL_TYPE: &str = "Control";
+
+/// The items of the Control enumeration: the mode, its item's value, name and meaning.
+pub const CONTROLS: [(Control, i32, &str, &str); 2] = [
+    (
+        Control::Voltage,
+        1,
+        "voltage",
+        "the input V_m drives the motor (clamped to the supply limit)",
+    ),
+    (
+        Control::Force,
+        2,
+        "force",
+        "the brake ECU's sampled controller drives the motor to track the input F_req",
+    ),
+];
+
+/// The Control enumeration as the modelDescription declares it.
+pub fn control_type() -> EnumerationType {
+    EnumerationType {
+        name: CONTROL_TYPE,
+        items: CONTROLS
+            .iter()
+            .map(|&(_, value, name, meaning)| (name, value, meaning))
+            .collect(),
+    }
+}
+
+/// The control mode of a Control enumeration value (voltage, the default, for a value that
+/// is no item: the table's check refuses those before a model sees them).
+pub fn control_of(item: i32) -> Control {
+    CONTROLS
+        .iter()
+        .find(|&&(_, value, ..)| value == item)
+        .map_or(Control::Voltage, |&(mode, ..)| mode)
+}
+
+/// The enumeration item of a control mode.
+fn control_item(mode: Control) -> i32 {
+    CONTROLS
+        .iter()
+        .find(|(m, ..)| *m == mode)
+        .map_or(0, |&(_, value, ..)| value)
+}
+
 /// The default supply limit [V]: the paper's 12 V step input is the supply voltage.
 pub const DEFAULT_V_MAX: f64 = 12.0;
 
@@ -147,6 +204,10 @@ pub fn units() -> Vec<Unit> {
         u("m/s2", [0, 1, -2, 0, 0, 0, 0, 0], vec![]),
         u("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1], vec![]),
         u("A/s", [0, 0, -1, 1, 0, 0, 0, 0], vec![]),
+        u("s", [0, 0, 1, 0, 0, 0, 0, 0], vec![("ms", 1e3)]),
+        u("V/N", [0, 1, -1, -1, 0, 0, 0, 0], vec![]),
+        u("V/(N.s)", [0, 1, -2, -1, 0, 0, 0, 0], vec![]),
+        u("V/rad", [1, 2, -3, -1, 0, 0, 0, -1], vec![]),
     ]
 }
 
@@ -172,6 +233,17 @@ pub fn variables<M: Model>() -> Vec<Variable> {
         start: Some(Value::Real(0.0)),
         derivative: None,
     }];
+    v.push(Variable {
+        name: "F_req",
+        description: "Requested clamping force (control = force): sampled by the ECU at its \
+                      instants; <= 0 releases the brake"
+            .into(),
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        kind: real("N", None, None),
+        start: Some(Value::Real(0.0)),
+        derivative: None,
+    });
     let output = |name, unit, description: &str| Variable {
         name,
         description: description.to_string(),
@@ -200,7 +272,8 @@ pub fn variables<M: Model>() -> Vec<Variable> {
     v.push(output(
         "V_drive",
         "V",
-        "The voltage applied to the motor: V_m clamped to [-V_max, V_max]",
+        "The voltage applied to the motor: V_m clamped to [-V_max, V_max], or the ECU's \
+         held voltage (control = force)",
     ));
     for rp in &REAL_PARAMETERS {
         let neglected = M::NEGLECTS.iter().find(|n| n.parameter() == rp.name);
@@ -305,6 +378,32 @@ pub fn variables<M: Model>() -> Vec<Variable> {
         start: Some(Value::Real(DEFAULT_V_MAX)),
         derivative: None,
     });
+    v.push(Variable {
+        name: "control",
+        description: "How the motor is commanded: voltage (the input V_m) or force (the \
+                      brake ECU's sampled controller tracks the input F_req)"
+            .into(),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        kind: Kind::Enumeration {
+            declared_type: CONTROL_TYPE,
+        },
+        start: Some(Value::Integer(control_item(Control::Voltage))),
+        derivative: None,
+    });
+    let gains = Gains::default();
+    for gain in &GAINS {
+        let (min, max) = gain.range.bounds();
+        v.push(Variable {
+            name: gain.name,
+            description: gain.description.into(),
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            kind: real(gain.unit, Some(min), max),
+            start: Some(Value::Real((gain.get)(&gains))),
+            derivative: None,
+        });
+    }
     // Model Exchange: the derivative of each state of this model, after the common table.
     for &state in M::STATES {
         let (k, of) = (output_index(state), v.iter().position(|x| x.name == state));

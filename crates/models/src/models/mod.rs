@@ -32,6 +32,10 @@ pub const OUTPUTS: [&str; 6] = ["F_c", "X_w", "V_w", "theta_m", "omega_m", "I_m"
 pub const OUTPUT_UNITS: [&str; 6] = ["N", "m", "m/s", "rad", "rad/s", "A"];
 /// Index of the clamping force in [`OUTPUTS`].
 pub const F_C: usize = 0;
+/// Index of the motor angle in [`OUTPUTS`].
+pub const THETA_M: usize = 3;
+/// Index of the motor speed in [`OUTPUTS`].
+pub const OMEGA_M: usize = 4;
 /// The largest state dimension of the seven models (the benchmark's).
 pub const MAX_ORDER: usize = 5;
 

@@ -1,0 +1,409 @@
+//! The brake ECU's force controller: the digital loop that drives the motor so that the
+//! clamping force tracks a request, sampled on its own clock.
+//!
+//! At the instants t_k = t_start + k T_ctrl, with e = F_req(t_k) - F_c(t_k) and
+//! w = omega_m(t_k), it computes v = Kp e + Ki z - Kw w; unless |v| >= V_max in the direction
+//! of the error (anti-windup), z += T_ctrl e and v is computed again. The motor voltage
+//! clamp(v, -V_max, V_max) is held until t_(k+1). The speed term damps the brake's slowest
+//! mode (the motor inertia against the wedge's stiffness rings under force feedback alone).
+//!
+//! On release (F_req(t_k) <= 0) the force error says nothing once the pads lift, so the ECU
+//! holds the motor at its rest angle instead, v = -K_theta (theta_m - theta_rest) - Kw w,
+//! and resets z; without this the frozen integrator keeps driving and the wedge retracts
+//! without bound.
+
+use crate::hybrid::{HybridError, HybridStepper};
+use crate::models::{F_C, OMEGA_M, THETA_M};
+use crate::parameters::Range;
+
+/// The controller's gains and sample period.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gains {
+    /// Force gain Kp [V/N].
+    pub kp: f64,
+    /// Integral gain Ki [V/(N s)].
+    pub ki: f64,
+    /// Motor-speed damping Kw [V s/rad].
+    pub kw: f64,
+    /// Rest-angle gain K_theta [V/rad], on release.
+    pub k_theta: f64,
+    /// Sample period T_ctrl [s].
+    pub period: f64,
+}
+
+impl Default for Gains {
+    /// The gains of scripts/braking.py's controller on the paper design, sampled at 1 kHz.
+    /// K_theta = 7 V/rad: with Kw = 2 V s/rad and the pads lifted, it puts the three slowest
+    /// closed-loop poles of the sampled loop at a decay rate of about 6.9 1/s each (the
+    /// largest slowest rate over K_theta; the complex pair's damping ratio is 0.70), so the
+    /// motor settles at its rest angle in about 0.5 s without overshoot to speak of.
+    fn default() -> Self {
+        Gains {
+            kp: 2e-2,
+            ki: 2e-3,
+            kw: 2.0,
+            k_theta: 7.0,
+            period: 1e-3,
+        }
+    }
+}
+
+/// One of the controller's settings, by name, for design files, tables and the FMUs.
+pub struct Gain {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub description: &'static str,
+    pub range: Range,
+    pub get: fn(&Gains) -> f64,
+    pub set: fn(&mut Gains, f64),
+}
+
+/// The controller's settings.
+pub const GAINS: [Gain; 5] = [
+    Gain {
+        name: "Kp",
+        unit: "V/N",
+        description: "Force-request mode: proportional gain on the force error",
+        range: Range::NonNegative,
+        get: |g| g.kp,
+        set: |g, v| g.kp = v,
+    },
+    Gain {
+        name: "Ki",
+        unit: "V/(N.s)",
+        description: "Force-request mode: integral gain on the force error (with anti-windup)",
+        range: Range::NonNegative,
+        get: |g| g.ki,
+        set: |g, v| g.ki = v,
+    },
+    Gain {
+        name: "Kw",
+        unit: "V.s/rad",
+        description: "Force-request mode: motor-speed damping",
+        range: Range::NonNegative,
+        get: |g| g.kw,
+        set: |g, v| g.kw = v,
+    },
+    Gain {
+        name: "K_theta",
+        unit: "V/rad",
+        description: "Force-request mode: gain holding the motor at its rest angle on release \
+                      (F_req <= 0)",
+        range: Range::NonNegative,
+        get: |g| g.k_theta,
+        set: |g, v| g.k_theta = v,
+    },
+    Gain {
+        name: "T_ctrl",
+        unit: "s",
+        description: "Force-request mode: the controller's sample period",
+        range: Range::Positive,
+        get: |g| g.period,
+        set: |g, v| g.period = v,
+    },
+];
+
+/// Instants closer than this fraction of T_ctrl to a step's end belong to the next step
+/// (a master's accumulated time differs from t_start + k T_ctrl in its last bits).
+pub const SAME_INSTANT: f64 = 1e-9;
+
+/// The most controller instants one step may hold: a bound on the work of one call.
+pub const MAX_INSTANTS_PER_STEP: u64 = 10_000_000;
+
+/// What the ECU reads at an instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reading {
+    /// The requested clamping force [N].
+    pub f_req: f64,
+    /// The clamping force [N].
+    pub f_c: f64,
+    /// The motor angle [rad].
+    pub theta_m: f64,
+    /// The motor speed [rad/s].
+    pub omega_m: f64,
+}
+
+impl Reading {
+    /// The brake's outputs as the plant gives them, with the request.
+    pub fn of(plant: &HybridStepper, voltage: f64, f_req: f64) -> Reading {
+        Reading {
+            f_req,
+            f_c: plant.output(F_C, voltage),
+            theta_m: plant.output(THETA_M, voltage),
+            omega_m: plant.output(OMEGA_M, voltage),
+        }
+    }
+}
+
+/// The ECU: its gains, its integrator z, the voltage it holds and its clock.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ecu {
+    gains: Gains,
+    /// The motor's rest angle, -x_gap / (a_3 a_4) [rad].
+    theta_rest: f64,
+    v_max: f64,
+    integral: f64,
+    held: f64,
+    start: f64,
+    /// The index k of the next instant t_k.
+    next: u64,
+}
+
+impl Ecu {
+    /// An ECU holding 0 V until its clock starts.
+    pub fn new(gains: Gains, theta_rest: f64, v_max: f64) -> Ecu {
+        Ecu {
+            gains,
+            theta_rest,
+            v_max,
+            integral: 0.0,
+            held: 0.0,
+            start: 0.0,
+            next: 0,
+        }
+    }
+
+    /// The voltage held until the next instant [V].
+    pub fn held(&self) -> f64 {
+        self.held
+    }
+
+    /// The integrator z [N s].
+    pub fn integral(&self) -> f64 {
+        self.integral
+    }
+
+    /// The instant t_k.
+    pub fn instant(&self, k: u64) -> f64 {
+        self.start + k as f64 * self.gains.period
+    }
+
+    /// The next instant.
+    pub fn next_instant(&self) -> f64 {
+        self.instant(self.next)
+    }
+
+    fn tolerance(&self) -> f64 {
+        SAME_INSTANT * self.gains.period
+    }
+
+    /// Starts the clock at t_0 and runs instant 0, so that the voltage is defined from the
+    /// start.
+    pub fn start(&mut self, t0: f64, reading: Reading) {
+        self.start = t0;
+        self.next = 0;
+        self.integral = 0.0;
+        self.sample(reading);
+    }
+
+    /// Runs the instant t_next for a reading at it.
+    fn sample(&mut self, r: Reading) {
+        let g = self.gains;
+        let v = if r.f_req <= 0.0 {
+            self.integral = 0.0;
+            -g.k_theta * (r.theta_m - self.theta_rest) - g.kw * r.omega_m
+        } else {
+            let e = r.f_req - r.f_c;
+            let law = |z: f64| g.kp * e + g.ki * z - g.kw * r.omega_m;
+            let v = law(self.integral);
+            if v.abs() >= self.v_max && v.signum() == e.signum() {
+                v
+            } else {
+                self.integral += g.period * e;
+                law(self.integral)
+            }
+        };
+        self.held = v.clamp(-self.v_max, self.v_max);
+        self.next += 1;
+    }
+
+    /// Advances the plant over the communication step [t, t + h] with the request
+    /// F_req(t) + dF_req (s - t), running every instant t <= t_k < t + h (those within
+    /// SAME_INSTANT T_ctrl of t + h belong to the next step). Between instants the plant is
+    /// stepped exactly with the held voltage. On error nothing changes.
+    pub fn step(
+        &mut self,
+        plant: &mut HybridStepper,
+        t: f64,
+        h: f64,
+        f_req: f64,
+        df_req: f64,
+    ) -> Result<(), HybridError> {
+        let (end, tol) = (t + h, self.tolerance());
+        let due = |ecu: &Ecu| ecu.next_instant() < end - tol;
+        if !due(self) {
+            return plant.step(self.held, 0.0, h);
+        }
+        let count = ((end - tol - self.next_instant()) / self.gains.period).ceil();
+        // NaN (an infinite step) is refused too.
+        if count.is_nan() || count > MAX_INSTANTS_PER_STEP as f64 {
+            return Err(HybridError::TooManyInstants {
+                step: h,
+                period: self.gains.period,
+            });
+        }
+        let (mut ecu, mut next) = (self.clone(), plant.clone());
+        // Times within the step as offsets from t, so that a step whose instant is at its
+        // start is stepped over exactly h (not (t + h) - t), as in voltage mode.
+        let mut done = 0.0;
+        // At most `count` + 1 instants (rounding): bounded.
+        for _ in 0..=count as u64 {
+            if !due(&ecu) {
+                break;
+            }
+            let offset = ecu.next_instant() - t;
+            if offset - done > tol {
+                next.step(ecu.held, 0.0, offset - done)?;
+                done = offset;
+            }
+            let reading = Reading::of(&next, ecu.held, f_req + df_req * offset.max(0.0));
+            ecu.sample(reading);
+        }
+        if h - done > 0.0 {
+            next.step(ecu.held, 0.0, h - done)?;
+        }
+        *self = ecu;
+        *plant = next;
+        Ok(())
+    }
+
+    /// Model Exchange, at a time event at `time`: runs the instant if it is due, and makes
+    /// the next instant the first one after `time`. Returns whether it ran.
+    pub fn sample_due(&mut self, time: f64, reading: Reading) -> bool {
+        let tol = self.tolerance();
+        if time < self.next_instant() - tol {
+            return false;
+        }
+        self.sample(reading);
+        if self.next_instant() <= time + tol {
+            // The integrator stepped past instants: they are gone; continue after `time`.
+            let behind = ((time - self.start) / self.gains.period).floor();
+            self.next = if behind.is_finite() && behind >= 0.0 {
+                behind as u64
+            } else {
+                self.next
+            };
+            // At most two more (rounding of `behind`).
+            for _ in 0..3 {
+                if self.next_instant() > time + tol {
+                    break;
+                }
+                self.next += 1;
+            }
+        }
+        true
+    }
+
+    /// The ECU's state: z, the held voltage, t_start and the next instant's index.
+    pub fn save(&self) -> [f64; 4] {
+        [self.integral, self.held, self.start, self.next as f64]
+    }
+
+    /// Restores a state from `save`, refusing values no run can reach.
+    pub fn restore(&mut self, saved: &[f64]) -> Result<(), String> {
+        let &[integral, held, start, next] = saved else {
+            return Err(format!(
+                "the controller's saved state has {} numbers; it has 4 (z, held voltage, \
+                 t_start, next instant)",
+                saved.len()
+            ));
+        };
+        if !integral.is_finite() || !start.is_finite() {
+            return Err(format!(
+                "the controller's saved integrator z = {integral} or t_start = {start} is not \
+                 finite"
+            ));
+        }
+        if held.is_nan() || held.abs() > self.v_max {
+            return Err(format!(
+                "the controller's saved voltage {held} V is outside [-V_max, V_max] = \
+                 [-{0}, {0}] V",
+                self.v_max
+            ));
+        }
+        if next.is_nan() || next < 0.0 || next.fract() != 0.0 || next > 2f64.powi(53) {
+            return Err(format!(
+                "the controller's saved instant index {next} is not a whole number >= 0"
+            ));
+        }
+        self.integral = integral;
+        self.held = held;
+        self.start = start;
+        self.next = next as u64;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reading(f_req: f64, f_c: f64, theta_m: f64, omega_m: f64) -> Reading {
+        Reading {
+            f_req,
+            f_c,
+            theta_m,
+            omega_m,
+        }
+    }
+
+    #[test]
+    fn the_readings_are_the_named_outputs() {
+        use crate::models::OUTPUTS;
+        assert_eq!(
+            [OUTPUTS[F_C], OUTPUTS[THETA_M], OUTPUTS[OMEGA_M]],
+            ["F_c", "theta_m", "omega_m"]
+        );
+    }
+
+    #[test]
+    fn the_integrator_stops_while_the_voltage_saturates_with_the_error() {
+        let mut ecu = Ecu::new(Gains::default(), 0.0, 12.0);
+        // e = 8000 N: Kp e = 160 V saturates in the error's direction, z stays.
+        ecu.start(0.0, reading(8000.0, 0.0, 0.0, 0.0));
+        assert_eq!((ecu.held(), ecu.integral()), (12.0, 0.0));
+        // e = 100 N, w = 0: v = 2 V is within the limit, z += T e, v = 2 + 2e-3 * 0.1.
+        ecu.sample(reading(100.0, 0.0, 0.0, 0.0));
+        assert_eq!(ecu.integral(), 1e-3 * 100.0);
+        assert_eq!(ecu.held(), 2e-2 * 100.0 + 2e-3 * 0.1);
+    }
+
+    #[test]
+    fn on_release_the_motor_is_held_at_its_rest_angle_and_z_resets() {
+        let mut ecu = Ecu::new(Gains::default(), -0.5, 12.0);
+        ecu.start(0.0, reading(100.0, 0.0, 0.0, 0.0));
+        assert!(ecu.integral() > 0.0);
+        ecu.sample(reading(0.0, 50.0, 0.25, 0.1));
+        assert_eq!(ecu.integral(), 0.0);
+        assert_eq!(ecu.held(), -7.0 * (0.25 + 0.5) - 2.0 * 0.1);
+    }
+
+    #[test]
+    fn instants_near_a_step_end_belong_to_the_next_step() {
+        let mut ecu = Ecu::new(Gains::default(), 0.0, 12.0);
+        ecu.start(1.0, reading(0.0, 0.0, 0.0, 0.0));
+        assert_eq!(ecu.next_instant(), 1.0 + 1e-3);
+        // A time event a rounding early still runs its instant; the next is the one after.
+        assert!(ecu.sample_due(1.0 + 1e-3 - 1e-15, reading(0.0, 0.0, 0.0, 0.0)));
+        assert_eq!(ecu.next, 2);
+        assert!(!ecu.sample_due(1.0015, reading(0.0, 0.0, 0.0, 0.0)));
+        // An integrator that stepped past instants 2..4 continues after them.
+        assert!(ecu.sample_due(1.0045, reading(0.0, 0.0, 0.0, 0.0)));
+        assert_eq!(ecu.next, 5);
+    }
+
+    #[test]
+    fn a_saved_state_out_of_reach_is_refused() {
+        let mut ecu = Ecu::new(Gains::default(), 0.0, 12.0);
+        for bad in [
+            [f64::NAN, 0.0, 0.0, 1.0],
+            [0.0, 12.5, 0.0, 1.0],
+            [0.0, 0.0, 0.0, 1.5],
+            [0.0, 0.0, 0.0, -1.0],
+        ] {
+            assert!(ecu.restore(&bad).is_err(), "{bad:?}");
+        }
+        assert!(ecu.restore(&[1.0, -12.0, 0.5, 3.0]).is_ok());
+        assert_eq!(ecu.save(), [1.0, -12.0, 0.5, 3.0]);
+    }
+}
