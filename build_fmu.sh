@@ -73,7 +73,9 @@ fi
 # platform found there is packed into each FMU.
 mkdir -p target/binaries/linux64
 MODELS=$(target/release/ewb models)
-for id in $MODELS; do
+# The seven brakes, and the vehicle to brake with them.
+FMUS="$MODELS QuarterVehicle"
+for id in $FMUS; do
     cp "$libraries/lib$id.so" "target/binaries/linux64/$id.so"
 done
 
@@ -81,7 +83,7 @@ out=target/fmu
 rm -rf "$out"
 mkdir -p "$out"
 target/release/ewb models --json > target/models.json
-for id in $MODELS; do
+for id in $FMUS; do
     lib="target/binaries/linux64/$id.so"
     stage="$out/$id"
     mkdir -p "$stage/documentation"
@@ -101,7 +103,11 @@ for id in $MODELS; do
         echo "  cargo run --release --bin ewb-fmu -- model-description --out modelDescription" >&2
         exit 1
     fi
-    python3 scripts/fmu_documentation.py "$stage/modelDescription.xml" target/models.json > "$stage/documentation/index.html"
+    if [ "$id" = QuarterVehicle ]; then
+        python3 scripts/fmu_documentation.py --vehicle "$stage/modelDescription.xml" > "$stage/documentation/index.html"
+    else
+        python3 scripts/fmu_documentation.py "$stage/modelDescription.xml" target/models.json > "$stage/documentation/index.html"
+    fi
     python3 scripts/fmu_icon.py "$stage/model.png"
     (cd "$stage" && python3 -m zipfile -c "../$id.fmu" modelDescription.xml model.png binaries documentation)
     platforms=$(cd "$stage/binaries" && echo *)
@@ -131,4 +137,4 @@ EOF
     fi
     echo "  $out/$id.fmu ($count fmi2 functions exported; needs GLIBC_$glibc; binaries: $platforms)"
 done
-echo "build_fmu.sh: $(echo $MODELS | wc -w) FMUs in $out/"
+echo "build_fmu.sh: $(echo $FMUS | wc -w) FMUs in $out/"

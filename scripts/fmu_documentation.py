@@ -1,6 +1,7 @@
 """Writes an FMU's documentation/index.html (to stdout) from its modelDescription.xml and the
 model catalog of `ewb models --json`: both are generated from the Rust tables, so the page
-says what the binary does. Usage: fmu_documentation.py modelDescription.xml models.json"""
+says what the binary does. Usage: fmu_documentation.py modelDescription.xml models.json, or
+fmu_documentation.py --vehicle modelDescription.xml for the QuarterVehicle FMU."""
 import html
 import json
 import math
@@ -112,6 +113,65 @@ def solver_advice(model):
     return lines
 
 
+def variable_table(variables, filter_fn):
+    """The rows of the variables that pass filter_fn: vr, name, causality, variability, type,
+    unit, start and description."""
+    e = html.escape
+    rows = []
+    for v in variables:
+        if not filter_fn(v):
+            continue
+        kind = v[0]
+        unit = kind.get("unit", kind.get("declaredType", ""))
+        start = kind.get("start")
+        cells = [v.get("valueReference"), f"<code>{e(v.get('name'))}</code>",
+                 e(v.get("causality")), e(v.get("variability", "continuous")), e(kind.tag),
+                 e(unit), short(start) if start is not None else "", e(v.get("description", ""))]
+        rows.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+    header = ("<table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th>"
+              "<th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n")
+    return header + "\n".join(rows) + "\n</table>"
+
+
+def vehicle_page(description_path):
+    """The QuarterVehicle FMU's page: its equations, how it is integrated, its variables."""
+    root = ET.parse(description_path).getroot()
+    variables = list(root.find("ModelVariables"))
+    e = html.escape
+    caps = "".join(f"<li><code>{k}</code> = {e(v)}</li>"
+                   for k, v in root.find("CoSimulation").attrib.items())
+    print(f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>QuarterVehicle</title>
+<style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;line-height:1.4}}
+table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:.2em .5em;vertical-align:top}}</style>
+</head><body>
+<h1>QuarterVehicle</h1>
+<p>{e(root.get("description"))}. Version {e(root.get("version"))}, GUID
+<code>{e(root.get("guid"))}</code>. Co-Simulation only. Couple it with any of the seven EWB
+brake FMUs in force-request mode (<code>control</code> = 2): its <code>F_req</code> to the
+brake's <code>F_req</code>, the brake's <code>T_b</code> to its <code>T_b</code>.</p>
+<h2>Equations</h2>
+<p>m dv/dt = −F_x, J_w dω/dt = F_x R_w − T_b, F_x = μ(s) m g (g = 9.81 m/s²),
+s = (v − ω R_w)/v, μ(s) = c1 (1 − e<sup>−c2 s</sup>) − c3 s (Burckhardt's tyre curve; the
+defaults are dry asphalt, wet is c1 = 0.857, c2 = 33.822, c3 = 0.347). The wheel does not turn
+backwards: a locked wheel stays locked while the brake torque exceeds the tyre's. The driver's
+request <code>F_req</code> is a ramp from 0 at <code>t_brake</code> to <code>F_peak</code>
+over <code>t_rise</code>, then held.</p>
+<h2>Integration and its error</h2>
+<p>Each communication step is integrated by the classical Runge-Kutta method (RK4) with the
+brake torque held, in sub-steps of at most <code>dt_max</code> and at most 0.25/λ, where
+λ = m g R_w² c1 c2 / (J_w v) bounds the slip's rate (it grows as 1/v: about 9e4 1/s at
+0.1 m/s). The vehicle stops when v reaches <code>v_stop</code>: the stop is located within
+the sub-step (to 1e-12 m/s), <code>stopped</code> becomes true, <code>t_stop</code> holds the
+time, v and ω are 0 from then on and the distance is frozen. The distance agrees with a 16
+times finer integration to better than 1e-6 m (the test suite measures it), so the stopping
+distance of a co-simulation is set by the brake and the coupling, not by this integrator.</p>
+<h2>Variables</h2>
+{variable_table(variables, lambda v: True)}
+<h2>Co-Simulation</h2><ul>{caps}</ul>
+</body></html>""")
+
+
 def main(description_path, catalog_path):
     root = ET.parse(description_path).getroot()
     ident = root.find("CoSimulation").get("modelIdentifier")
@@ -120,19 +180,6 @@ def main(description_path, catalog_path):
     name = html.escape(root.get("modelName"))
     e = html.escape
 
-    def variable_rows(filter_fn):
-        rows = []
-        for index, v in enumerate(variables):
-            if not filter_fn(v):
-                continue
-            kind = v[0]
-            unit = kind.get("unit", kind.get("declaredType", ""))
-            start = kind.get("start")
-            cells = [v.get("valueReference"), f"<code>{e(v.get('name'))}</code>",
-                     e(v.get("causality")), e(v.get("variability", "continuous")), e(kind.tag),
-                     e(unit), short(start) if start is not None else "", e(v.get("description", ""))]
-            rows.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
-        return "\n".join(rows)
 
     facts = model["design"]
     slow = facts["eigenvalues"][0]
@@ -263,16 +310,10 @@ print("F_c after 2 s:", result["F_c"][-1], "N")
 (<code>scripts/parameters_chehasan.m</code> of the public repository
 earasteh/ElectronicWedgeBrake; the paper prints none), except <code>r_eff</code>, an assumption
 (the paper gives no disc), and <code>n_faces</code>.</p>
-<table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>type</th>
-<th>unit</th><th>start</th><th>description</th></tr>
-{variable_rows(lambda v: v.get("causality") == "parameter")}
-</table>
+{variable_table(variables, lambda v: v.get("causality") == "parameter")}
 
 <h2>Inputs, outputs and derivatives</h2>
-<table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>type</th>
-<th>unit</th><th>start</th><th>description</th></tr>
-{variable_rows(lambda v: v.get("causality") != "parameter")}
-</table>
+{variable_table(variables, lambda v: v.get("causality") != "parameter")}
 <p>Outputs with a start value are this model's states: set them before initialization to start
 from another state.</p>
 
@@ -292,4 +333,9 @@ itself, by the direction the state moves).</p>
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    if len(sys.argv) == 3 and sys.argv[1] == "--vehicle":
+        vehicle_page(sys.argv[2])
+    elif len(sys.argv) == 3:
+        main(sys.argv[1], sys.argv[2])
+    else:
+        sys.exit(__doc__)

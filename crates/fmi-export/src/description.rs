@@ -22,8 +22,8 @@ struct ModelDescription<'a> {
     naming: &'a str,
     #[serde(rename = "@numberOfEventIndicators")]
     event_indicators: u32,
-    #[serde(rename = "ModelExchange")]
-    model_exchange: ModelExchange<'a>,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    model_exchange: Option<ModelExchange<'a>>,
     #[serde(rename = "CoSimulation")]
     co_simulation: CoSimulation<'a>,
     #[serde(rename = "UnitDefinitions")]
@@ -393,7 +393,7 @@ pub fn model_description(info: &FmuInfo) -> String {
         generation_tool: info.generation_tool.clone(),
         naming: "flat",
         event_indicators: info.event_indicators as u32,
-        model_exchange: ModelExchange {
+        model_exchange: info.model_exchange.then_some(ModelExchange {
             model_identifier: info.model_identifier,
             needs_execution_tool: false,
             completed_step_not_needed: true,
@@ -402,7 +402,7 @@ pub fn model_description(info: &FmuInfo) -> String {
             fmu_state: caps.can_get_and_set_fmu_state,
             serialize: caps.can_serialize_fmu_state,
             directional_derivative: caps.provides_directional_derivative,
-        },
+        }),
         co_simulation: CoSimulation {
             model_identifier: info.model_identifier,
             needs_execution_tool: false,

@@ -330,6 +330,12 @@ pub unsafe fn instantiate<S: Slave>(
                 ));
             }
         };
+        if interface == Interface::ModelExchange && !info.model_exchange {
+            return refuse(format!(
+                "fmuType = fmi2ModelExchange is not allowed: {} offers Co-Simulation only",
+                info.model_identifier
+            ));
+        }
         match guid {
             Some(g) if g == info.guid => {}
             other => {

@@ -334,6 +334,9 @@ impl<S: Slave> Instance<S> {
             for (vr, value) in slave.initial_values(&self.values) {
                 self.values.set(vr, value);
             }
+            for (vr, value) in slave.discrete_outputs(&self.values) {
+                self.values.set(vr, value);
+            }
         }
         self.take_notes("fmi2ExitInitializationMode");
         self.state = match self.interface {

@@ -4,8 +4,9 @@
 use crate::values::{InputRates, Values};
 use crate::variables::{FmuInfo, Value, ValueReference};
 
-/// A model served as an FMI 2.0 FMU (Co-Simulation and Model Exchange). Its outputs are Real;
-/// its Integer, Boolean and String variables are parameters or inputs, which the layer keeps.
+/// A model served as an FMI 2.0 FMU (Co-Simulation, and Model Exchange if its info says so).
+/// Its Real outputs are computed on request; its Integer, Boolean and String variables are
+/// parameters, inputs or discrete outputs (`discrete_outputs`), which the layer keeps.
 /// A model finds its variables in `info` by name, once, in `check` and `new`.
 pub trait Slave: Sized + Clone {
     /// The FMU's fixed facts and table of variables.
@@ -62,6 +63,12 @@ pub trait Slave: Sized + Clone {
     /// Values the model sets when initialization ends (its continuous states, where they
     /// start elsewhere than at their start values); by default none.
     fn initial_values(&self, _values: &Values) -> Vec<(ValueReference, Value)> {
+        Vec::new()
+    }
+
+    /// The model's Boolean and Integer outputs (flags, counts), which the layer keeps: asked
+    /// when initialization ends and after each step; by default none.
+    fn discrete_outputs(&self, _values: &Values) -> Vec<(ValueReference, Value)> {
         Vec::new()
     }
 

@@ -54,6 +54,9 @@ impl Causality {
 pub enum Variability {
     Fixed,
     Tunable,
+    /// Changes only at events (in Co-Simulation: at communication points); Booleans and
+    /// Integers that are not parameters.
+    Discrete,
     Continuous,
 }
 
@@ -62,6 +65,7 @@ impl Variability {
         match self {
             Variability::Fixed => "fixed",
             Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
             Variability::Continuous => "continuous",
         }
     }
@@ -284,6 +288,9 @@ pub struct FmuInfo {
     pub derivative_dependencies: Vec<(ValueReference, Vec<ValueReference>)>,
     /// The number of event indicators (Model Exchange).
     pub event_indicators: usize,
+    /// Whether the FMU offers Model Exchange as well as Co-Simulation (a model that
+    /// integrates itself, with its own stop logic, may offer Co-Simulation only).
+    pub model_exchange: bool,
 }
 
 impl FmuInfo {

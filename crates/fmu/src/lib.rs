@@ -1,4 +1,5 @@
-//! The seven EWB models as FMI 2.0 FMUs (Co-Simulation and Model Exchange).
+//! The seven EWB models as FMI 2.0 FMUs (Co-Simulation and Model Exchange), and the
+//! QuarterVehicle FMU (Co-Simulation) to brake with them ([`vehicle_fmu`]).
 //!
 //! The models (crate `ewb-models`, re-exported here whole) know nothing of FMI; the FMI layer
 //! (crate `fmi-export`, re-exported as [`fmi`]) knows nothing of brakes; [`brake_fmu`] is
@@ -6,6 +7,7 @@
 //! model as an FMI slave. Each FMU's shared library is one line, `src/fmus/<ID>.rs`.
 
 pub mod brake_fmu;
+pub mod vehicle_fmu;
 
 pub use ewb_models::*;
 pub use fmi_export as fmi;

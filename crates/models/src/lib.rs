@@ -11,6 +11,7 @@
 //! - [`hybrid`]: the pads lifting off and touching the disc, and the supply limit, stepped
 //!   exactly across every switch; [`modal`]: where within a step a switch may lie;
 //! - [`ecu`]: the brake ECU's sampled force controller (force-request mode);
+//! - [`vehicle`]: the quarter vehicle the brake is tried in (QuarterVehicle FMU);
 //! - [`catalog`]: the models' metadata and design facts as data, for tools and documentation.
 
 pub mod catalog;
@@ -21,6 +22,7 @@ pub mod modal;
 pub mod models;
 pub mod parameters;
 pub mod stepper;
+pub mod vehicle;
 
 pub use discretize::{Discretization, DiscretizeError, discretize};
 pub use hybrid::{ContactLaw, HybridStepper};

@@ -82,6 +82,7 @@ impl Slave for Panicky {
             states: vec![],
             derivative_dependencies: vec![],
             event_indicators: 0,
+            model_exchange: true,
         }
     }
     fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {

@@ -83,7 +83,8 @@ impl<S: Slave> Instance<S> {
         self.all_finite(vrs, out, "")
     }
 
-    /// fmi2GetInteger, fmi2GetBoolean: the values as set (the model's outputs are Real).
+    /// fmi2GetInteger, fmi2GetBoolean: the values as set, or as the model's discrete outputs
+    /// last set them.
     pub fn get_values<T>(
         &mut self,
         base: BaseType,

@@ -48,6 +48,9 @@ impl<S: Slave> Instance<S> {
         } = self;
         if let Some(slave) = slave {
             slave.do_step(values, rates, t, h)?;
+            for (vr, value) in slave.discrete_outputs(values) {
+                values.set(vr, value);
+            }
         }
         // A ramped input ends the step at its end value; its rate served this step.
         if self.ramping {

@@ -364,6 +364,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
             derivative_dependencies: vec![],
             // X_w (theta_m in ROMs 5, 6): where the pads touch the disc.
             event_indicators: 1,
+            model_exchange: true,
         };
         info.states = M::STATES
             .iter()

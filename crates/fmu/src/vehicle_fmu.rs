@@ -1,0 +1,424 @@
+//! The QuarterVehicle FMU (Co-Simulation): the quarter vehicle of `ewb_models::vehicle` and
+//! the driver's brake request, served by the same generic FMI layer as the brakes. Coupled
+//! with any brake FMU in force-request mode (its F_req to the brake's F_req, the brake's
+//! T_b to its T_b) it is the braking manoeuvre of scripts/braking.py, for co-simulation
+//! engines and system descriptions (scripts/systems/).
+
+use ewb_models::vehicle::{QuarterVehicle, VehicleParameters};
+use fmi_export::slave::Slave;
+use fmi_export::values::{BooleanVariable, InputRates, RealVariable, Values};
+use fmi_export::variables::{
+    Capabilities, Causality, FmuInfo, Kind, Unit, Value, ValueReference, Variability, Variable,
+    stable_guid,
+};
+
+/// A Real parameter of the table: name, unit, description, default, and whether it must be
+/// > 0 (else >= 0).
+type Parameter = (&'static str, &'static str, &'static str, f64, bool);
+
+/// The parameters, with braking.py's defaults.
+fn parameters() -> Vec<Parameter> {
+    let p = VehicleParameters::default();
+    vec![
+        (
+            "m",
+            "kg",
+            "Quarter-vehicle mass (the load on this wheel)",
+            p.mass,
+            true,
+        ),
+        (
+            "J_w",
+            "kg.m2",
+            "Wheel inertia (with the brake disc)",
+            p.inertia,
+            true,
+        ),
+        ("R_w", "m", "Rolling radius of the wheel", p.radius, true),
+        (
+            "c1",
+            "1",
+            "Burckhardt tyre curve mu(s) = c1 (1 - exp(-c2 s)) - c3 s: c1 (dry asphalt; wet 0.857)",
+            p.tyre.c1,
+            true,
+        ),
+        (
+            "c2",
+            "1",
+            "Burckhardt tyre curve: c2 (dry asphalt; wet 33.822)",
+            p.tyre.c2,
+            true,
+        ),
+        (
+            "c3",
+            "1",
+            "Burckhardt tyre curve: c3 (dry asphalt; wet 0.347)",
+            p.tyre.c3,
+            false,
+        ),
+        (
+            "v0",
+            "m/s",
+            "Initial speed (the wheel rolls freely)",
+            100.0 / 3.6,
+            false,
+        ),
+        (
+            "v_stop",
+            "m/s",
+            "Speed taken as standstill: the stop is located where v reaches it",
+            p.v_stop,
+            true,
+        ),
+        (
+            "dt_max",
+            "s",
+            "Longest integration sub-step (RK4; shorter at low speed, where the slip is fast)",
+            p.dt_max,
+            true,
+        ),
+        (
+            "F_peak",
+            "N",
+            "The driver's brake request after the ramp (output F_req)",
+            8e3,
+            false,
+        ),
+        ("t_brake", "s", "When the driver starts braking", 0.0, false),
+        (
+            "t_rise",
+            "s",
+            "Ramp time of the request (0: a step)",
+            0.3,
+            false,
+        ),
+    ]
+}
+
+/// The outputs: name, unit, description.
+const OUTPUTS: [(&str, &str, &str); 7] = [
+    ("v", "m/s", "Vehicle speed"),
+    ("omega_wheel", "rad/s", "Wheel speed"),
+    ("slip", "1", "Wheel slip (v - omega_wheel R_w)/v"),
+    ("distance", "m", "Distance travelled since the start"),
+    ("F_x", "N", "Longitudinal tyre force (decelerating)"),
+    (
+        "F_req",
+        "N",
+        "The driver's brake request: a ramp to F_peak from t_brake over t_rise",
+    ),
+    (
+        "t_stop",
+        "s",
+        "When the vehicle stopped (time since the start; 0 while it moves)",
+    ),
+];
+
+fn real(unit: &'static str, min: Option<f64>) -> Kind {
+    Kind::Real {
+        unit,
+        display_unit: None,
+        min,
+        max: None,
+    }
+}
+
+fn table() -> Vec<Variable> {
+    let mut v = vec![Variable {
+        name: "T_b",
+        description: "Brake torque (a magnitude >= 0, against the wheel's rotation)".into(),
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        kind: real("N.m", Some(0.0)),
+        start: Some(Value::Real(0.0)),
+        derivative: None,
+    }];
+    for (name, unit, description) in OUTPUTS {
+        v.push(Variable {
+            name,
+            description: description.into(),
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            kind: real(unit, None),
+            start: None,
+            derivative: None,
+        });
+    }
+    v.push(Variable {
+        name: "stopped",
+        description: "Whether the vehicle has come to a stop (v reached v_stop)".into(),
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        kind: Kind::Boolean,
+        start: None,
+        derivative: None,
+    });
+    for (name, unit, description, default, _) in parameters() {
+        v.push(Variable {
+            name,
+            description: description.into(),
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            kind: real(unit, Some(0.0)),
+            start: Some(Value::Real(default)),
+            derivative: None,
+        });
+    }
+    v
+}
+
+/// The variables the glue uses, found by name.
+#[derive(Clone, Debug)]
+struct Layout {
+    torque: RealVariable,
+    stopped: BooleanVariable,
+    parameters: Vec<RealVariable>,
+    outputs: Vec<ValueReference>,
+}
+
+impl Layout {
+    fn of(info: &FmuInfo) -> Result<Layout, String> {
+        Ok(Layout {
+            torque: info.real("T_b")?,
+            stopped: info.boolean("stopped")?,
+            parameters: parameters()
+                .iter()
+                .map(|p| info.real(p.0))
+                .collect::<Result<_, _>>()?,
+            outputs: OUTPUTS
+                .iter()
+                .map(|o| info.real(o.0).map(RealVariable::vr))
+                .collect::<Result<_, _>>()?,
+        })
+    }
+
+    /// A parameter's value by name.
+    fn parameter(&self, values: &Values, name: &str) -> f64 {
+        parameters()
+            .iter()
+            .zip(&self.parameters)
+            .find(|(p, _)| p.0 == name)
+            .map_or(f64::NAN, |(_, &v)| values.real(v))
+    }
+}
+
+/// The driver's brake request: a ramp and hold.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Request {
+    peak: f64,
+    start: f64,
+    rise: f64,
+}
+
+impl Request {
+    fn at(&self, t: f64) -> f64 {
+        let since = t - self.start;
+        if since < 0.0 {
+            0.0
+        } else if self.rise > 0.0 {
+            self.peak * (since / self.rise).min(1.0)
+        } else {
+            self.peak
+        }
+    }
+}
+
+/// The quarter vehicle as an FMI 2.0 Co-Simulation slave.
+#[derive(Clone, Debug)]
+pub struct VehicleSlave {
+    vehicle: QuarterVehicle,
+    request: Request,
+    /// The start time (the vehicle counts time from it).
+    start: f64,
+    layout: std::sync::Arc<Layout>,
+}
+
+impl VehicleSlave {
+    fn time(&self) -> f64 {
+        self.start + self.vehicle.save()[3]
+    }
+}
+
+impl Slave for VehicleSlave {
+    fn info() -> FmuInfo {
+        let version = env!("CARGO_PKG_VERSION");
+        let variables = table();
+        let mut info = FmuInfo {
+            model_identifier: "QuarterVehicle",
+            model_name: "QuarterVehicle".into(),
+            description: "A quarter vehicle braking on one wheel: Burckhardt tyre, wheel \
+                          lock and standstill, and the driver's brake request"
+                .into(),
+            version,
+            guid: stable_guid(&format!("ewb:QuarterVehicle:{version}")),
+            capabilities: Capabilities {
+                can_get_and_set_fmu_state: true,
+                can_serialize_fmu_state: true,
+                provides_directional_derivative: false,
+                can_interpolate_inputs: false,
+                max_output_derivative_order: 0,
+                can_handle_variable_communication_step_size: true,
+            },
+            generation_tool: format!("ewb {version}"),
+            state_magic: *b"EWBQVEH\0",
+            variables,
+            units: units(),
+            enumerations: vec![],
+            log_categories: fmi_export::instance::LOG_CATEGORIES.to_vec(),
+            default_experiment: (0.0, 10.0, 1e-3),
+            output_dependencies: vec![],
+            initial_dependencies: vec![],
+            states: vec![],
+            derivative_dependencies: vec![],
+            event_indicators: 0,
+            model_exchange: false,
+        };
+        // No output depends on T_b directly (it acts through the step); all are computed.
+        let outputs = info.with_causality(Causality::Output);
+        info.output_dependencies = outputs.iter().map(|&vr| (vr, vec![])).collect();
+        info.initial_dependencies = outputs.iter().map(|&vr| (vr, None)).collect();
+        info
+    }
+
+    fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {
+        let layout = Layout::of(info)?;
+        // The layer has checked each is finite and >= 0; some must be > 0.
+        for ((name, unit, _, _, positive), &v) in parameters().iter().zip(&layout.parameters) {
+            let value = values.real(v);
+            if *positive && value <= 0.0 {
+                return Err(format!(
+                    "parameter {name} = {value:?} is not allowed: it must be a finite number > 0 \
+                     ({unit})"
+                ));
+            }
+        }
+        Ok(vec![])
+    }
+
+    fn new(info: &FmuInfo, values: &Values) -> Result<Self, String> {
+        let layout = Layout::of(info)?;
+        let get = |name| layout.parameter(values, name);
+        let p = VehicleParameters {
+            mass: get("m"),
+            inertia: get("J_w"),
+            radius: get("R_w"),
+            tyre: ewb_models::vehicle::Tyre {
+                c1: get("c1"),
+                c2: get("c2"),
+                c3: get("c3"),
+            },
+            v_stop: get("v_stop"),
+            dt_max: get("dt_max"),
+        };
+        Ok(VehicleSlave {
+            vehicle: QuarterVehicle::new(p, get("v0")),
+            request: Request {
+                peak: get("F_peak"),
+                start: get("t_brake"),
+                rise: get("t_rise"),
+            },
+            start: 0.0,
+            layout: std::sync::Arc::new(layout),
+        })
+    }
+
+    fn start(&mut self, _: &Values, time: f64) {
+        self.start = time;
+    }
+
+    fn do_step(&mut self, values: &Values, _: &InputRates, _: f64, h: f64) -> Result<(), String> {
+        self.vehicle
+            .advance(values.real(self.layout.torque), h)
+            .map_err(|e| e.to_string())
+    }
+
+    fn output(&self, vr: ValueReference, _: &Values) -> f64 {
+        let car = &self.vehicle;
+        match self.layout.outputs.iter().position(|&o| o == vr) {
+            Some(0) => car.speed(),
+            Some(1) => car.wheel_speed(),
+            Some(2) => car.slip(),
+            Some(3) => car.distance(),
+            Some(4) => car.tyre_force(),
+            Some(5) => self.request.at(self.time()),
+            Some(6) => car.stopped_after().unwrap_or(0.0),
+            // The layer asks only for the Real outputs above.
+            _ => f64::NAN,
+        }
+    }
+
+    fn output_derivative(&self, _: ValueReference, _: &Values, _: &InputRates) -> f64 {
+        // maxOutputDerivativeOrder = 0: the layer refuses the call before it comes here.
+        f64::NAN
+    }
+
+    fn partial_derivative(&self, _: ValueReference, _: ValueReference, _: &Values) -> f64 {
+        // providesDirectionalDerivative = false: the layer refuses the call.
+        f64::NAN
+    }
+
+    fn retune(&mut self, _: &FmuInfo, _: &Values) -> Result<(), String> {
+        // No tunable parameters: the layer never asks.
+        Ok(())
+    }
+
+    fn continuous(&self, _: ValueReference, _: &Values) -> f64 {
+        // Co-Simulation only: a Model Exchange instance is refused at fmi2Instantiate.
+        f64::NAN
+    }
+
+    fn continuous_partial(&self, _: ValueReference, _: ValueReference, _: &Values) -> f64 {
+        // Co-Simulation only, as above.
+        f64::NAN
+    }
+
+    fn save(&self) -> Vec<f64> {
+        let mut saved = vec![self.start];
+        saved.extend(self.vehicle.save());
+        saved
+    }
+
+    fn restore(info: &FmuInfo, values: &Values, saved: &[f64]) -> Result<Self, String> {
+        let mut slave = Self::new(info, values)?;
+        let (&start, rest) = saved
+            .split_first()
+            .ok_or("a saved vehicle state holds its start time first")?;
+        if !start.is_finite() {
+            return Err(format!("the saved start time {start} is not finite"));
+        }
+        slave.start = start;
+        slave.vehicle.restore(rest)?;
+        Ok(slave)
+    }
+
+    fn discrete_outputs(&self, _: &Values) -> Vec<(ValueReference, Value)> {
+        vec![(
+            self.layout.stopped.vr(),
+            Value::Boolean(self.vehicle.stopped_after().is_some()),
+        )]
+    }
+}
+
+fn units() -> Vec<Unit> {
+    let u = |name, base| Unit {
+        name,
+        base,
+        display: vec![],
+    };
+    vec![
+        u("N.m", [1, 2, -2, 0, 0, 0, 0, 0]),
+        u("N", [1, 1, -2, 0, 0, 0, 0, 0]),
+        u("m", [0, 1, 0, 0, 0, 0, 0, 0]),
+        u("m/s", [0, 1, -1, 0, 0, 0, 0, 0]),
+        u("rad/s", [0, 0, -1, 0, 0, 0, 0, 1]),
+        u("s", [0, 0, 1, 0, 0, 0, 0, 0]),
+        u("kg", [1, 0, 0, 0, 0, 0, 0, 0]),
+        u("kg.m2", [1, 2, 0, 0, 0, 0, 0, 0]),
+        u("1", [0, 0, 0, 0, 0, 0, 0, 0]),
+    ]
+}
+
+/// The modelDescription.xml of the QuarterVehicle FMU.
+pub fn model_description() -> String {
+    fmi_export::description::model_description(&VehicleSlave::info())
+}
