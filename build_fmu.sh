@@ -138,3 +138,8 @@ EOF
     echo "  $out/$id.fmu ($count fmi2 functions exported; needs GLIBC_$glibc; binaries: $platforms)"
 done
 echo "build_fmu.sh: $(echo $FMUS | wc -w) FMUs in $out/"
+
+# The braking system descriptions (scripts/systems/) with these FMUs: an OSP folder for
+# libcosim and an SSP package.
+echo "build_fmu.sh: system descriptions"
+python3 scripts/pack_systems.py

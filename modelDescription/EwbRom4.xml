@@ -211,31 +211,34 @@
     <ScalarVariable name="control" valueReference="31" description="How the motor is commanded: voltage (the input V_m) or force (the brake ECU's sampled controller tracks the input F_req)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Control" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="Kp" valueReference="32" description="Force-request mode: proportional gain on the force error" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force_control" valueReference="32" description="true selects force-request mode, as control = force does: for importers that cannot set Enumerations (libcosim ignores them)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kp" valueReference="33" description="Force-request mode: proportional gain on the force error" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V/N" min="0" start="0.02"/>
     </ScalarVariable>
-    <ScalarVariable name="Ki" valueReference="33" description="Force-request mode: integral gain on the force error (with anti-windup)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Ki" valueReference="34" description="Force-request mode: integral gain on the force error (with anti-windup)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V/(N.s)" min="0" start="0.002"/>
     </ScalarVariable>
-    <ScalarVariable name="Kw" valueReference="34" description="Force-request mode: motor-speed damping" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Kw" valueReference="35" description="Force-request mode: motor-speed damping" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/rad" min="0" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="K_theta" valueReference="35" description="Force-request mode: gain holding the motor at its rest angle on release (F_req &lt;= 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K_theta" valueReference="36" description="Force-request mode: gain holding the motor at its rest angle on release (F_req &lt;= 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V/rad" min="0" start="7"/>
     </ScalarVariable>
-    <ScalarVariable name="T_ctrl" valueReference="36" description="Force-request mode: the controller's sample period" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="T_ctrl" valueReference="37" description="Force-request mode: the controller's sample period" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="der(X_w)" valueReference="37" description="Time derivative of X_w (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(X_w)" valueReference="38" description="Time derivative of X_w (Model Exchange)" causality="local" variability="continuous">
       <Real unit="m/s" derivative="5"/>
     </ScalarVariable>
-    <ScalarVariable name="der(V_w)" valueReference="38" description="Time derivative of V_w (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(V_w)" valueReference="39" description="Time derivative of V_w (Model Exchange)" causality="local" variability="continuous">
       <Real unit="m/s2" derivative="6"/>
     </ScalarVariable>
-    <ScalarVariable name="der(theta_m)" valueReference="39" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(theta_m)" valueReference="40" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="rad/s" derivative="7"/>
     </ScalarVariable>
-    <ScalarVariable name="der(omega_m)" valueReference="40" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(omega_m)" valueReference="41" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="rad/s2" derivative="8"/>
     </ScalarVariable>
   </ModelVariables>
@@ -251,20 +254,20 @@
       <Unknown index="10" dependencies="5"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="38" dependencies="6"/>
-      <Unknown index="39" dependencies="5 7"/>
-      <Unknown index="40" dependencies="8"/>
-      <Unknown index="41" dependencies="1 5 7 8"/>
+      <Unknown index="39" dependencies="6"/>
+      <Unknown index="40" dependencies="5 7"/>
+      <Unknown index="41" dependencies="8"/>
+      <Unknown index="42" dependencies="1 5 7 8"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="3"/>
       <Unknown index="4"/>
       <Unknown index="9"/>
       <Unknown index="10"/>
-      <Unknown index="38"/>
       <Unknown index="39"/>
       <Unknown index="40"/>
       <Unknown index="41"/>
+      <Unknown index="42"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -211,28 +211,31 @@
     <ScalarVariable name="control" valueReference="31" description="How the motor is commanded: voltage (the input V_m) or force (the brake ECU's sampled controller tracks the input F_req)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Control" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="Kp" valueReference="32" description="Force-request mode: proportional gain on the force error" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force_control" valueReference="32" description="true selects force-request mode, as control = force does: for importers that cannot set Enumerations (libcosim ignores them)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kp" valueReference="33" description="Force-request mode: proportional gain on the force error" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V/N" min="0" start="0.02"/>
     </ScalarVariable>
-    <ScalarVariable name="Ki" valueReference="33" description="Force-request mode: integral gain on the force error (with anti-windup)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Ki" valueReference="34" description="Force-request mode: integral gain on the force error (with anti-windup)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V/(N.s)" min="0" start="0.002"/>
     </ScalarVariable>
-    <ScalarVariable name="Kw" valueReference="34" description="Force-request mode: motor-speed damping" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Kw" valueReference="35" description="Force-request mode: motor-speed damping" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/rad" min="0" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="K_theta" valueReference="35" description="Force-request mode: gain holding the motor at its rest angle on release (F_req &lt;= 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K_theta" valueReference="36" description="Force-request mode: gain holding the motor at its rest angle on release (F_req &lt;= 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V/rad" min="0" start="7"/>
     </ScalarVariable>
-    <ScalarVariable name="T_ctrl" valueReference="36" description="Force-request mode: the controller's sample period" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="T_ctrl" valueReference="37" description="Force-request mode: the controller's sample period" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="der(theta_m)" valueReference="37" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(theta_m)" valueReference="38" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="rad/s" derivative="7"/>
     </ScalarVariable>
-    <ScalarVariable name="der(omega_m)" valueReference="38" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(omega_m)" valueReference="39" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="rad/s2" derivative="8"/>
     </ScalarVariable>
-    <ScalarVariable name="der(I_m)" valueReference="39" description="Time derivative of I_m (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(I_m)" valueReference="40" description="Time derivative of I_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="A/s" derivative="9"/>
     </ScalarVariable>
   </ModelVariables>
@@ -248,9 +251,9 @@
       <Unknown index="10" dependencies="7"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="38" dependencies="8"/>
-      <Unknown index="39" dependencies="7 8 9"/>
-      <Unknown index="40" dependencies="1 8 9"/>
+      <Unknown index="39" dependencies="8"/>
+      <Unknown index="40" dependencies="7 8 9"/>
+      <Unknown index="41" dependencies="1 8 9"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="3"/>
@@ -258,9 +261,9 @@
       <Unknown index="5"/>
       <Unknown index="6"/>
       <Unknown index="10"/>
-      <Unknown index="38"/>
       <Unknown index="39"/>
       <Unknown index="40"/>
+      <Unknown index="41"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

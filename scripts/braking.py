@@ -1,23 +1,30 @@
 #!/usr/bin/env python3
-"""A braking manoeuvre in co-simulation: one brake FMU in a quarter-vehicle model.
+"""A braking manoeuvre in co-simulation: one brake FMU and the QuarterVehicle FMU.
 
-A co-simulation master (fmpy's FMU2Slave API) couples the brake FMU with a longitudinal
-quarter-vehicle: vehicle mass, wheel inertia, a tyre force from slip by Burckhardt's curve,
-the FMU's brake torque T_b, and a PI clamping-force controller with anti-windup and a
-+/-12 V voltage limit that tracks a requested force profile. Running it with each of the
-seven FMUs (the same code for all) shows what a simpler brake model costs in stopping
-distance. The FMUs' unilateral contact law holds: the pads push, never pull (F_c >= 0, and
-the brake torque T_b >= 0 acts against the wheel's rotation). Writes braking.json (the
-summary and the time traces) and braking.png into --out.
+The vehicle FMU (a quarter vehicle with Burckhardt's tyre, wheel lock and standstill, and
+the driver's request, a ramp to --force over --rise) commands the brake by a force request;
+the brake FMU runs in force-request mode (its ECU's sampled controller drives the motor) and
+returns its torque T_b. Three engines run the same system, Jacobi-coupled at a fixed step:
+  fmpy      this script's own master (fmpy's FMU2Slave), the brake in control = force;
+  libcosim  the Open Simulation Platform's libcosim (libcosimpy), from the OSP system
+            structure target/systems/osp/OspSystemStructure.xml;
+  ssp       fmpy's simulate_ssp on the SSP package target/systems/Braking.ssp.
+libcosim ignores Enumeration variables, so the system files select force-request mode by
+the Boolean force_control; fmpy's simulate_ssp ignores the SSD's ParameterBindings, so the
+road's parameter set (.ssv) is passed explicitly. Running it with each of the seven FMUs shows
+what a simpler brake model costs in stopping distance. Writes braking.json (the summary and
+the time traces) and braking.png into --out.
 
-    .venv/bin/python scripts/braking.py --out target/braking
+    .venv/bin/python scripts/braking.py --out target/braking --engines fmpy,libcosim,ssp
 """
 import argparse
 import json
 import math
 import os
+import re
 import shutil
 import sys
+import tempfile
 import time
 from ctypes import byref
 
@@ -25,15 +32,15 @@ import numpy as np
 
 from ewb_catalog import MODELS, ROOT
 
-G = 9.81
-# Burckhardt's tyre-road friction curve mu(s) = c1 (1 - exp(-c2 s)) - c3 s (M. Burckhardt,
-# Fahrwerktechnik: Radschlupf-Regelsysteme, Vogel 1993; as tabulated in U. Kiencke and
-# L. Nielsen, Automotive Control Systems, Springer 2005). Dry asphalt also as in the paper's
-# co-author's script (earasteh/ElectronicWedgeBrake, scripts/parameters_chehasan.m).
-ROADS = {
-    "dry": (1.2801, 23.99, 0.52),
-    "wet": (0.857, 33.822, 0.347),
-}
+SYSTEMS = os.path.join(ROOT, "target", "systems")
+ENGINES = ("fmpy", "libcosim", "ssp")
+# The roads' parameter sets, shared with the SSP package (one source for both).
+ROAD_FILES = {road: os.path.join(ROOT, "scripts", "systems", f"{road}.ssv")
+              for road in ("dry", "wet")}
+TRACE = ("t", "v", "omega_wheel", "slip", "F_req", "F_c", "T_b", "V_drive")
+# The brake's outputs the traces take, and the vehicle's.
+BRAKE_OUT = ("F_c", "T_b", "V_drive")
+VEHICLE_OUT = ("v", "omega_wheel", "slip", "F_req", "distance", "t_stop")
 
 
 class UsageError(Exception):
@@ -55,168 +62,253 @@ def _restore_fmpy_printer():
     addLoggerProxy(byref(callbacks))
 
 
-class Vehicle:
-    """A quarter vehicle: dv/dt = -F_x / m, dw/dt = (F_x R - T_b) / J, F_x = mu(slip) m g.
-
-    Defaults from the same script as the brake design: quarter mass 400 kg, wheel inertia
-    1.17 kg m^2, rolling radius 0.3 m."""
-
-    def __init__(self, road, mass=400.0, inertia=1.17, radius=0.3):
-        self.c1, self.c2, self.c3 = ROADS[road]
-        self.m, self.J, self.R = mass, inertia, radius
-
-    def friction(self, slip):
-        return self.c1 * (1 - math.exp(-self.c2 * slip)) - self.c3 * slip
-
-    def slip(self, v, w):
-        return 0.0 if v <= 0 else min(max((v - w * self.R) / v, 0.0), 1.0)
-
-    def rates(self, v, w, torque):
-        fx = self.friction(self.slip(v, w)) * self.m * G if v > 0 else 0.0
-        dv = -fx / self.m
-        dw = (fx * self.R - torque) / self.J
-        return dv, dw
-
-    def advance(self, v, w, torque, h, substeps):
-        """RK4 over h with the brake torque held, the wheel clamped at w >= 0 (a locked wheel
-        stays locked while the brake holds it). Returns (v, w, distance travelled)."""
-        dt = h / substeps
-        distance = 0.0
-        for _ in range(substeps):
-            def f(state):
-                dv, dw = self.rates(max(state[0], 0.0), max(state[1], 0.0), torque)
-                return (dv, dw, max(state[0], 0.0))
-            s0 = (v, w, 0.0)
-            k1 = f(s0)
-            k2 = f(tuple(a + 0.5 * dt * b for a, b in zip(s0, k1)))
-            k3 = f(tuple(a + 0.5 * dt * b for a, b in zip(s0, k2)))
-            k4 = f(tuple(a + dt * b for a, b in zip(s0, k3)))
-            v, w, d = (a + dt / 6 * (b + 2 * c + 2 * e + g)
-                       for a, b, c, e, g in zip(s0, k1, k2, k3, k4))
-            v, w = max(v, 0.0), max(w, 0.0)
-            distance += d
-        return v, w, distance
+def road_parameters(road):
+    """The vehicle's tyre parameters of a road, from its parameter set (.ssv)."""
+    from fmpy.ssp.ssd import read_ssv
+    return {p.name.split(".", 1)[1]: float(p.value)
+            for p in read_ssv(ROAD_FILES[road]).parameters if p.name.startswith("vehicle.")}
 
 
-def requested_force(t, peak, rise):
-    """The driver's request: a ramp to `peak` over `rise` seconds, then held."""
-    return peak * min(t / rise, 1.0) if rise > 0 else peak
+def vehicle_parameters(args, road):
+    return dict(road_parameters(road), v0=args.speed / 3.6, F_peak=args.force, t_rise=args.rise,
+                v_stop=args.stop_speed)
 
 
-class PI:
-    """PI controller of the clamping force, voltage limited to +/-limit, with anti-windup
-    (the integrator stops while the output saturates in the direction of the error), and
-    motor-speed damping -kw omega_m: the brake's slowest mode (about 0.4 rad/s, damping ratio
-    0.1, the motor inertia against the wedge's stiffness) rings under force feedback alone,
-    so, as usual for electromechanical brakes, an inner speed loop damps it."""
-
-    def __init__(self, kp, ki, kw, limit=12.0):
-        self.kp, self.ki, self.kw, self.limit, self.integral = kp, ki, kw, limit, 0.0
-
-    def __call__(self, error, omega, h):
-        u = self.kp * error + self.ki * self.integral - self.kw * omega
-        saturated = abs(u) >= self.limit and math.copysign(1, u) == math.copysign(1, error)
-        if not saturated:
-            self.integral += error * h
-            u = self.kp * error + self.ki * self.integral - self.kw * omega
-        return max(-self.limit, min(self.limit, u))
+def brake_parameters(args, design):
+    """The brake's parameters: the design, and the ECU's gains."""
+    return dict(design, Kp=args.kp, Ki=args.ki, Kw=args.kw)
 
 
-def run(fmu_path, road, speed_kmh, args, start_values):
-    """One stop with one brake FMU. Returns the summary and the traces."""
+def setter(fmu, variables):
+    """Sets start values by name with the call of each variable's type."""
+    def set_values(values):
+        for name, value in values.items():
+            v = variables[name]
+            if v.type == "Real":
+                fmu.setReal([v.valueReference], [float(value)])
+            elif v.type == "Boolean":
+                fmu.setBoolean([v.valueReference], [bool(value)])
+            else:
+                fmu.setInteger([v.valueReference], [int(value)])
+    return set_values
+
+
+def run_fmpy(brake_path, road, args, design):
+    """This script's master: both FMUs stepped from the same point (Jacobi), then the
+    outputs exchanged, until the vehicle has stopped or --max-time."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-
-    md = read_model_description(fmu_path)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    unzipped = extract(fmu_path)
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="brake")
+    from fmpy.logging import addLoggerProxy
     messages = []
 
     def log(env, name, status, category, message):
         messages.append((status, message.decode("utf-8", "replace")))
 
-    from fmpy.logging import addLoggerProxy
     callbacks = fmi2CallbackFunctions()
     callbacks.logger = fmi2CallbackLoggerTYPE(log)
     callbacks.allocateMemory = defaultCallbacks.allocateMemory
     callbacks.freeMemory = defaultCallbacks.freeMemory
-    # fmpy's proxy formats the logger's printf arguments in C before calling `log` (ctypes
-    # callbacks cannot read C varargs).
     _LOGGERS.append(callbacks)
     addLoggerProxy(byref(callbacks))
-    wall = time.perf_counter()
+    units = []
     try:
-        fmu.instantiate(callbacks=callbacks)
-        for name, value in start_values.items():
-            if name not in vr:
-                raise UsageError(f"unknown parameter {name!r}")
-            if isinstance(value, int):
-                fmu.setInteger([vr[name]], [value])
-            else:
-                fmu.setReal([vr[name]], [float(value)])
-        fmu.setupExperiment(startTime=0.0)
-        fmu.enterInitializationMode()
-        fmu.exitInitializationMode()
-        car = Vehicle(road)
-        v = speed_kmh / 3.6
-        w = v / car.R
-        pi = PI(args.kp, args.ki, args.kw)
-        t, distance, h = 0.0, 0.0, args.step
-        trace = {k: [] for k in ("t", "v", "omega_wheel", "slip", "F_req", "F_c", "T_b",
-                                 "V_drive")}
-        peak_slip, sq_error, n = 0.0, 0.0, 0
-        u = 0.0
-        while v > args.stop_speed and t < args.max_time:
-            f_c, t_b, omega, v_drive = fmu.getReal(
-                [vr["F_c"], vr["T_b"], vr["omega_m"], vr["V_drive"]])
-            f_req = requested_force(t, args.force, args.rise)
-            slip = car.slip(v, w)
-            for key, val in zip(trace, (t, v, w, slip, f_req, f_c, t_b, v_drive)):
+        for path, name in ((brake_path, "brake"), (os.path.join(args.fmu_dir, "QuarterVehicle.fmu"), "vehicle")):
+            md = read_model_description(path)
+            unzipped = extract(path)
+            fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+                            modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+            units.append((fmu, {v.name: v for v in md.modelVariables}, unzipped))
+        (brake, bv, _), (car, cv, _) = units
+        brake.instantiate(callbacks=callbacks)
+        car.instantiate(callbacks=callbacks)
+        # control = force: the Enumeration, as fmpy can set it (the system files use the
+        # Boolean force_control instead; the two are the same mode).
+        setter(brake, bv)(dict(brake_parameters(args, design), control=2))
+        setter(car, cv)(vehicle_parameters(args, road))
+        for fmu in (brake, car):
+            fmu.setupExperiment(startTime=0.0)
+            fmu.enterInitializationMode()
+            fmu.exitInitializationMode()
+        vr = lambda table, names: [table[n].valueReference for n in names]
+        brake_out, car_out = vr(bv, BRAKE_OUT), vr(cv, VEHICLE_OUT)
+        stopped = [cv["stopped"].valueReference]
+        trace = {k: [] for k in TRACE}
+        t, h, k = 0.0, args.step, 0
+        while True:
+            f_c, t_b, v_drive = brake.getReal(brake_out)
+            v, w, slip, f_req, distance, t_stop = car.getReal(car_out)
+            for key, val in zip(TRACE, (t, v, w, slip, f_req, f_c, t_b, v_drive)):
                 trace[key].append(val)
-            # The slip of the last steps before standstill is an artefact of the steps (it
-            # changes with the step size): the peak counts above --slip-speed only.
-            if v > args.slip_speed:
-                peak_slip = max(peak_slip, slip)
-            sq_error += (f_c - f_req) ** 2
-            n += 1
-            u = pi(f_req - f_c, omega, h)
-            fmu.setReal([vr["V_m"]], [u])
-            # Variable steps near the event: shorten the step that would bring the vehicle to
-            # a stop, so that the stop is resolved to a fraction of a step.
-            dv, _ = car.rates(v, w, t_b)
-            step = h
-            if dv < 0 and v + dv * h < args.stop_speed:
-                step = max((v - args.stop_speed) / -dv, h * 1e-3)
-            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-            v, w, d = car.advance(v, w, t_b, step, args.substeps)
-            distance += d
-            t += step
-        fmu.terminate()
+            if car.getBoolean(stopped)[0] or t >= args.max_time - 0.5 * h:
+                break
+            brake.setReal(vr(bv, ["F_req"]), [f_req])
+            car.setReal(vr(cv, ["T_b"]), [t_b])
+            brake.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            car.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            k += 1
+            t = k * h
+        result = dict(distance=distance, t_stop=t_stop, stopped=bool(car.getBoolean(stopped)[0]))
+        for fmu in (brake, car):
+            fmu.terminate()
     except Exception as e:
-        if isinstance(e, UsageError):
-            raise
         why = "; ".join(m for st, m in messages if st >= 3) or str(e)
-        raise UsageError(f"{md.coSimulation.modelIdentifier} refused the run: {why}")
+        raise UsageError(f"the fmpy run refused: {why}")
     finally:
-        fmu.freeInstance()
-        shutil.rmtree(unzipped, ignore_errors=True)
+        for fmu, _, unzipped in units:
+            fmu.freeInstance()
+            shutil.rmtree(unzipped, ignore_errors=True)
         _restore_fmpy_printer()
-    for status, message in messages:
-        if status == 1:
-            print(f"\n    warning from {md.coSimulation.modelIdentifier}: {message}", end="")
+    result["warnings"] = [m for st, m in messages if st == 1]
+    return result, trace
+
+
+def run_libcosim(brake_path, road, args, design):
+    """libcosim's fixed-step algorithm on the OSP system structure, with the brake swapped
+    by its source attribute; the values of this run (road, design, gains) set by name."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    log_output_level(CosimLogLevel.ERROR)
+    osp = os.path.join(SYSTEMS, "osp")
+    if not os.path.exists(os.path.join(osp, "OspSystemStructure.xml")):
+        raise UsageError(f"{osp} is missing: build it with ./build_fmu.sh")
+    model = os.path.basename(brake_path)
+    with open(os.path.join(osp, "OspSystemStructure.xml")) as f:
+        xml, swaps = re.subn(r'(<Simulator name="brake" source=")[^"]*"', rf'\g<1>{model}"',
+                             f.read())
+    if swaps != 1:
+        raise UsageError(f"{osp}/OspSystemStructure.xml has no Simulator named brake")
+    # Swapping the brake is one attribute; the file is read where its FMUs are.
+    handle, config = tempfile.mkstemp(suffix=".xml", prefix=".braking-", dir=osp)
+    with os.fdopen(handle, "w") as f:
+        f.write(xml)
+    try:
+        execution = CosimExecution.from_osp_config_file(osp_path=config)
+    finally:
+        os.remove(config)
+    if execution is None:
+        raise UsageError(f"libcosim could not load the system with {model}")
+    slaves = {s.name.decode(): s.index for s in execution.slave_infos()}
+    names = {k: {v.name.decode(): v for v in execution.slave_variables(i)}
+             for k, i in slaves.items()}
+
+    def initial(slave, values):
+        for name, value in values.items():
+            v = names[slave].get(name)
+            if v is None:
+                raise UsageError(f"libcosim cannot set {slave} parameter {name!r} (it ignores "
+                                 f"Enumeration variables): use the fmpy or ssp engine")
+            if isinstance(value, bool):
+                execution.boolean_initial_value(slaves[slave], v.reference, value)
+            elif isinstance(value, int) and not isinstance(value, bool) and v.type.value == 1:
+                execution.integer_initial_value(slaves[slave], v.reference, value)
+            else:
+                execution.real_initial_value(slaves[slave], v.reference, float(value))
+
+    initial("brake", brake_parameters(args, design))
+    initial("vehicle", vehicle_parameters(args, road))
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer=observer)
+    ref = lambda slave, outs: [names[slave][n].reference for n in outs]
+    brake_out, car_out = ref("brake", BRAKE_OUT), ref("vehicle", VEHICLE_OUT)
+    stopped = ref("vehicle", ["stopped"])
+    trace = {k: [] for k in TRACE}
+    k, h = 0, args.step
+    # The first step initialises the execution; its values are those of t = 0.
+    while True:
+        if not execution.step():
+            raise UsageError(f"libcosim failed in the step from {k * h} s")
+        f_c, t_b, v_drive = observer.last_real_values(slaves["brake"], brake_out)
+        v, w, slip, f_req, distance, t_stop = observer.last_real_values(slaves["vehicle"], car_out)
+        k += 1
+        for key, val in zip(TRACE, ((k) * h, v, w, slip, f_req, f_c, t_b, v_drive)):
+            trace[key].append(val)
+        done = observer.last_boolean_values(slaves["vehicle"], stopped)[0]
+        if done or k * h >= args.max_time - 0.5 * h:
+            break
+    return dict(distance=distance, t_stop=t_stop, stopped=bool(done), warnings=[]), trace
+
+
+def run_ssp(brake_path, road, args, design):
+    """fmpy's simulate_ssp on the SSP package, with the brake swapped by its source
+    attribute and the road's parameter set passed explicitly (simulate_ssp ignores the SSD's
+    ParameterBindings), extended by this run's values; to --max-time (it has no stop
+    condition)."""
+    import zipfile
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import Parameter, read_ssv
+    package = os.path.join(SYSTEMS, "Braking.ssp")
+    if not os.path.exists(package):
+        raise UsageError(f"{package} is missing: build it with ./build_fmu.sh")
+    model = os.path.basename(brake_path)
+    handle, swapped = tempfile.mkstemp(suffix=".ssp", prefix="braking-")
+    os.close(handle)
+    try:
+        with zipfile.ZipFile(package) as src, zipfile.ZipFile(swapped, "w") as dst:
+            for item in src.infolist():
+                data = src.read(item)
+                if item.filename == "SystemStructure.ssd":
+                    data, swaps = re.subn(rb'(<ssd:Component name="brake" source=")[^"]*"',
+                                          rb'\g<1>resources/' + model.encode() + b'"', data)
+                    if swaps != 1:
+                        raise UsageError(f"{package} has no Component named brake")
+                dst.writestr(item, data)
+        with zipfile.ZipFile(package) as src:
+            with tempfile.TemporaryDirectory() as d:
+                src.extract(f"resources/{road}.ssv", d)
+                parameters = read_ssv(os.path.join(d, "resources", f"{road}.ssv"))
+        for component, values in (("brake", brake_parameters(args, design)),
+                                  ("vehicle", vehicle_parameters(args, road))):
+            for name, value in values.items():
+                kind = "Boolean" if isinstance(value, bool) else (
+                    "Integer" if isinstance(value, int) else "Real")
+                parameters.parameters.append(Parameter(name=f"{component}.{name}", type=kind,
+                                                       value=value))
+        result = simulate_ssp(swapped, stop_time=args.max_time, step_size=args.step,
+                              parameter_set=parameters)
+    finally:
+        os.remove(swapped)
+    # The rows are after each step (time is the step's start).
+    t = result["time"] + args.step
+    trace = {"t": list(t)}
+    for key, (component, name) in {"v": ("vehicle", "v"), "omega_wheel": ("vehicle", "omega_wheel"),
+                                   "slip": ("vehicle", "slip"), "F_req": ("vehicle", "F_req"),
+                                   "F_c": ("brake", "F_c"), "T_b": ("brake", "T_b"),
+                                   "V_drive": ("brake", "V_drive")}.items():
+        trace[key] = list(result[f"{component}.{name}"])
+    stopped = result["vehicle.stopped"]
+    last = int(np.argmax(stopped)) if stopped.any() else len(t) - 1
+    trace = {k: v[:last + 1] for k, v in trace.items()}
+    return dict(distance=float(result["vehicle.distance"][-1]),
+                t_stop=float(result["vehicle.t_stop"][-1]), stopped=bool(stopped.any()),
+                warnings=[]), trace
+
+
+RUNNERS = {"fmpy": run_fmpy, "libcosim": run_libcosim, "ssp": run_ssp}
+
+
+def run(engine, brake_path, road, args, design):
+    """One stop with one brake FMU on one engine. Returns the summary and the traces."""
+    wall = time.perf_counter()
+    result, trace = RUNNERS[engine](brake_path, road, args, design)
+    wall = time.perf_counter() - wall
+    moving = [i for i, v in enumerate(trace["v"]) if v > args.slip_speed]
+    # The slip of the last steps before standstill is an artefact of the steps (it changes
+    # with the step size): the peak counts above --slip-speed only.
+    peak_slip = max((trace["slip"][i] for i in moving), default=0.0)
+    errors = [(f - r) ** 2 for f, r, v in zip(trace["F_c"], trace["F_req"], trace["v"]) if v > 0]
     return {
-        "model": md.coSimulation.modelIdentifier,
+        "model": os.path.basename(brake_path)[:-4],
+        "engine": engine,
         "road": road,
-        "stopping_distance_m": distance,
-        "stopping_time_s": t,
+        "stopping_distance_m": result["distance"],
+        "stopping_time_s": result["t_stop"] if result["stopped"] else float("nan"),
         "peak_slip": peak_slip,
-        "force_rms_error_N": math.sqrt(sq_error / max(n, 1)),
+        "force_rms_error_N": math.sqrt(sum(errors) / max(len(errors), 1)),
         "min_F_c_N": min(trace["F_c"]),
-        "wall_s": time.perf_counter() - wall,
-        "stopped": v <= args.stop_speed,
-        "warnings": [m for st, m in messages if st == 1],
+        "wall_s": wall,
+        "stopped": result["stopped"],
+        "warnings": result["warnings"],
     }, trace
 
 
@@ -233,13 +325,14 @@ def parse_args(argv):
     ap.add_argument("--out", default=os.path.join(ROOT, "target", "braking"))
     ap.add_argument("--models", default=",".join(MODELS),
                     help="comma-separated FMU identifiers (all seven)")
+    ap.add_argument("--engines", default="fmpy",
+                    help="comma-separated engines: fmpy, libcosim, ssp (fmpy)")
     ap.add_argument("--roads", default="dry,wet", help="dry, wet or both (dry,wet)")
     ap.add_argument("--speed", type=float, default=100.0, help="initial speed [km/h] (100)")
     ap.add_argument("--force", type=float, default=8e3,
                     help="requested clamping force [N] after the ramp (8000)")
     ap.add_argument("--rise", type=float, default=0.3, help="ramp time of the request [s] (0.3)")
     ap.add_argument("--step", type=float, default=1e-3, help="communication step [s] (1e-3)")
-    ap.add_argument("--substeps", type=int, default=4, help="RK4 sub-steps of the vehicle per step (4)")
     ap.add_argument("--kp", type=float, default=2e-2, help="PI gain [V/N] (2e-2)")
     ap.add_argument("--ki", type=float, default=2e-3, help="PI integral gain [V/(N s)] (2e-3)")
     ap.add_argument("--kw", type=float, default=2.0, help="motor-speed damping [V/(rad/s)] (2)")
@@ -248,9 +341,11 @@ def parse_args(argv):
                     help="braking.json keeps every N-th sample of the traces (5)")
     ap.add_argument("--slip-speed", type=float, default=2.0,
                     help="the peak slip counts above this speed [m/s] (2)")
-    ap.add_argument("--max-time", type=float, default=20.0, help="give up after [s] (20)")
+    ap.add_argument("--max-time", type=float, default=10.0,
+                    help="give up after [s]; the ssp engine always runs this long (10)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                    help="brake parameter (FMU name); repeatable; actuation=tangential|optimised")
+                    help="brake parameter (FMU name); repeatable; actuation=tangential|optimised "
+                         "(not with libcosim, which cannot set Enumerations)")
     ap.add_argument("--design", help="TOML design file with brake parameters by FMU name")
     ap.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"))
     ap.add_argument("--no-plot", action="store_true")
@@ -259,8 +354,6 @@ def parse_args(argv):
         v = getattr(a, name)
         if not (math.isfinite(v) and (v > 0 or (name == "rise" and v == 0))):
             ap.error(f"--{name.replace('_', '-')} = {v} is not allowed: it must be a finite number > 0")
-    if a.substeps < 1:
-        ap.error(f"--substeps = {a.substeps} is not allowed: it must be >= 1")
     if a.trace_every < 1:
         ap.error(f"--trace-every = {a.trace_every} is not allowed: it must be >= 1")
     a.models = [m.strip() for m in a.models.split(",") if m.strip()]
@@ -269,8 +362,14 @@ def parse_args(argv):
             ap.error(f"unknown model {m!r}: the models are {', '.join(MODELS)}")
     a.roads = [r.strip() for r in a.roads.split(",") if r.strip()]
     for r in a.roads:
-        if r not in ROADS:
-            ap.error(f"unknown road {r!r}: the roads are {', '.join(ROADS)}")
+        if r not in ROAD_FILES:
+            ap.error(f"unknown road {r!r}: the roads are {', '.join(ROAD_FILES)}")
+    a.engines = [e.strip() for e in a.engines.split(",") if e.strip()]
+    for e in a.engines:
+        if e not in ENGINES:
+            ap.error(f"unknown engine {e!r}: the engines are {', '.join(ENGINES)}")
+    if a.max_time / a.step > 1e7:
+        ap.error(f"--max-time / --step = {a.max_time / a.step:.3g} steps: at most 1e7")
     return a
 
 
@@ -278,55 +377,72 @@ def main(argv=None):
     args = parse_args(argv if argv is not None else sys.argv[1:])
     from fmpy import read_model_description
     from compare_roms import UsageError as DesignError, read_design
-    first = os.path.join(args.fmu_dir, args.models[0] + ".fmu")
-    if not os.path.exists(first):
-        raise UsageError(f"{first} is missing: build the FMUs with ./build_fmu.sh")
+    for needed in (args.models[0], "QuarterVehicle"):
+        path = os.path.join(args.fmu_dir, needed + ".fmu")
+        if not os.path.exists(path):
+            raise UsageError(f"{path} is missing: build the FMUs with ./build_fmu.sh")
     try:
         # The same design files and --set as the ROM report, checked against the FMU.
-        variables = read_model_description(first).modelVariables
+        variables = read_model_description(
+            os.path.join(args.fmu_dir, args.models[0] + ".fmu")).modelVariables
         values, full = read_design(args, variables)
     except DesignError as e:
         raise UsageError(str(e))
     from compare_roms import contact_law
     contact = contact_law(full, variables)
-    print(f"braking: {contact} contact law, from {args.speed:g} km/h")
+    print(f"braking: {contact} contact law, from {args.speed:g} km/h, engines "
+          f"{', '.join(args.engines)}")
     os.makedirs(args.out, exist_ok=True)
     runs, traces = [], {}
-    total = len(args.models) * len(args.roads)
+    total = len(args.models) * len(args.roads) * len(args.engines)
     for road in args.roads:
         for model in args.models:
             path = os.path.join(args.fmu_dir, model + ".fmu")
             if not os.path.exists(path):
                 raise UsageError(f"{path} is missing: build the FMUs with ./build_fmu.sh")
-            print(f"  [{len(runs) + 1}/{total}] {model:13} {road:3} ...", end="", flush=True)
-            try:
-                summary, trace = run(path, road, args.speed, args, values)
-            except UsageError:
-                raise
-            except Exception as e:
-                raise UsageError(f"{model} refused the run: {e}")
-            runs.append(summary)
-            traces[(model, road)] = trace
-            print(f" {summary['stopping_distance_m']:.3f} m in {summary['stopping_time_s']:.3f} s"
-                  f" ({summary['wall_s']:.2f} s wall)", flush=True)
+            for engine in args.engines:
+                print(f"  [{len(runs) + 1}/{total}] {model:13} {road:3} {engine:8} ...", end="",
+                      flush=True)
+                try:
+                    summary, trace = run(engine, path, road, args, values)
+                except UsageError:
+                    raise
+                except Exception as e:
+                    raise UsageError(f"{model} on {engine} refused the run: {e}")
+                runs.append(summary)
+                traces.setdefault((model, road), trace)
+                print(f" {summary['stopping_distance_m']:.4f} m in "
+                      f"{summary['stopping_time_s']:.3f} s ({summary['wall_s']:.2f} s wall)",
+                      flush=True)
+                for message in summary["warnings"]:
+                    print(f"    warning from {model}: {message}")
     for r in runs:
-        base = next((b for b in runs if b["road"] == r["road"] and b["model"] == "EwbBenchmark"), None)
+        same = lambda b, **k: b["road"] == r["road"] and all(b[x] == y for x, y in k.items())
+        base = next((b for b in runs if same(b, model="EwbBenchmark", engine=r["engine"])), None)
         if base:
             r["distance_diff_m"] = r["stopping_distance_m"] - base["stopping_distance_m"]
             r["time_diff_s"] = r["stopping_time_s"] - base["stopping_time_s"]
+        first = next(b for b in runs if same(b, model=r["model"]))
+        r["engine_diff_m"] = r["stopping_distance_m"] - first["stopping_distance_m"]
     with open(os.path.join(args.out, "braking.json"), "w") as f:
         json.dump({"speed_kmh": args.speed, "requested_force_N": args.force,
                    "peak_slip_above_m_s": args.slip_speed, "contact_law": contact,
+                   "step_s": args.step, "engines": args.engines,
                    "runs": runs, "trace_every": args.trace_every,
                    "traces": [{"model": m, "road": r, **thin(tr, args.trace_every)}
                               for (m, r), tr in traces.items()]},
                   f)
-    print(f"\n{'model':13} {'road':4} {'distance [m]':>12} {'diff [m]':>10} {'time [s]':>9} "
-          f"{'peak slip':>9} {'F_c RMS err [N]':>15} {'wall [s]':>8}")
+    print(f"\n{'model':13} {'road':4} {'engine':8} {'distance [m]':>12} {'diff [m]':>9} "
+          f"{'vs {0} [m]'.format(args.engines[0]):>14} {'time [s]':>8} {'peak slip':>9} "
+          f"{'F_c RMS err [N]':>15} {'wall [s]':>8}")
     for r in runs:
-        print(f"{r['model']:13} {r['road']:4} {r['stopping_distance_m']:12.3f} "
-              f"{r.get('distance_diff_m', 0):10.3f} {r['stopping_time_s']:9.3f} "
-              f"{r['peak_slip']:9.4f} {r['force_rms_error_N']:15.1f} {r['wall_s']:8.2f}")
+        print(f"{r['model']:13} {r['road']:4} {r['engine']:8} {r['stopping_distance_m']:12.4f} "
+              f"{r.get('distance_diff_m', 0):9.3f} {r['engine_diff_m']:14.2e} "
+              f"{r['stopping_time_s']:8.3f} {r['peak_slip']:9.4f} "
+              f"{r['force_rms_error_N']:15.1f} {r['wall_s']:8.2f}")
+    if len(args.engines) > 1:
+        worst = max(abs(r["engine_diff_m"]) for r in runs)
+        print(f"the engines agree on every stopping distance to {worst:.2e} m")
     if not args.no_plot:
         plot(args, traces)
     print(f"wrote braking.json{'' if args.no_plot else ', braking.png'} in {args.out}")

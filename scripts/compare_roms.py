@@ -119,6 +119,11 @@ def read_design(args, variables):
                 allowed = " or ".join(f"{n} ({i})" for n, i in items.items())
                 raise UsageError(f"{k} = {v!r} is not allowed: it must be {allowed}")
             continue
+        if parameters[k].type == "Boolean":
+            if isinstance(v, bool) or v in ("true", "false"):
+                design[k] = v if isinstance(v, bool) else v == "true"
+                continue
+            raise UsageError(f"{k} = {v!r} is not allowed: it must be true or false")
         try:
             x = float(v) if parameters[k].type == "Real" else int(v)
         except (TypeError, ValueError):
@@ -129,8 +134,9 @@ def read_design(args, variables):
     full = {}
     for name, var in parameters.items():
         start = design.get(name, var.start)
-        full[name] = start if not isinstance(start, str) else (
-            int(start) if var.type != "Real" else float(start))
+        if isinstance(start, str):
+            start = {"Real": float, "Boolean": lambda x: x == "true"}.get(var.type, int)(start)
+        full[name] = start
     return design, full
 
 

@@ -64,7 +64,10 @@ def mathml(text):
 
 def short(x):
     """A number as people read it: 6 significant digits, with the exact double beside it
-    where the two differ (N_a = 1/24: 0.0416667, exactly 0.041666666666666664)."""
+    where the two differ (N_a = 1/24: 0.0416667, exactly 0.041666666666666664); a Boolean
+    as it is written."""
+    if x in ("true", "false"):
+        return x
     value = float(x)
     shown = f"{value:.6g}"
     exact = repr(value)
@@ -261,6 +264,9 @@ t<sub>k+1</sub> (the output <code>V_drive</code>). On release (F_req(t<sub>k</su
 ECU holds the motor at its rest angle, v = −K_theta (theta_m − theta_rest) − Kw w with
 theta_rest = −x_gap/(a<sub>3</sub> a<sub>4</sub>), and resets z to 0: once the pads lift the
 force error says nothing, and a frozen integrator would retract the wedge without bound.</p>
+<p><code>force_control</code> = true selects force-request mode as well, for importers that
+cannot set an Enumeration: libcosim ignores Enumeration variables, so an OSP system structure
+sets this Boolean instead.</p>
 <p>Instant 0 runs at fmi2ExitInitializationMode with the inputs set then. Every later instant
 runs in the communication step [t, t+h] with t ≤ t<sub>k</sub> &lt; t+h (an instant within
 1e-9 T_ctrl of t+h belongs to the next step), with that step's F_req (ramped by its input

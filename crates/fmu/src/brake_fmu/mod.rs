@@ -12,7 +12,7 @@ use ewb_models::hybrid::{ContactLaw, HybridStepper, drive};
 use ewb_models::models::{Model, ModelId, StateSpace};
 use ewb_models::parameters::{Pads, Parameters, REAL_PARAMETERS};
 use fmi_export::slave::Slave;
-use fmi_export::values::{InputRates, IntegerVariable, RealVariable, Values};
+use fmi_export::values::{BooleanVariable, InputRates, IntegerVariable, RealVariable, Values};
 use fmi_export::variables::{Capabilities, Causality, FmuInfo, Value, ValueReference, stable_guid};
 use std::marker::PhantomData;
 use std::sync::Arc;
@@ -38,6 +38,7 @@ struct Layout {
     v_m: RealVariable,
     f_req: RealVariable,
     control: IntegerVariable,
+    force_control: BooleanVariable,
     /// The ECU's settings, in the order of `GAINS`.
     gains: Vec<RealVariable>,
     parameters: Vec<RealVariable>,
@@ -80,6 +81,7 @@ impl Layout {
             v_m: info.real("V_m")?,
             f_req: info.real("F_req")?,
             control: info.integer("control")?,
+            force_control: info.boolean("force_control")?,
             gains: GAINS
                 .iter()
                 .map(|g| info.real(g.name))
@@ -103,8 +105,14 @@ impl Layout {
         table::contact_of(values.integer(self.contact))
     }
 
+    /// Force-request mode when control = force, or force_control = true (for importers
+    /// that cannot set the Enumeration).
     fn control(&self, values: &Values) -> Control {
-        table::control_of(values.integer(self.control))
+        if values.boolean(self.force_control) {
+            Control::Force
+        } else {
+            table::control_of(values.integer(self.control))
+        }
     }
 
     /// The ECU's settings from the values of their variables.

@@ -391,6 +391,17 @@ pub fn variables<M: Model>() -> Vec<Variable> {
         start: Some(Value::Integer(control_item(Control::Voltage))),
         derivative: None,
     });
+    v.push(Variable {
+        name: "force_control",
+        description: "true selects force-request mode, as control = force does: for \
+                      importers that cannot set Enumerations (libcosim ignores them)"
+            .into(),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        kind: Kind::Boolean,
+        start: Some(Value::Boolean(false)),
+        derivative: None,
+    });
     let gains = Gains::default();
     for gain in &GAINS {
         let (min, max) = gain.range.bounds();
