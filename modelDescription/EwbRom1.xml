@@ -118,95 +118,95 @@
     <ScalarVariable name="V_m" valueReference="0" description="Motor voltage, held over each communication step" causality="input" variability="continuous">
       <Real unit="V" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="F_req" valueReference="1" description="Requested clamping force (control = force): sampled by the ECU at its instants; &lt;= 0 releases the brake" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
-    </ScalarVariable>
-    <ScalarVariable name="F_c" valueReference="2" description="Clamping force, eq. (7)" causality="output" variability="continuous">
+    <ScalarVariable name="F_c" valueReference="1" description="Clamping force, eq. (7)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="T_b" valueReference="3" description="Brake torque n_faces * mu * r_eff * F_c" causality="output" variability="continuous">
+    <ScalarVariable name="T_b" valueReference="2" description="Brake torque n_faces * mu * r_eff * F_c" causality="output" variability="continuous">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="X_w" valueReference="4" description="Wedge displacement (a state of this model)" causality="output" variability="continuous" initial="exact">
+    <ScalarVariable name="X_w" valueReference="3" description="Wedge displacement (a state of this model)" causality="output" variability="continuous" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="V_w" valueReference="5" description="Wedge speed (a state of this model)" causality="output" variability="continuous" initial="exact">
+    <ScalarVariable name="V_w" valueReference="4" description="Wedge speed (a state of this model)" causality="output" variability="continuous" initial="exact">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_m" valueReference="6" description="Motor angle (a state of this model)" causality="output" variability="continuous" initial="exact">
+    <ScalarVariable name="theta_m" valueReference="5" description="Motor angle (a state of this model)" causality="output" variability="continuous" initial="exact">
       <Real unit="rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_m" valueReference="7" description="Motor speed (a state of this model)" causality="output" variability="continuous" initial="exact">
+    <ScalarVariable name="omega_m" valueReference="6" description="Motor speed (a state of this model)" causality="output" variability="continuous" initial="exact">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="I_m" valueReference="8" description="Motor current (computed from this model's states by the relations its reduction used)" causality="output" variability="continuous">
+    <ScalarVariable name="I_m" valueReference="7" description="Motor current (computed from this model's states by the relations its reduction used)" causality="output" variability="continuous">
       <Real unit="A"/>
     </ScalarVariable>
-    <ScalarVariable name="V_drive" valueReference="9" description="The voltage applied to the motor: V_m clamped to [-V_max, V_max], or the ECU's held voltage (control = force)" causality="output" variability="continuous">
+    <ScalarVariable name="V_drive" valueReference="8" description="The voltage applied to the motor: V_m clamped to [-V_max, V_max], or the ECU's held voltage (control = force)" causality="output" variability="continuous">
       <Real unit="V"/>
     </ScalarVariable>
-    <ScalarVariable name="R_m" valueReference="10" description="Motor resistance" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="R_m" valueReference="9" description="Motor resistance" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Ohm" min="0" start="0.4781"/>
     </ScalarVariable>
-    <ScalarVariable name="L_m" valueReference="11" description="Motor inductance (ignored by this model, which neglects the motor inductance)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L_m" valueReference="10" description="Motor inductance (ignored by this model, which neglects the motor inductance)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="H" min="0" start="0.023"/>
     </ScalarVariable>
-    <ScalarVariable name="K_e" valueReference="12" description="Motor back-EMF constant" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K_e" valueReference="11" description="Motor back-EMF constant" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/rad" min="0" start="0.0158"/>
     </ScalarVariable>
-    <ScalarVariable name="K_t" valueReference="13" description="Motor torque constant" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K_t" valueReference="12" description="Motor torque constant" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m/A" min="0" start="0.0156"/>
     </ScalarVariable>
-    <ScalarVariable name="J_m" valueReference="14" description="Motor (and reflected) inertia" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="J_m" valueReference="13" description="Motor (and reflected) inertia" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.007094"/>
     </ScalarVariable>
-    <ScalarVariable name="D_m" valueReference="15" description="Motor viscous friction" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="D_m" valueReference="14" description="Motor viscous friction" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0" start="0.000019175"/>
     </ScalarVariable>
-    <ScalarVariable name="N_a" valueReference="16" description="Reduction gear ratio" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="N_a" valueReference="15" description="Reduction gear ratio" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" start="0.041666666666666664"/>
     </ScalarVariable>
-    <ScalarVariable name="K_a" valueReference="17" description="Lead-screw axial stiffness" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K_a" valueReference="16" description="Lead-screw axial stiffness" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" min="0" start="750000000"/>
     </ScalarVariable>
-    <ScalarVariable name="D_a" valueReference="18" description="Lead-screw axial damping" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="D_a" valueReference="17" description="Lead-screw axial damping" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0" start="0.000093279"/>
     </ScalarVariable>
-    <ScalarVariable name="L_a" valueReference="19" description="Lead-screw lead (per revolution)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L_a" valueReference="18" description="Lead-screw lead (per revolution)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.003"/>
     </ScalarVariable>
-    <ScalarVariable name="eta" valueReference="20" description="Lead-screw efficiency" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="eta" valueReference="19" description="Lead-screw efficiency" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" max="1" start="0.63"/>
     </ScalarVariable>
-    <ScalarVariable name="M_w" valueReference="21" description="Wedge mass" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="M_w" valueReference="20" description="Wedge mass" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="alpha" valueReference="22" description="Wedge angle" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="alpha" valueReference="21" description="Wedge angle" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.4276056667386107"/>
     </ScalarVariable>
-    <ScalarVariable name="K_cal" valueReference="23" description="Caliper stiffness" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="K_cal" valueReference="22" description="Caliper stiffness" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" min="0" start="44838500"/>
     </ScalarVariable>
-    <ScalarVariable name="mu" valueReference="24" description="Pad friction coefficient" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="mu" valueReference="23" description="Pad friction coefficient" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0" start="0.35"/>
     </ScalarVariable>
-    <ScalarVariable name="r_eff" valueReference="25" description="Effective friction radius of the disc, for T_b. The paper gives none: the default 0.12 m assumes a typical passenger-car disc of 300 mm diameter" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="r_eff" valueReference="24" description="Effective friction radius of the disc, for T_b. The paper gives none: the default 0.12 m assumes a typical passenger-car disc of 300 mm diameter" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.12"/>
     </ScalarVariable>
-    <ScalarVariable name="n_faces" valueReference="26" description="Number of friction faces (pads) acting on the disc, for T_b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="n_faces" valueReference="25" description="Number of friction faces (pads) acting on the disc, for T_b" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="16" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="actuation" valueReference="27" description="Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="actuation" valueReference="26" description="Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Actuation" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="contact" valueReference="28" description="How the pads meet the disc: linear (the paper's equations for every X_w) or unilateral (no force while lifted, X_w &lt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="contact" valueReference="27" description="How the pads meet the disc: linear (the paper's equations for every X_w) or unilateral (no force while lifted, X_w &lt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Contact" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="x_gap" valueReference="29" description="Clearance: at rest the pads stand x_gap off the disc (the start state is then X_w = -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="x_gap" valueReference="28" description="Clearance: at rest the pads stand x_gap off the disc (the start state is then X_w = -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="V_max" valueReference="30" description="Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver saturates; default 12 V)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="V_max" valueReference="29" description="Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver saturates; default 12 V)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V" min="0" start="12"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_req" valueReference="30" description="Requested clamping force (control = force): sampled by the ECU at its instants; &lt;= 0 releases the brake" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="control" valueReference="31" description="How the motor is commanded: voltage (the input V_m) or force (the brake ECU's sampled controller tracks the input F_req)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Control" start="1"/>
@@ -230,40 +230,40 @@
       <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="der(X_w)" valueReference="38" description="Time derivative of X_w (Model Exchange)" causality="local" variability="continuous">
-      <Real unit="m/s" derivative="5"/>
+      <Real unit="m/s" derivative="4"/>
     </ScalarVariable>
     <ScalarVariable name="der(V_w)" valueReference="39" description="Time derivative of V_w (Model Exchange)" causality="local" variability="continuous">
-      <Real unit="m/s2" derivative="6"/>
+      <Real unit="m/s2" derivative="5"/>
     </ScalarVariable>
     <ScalarVariable name="der(theta_m)" valueReference="40" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
-      <Real unit="rad/s" derivative="7"/>
+      <Real unit="rad/s" derivative="6"/>
     </ScalarVariable>
     <ScalarVariable name="der(omega_m)" valueReference="41" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
-      <Real unit="rad/s2" derivative="8"/>
+      <Real unit="rad/s2" derivative="7"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="3" dependencies="5"/>
-      <Unknown index="4" dependencies="5"/>
+      <Unknown index="2" dependencies="4"/>
+      <Unknown index="3" dependencies="4"/>
+      <Unknown index="4" dependencies="4"/>
       <Unknown index="5" dependencies="5"/>
       <Unknown index="6" dependencies="6"/>
       <Unknown index="7" dependencies="7"/>
-      <Unknown index="8" dependencies="8"/>
-      <Unknown index="9" dependencies="1 8"/>
-      <Unknown index="10" dependencies="5"/>
+      <Unknown index="8" dependencies="1 7"/>
+      <Unknown index="9" dependencies="4"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="39" dependencies="6"/>
-      <Unknown index="40" dependencies="5 6 7 8"/>
-      <Unknown index="41" dependencies="8"/>
-      <Unknown index="42" dependencies="1 5 6 7 8"/>
+      <Unknown index="39" dependencies="5"/>
+      <Unknown index="40" dependencies="4 5 6 7"/>
+      <Unknown index="41" dependencies="7"/>
+      <Unknown index="42" dependencies="1 4 5 6 7"/>
     </Derivatives>
     <InitialUnknowns>
+      <Unknown index="2"/>
       <Unknown index="3"/>
-      <Unknown index="4"/>
+      <Unknown index="8"/>
       <Unknown index="9"/>
-      <Unknown index="10"/>
       <Unknown index="39"/>
       <Unknown index="40"/>
       <Unknown index="41"/>

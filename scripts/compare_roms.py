@@ -53,6 +53,9 @@ def parse_args(argv):
     ap.add_argument("--bandwidth", type=float, default=1e3,
                     help="frequency [rad/s] up to which the Bode magnitude must stay "
                          "within 1 dB of the benchmark's (1e3)")
+    ap.add_argument("--models", default=",".join(MODELS),
+                    help="comma-separated models to compare (all seven); the benchmark, the "
+                         "reference, is always included")
     ap.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"),
                     help="where the FMUs are (target/fmu)")
     ap.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
@@ -66,6 +69,12 @@ def parse_args(argv):
         ap.error(f"--step = {a.step} s is longer than --duration = {a.duration} s")
     if a.duration / a.step > 1e7:
         ap.error(f"--duration / --step = {a.duration / a.step:.3g} steps: at most 1e7")
+    chosen = [m.strip() for m in a.models.split(",") if m.strip()]
+    for m in chosen:
+        if m not in MODELS:
+            ap.error(f"unknown model {m!r}: the models are {', '.join(MODELS)}")
+    # The catalog's order, the benchmark first: it is the reference of every comparison.
+    a.models = [m for m in MODELS if m == MODELS[0] or m in chosen]
     return a
 
 
@@ -165,7 +174,9 @@ def input_signal(args):
             values.append(float(v))
         times.append(t_end)
         values.append(float(levels[-1]))
-    signal = np.array(list(zip(times, values)), dtype=[("time", np.float64), ("V_m", np.float64)])
+    # The report drives V_m; F_req (force-request mode's input) is 0.
+    signal = np.array([(t, v, 0.0) for t, v in zip(times, values)],
+                      dtype=[("time", np.float64), ("V_m", np.float64), ("F_req", np.float64)])
     return signal
 
 
@@ -203,8 +214,11 @@ def simulate(path, args, signal, start_values, progress):
 
 # FMU parameters the matrices of the pads in contact do not depend on: r_eff and n_faces
 # scale T_b; the contact law, the clearance and the supply limit shape the nonlinear brake,
-# while the frequency response is that of the paper's linear model (the pads on the disc).
-NOT_IN_MATRICES = ("r_eff", "n_faces", "contact", "x_gap", "V_max")
+# while the frequency response is that of the paper's linear model (the pads on the disc);
+# the ECU's settings belong to force-request mode, which the report (driven by V_m) does not
+# use.
+NOT_IN_MATRICES = ("r_eff", "n_faces", "contact", "x_gap", "V_max", "control", "force_control",
+                   "Kp", "Ki", "Kw", "K_theta", "T_ctrl")
 
 
 def contact_law(full_design, variables):
@@ -281,19 +295,20 @@ def fmt(x, resolved=True):
 def main(argv=None):
     args = parse_args(argv if argv is not None else sys.argv[1:])
     from fmpy import read_model_description
-    paths = {m: fmu_path(args.fmu_dir, m) for m in MODELS}
+    models = args.models
+    paths = {m: fmu_path(args.fmu_dir, m) for m in models}
     md = read_model_description(paths["EwbBenchmark"])
     changes, full = read_design(args, md.modelVariables)
     signal = input_signal(args)
     os.makedirs(args.out, exist_ok=True)
 
-    print(f"compare_roms: {len(MODELS)} FMUs, {args.input} input {args.voltage:g} V, "
+    print(f"compare_roms: {len(models)} FMUs, {args.input} input {args.voltage:g} V, "
           f"{args.duration:g} s at {args.step:g} s, {contact_law(full, md.modelVariables)} "
           f"contact")
     runs, warnings = {}, set()
-    for k, model in enumerate(MODELS, 1):
+    for k, model in enumerate(models, 1):
         t0 = time.perf_counter()
-        label = f"  [{k}/{len(MODELS)}] {model:13}"
+        label = f"  [{k}/{len(models)}] {model:13}"
         def progress(frac, label=label):
             if sys.stdout.isatty():
                 print(f"\r{label} {100 * frac:3.0f} %", end="", flush=True)
@@ -309,10 +324,10 @@ def main(argv=None):
     w = np.logspace(-2, 6, 641)
     print("compare_roms: frequency responses (30-digit solves)", flush=True)
     responses = {m: frequency_response(ewb_matrices(m, full, md.modelVariables), w)
-                 for m in MODELS}
+                 for m in models}
     in_band = w <= args.bandwidth
     rows = []
-    for model in MODELS:
+    for model in models:
         err = runs[model][1] - bench
         rmse = float(np.sqrt(np.mean(err ** 2)))
         dev = 20 * np.log10(np.abs(responses[model] / responses["EwbBenchmark"]))
@@ -346,6 +361,7 @@ def main(argv=None):
         "models": rows,
         "recommended": recommended,
         "reason": reason,
+        "plots": [] if args.no_plots else plot_names(args),
     }
     with open(os.path.join(args.out, "report.json"), "w") as f:
         json.dump(report, f, indent=2)
@@ -372,10 +388,8 @@ def main(argv=None):
     print(f"\nbenchmark peak F_c {peak:.6g} N; RMSE below {10 * RESOLUTION * peak:.1g} N is below "
           "double-precision resolution")
     print(f"recommended: {recommended}\n  {reason}")
-    if not args.no_plots:
-        plot(args, runs, rows, w, responses, peak)
-    print(f"compare_roms: wrote report.json, report.csv"
-          f"{'' if args.no_plots else ', step_responses.png, errors.png, bode.png'} in {args.out}")
+    plots = [] if args.no_plots else plot(args, runs, signal, w, responses, peak)
+    print(f"compare_roms: wrote {', '.join(['report.json', 'report.csv'] + plots)} in {args.out}")
     return report
 
 
@@ -403,28 +417,64 @@ def phase_deg(h):
     return np.degrees(np.concatenate([[np.angle(h[0])], np.angle(h[0]) + np.cumsum(step)]))
 
 
-def plot(args, runs, rows, w, responses, peak):
+# Curves closer than this fraction of their range cannot be told apart in the plots (about a
+# pixel of a 5-inch axis at 120 dpi): the legend says they coincide.
+COINCIDE = 2e-3
+
+
+def coinciding(curves, span):
+    """Groups of models (in order) whose curves differ by less than COINCIDE * span
+    everywhere: each group is drawn once, its first model's style, all names in the legend."""
+    groups = []
+    for m, y in curves.items():
+        for g in groups:
+            if np.max(np.abs(y - curves[g[0]])) < COINCIDE * span:
+                g.append(m)
+                break
+        else:
+            groups.append([m])
+    return groups
+
+
+def group_label(group):
+    if len(group) == 1:
+        return label(group[0])
+    return f"{label(group[0])} = {', '.join(group[1:])} (coincide)"
+
+
+def plot_names(args):
+    """The plots, named after the input: step_responses.png for a step, and so on."""
+    return [f"{args.input}_responses.png", "errors.png", "bode.png"]
+
+
+def plot(args, runs, signal, w, responses, peak):
+    """The responses below their input, the errors, and the Bode plot. Returns the names."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    names = plot_names(args)
+    models = list(runs)
 
     title = f"{args.input} input, {args.voltage:g} V"
-    fig, ax = plt.subplots(figsize=(9, 5.5))
-    for m in MODELS:
-        t, f = runs[m]
-        ax.plot(t, f / 1e3, label=label(m), **STYLE[m])
-    ax.set(xlabel="time [s]", ylabel="clamping force F_c [kN]",
-           title=f"Clamping force of the seven models ({title})")
+    fig, (top, ax) = plt.subplots(2, 1, figsize=(9, 7), sharex=True,
+                                  gridspec_kw={"height_ratios": [1, 2.5]})
+    top.plot(signal["time"], signal["V_m"], color="gray", lw=1)
+    top.set(ylabel="input V_m [V]", title=f"Clamping force of the models ({title})")
+    top.grid(True, alpha=0.3)
+    for group in coinciding({m: runs[m][1] for m in models}, peak):
+        t, f = runs[group[0]]
+        ax.plot(t, f / 1e3, label=group_label(group), **STYLE[group[0]])
+    ax.set(xlabel="time [s]", ylabel="clamping force F_c [kN]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "step_responses.png"), dpi=120)
+    fig.savefig(os.path.join(args.out, names[0]), dpi=120)
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(9, 5.5))
     floor = RESOLUTION * peak
-    t, bench = runs["EwbBenchmark"]
-    for m in MODELS[1:]:
+    t, bench = runs[models[0]]
+    for m in models[1:]:
         err = np.maximum(np.abs(runs[m][1] - bench), floor)
         ax.semilogy(t, err, label=label(m), **STYLE[m])
     ax.axhline(floor, color="gray", lw=0.8)
@@ -433,16 +483,24 @@ def plot(args, runs, rows, w, responses, peak):
     ax.set(xlabel="time [s]", ylabel="|F_c - F_c of the benchmark| [N]",
            title=f"Error of each ROM against the benchmark ({title})")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8, loc="center right")
+    if len(models) > 1:
+        ax.legend(fontsize=8, loc="center right")
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "errors.png"), dpi=120)
+    fig.savefig(os.path.join(args.out, names[1]), dpi=120)
     plt.close(fig)
 
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 8), sharex=True)
-    for m in MODELS:
-        h = responses[m]
-        a1.semilogx(w, 20 * np.log10(np.abs(h)), label=label(m), **STYLE[m])
-        a2.semilogx(w, phase_deg(h), **STYLE[m])
+    magnitude = {m: 20 * np.log10(np.abs(responses[m])) for m in models}
+    phase = {m: phase_deg(responses[m]) for m in models}
+    span = max(np.ptp(np.concatenate(list(magnitude.values()))), 1e-9)
+    phase_span = max(np.ptp(np.concatenate(list(phase.values()))), 1e-9)
+    # Coinciding in the Bode plot: in magnitude and in phase.
+    groups = [g for g in coinciding(magnitude, span)]
+    groups = [sub for g in groups for sub in coinciding({m: phase[m] for m in g}, phase_span)]
+    for group in sorted(groups, key=lambda g: models.index(g[0])):
+        m = group[0]
+        a1.semilogx(w, magnitude[m], label=group_label(group), **STYLE[m])
+        a2.semilogx(w, phase[m], **STYLE[m])
     for a in (a1, a2):
         a.axvline(args.bandwidth, color="gray", lw=0.8)
         a.grid(True, which="both", alpha=0.3)
@@ -453,8 +511,9 @@ def plot(args, runs, rows, w, responses, peak):
     a2.set(xlabel="angular frequency w [rad/s]", ylabel="phase [deg]")
     a1.legend(fontsize=8, loc="lower left")
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "bode.png"), dpi=120)
+    fig.savefig(os.path.join(args.out, names[2]), dpi=120)
     plt.close(fig)
+    return names
 
 
 if __name__ == "__main__":

@@ -53,7 +53,9 @@ def test_paper_design_reproduces_the_papers_findings(paper):
         assert m[k]["bode_max_dev_dB"] < 0.01
     for name in ("report.json", "report.csv", "step_responses.png", "errors.png", "bode.png"):
         assert os.path.getsize(out / name) > 1000 or name.endswith(".csv")
-    assert json.load(open(out / "report.json"))["recommended"] == "EwbRom5"
+    saved = json.load(open(out / "report.json"))
+    assert saved["recommended"] == "EwbRom5"
+    assert saved["plots"] == ["step_responses.png", "errors.png", "bode.png"]
 
 
 def test_rmse_equals_an_independent_extended_precision_computation(paper):
@@ -106,6 +108,7 @@ def test_a_fast_low_inductance_motor_changes_the_recommendation(tmp_path):
     (["--step", "0"], "--step = 0.0 is not allowed"),
     (["--input", "sine"], "invalid choice: 'sine'"),
     (["--design", "/nonexistent.toml"], "cannot read design file"),
+    (["--models", "EwbRom5,EwbRom9"], "unknown model 'EwbRom9'"),
 ])
 def test_bad_options_get_clear_messages(tmp_path, args, message):
     p = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "compare_roms.py"),
@@ -124,3 +127,54 @@ def test_design_files_and_other_inputs(tmp_path):
         assert report["design"]["actuation"] == 1 and report["design"]["mu"] == 0.3
         assert report["input"]["kind"] == kind and report["input"]["samples"] == 501
         assert all(m["rmse_N"] >= 0 for m in report["models"])
+
+
+def test_chosen_models_and_a_plot_named_after_its_input(tmp_path):
+    """--models compares those against the benchmark (always the reference); the responses'
+    plot is named after the input, which it shows above them."""
+    report = compare_roms.main(["--out", str(tmp_path), "--models", "EwbRom6,EwbRom5",
+                                "--input", "chirp", "--duration", "0.5"])
+    assert [m["id"] for m in report["models"]] == ["EwbBenchmark", "EwbRom5", "EwbRom6"]
+    assert report["recommended"] == "EwbRom5"
+    assert report["plots"][0] == "chirp_responses.png"
+    assert (tmp_path / "chirp_responses.png").exists()
+    assert not (tmp_path / "step_responses.png").exists()
+
+
+def test_curves_that_coincide_share_one_legend_entry():
+    """Within 0.2 % of the range the curves are one line in the plot: grouped, in order."""
+    import numpy as np
+    t = np.linspace(0, 1, 101)
+    curves = {"EwbBenchmark": t, "EwbRom1": t + 0.01, "EwbRom2": t + 1e-4, "EwbRom3": t + 0.0101}
+    groups = compare_roms.coinciding(curves, 1.0)
+    assert groups == [["EwbBenchmark", "EwbRom2"], ["EwbRom1", "EwbRom3"]]
+    assert compare_roms.group_label(groups[0]).endswith("= EwbRom2 (coincide)")
+    assert compare_roms.group_label(["EwbRom1"]) == compare_roms.label("EwbRom1")
+
+
+def test_the_shipped_designs_are_what_they_say():
+    """scripts/designs/paper.toml is the FMUs' default design, value for value (their start
+    values, independent of the file), and `ewb` reads both files to the same matrices as the
+    scripts' parameters give."""
+    from fmpy import read_model_description
+    from types import SimpleNamespace
+    variables = read_model_description(compare_roms.fmu_path(
+        os.path.join(ROOT, "target", "fmu"), "EwbBenchmark")).modelVariables
+    starts = {v.name: v.start for v in variables if v.causality == "parameter"}
+    designs = os.path.join(ROOT, "scripts", "designs")
+    paper, _ = compare_roms.read_design(
+        SimpleNamespace(design=os.path.join(designs, "paper.toml"), set=[]), variables)
+    assert len(paper) == 16
+    for name, value in paper.items():
+        assert value == type(value)(starts[name]), name
+    fast, full = compare_roms.read_design(
+        SimpleNamespace(design=os.path.join(designs, "fast-motor.toml"), set=[]), variables)
+    assert fast == {"J_m": 7.094e-4, "L_m": 4.6e-3}
+    exe = os.path.join(ROOT, "target", "release", "ewb")
+    for name, want in (("paper.toml", {}), ("fast-motor.toml", fast)):
+        got = subprocess.run([exe, "matrices", "--model", "EwbRom1", "--design",
+                              os.path.join(designs, name)], capture_output=True, text=True)
+        sets = [a for k, v in want.items() for a in ("--set", f"{k}={v!r}")]
+        expected = subprocess.run([exe, "matrices", "--model", "EwbRom1", *sets],
+                                  capture_output=True, text=True)
+        assert got.returncode == 0 and json.loads(got.stdout) == json.loads(expected.stdout), name

@@ -103,22 +103,9 @@ def test_the_request_is_a_ramp_and_hold():
     assert np.allclose(r["F_req"], want, rtol=0, atol=1e-9)
 
 
-def test_model_exchange_is_refused(capfd):
-    """The modelDescription offers Co-Simulation only, and the library refuses a Model
-    Exchange instance with a message (fmpy's default logger prints it)."""
-    import shutil
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Model
+def test_the_description_offers_co_simulation_only():
+    """The library's refusal of a Model Exchange instance is tested in tests/vehicle.rs."""
+    from fmpy import read_model_description
     with pytest.raises(Exception, match="not supported by the FMU"):
         simulate_fmu(fmu("QuarterVehicle"), fmi_type="ModelExchange", stop_time=0.1)
-    md = read_model_description(fmu("QuarterVehicle"))
-    assert md.modelExchange is None
-    unzipped = extract(fmu("QuarterVehicle"))
-    try:
-        model = FMU2Model(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="QuarterVehicle",
-                          instanceName="me")
-        with pytest.raises(Exception):
-            model.instantiate()
-        assert "QuarterVehicle offers Co-Simulation only" in capfd.readouterr().out
-    finally:
-        shutil.rmtree(unzipped, ignore_errors=True)
+    assert read_model_description(fmu("QuarterVehicle")).modelExchange is None

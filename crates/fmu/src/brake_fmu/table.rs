@@ -233,17 +233,6 @@ pub fn variables<M: Model>() -> Vec<Variable> {
         start: Some(Value::Real(0.0)),
         derivative: None,
     }];
-    v.push(Variable {
-        name: "F_req",
-        description: "Requested clamping force (control = force): sampled by the ECU at its \
-                      instants; <= 0 releases the brake"
-            .into(),
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        kind: real("N", None, None),
-        start: Some(Value::Real(0.0)),
-        derivative: None,
-    });
     let output = |name, unit, description: &str| Variable {
         name,
         description: description.to_string(),
@@ -376,6 +365,19 @@ pub fn variables<M: Model>() -> Vec<Variable> {
         variability: Variability::Fixed,
         kind: real("V", Some(0.0), None),
         start: Some(Value::Real(DEFAULT_V_MAX)),
+        derivative: None,
+    });
+    // Force-request mode, after the variables of earlier versions (whose value references
+    // stay as they were).
+    v.push(Variable {
+        name: "F_req",
+        description: "Requested clamping force (control = force): sampled by the ECU at its \
+                      instants; <= 0 releases the brake"
+            .into(),
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        kind: real("N", None, None),
+        start: Some(Value::Real(0.0)),
         derivative: None,
     });
     v.push(Variable {

@@ -1,0 +1,114 @@
+//! The QuarterVehicle FMU through the C ABI: Co-Simulation only, its Boolean output, its
+//! input's bounds and its state. Its numbers are tested against scipy in
+//! tests/python/test_vehicle.py.
+mod common;
+
+use common::ffi::*;
+use ewb::ModelId;
+use ewb::fmi::slave::Slave;
+use ewb::fmi::sys::*;
+use ewb::vehicle_fmu::VehicleSlave;
+
+type GetB = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut i32) -> fmi2Status;
+
+/// The vehicle's library, found as the brakes' are (`Fmu::load`).
+fn vehicle() -> Fmu {
+    let path = match std::env::var_os("EWB_FMU_LIBRARIES") {
+        Some(dir) => std::path::Path::new(&dir).join("QuarterVehicle.so"),
+        None => {
+            let exe = std::env::current_exe().unwrap();
+            exe.parent()
+                .unwrap()
+                .parent()
+                .unwrap()
+                .join("examples/libQuarterVehicle.so")
+        }
+    };
+    // The id is unused: instances are made with the vehicle's own GUID below.
+    Fmu::load_from(ModelId::Benchmark, &path)
+}
+
+fn vr(name: &str) -> u32 {
+    VehicleSlave::info().value_reference(name).unwrap().0
+}
+
+fn instance(fmu: &Fmu, name: &str, ty: fmi2Type) -> fmi2Component {
+    fmu.instantiate_with(
+        Some(name),
+        ty,
+        &VehicleSlave::info().guid,
+        Some(&callbacks()),
+    )
+}
+
+#[test]
+fn a_model_exchange_instance_is_refused_with_a_message() {
+    let fmu = vehicle();
+    let c = instance(&fmu, "vehicle-me", fmi2Type_fmi2ModelExchange);
+    assert!(c.is_null());
+    assert!(
+        logged(
+            "vehicle-me",
+            "fmuType = fmi2ModelExchange is not allowed: QuarterVehicle offers Co-Simulation only"
+        ),
+        "{:?}",
+        messages("vehicle-me")
+    );
+}
+
+#[test]
+fn a_negative_torque_is_refused() {
+    let fmu = vehicle();
+    let c = instance(&fmu, "vehicle-pull", fmi2Type_fmi2CoSimulation);
+    fmu.initialize(c);
+    assert_eq!(fmu.set(c, &[vr("T_b")], &[-1.0]), ERROR);
+    assert!(
+        logged("vehicle-pull", "T_b = -1"),
+        "{:?}",
+        messages("vehicle-pull")
+    );
+    fmu.free(c);
+}
+
+#[test]
+fn it_stops_says_so_and_continues_bit_for_bit_from_a_saved_state() {
+    let fmu = vehicle();
+    let c = instance(&fmu, "vehicle", fmi2Type_fmi2CoSimulation);
+    assert!(!c.is_null());
+    // 4 m/s, a torque far above the tyre's: the wheel locks and the vehicle slides to a stop.
+    assert_eq!(
+        fmu.set(c, &[vr("v0")], &[4.0]),
+        OK,
+        "{:?}",
+        messages("vehicle")
+    );
+    fmu.initialize(c);
+    assert_eq!(fmu.set(c, &[vr("T_b")], &[5e3]), OK);
+    let get_boolean: GetB = fmu.sym("fmi2GetBoolean");
+    let stopped = |c| {
+        let mut flag = -1;
+        // SAFETY: a live instance, one-element arrays.
+        assert_eq!(unsafe { get_boolean(c, &vr("stopped"), 1, &mut flag) }, OK);
+        flag
+    };
+    assert_eq!(stopped(c), 0);
+    let run = |c, from: usize| -> Vec<f64> {
+        (from..from + 300)
+            .flat_map(|k| {
+                assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
+                fmu.get(c, &[vr("v"), vr("distance"), vr("t_stop")]).1
+            })
+            .collect()
+    };
+    run(c, 0);
+    let state = fmu.new_state(c);
+    let first = run(c, 300);
+    assert_eq!(stopped(c), 1, "stopped after 0.6 s");
+    let last = &first[first.len() - 3..];
+    assert_eq!(last[0], 0.0);
+    assert!(last[2] > 0.3 && last[2] < 0.6, "t_stop = {}", last[2]);
+    assert_eq!(fmu.set_state(c, state), OK);
+    assert_eq!(stopped(c), 0);
+    assert_eq!(run(c, 300), first);
+    fmu.free(c);
+}
