@@ -23,5 +23,5 @@ cargo test --release
 echo "test.sh: Python tests"
 .venv/bin/python -m pytest -q tests/python
 
-echo "test.sh: valgrind memcheck of 7,000 FMU life cycles (about 2 minutes)"
+echo "test.sh: valgrind memcheck of 7,000 brake and 200 vehicle FMU life cycles (about 10 minutes)"
 scripts/memcheck.sh

@@ -2,8 +2,9 @@
 //! test run, where it would prove nothing): 1,000 cycles per model of instantiate, set
 //! parameters, initialise, step, the FMU-state calls (a stale state refused, states left
 //! unfreed for fmi2FreeInstance), reset, step again, terminate and free, with logging on so
-//! that every message path runs; then a Model Exchange instance whose state is serialised in
-//! Continuous-Time Mode.
+//! that every message path runs (every other cycle in force-request mode, so that the ECU's
+//! paths run too); then a Model Exchange instance whose state is serialised in Continuous-Time
+//! Mode; then the QuarterVehicle FMU's life cycle.
 mod common;
 
 use common::ffi::*;
@@ -31,6 +32,9 @@ fn thousand_cycles_per_model() {
             // SAFETY: valid arguments.
             unsafe { assert_eq!(debug(c, 1, 0, std::ptr::null()), OK) };
             assert_eq!(fmu.set(c, &[vr("K_a")], &[5e8 + k as f64]), OK);
+            let control = if k % 2 == 1 { 2 } else { 1 };
+            assert_eq!(fmu.set_int(c, &[vr("control")], &[control]), OK);
+            assert_eq!(fmu.set(c, &[vr("F_req")], &[3000.0]), OK);
             fmu.initialize(c);
             fmu.run(c, 20);
             let mut state = fmu.new_state(c);
@@ -74,5 +78,53 @@ fn thousand_cycles_per_model() {
             forget(&name);
         }
     }
-    println!("memory cycles: {} per model, 7 models", cycles);
+    vehicle_cycles(cycles / 5);
+    println!(
+        "memory cycles: {} per model, 7 models; {} of the vehicle",
+        cycles,
+        cycles / 5
+    );
+}
+
+/// The QuarterVehicle's life cycle: instantiate, initialise, step to its stop, the
+/// FMU-state calls, reset, free.
+fn vehicle_cycles(cycles: usize) {
+    use ewb::fmi::slave::Slave;
+    use ewb::vehicle_fmu::VehicleSlave;
+    let path = match std::env::var_os("EWB_FMU_LIBRARIES") {
+        Some(dir) => std::path::Path::new(&dir).join("QuarterVehicle.so"),
+        None => {
+            let exe = std::env::current_exe().unwrap();
+            let dir = exe.parent().unwrap().parent().unwrap().join("examples");
+            dir.join("libQuarterVehicle.so")
+        }
+    };
+    // The id is unused: the instances carry the vehicle's own GUID.
+    let fmu = Fmu::load_from(ModelId::Benchmark, &path);
+    let info = VehicleSlave::info();
+    let vr = |name| info.value_reference(name).unwrap().0;
+    for _ in 0..cycles {
+        let name = "cycle-vehicle";
+        let c = fmu.instantiate_with(
+            Some(name),
+            fmi2Type_fmi2CoSimulation,
+            &info.guid,
+            Some(&callbacks()),
+        );
+        assert!(!c.is_null(), "{:?}", messages(name));
+        assert_eq!(fmu.set(c, &[vr("v0")], &[2.0]), OK);
+        fmu.initialize(c);
+        assert_eq!(fmu.set(c, &[vr("T_b")], &[5e3]), OK);
+        for k in 0..400 {
+            assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
+        }
+        let state = fmu.new_state(c);
+        let blob = fmu.serialize(c, state).unwrap();
+        let mut copy = std::ptr::null_mut();
+        assert_eq!(fmu.deserialize(c, &blob, &mut copy), OK);
+        assert_eq!(fmu.set_state(c, copy), OK);
+        assert_eq!(fmu.one("fmi2Reset", c), OK);
+        fmu.free(c);
+        forget(name);
+    }
 }
