@@ -180,6 +180,61 @@ fn fixed_step_ns(api: &Api, h: f64) -> f64 {
     ns
 }
 
+/// ns per FMU step in force-request mode (control = force): fmi2SetReal(F_req = 8 kN) +
+/// fmi2DoStep(h) + fmi2GetReal(F_c), after 2 s (the brake holds 8 kN, the ECU samples every
+/// T_ctrl = 1 ms: h / T_ctrl instants per step, or one every T_ctrl / h steps).
+fn force_step_ns(api: &Api, h: f64) -> f64 {
+    let info = ewb::brake_fmu::info(ModelId::Benchmark);
+    let vr = |name| info.value_reference(name).unwrap().0;
+    let (control, f_req, f_c) = (vr("control"), vr("F_req"), vr("F_c"));
+    // SAFETY: valid strings and callbacks; FMI calls in the standard's order; one-element
+    // arrays.
+    let c = unsafe {
+        let c = (api.instantiate)(
+            c"bench-force".as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            api.guid.as_ptr(),
+            std::ptr::null(),
+            &api.callbacks,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!((api.set_integer)(c, &control, 1, &2), 0);
+        assert_eq!((api.setup)(c, 0, 0.0, 0.0, 0, 0.0), 0);
+        assert_eq!((api.enter)(c), 0);
+        assert_eq!((api.exit)(c), 0);
+        c
+    };
+    let step = |k: usize| {
+        let mut y = 0.0;
+        // SAFETY: a live component; one-element arrays.
+        unsafe {
+            (api.set_real)(c, &f_req, 1, &8e3);
+            (api.do_step)(c, k as f64 * h, h, 1);
+            (api.get_real)(c, &f_c, 1, &mut y);
+        }
+        y
+    };
+    let warm = (2.0 / h) as usize;
+    for k in 0..warm {
+        step(k);
+    }
+    let steps = 200_000;
+    let mut k0 = warm;
+    let ns = ns_per(steps, || {
+        let mut y = 0.0;
+        for k in k0..k0 + steps {
+            y = step(k);
+        }
+        k0 += steps;
+        black_box(y);
+    });
+    // SAFETY: a component made above.
+    unsafe { (api.free)(c) };
+    ns
+}
+
 /// ns per FMU step of a held brake (12 V, after 2 s: no contact event possible), with the
 /// contact law item given (1 linear, 2 unilateral).
 fn held_step_ns(api: &Api, contact: i32) -> f64 {
@@ -568,6 +623,23 @@ fn main() {
         writeln!(contact, "{row}").unwrap();
     }
 
+    // 9. Force-request mode.
+    let mut force = String::new();
+    writeln!(force, "\n## Force-request mode\n\nThe brake ECU inside the FMU (control = force, issue 13): fmi2SetReal(F_req = 8 kN) + fmi2DoStep(h) + fmi2GetReal(F_c) of a brake holding 8 kN, T_ctrl = 1 ms. A step whose only instant is at its start (h <= T_ctrl on the ECU's clock) samples and makes one plant step, as voltage mode does; a step with instants inside it steps the plant to each exactly, samples, and steps on with the new voltage, on copies of the plant and the ECU so that a failed step changes nothing (h = 4 T_ctrl: four instants, three inside). Before the first kind had its own path, every step with an instant copied the plant: 1.3x to 2.3x the voltage-mode step at h = T_ctrl.\n").unwrap();
+    writeln!(force, "| model | voltage mode, held brake [ns] | force, h = T_ctrl/4 [ns] | force, h = T_ctrl [ns] | force, h = 4 T_ctrl [ns] | force at h = T_ctrl / voltage |").unwrap();
+    writeln!(force, "|---|---|---|---|---|---|").unwrap();
+    for id in ModelId::ALL {
+        let api = Api::load(id);
+        let voltage = held_step_ns(&api, 2);
+        let [quarter, one, four] = [2.5e-4, 1e-3, 4e-3].map(|h| force_step_ns(&api, h));
+        let row = format!(
+            "| {id} | {voltage:.0} | {quarter:.0} | {one:.0} | {four:.0} | {:.2} |",
+            one / voltage
+        );
+        println!("{row}");
+        writeln!(force, "{row}").unwrap();
+    }
+
     let worst_ratio = ratios.iter().map(|r| r.1).fold(0f64, f64::max);
     let best_ratio = ratios.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
     let rk_benchmark = ratios[0].2.unwrap_or(f64::NAN);
@@ -611,7 +683,7 @@ fn main() {
          (the limit of the approach; the FMU additionally keeps its state in double-double).\n\
          - **RK4**: classic fixed-step RK4 of the continuous model, with the fewest sub-steps per \
          ms (powers of two, from the stability limit up) that keep F_c within 1e-6 of its peak \
-         over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}{contact}\n{goals}"
+         over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}{contact}{force}\n{goals}"
     );
     std::fs::write(
         concat!(env!("CARGO_MANIFEST_DIR"), "/../../BENCHMARKS.md"),

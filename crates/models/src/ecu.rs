@@ -234,6 +234,23 @@ impl Ecu {
         if !due(self) {
             return plant.step(self.held, 0.0, h);
         }
+        // The usual step (h <= T_ctrl, the instant at its start): sample, then one plant
+        // step, which changes nothing on error; the ECU is committed after it. No copy of the
+        // plant is needed, and the result is the general path's, bit for bit.
+        let offset = self.next_instant() - t;
+        if offset <= tol {
+            let mut ecu = self.clone();
+            ecu.sample(Reading::of(
+                plant,
+                ecu.held,
+                f_req + df_req * offset.max(0.0),
+            ));
+            if !due(&ecu) {
+                plant.step(ecu.held, 0.0, h)?;
+                *self = ecu;
+                return Ok(());
+            }
+        }
         let count = ((end - tol - self.next_instant()) / self.gains.period).ceil();
         // NaN (an infinite step) is refused too.
         if count.is_nan() || count > MAX_INSTANTS_PER_STEP as f64 {
