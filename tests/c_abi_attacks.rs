@@ -311,16 +311,6 @@ impl Blob {
     }
 }
 
-/// Recomputes the FNV-1a checksum: it guards against accidents, not edits.
-fn reseal(mut b: Vec<u8>) -> Vec<u8> {
-    let n = b.len() - 8;
-    let sum = b[..n].iter().fold(0xcbf29ce484222325u64, |h, &x| {
-        (h ^ u64::from(x)).wrapping_mul(0x100000001b3)
-    });
-    b[n..].copy_from_slice(&sum.to_le_bytes());
-    b
-}
-
 #[test]
 fn a_restored_blob_passes_the_checks_of_fmi2_set() {
     // Before: n_faces = 2.5 and actuation = 7 were restored; fmi2GetInteger then said 2.

@@ -67,8 +67,8 @@ fn a_state_saved_in_force_mode_continues_bit_for_bit() {
     }
 }
 
-/// The offset of the model's numbers in a blob: found as the first position where two
-/// blobs of states that differ only in the ECU's held voltage differ.
+/// The ECU's numbers in a blob are found by the held voltage, 12 V, stored once after the
+/// values; z lies before it and the next instant's index two numbers after it.
 #[test]
 fn a_blob_with_an_ecu_state_out_of_reach_is_refused() {
     let fmu = Fmu::load(ModelId::Benchmark);
@@ -118,16 +118,6 @@ fn a_blob_with_an_ecu_state_out_of_reach_is_refused() {
     let mut out = std::ptr::null_mut();
     assert_eq!(fmu.deserialize(c, &reseal(blob.clone()), &mut out), OK);
     fmu.free(c);
-}
-
-/// The blob's checksum (FNV-1a over all but its last 8 bytes), recomputed after an edit.
-fn reseal(mut b: Vec<u8>) -> Vec<u8> {
-    let n = b.len() - 8;
-    let sum = b[..n].iter().fold(0xcbf29ce484222325u64, |h, &x| {
-        (h ^ u64::from(x)).wrapping_mul(0x100000001b3)
-    });
-    b[n..].copy_from_slice(&sum.to_le_bytes());
-    b
 }
 
 #[test]

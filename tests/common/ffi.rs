@@ -383,3 +383,14 @@ pub fn vrs(names: &[&str]) -> Vec<u32> {
 pub fn logged(name: &str, text: &str) -> bool {
     messages(name).iter().any(|m| m.contains(text))
 }
+
+/// A serialised FMU state with its FNV-1a checksum recomputed after an edit (the checksum
+/// guards against accidents, not edits).
+pub fn reseal(mut b: Vec<u8>) -> Vec<u8> {
+    let n = b.len() - 8;
+    let sum = b[..n].iter().fold(0xcbf29ce484222325u64, |h, &x| {
+        (h ^ u64::from(x)).wrapping_mul(0x100000001b3)
+    });
+    b[n..].copy_from_slice(&sum.to_le_bytes());
+    b
+}
