@@ -14,7 +14,7 @@
 
 use crate::hybrid::{HybridError, HybridStepper};
 use crate::models::{F_C, OMEGA_M, THETA_M};
-use crate::parameters::Range;
+use crate::parameters::{Range, Setting};
 
 /// The controller's gains and sample period.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,15 +48,8 @@ impl Default for Gains {
     }
 }
 
-/// One of the controller's settings, by name, for design files, tables and the FMUs.
-pub struct Gain {
-    pub name: &'static str,
-    pub unit: &'static str,
-    pub description: &'static str,
-    pub range: Range,
-    pub get: fn(&Gains) -> f64,
-    pub set: fn(&mut Gains, f64),
-}
+/// One of the controller's settings, by name, for tables and the FMUs.
+pub type Gain = Setting<Gains>;
 
 /// The controller's settings.
 pub const GAINS: [Gain; 5] = [

@@ -21,7 +21,7 @@ impl Actuation {
     /// The names accepted in design files and on the command line.
     pub const NAMES: [&'static str; 2] = ["tangential", "optimised"];
 
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Actuation::Tangential => "tangential",
             Actuation::Optimised => "optimised",
@@ -160,15 +160,18 @@ impl fmt::Display for Range {
     }
 }
 
-/// One real parameter: its name, unit, meaning, allowed range and place in `Parameters`.
-pub struct RealParameter {
+/// One real setting of a record `T`: its name, unit, meaning, allowed range and place in `T`.
+pub struct Setting<T> {
     pub name: &'static str,
     pub unit: &'static str,
     pub description: &'static str,
     pub range: Range,
-    pub get: fn(&Parameters) -> f64,
-    pub set: fn(&mut Parameters, f64),
+    pub get: fn(&T) -> f64,
+    pub set: fn(&mut T, f64),
 }
+
+/// One real parameter of the design.
+pub type RealParameter = Setting<Parameters>;
 
 macro_rules! real_parameters {
     ($($field:ident: $name:literal, $unit:literal, $range:ident, $desc:literal;)*) => {
