@@ -13,33 +13,66 @@ use fmi_export::variables::{
 /// disc of about 300 mm diameter with the pads' centre of pressure at 0.8 of its radius.
 pub const DEFAULT_R_EFF: f64 = 0.12;
 
+/// The items of an enumeration: the model's value, the item's value, name and meaning.
+type Items<T> = [(T, i32, &'static str, &'static str)];
+
+/// An enumeration as the modelDescription declares it.
+fn enumeration_type<T>(name: &'static str, items: &Items<T>) -> EnumerationType {
+    EnumerationType {
+        name,
+        items: items
+            .iter()
+            .map(|&(_, value, item, meaning)| (item, value, meaning))
+            .collect(),
+    }
+}
+
+/// The model's value of an enumeration item (`default` for a value that is no item: the
+/// table's check refuses those before a model sees them).
+fn model_value<T: Copy>(items: &Items<T>, item: i32, default: T) -> T {
+    items
+        .iter()
+        .find(|&&(_, value, ..)| value == item)
+        .map_or(default, |&(x, ..)| x)
+}
+
+/// The enumeration item of a model's value.
+fn item_value<T: PartialEq>(items: &Items<T>, x: T) -> i32 {
+    items
+        .iter()
+        .find(|(y, ..)| *y == x)
+        .map_or(0, |&(_, value, ..)| value)
+}
+
 /// The declared type of the `actuation` parameter.
 pub const ACTUATION_TYPE: &str = "Actuation";
 
-/// The items of the Actuation enumeration: the model's value, its item's value and meaning
-/// (the item's name is the model's name for it).
-pub const ACTUATIONS: [(Actuation, i32, &str); 2] = [
+/// The items of the Actuation enumeration: the model's value, its item's value, name (the
+/// model's name for it) and meaning.
+pub const ACTUATIONS: [(Actuation, i32, &str, &str); 2] = [
     (
         Actuation::Tangential,
         1,
+        Actuation::Tangential.name(),
         "beta = 0: the screw acts parallel to the disc",
     ),
     (
         Actuation::Optimised,
         2,
+        Actuation::Optimised.name(),
         "beta = alpha: the screw acts along the wedge",
     ),
 ];
 
 /// The Actuation enumeration as the modelDescription declares it.
 pub fn actuation_type() -> EnumerationType {
-    EnumerationType {
-        name: ACTUATION_TYPE,
-        items: ACTUATIONS
-            .iter()
-            .map(|&(a, value, meaning)| (a.name(), value, meaning))
-            .collect(),
-    }
+    enumeration_type(ACTUATION_TYPE, &ACTUATIONS)
+}
+
+/// The actuation of an Actuation enumeration value (the optimised one, the default, for a
+/// value that is no item).
+pub fn actuation_of(item: i32) -> Actuation {
+    model_value(&ACTUATIONS, item, Actuation::Optimised)
 }
 
 /// The declared type of the `contact` parameter.
@@ -63,30 +96,13 @@ pub const CONTACTS: [(ContactLaw, i32, &str, &str); 2] = [
 
 /// The Contact enumeration as the modelDescription declares it.
 pub fn contact_type() -> EnumerationType {
-    EnumerationType {
-        name: CONTACT_TYPE,
-        items: CONTACTS
-            .iter()
-            .map(|&(_, value, name, meaning)| (name, value, meaning))
-            .collect(),
-    }
+    enumeration_type(CONTACT_TYPE, &CONTACTS)
 }
 
 /// The contact law of a Contact enumeration value (unilateral, the default, for a value
-/// that is no item: the table's check refuses those before a model sees them).
+/// that is no item).
 pub fn contact_of(item: i32) -> ContactLaw {
-    CONTACTS
-        .iter()
-        .find(|&&(_, value, ..)| value == item)
-        .map_or(ContactLaw::Unilateral, |&(law, ..)| law)
-}
-
-/// The enumeration item of a contact law.
-fn contact_item(law: ContactLaw) -> i32 {
-    CONTACTS
-        .iter()
-        .find(|(l, ..)| *l == law)
-        .map_or(0, |&(_, value, ..)| value)
+    model_value(&CONTACTS, item, ContactLaw::Unilateral)
 }
 
 /// How the motor is commanded.
@@ -119,42 +135,17 @@ pub const CONTROLS: [(Control, i32, &str, &str); 2] = [
 
 /// The Control enumeration as the modelDescription declares it.
 pub fn control_type() -> EnumerationType {
-    EnumerationType {
-        name: CONTROL_TYPE,
-        items: CONTROLS
-            .iter()
-            .map(|&(_, value, name, meaning)| (name, value, meaning))
-            .collect(),
-    }
+    enumeration_type(CONTROL_TYPE, &CONTROLS)
 }
 
 /// The control mode of a Control enumeration value (voltage, the default, for a value that
-/// is no item: the table's check refuses those before a model sees them).
+/// is no item).
 pub fn control_of(item: i32) -> Control {
-    CONTROLS
-        .iter()
-        .find(|&&(_, value, ..)| value == item)
-        .map_or(Control::Voltage, |&(mode, ..)| mode)
-}
-
-/// The enumeration item of a control mode.
-fn control_item(mode: Control) -> i32 {
-    CONTROLS
-        .iter()
-        .find(|(m, ..)| *m == mode)
-        .map_or(0, |&(_, value, ..)| value)
+    model_value(&CONTROLS, item, Control::Voltage)
 }
 
 /// The default supply limit [V]: the paper's 12 V step input is the supply voltage.
 pub const DEFAULT_V_MAX: f64 = 12.0;
-
-/// The enumeration item of an actuation.
-fn actuation_item(actuation: Actuation) -> i32 {
-    ACTUATIONS
-        .iter()
-        .find(|(a, ..)| *a == actuation)
-        .map_or(0, |&(_, value, _)| value)
-}
 
 /// Name, unit and meaning of the time derivative of each output that can be a state, in
 /// the order of `OUTPUTS` (F_c is never a state).
@@ -328,7 +319,7 @@ pub fn variables<M: Model>() -> Vec<Variable> {
         kind: Kind::Enumeration {
             declared_type: ACTUATION_TYPE,
         },
-        start: Some(Value::Integer(actuation_item(p.actuation))),
+        start: Some(Value::Integer(item_value(&ACTUATIONS, p.actuation))),
         derivative: None,
     });
     v.push(Variable {
@@ -341,7 +332,10 @@ pub fn variables<M: Model>() -> Vec<Variable> {
         kind: Kind::Enumeration {
             declared_type: CONTACT_TYPE,
         },
-        start: Some(Value::Integer(contact_item(ContactLaw::Unilateral))),
+        start: Some(Value::Integer(item_value(
+            &CONTACTS,
+            ContactLaw::Unilateral,
+        ))),
         derivative: None,
     });
     v.push(Variable {
@@ -390,7 +384,7 @@ pub fn variables<M: Model>() -> Vec<Variable> {
         kind: Kind::Enumeration {
             declared_type: CONTROL_TYPE,
         },
-        start: Some(Value::Integer(control_item(Control::Voltage))),
+        start: Some(Value::Integer(item_value(&CONTROLS, Control::Voltage))),
         derivative: None,
     });
     v.push(Variable {
@@ -437,13 +431,4 @@ pub fn variables<M: Model>() -> Vec<Variable> {
 /// The position of a model output in `OUTPUTS` (0, F_c, for a name that is none).
 pub fn output_index(name: &str) -> usize {
     OUTPUTS.iter().position(|o| *o == name).unwrap_or(0)
-}
-
-/// The actuation of an Actuation enumeration value (the optimised one, the default, for a
-/// value that is no item: the table's check refuses those before a model sees them).
-pub fn actuation_of(item: i32) -> Actuation {
-    ACTUATIONS
-        .iter()
-        .find(|&&(_, value, _)| value == item)
-        .map_or(Actuation::Optimised, |&(a, ..)| a)
 }
