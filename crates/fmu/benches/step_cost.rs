@@ -97,11 +97,12 @@ impl Api {
 
     /// An instance in StepComplete at t = 0.
     fn start(&self) -> fmi2Component {
-        self.start_with(None)
+        self.start_with(&[])
     }
 
-    /// An instance in StepComplete at t = 0, with the contact law item set if given.
-    fn start_with(&self, contact: Option<i32>) -> fmi2Component {
+    /// An instance in StepComplete at t = 0, with the Integer (Enumeration) parameters given
+    /// by name set before initialization.
+    fn start_with(&self, integers: &[(&str, i32)]) -> fmi2Component {
         // SAFETY: valid strings and callbacks; FMI calls in the standard's order.
         unsafe {
             let c = (self.instantiate)(
@@ -114,11 +115,9 @@ impl Api {
                 0,
             );
             assert!(!c.is_null());
-            if let Some(item) = contact {
-                let vr = ewb::brake_fmu::info(ModelId::Benchmark)
-                    .value_reference("contact")
-                    .unwrap()
-                    .0;
+            let info = ewb::brake_fmu::info(ModelId::Benchmark);
+            for &(name, item) in integers {
+                let vr = info.value_reference(name).unwrap().0;
                 assert_eq!((self.set_integer)(c, &vr, 1, &item), 0);
             }
             assert_eq!((self.setup)(c, 0, 0.0, 0.0, 0, 0.0), 0);
@@ -186,26 +185,8 @@ fn fixed_step_ns(api: &Api, h: f64) -> f64 {
 fn force_step_ns(api: &Api, h: f64) -> f64 {
     let info = ewb::brake_fmu::info(ModelId::Benchmark);
     let vr = |name| info.value_reference(name).unwrap().0;
-    let (control, f_req, f_c) = (vr("control"), vr("F_req"), vr("F_c"));
-    // SAFETY: valid strings and callbacks; FMI calls in the standard's order; one-element
-    // arrays.
-    let c = unsafe {
-        let c = (api.instantiate)(
-            c"bench-force".as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            api.guid.as_ptr(),
-            std::ptr::null(),
-            &api.callbacks,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!((api.set_integer)(c, &control, 1, &2), 0);
-        assert_eq!((api.setup)(c, 0, 0.0, 0.0, 0, 0.0), 0);
-        assert_eq!((api.enter)(c), 0);
-        assert_eq!((api.exit)(c), 0);
-        c
-    };
+    let (f_req, f_c) = (vr("F_req"), vr("F_c"));
+    let c = api.start_with(&[("control", 2)]);
     let step = |k: usize| {
         let mut y = 0.0;
         // SAFETY: a live component; one-element arrays.
@@ -230,7 +211,7 @@ fn force_step_ns(api: &Api, h: f64) -> f64 {
         k0 += steps;
         black_box(y);
     });
-    // SAFETY: a component made above.
+    // SAFETY: a component from start_with().
     unsafe { (api.free)(c) };
     ns
 }
@@ -238,7 +219,7 @@ fn force_step_ns(api: &Api, h: f64) -> f64 {
 /// ns per FMU step of a held brake (12 V, after 2 s: no contact event possible), with the
 /// contact law item given (1 linear, 2 unilateral).
 fn held_step_ns(api: &Api, contact: i32) -> f64 {
-    let c = api.start_with(Some(contact));
+    let c = api.start_with(&[("contact", contact)]);
     let h = 1e-3;
     for k in 0..2000 {
         api.step(c, k as f64 * h, h, 12.0);
