@@ -235,7 +235,7 @@ pub struct VehicleSlave {
 
 impl VehicleSlave {
     fn time(&self) -> f64 {
-        self.start + self.vehicle.save()[3]
+        self.start + self.vehicle.elapsed()
     }
 }
 

@@ -161,6 +161,11 @@ impl QuarterVehicle {
         self.distance
     }
 
+    /// The time since the start [s].
+    pub fn elapsed(&self) -> f64 {
+        self.elapsed
+    }
+
     /// When it stopped, measured from the start.
     pub fn stopped_after(&self) -> Option<f64> {
         self.stopped_after
