@@ -206,7 +206,7 @@ fn clearance_and_supply_limit_are_checked() {
             "negative-gap",
             &[("x_gap", -1e-3)],
             &[],
-            "x_gap = -0.001 is not allowed: it must be >= 0 m",
+            "x_gap = -0.001 is not allowed: it must be a finite number >= 0 (m)",
         ),
     ];
     for (name, reals, integers, message) in cases {

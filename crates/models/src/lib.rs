@@ -12,9 +12,11 @@
 //!   exactly across every switch; [`modal`]: where within a step a switch may lie;
 //! - [`ecu`]: the brake ECU's sampled force controller (force-request mode);
 //! - [`vehicle`]: the quarter vehicle the brake is tried in (QuarterVehicle FMU);
+//! - [`design`]: the whole brake by its FMU parameters (installation and control too);
 //! - [`catalog`]: the models' metadata and design facts as data, for tools and documentation.
 
 pub mod catalog;
+pub mod design;
 pub mod discretize;
 pub mod ecu;
 pub mod hybrid;

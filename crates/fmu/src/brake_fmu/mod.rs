@@ -7,6 +7,7 @@ mod table;
 
 pub use table::{ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_R_EFF, DEFAULT_V_MAX};
 
+use ewb_models::design::Design;
 use ewb_models::ecu::{Ecu, GAINS, Gains, Reading};
 use ewb_models::hybrid::{ContactLaw, HybridStepper, drive};
 use ewb_models::models::{Model, ModelId, StateSpace};
@@ -132,23 +133,28 @@ impl Layout {
             .then(|| Ecu::new(self.gains(values), theta_rest, values.real(self.v_max)))
     }
 
-    /// The start state: the lifted rest state x_gap off the disc (X_w = -x_gap,
-    /// theta_m = -x_gap/(a_3 a_4), all else 0; in ROMs 5, 6 theta_m alone), or the states'
-    /// start values.
+    /// The start state: the lifted rest state x_gap off the disc
+    /// ([`rest_state`](ewb_models::design::rest_state)), or the states' start values.
     fn start_state(&self, names: &[&str], values: &Values, p: &Parameters) -> Vec<f64> {
         let x_gap = values.real(self.x_gap);
         if x_gap == 0.0 {
             return self.states.iter().map(|&s| values.real(s)).collect();
         }
-        let c = p.coefficients();
-        names
-            .iter()
-            .map(|&name| match name {
-                "X_w" => -x_gap,
-                "theta_m" => -x_gap / (c.a3 * c.a4),
-                _ => 0.0,
-            })
-            .collect()
+        ewb_models::design::rest_state(p, x_gap, names)
+    }
+
+    /// The whole design from the values of the parameter variables.
+    fn design(&self, values: &Values) -> Design {
+        Design {
+            parameters: self.parameters(values),
+            r_eff: values.real(self.r_eff),
+            n_faces: values.integer(self.n_faces),
+            contact: self.law(values),
+            x_gap: values.real(self.x_gap),
+            v_max: values.real(self.v_max),
+            control: self.control(values),
+            gains: self.gains(values),
+        }
     }
 
     /// The design from the values of the parameter variables.
@@ -396,31 +402,9 @@ impl<M: Model> Slave for BrakeSlave<M> {
 
     fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {
         let layout = Layout::of::<M>(info)?;
-        let warnings = M::validate(&layout.parameters(values)).map_err(|e| e.to_string())?;
-        // r_eff and V_max have passed their bounds checks (finite, >= 0); zero makes no
-        // torque, or no voltage at all.
-        for (name, v, unit) in [("r_eff", layout.r_eff, "m"), ("V_max", layout.v_max, "V")] {
-            let value = values.real(v);
-            if value <= 0.0 {
-                return Err(format!(
-                    "parameter {name} = {value:?} is not allowed: it must be a finite number > 0 ({unit})"
-                ));
-            }
-        }
-        let period = values.real(layout.gains[GAINS.len() - 1]);
-        if period <= 0.0 {
-            return Err(format!(
-                "parameter T_ctrl = {period:?} is not allowed: it must be a finite number > 0 (s)"
-            ));
-        }
+        let warnings = layout.design(values).validate(M::ID)?;
         let x_gap = values.real(layout.x_gap);
         if x_gap > 0.0 {
-            if layout.law(values) == ContactLaw::Linear {
-                return Err(format!(
-                    "x_gap = {x_gap:?} m is not allowed with contact = linear: a clearance needs \
-                     the unilateral contact law (contact = 2)"
-                ));
-            }
             // One rule for the start: the clearance defines it, or the start values do.
             if let Some((name, value)) = M::STATES
                 .iter()

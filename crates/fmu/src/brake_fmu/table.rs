@@ -8,10 +8,7 @@ use fmi_export::variables::{
     Causality, EnumerationType, Kind, Unit, Value, ValueReference, Variability, Variable,
 };
 
-/// The default effective friction radius of the disc [m]. The paper stops at the clamping
-/// force and its design gives no disc; 0.12 m is an assumption: a typical passenger-car front
-/// disc of about 300 mm diameter with the pads' centre of pressure at 0.8 of its radius.
-pub const DEFAULT_R_EFF: f64 = 0.12;
+pub use ewb_models::design::{Control, DEFAULT_N_FACES, DEFAULT_R_EFF, DEFAULT_V_MAX, MAX_N_FACES};
 
 /// The items of an enumeration: the model's value, the item's value, name and meaning.
 type Items<T> = [(T, i32, &'static str, &'static str)];
@@ -105,15 +102,6 @@ pub fn contact_of(item: i32) -> ContactLaw {
     model_value(&CONTACTS, item, ContactLaw::Unilateral)
 }
 
-/// How the motor is commanded.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Control {
-    /// The input V_m drives the motor.
-    Voltage,
-    /// The brake ECU's sampled controller drives the motor to track the input F_req.
-    Force,
-}
-
 /// The declared type of the `control` parameter.
 pub const CONTROL_TYPE: &str = "Control";
 
@@ -143,9 +131,6 @@ pub fn control_type() -> EnumerationType {
 pub fn control_of(item: i32) -> Control {
     model_value(&CONTROLS, item, Control::Voltage)
 }
-
-/// The default supply limit [V]: the paper's 12 V step input is the supply voltage.
-pub const DEFAULT_V_MAX: f64 = 12.0;
 
 /// Name, unit and meaning of the time derivative of each output that can be a state, in
 /// the order of `OUTPUTS` (F_c is never a state).
@@ -305,9 +290,9 @@ pub fn variables<M: Model>() -> Vec<Variable> {
         variability: Variability::Fixed,
         kind: Kind::Integer {
             min: Some(1),
-            max: Some(16),
+            max: Some(MAX_N_FACES),
         },
-        start: Some(Value::Integer(2)),
+        start: Some(Value::Integer(DEFAULT_N_FACES)),
         derivative: None,
     });
     v.push(Variable {

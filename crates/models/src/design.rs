@@ -1,0 +1,432 @@
+//! A whole brake as its FMUs are parametrised: the paper's parameters ([`Parameters`]), how
+//! the brake is installed (friction radius and faces, contact law, clearance, supply limit)
+//! and how it is commanded (voltage or the ECU's force request, with the ECU's gains).
+//!
+//! Every setting has the name of its FMU parameter, so design files, `--set NAME=VALUE`,
+//! sweeps and the FMUs speak one language. Enumerations are given by item name or by the
+//! FMUs' item value (1, 2); `force_control` by `true`/`false`.
+
+use crate::ecu::{GAINS, Gains};
+use crate::hybrid::ContactLaw;
+use crate::models::ModelId;
+use crate::parameters::{Actuation, Parameters, REAL_PARAMETERS, Warning};
+use serde_json::{Value, json};
+
+/// The default effective friction radius of the disc [m]. The paper stops at the clamping
+/// force and its design gives no disc; 0.12 m is an assumption: a typical passenger-car front
+/// disc of about 300 mm diameter with the pads' centre of pressure at 0.8 of its radius.
+pub const DEFAULT_R_EFF: f64 = 0.12;
+
+/// The default supply limit [V]: the paper's 12 V step input is the supply voltage.
+pub const DEFAULT_V_MAX: f64 = 12.0;
+
+/// The default number of friction faces on the disc.
+pub const DEFAULT_N_FACES: i32 = 2;
+
+/// The largest number of friction faces allowed.
+pub const MAX_N_FACES: i32 = 16;
+
+/// How the motor is commanded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    /// The input V_m drives the motor.
+    Voltage,
+    /// The brake ECU's sampled controller drives the motor to track the input F_req.
+    Force,
+}
+
+/// The items of an enumeration setting in the order of their values 1, 2, ... (the FMUs'
+/// item values), with their names.
+const ACTUATION_ITEMS: [(Actuation, &str); 2] = [
+    (Actuation::Tangential, Actuation::Tangential.name()),
+    (Actuation::Optimised, Actuation::Optimised.name()),
+];
+const CONTACT_ITEMS: [(ContactLaw, &str); 2] = [
+    (ContactLaw::Linear, "linear"),
+    (ContactLaw::Unilateral, "unilateral"),
+];
+const CONTROL_ITEMS: [(Control, &str); 2] =
+    [(Control::Voltage, "voltage"), (Control::Force, "force")];
+
+/// The item value (1, 2, ...) of `x`.
+fn code<T: PartialEq>(items: &[(T, &str)], x: T) -> i64 {
+    items
+        .iter()
+        .position(|(y, _)| *y == x)
+        .map_or(0, |k| k as i64 + 1)
+}
+
+/// The item of `value`: its name or its item value.
+fn item<T: Copy>(name: &str, items: &[(T, &str)], value: &Value) -> Result<T, String> {
+    let found = match value {
+        Value::String(s) => items.iter().find(|(_, n)| n == s),
+        Value::Number(n) => n
+            .as_i64()
+            .and_then(|k| usize::try_from(k - 1).ok())
+            .and_then(|k| items.get(k)),
+        _ => None,
+    };
+    found.map(|(x, _)| *x).ok_or_else(|| {
+        let allowed: Vec<String> = items
+            .iter()
+            .enumerate()
+            .map(|(k, (_, n))| format!("{n} ({})", k + 1))
+            .collect();
+        format!(
+            "{name} = {value} is not allowed: it must be {}",
+            allowed.join(" or ")
+        )
+    })
+}
+
+/// The name of `x` among `items`.
+fn item_name<T: PartialEq>(items: &[(T, &'static str)], x: T) -> &'static str {
+    items.iter().find(|(y, _)| *y == x).map_or("?", |(_, n)| n)
+}
+
+/// A whole brake, by its FMU parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Design {
+    pub parameters: Parameters,
+    /// Effective friction radius r_eff [m].
+    pub r_eff: f64,
+    /// Friction faces on the disc.
+    pub n_faces: i32,
+    pub contact: ContactLaw,
+    /// Clearance x_gap [m]: at rest the pads stand x_gap off the disc.
+    pub x_gap: f64,
+    /// Supply limit V_max [V].
+    pub v_max: f64,
+    pub control: Control,
+    pub gains: Gains,
+}
+
+impl Default for Design {
+    /// The paper's design, installed as the FMUs' defaults.
+    fn default() -> Self {
+        Design {
+            parameters: Parameters::default(),
+            r_eff: DEFAULT_R_EFF,
+            n_faces: DEFAULT_N_FACES,
+            contact: ContactLaw::Unilateral,
+            x_gap: 0.0,
+            v_max: DEFAULT_V_MAX,
+            control: Control::Voltage,
+            gains: Gains::default(),
+        }
+    }
+}
+
+/// The settings that are neither a real parameter of the paper nor an ECU gain, in the FMUs'
+/// order (after the paper's 15).
+const INSTALLATION: [&str; 8] = [
+    "r_eff",
+    "n_faces",
+    "actuation",
+    "contact",
+    "x_gap",
+    "V_max",
+    "control",
+    "force_control",
+];
+
+impl Design {
+    /// Every setting's name, in the FMUs' order of their parameters.
+    pub fn names() -> Vec<&'static str> {
+        REAL_PARAMETERS
+            .iter()
+            .map(|p| p.name)
+            .chain(INSTALLATION)
+            .chain(GAINS.iter().map(|g| g.name))
+            .collect()
+    }
+
+    /// Whether a setting can change the comparison of ROMs (F_c under V_m, and its frequency
+    /// response): not r_eff and n_faces (they scale T_b) nor the ECU's gains (force-request
+    /// mode).
+    pub fn affects_comparison(name: &str) -> bool {
+        !matches!(name, "r_eff" | "n_faces") && !GAINS.iter().any(|g| g.name == name)
+    }
+
+    /// Sets one setting from a value of a design file (a number, a string or a boolean).
+    pub fn set(&mut self, name: &str, value: &Value) -> Result<(), String> {
+        let number = || {
+            value
+                .as_f64()
+                .ok_or_else(|| format!("{name} = {value} is not a number"))
+        };
+        if let Some(p) = Parameters::real(name) {
+            (p.set)(&mut self.parameters, number()?);
+            return Ok(());
+        }
+        if let Some(g) = GAINS.iter().find(|g| g.name == name) {
+            (g.set)(&mut self.gains, number()?);
+            return Ok(());
+        }
+        match name {
+            "r_eff" => self.r_eff = number()?,
+            "x_gap" => self.x_gap = number()?,
+            "V_max" => self.v_max = number()?,
+            "n_faces" => {
+                self.n_faces = value
+                    .as_i64()
+                    .and_then(|n| i32::try_from(n).ok())
+                    .ok_or_else(|| format!("{name} = {value} is not an integer"))?
+            }
+            "actuation" => self.parameters.actuation = item(name, &ACTUATION_ITEMS, value)?,
+            "contact" => self.contact = item(name, &CONTACT_ITEMS, value)?,
+            "control" => self.control = item(name, &CONTROL_ITEMS, value)?,
+            "force_control" => match value {
+                Value::Bool(true) => self.control = Control::Force,
+                Value::Bool(false) => {}
+                _ => {
+                    return Err(format!(
+                        "{name} = {value} is not allowed: it must be true or false"
+                    ));
+                }
+            },
+            _ => {
+                return Err(format!(
+                    "unknown parameter {name:?}: the parameters are {}",
+                    Design::names().join(", ")
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Sets one setting from command-line text (`--set NAME=VALUE`): a number, an item name
+    /// or `true`/`false`.
+    pub fn set_text(&mut self, name: &str, text: &str) -> Result<(), String> {
+        let text = text.trim();
+        let value = match text {
+            "true" => Value::Bool(true),
+            "false" => Value::Bool(false),
+            _ => match text.parse::<i64>() {
+                Ok(n) => json!(n),
+                Err(_) => match text.parse::<f64>() {
+                    Ok(x) if x.is_finite() => json!(x),
+                    // JSON has no NaN or infinity: they are refused by validation as numbers.
+                    Ok(_) => return self.set_non_finite(name, text),
+                    Err(_) => Value::String(text.into()),
+                },
+            },
+        };
+        self.set(name, &value)
+    }
+
+    /// A non-finite number for a real setting (which validation then refuses by name).
+    fn set_non_finite(&mut self, name: &str, text: &str) -> Result<(), String> {
+        let x: f64 = text.parse().unwrap_or(f64::NAN);
+        if let Some(p) = Parameters::real(name) {
+            (p.set)(&mut self.parameters, x);
+        } else if let Some(g) = GAINS.iter().find(|g| g.name == name) {
+            (g.set)(&mut self.gains, x);
+        } else {
+            match name {
+                "r_eff" => self.r_eff = x,
+                "x_gap" => self.x_gap = x,
+                "V_max" => self.v_max = x,
+                _ => return self.set(name, &Value::String(text.into())),
+            }
+        }
+        Ok(())
+    }
+
+    /// Reads a design file (TOML): any of the settings by name; the others keep the
+    /// defaults.
+    pub fn from_toml(text: &str) -> Result<Design, String> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+        let mut design = Design::default();
+        for (name, value) in &table {
+            let value = match value {
+                toml::Value::Float(x) if !x.is_finite() => {
+                    design.set_non_finite(name, &x.to_string())?;
+                    continue;
+                }
+                toml::Value::Float(x) => json!(x),
+                toml::Value::Integer(n) => json!(n),
+                toml::Value::Boolean(b) => json!(b),
+                toml::Value::String(s) => json!(s),
+                other => {
+                    return Err(format!(
+                        "{name} = {other} is not allowed: a setting is a number, a name or a \
+                         boolean"
+                    ));
+                }
+            };
+            design.set(name, &value)?;
+        }
+        Ok(design)
+    }
+
+    /// The value of a real setting by name (`None` for a name that is none).
+    pub fn real(&self, name: &str) -> Option<f64> {
+        if let Some(p) = Parameters::real(name) {
+            return Some((p.get)(&self.parameters));
+        }
+        if let Some(g) = GAINS.iter().find(|g| g.name == name) {
+            return Some((g.get)(&self.gains));
+        }
+        match name {
+            "r_eff" => Some(self.r_eff),
+            "x_gap" => Some(self.x_gap),
+            "V_max" => Some(self.v_max),
+            "n_faces" => Some(f64::from(self.n_faces)),
+            _ => None,
+        }
+    }
+
+    /// Every setting as the FMUs' start values would give it (enumerations as item values),
+    /// in their order: the `design` of a report.
+    pub fn entries(&self) -> serde_json::Map<String, Value> {
+        Design::names()
+            .into_iter()
+            .map(|name| {
+                let value = match name {
+                    "actuation" => json!(code(&ACTUATION_ITEMS, self.parameters.actuation)),
+                    "contact" => json!(code(&CONTACT_ITEMS, self.contact)),
+                    "control" => json!(code(&CONTROL_ITEMS, self.control)),
+                    "force_control" => json!(false),
+                    "n_faces" => json!(self.n_faces),
+                    _ => json!(self.real(name).unwrap_or(f64::NAN)),
+                };
+                (name.to_string(), value)
+            })
+            .collect()
+    }
+
+    /// The name of the contact law ("linear" or "unilateral").
+    pub fn contact_name(&self) -> &'static str {
+        item_name(&CONTACT_ITEMS, self.contact)
+    }
+
+    /// Checks every setting for model `id`, as the FMUs do at instantiation; returns the
+    /// warnings of a usable design or an error naming the offending value.
+    pub fn validate(&self, id: ModelId) -> Result<Vec<Warning>, String> {
+        let warnings = id.validate(&self.parameters).map_err(|e| e.to_string())?;
+        for (name, value, unit) in [("r_eff", self.r_eff, "m"), ("V_max", self.v_max, "V")] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(format!(
+                    "parameter {name} = {value:?} is not allowed: it must be a finite number > 0 ({unit})"
+                ));
+            }
+        }
+        if !(1..=MAX_N_FACES).contains(&self.n_faces) {
+            return Err(format!(
+                "parameter n_faces = {} is not allowed: it must be an integer from 1 to {MAX_N_FACES}",
+                self.n_faces
+            ));
+        }
+        for g in &GAINS {
+            let value = (g.get)(&self.gains);
+            if !g.range.contains(value) {
+                return Err(format!(
+                    "parameter {} = {value:?} is not allowed: it must be {} ({})",
+                    g.name, g.range, g.unit
+                ));
+            }
+        }
+        if self.gains.period <= 0.0 {
+            return Err(format!(
+                "parameter T_ctrl = {:?} is not allowed: it must be a finite number > 0 (s)",
+                self.gains.period
+            ));
+        }
+        let x_gap = self.x_gap;
+        if !(x_gap.is_finite() && x_gap >= 0.0) {
+            return Err(format!(
+                "parameter x_gap = {x_gap:?} is not allowed: it must be a finite number >= 0 (m)"
+            ));
+        }
+        if x_gap > 0.0 && self.contact == ContactLaw::Linear {
+            return Err(format!(
+                "x_gap = {x_gap:?} m is not allowed with contact = linear: a clearance needs \
+                 the unilateral contact law (contact = 2)"
+            ));
+        }
+        Ok(warnings)
+    }
+
+    /// The rest state of model `id` x_gap off the disc, in its state order (see
+    /// [`rest_state`]).
+    pub fn rest_state(&self, id: ModelId) -> Vec<f64> {
+        rest_state(&self.parameters, self.x_gap, id.states())
+    }
+}
+
+/// The rest state x_gap off the disc for the states named `states`: X_w = -x_gap, theta_m =
+/// -x_gap/(a_3 a_4), all else 0 (in ROMs 5, 6 theta_m alone).
+pub fn rest_state(p: &Parameters, x_gap: f64, states: &[&str]) -> Vec<f64> {
+    let c = p.coefficients();
+    states
+        .iter()
+        .map(|&name| match name {
+            "X_w" => -x_gap,
+            "theta_m" => -x_gap / (c.a3 * c.a4),
+            _ => 0.0,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_values_and_messages() {
+        let mut d = Design::from_toml(
+            "L_m = 2e-4\nactuation = \"tangential\"\ncontact = 1\nr_eff = 0.15\nKw = 0.5\n",
+        )
+        .unwrap();
+        assert_eq!(d.parameters.l_m, 2e-4);
+        assert_eq!(d.parameters.actuation, Actuation::Tangential);
+        assert_eq!(d.contact, ContactLaw::Linear);
+        assert_eq!((d.r_eff, d.gains.kw), (0.15, 0.5));
+        d.set_text("x_gap", "1e-4").unwrap();
+        assert!(
+            d.validate(ModelId::Benchmark)
+                .unwrap_err()
+                .contains("contact = linear")
+        );
+        d.set_text("contact", "unilateral").unwrap();
+        assert_eq!(d.validate(ModelId::Benchmark), Ok(vec![]));
+        d.set_text("force_control", "true").unwrap();
+        assert_eq!(d.control, Control::Force);
+        let entries = d.entries();
+        assert_eq!(entries.len(), Design::names().len());
+        assert_eq!(entries["actuation"], json!(1));
+        assert_eq!(entries["contact"], json!(2));
+        assert_eq!(entries["control"], json!(2));
+        for (text, message) in [
+            ("Q=1", "unknown parameter \"Q\""),
+            (
+                "contact=sticky",
+                "contact = \"sticky\" is not allowed: it must be linear (1) or unilateral (2)",
+            ),
+            ("control=3", "control = 3 is not allowed"),
+            ("n_faces=1.5", "n_faces = 1.5 is not an integer"),
+            (
+                "force_control=1",
+                "force_control = 1 is not allowed: it must be true or false",
+            ),
+            ("mu=abc", "mu = \"abc\" is not a number"),
+        ] {
+            let (k, v) = text.split_once('=').unwrap();
+            let err = Design::default().set_text(k, v).unwrap_err();
+            assert!(err.contains(message), "{err}");
+        }
+        for (k, v, message) in [
+            ("V_max", "0", "V_max = 0.0 is not allowed"),
+            ("r_eff", "inf", "r_eff = inf is not allowed"),
+            ("n_faces", "17", "n_faces = 17 is not allowed"),
+            ("T_ctrl", "0", "T_ctrl = 0.0 is not allowed"),
+            ("K_a", "nan", "K_a = NaN is not allowed"),
+        ] {
+            let mut d = Design::default();
+            d.set_text(k, v).unwrap();
+            let err = d.validate(ModelId::Rom5).unwrap_err();
+            assert!(err.contains(message), "{err}");
+        }
+    }
+}
