@@ -46,8 +46,9 @@ def parse_args(argv):
     ap.add_argument("--step", type=float, default=1e-3, help="communication step [s] (1e-3)")
     ap.add_argument("--input", choices=["step", "chirp", "random"], default="step",
                     help="step: V from t = 0; chirp: V sin, 0.1 to 20 Hz; "
-                         "random: levels in [-V, V] held 0.1 s each (seeded)")
-    ap.add_argument("--seed", type=int, default=1, help="seed of the random input (1)")
+                         "random: levels in [-V, V] held 0.1 s each (SplitMix64, --seed)")
+    ap.add_argument("--seed", type=int, default=1,
+                    help="seed of the random input, 0 to 2^64 - 1 (1)")
     ap.add_argument("--tolerance-pct", type=float, default=1.0,
                     help="largest acceptable RMSE of F_c, in %% of the benchmark's peak (1)")
     ap.add_argument("--bandwidth", type=float, default=1e3,
@@ -65,6 +66,8 @@ def parse_args(argv):
         if not math.isfinite(v) or (v <= 0 and name != "voltage"):
             ap.error(f"--{name.replace('_', '-')} = {v} is not allowed: it must be a finite "
                      f"number{'' if name == 'voltage' else ' > 0'}")
+    if not 0 <= a.seed < 2 ** 64:
+        ap.error(f"--seed = {a.seed} is not allowed: it must be an integer from 0 to {2 ** 64 - 1}")
     if a.step > a.duration:
         ap.error(f"--step = {a.step} s is longer than --duration = {a.duration} s")
     if a.duration / a.step > 1e7:
@@ -140,6 +143,10 @@ def read_design(args, variables):
         if isinstance(v, bool):
             raise UsageError(f"{k} = {v!r} is not a number")
         design[k] = x
+    if design.get("control") == enumeration_items(parameters["control"])["force"] \
+            or design.get("force_control") is True:
+        raise UsageError("control = force is not allowed here: the report drives the motor "
+                         "voltage V_m (control = voltage)")
     full = {}
     for name, var in parameters.items():
         start = design.get(name, var.start)
@@ -147,6 +154,23 @@ def read_design(args, variables):
             start = {"Real": float, "Boolean": lambda x: x == "true"}.get(var.type, int)(start)
         full[name] = start
     return design, full
+
+
+MASK64 = 2 ** 64 - 1
+
+
+def splitmix64_units(seed, count):
+    """`count` numbers uniform in [0, 1) from SplitMix64 (Steele, Lea and Flood 2014) seeded
+    with `seed`: the top 53 bits of each output. `ewb compare` draws the same numbers."""
+    state, units = seed & MASK64, []
+    for _ in range(count):
+        state = (state + 0x9E3779B97F4A7C15) & MASK64
+        z = state
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK64
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK64
+        z ^= z >> 31
+        units.append((z >> 11) * 2.0 ** -53)
+    return units
 
 
 def input_signal(args):
@@ -162,9 +186,9 @@ def input_signal(args):
         values = [args.voltage * math.sin(2 * math.pi * (f0 * t + (f1 - f0) * t * t / (2 * t_end)))
                   for t in times]
     else:
-        rng = np.random.default_rng(args.seed)
         edges = np.arange(0.0, t_end, 0.1)
-        levels = rng.uniform(-abs(args.voltage), abs(args.voltage), len(edges))
+        a = abs(args.voltage)
+        levels = [-a + 2 * a * u for u in splitmix64_units(args.seed, len(edges))]
         times, values = [], []
         for k, (t, v) in enumerate(zip(edges, levels)):
             if k > 0:
@@ -253,7 +277,8 @@ def frequency_response(abcd, w):
 
     Solved in 30-digit arithmetic (mpmath): above 1e4 rad/s |F_c / V_m| falls like w^-4 or
     faster while the motor current's share of the solution does not, and a double-precision
-    solve loses F_c there (up to 50 % error for the benchmark at 3e4 rad/s)."""
+    solve loses F_c there (numpy.linalg.solve: more than 1e-6 from 1.8e5 rad/s on, up to 1.6e-3
+    near 1e6 rad/s on the paper design)."""
     import mpmath as mp
     A, B, C, D = abcd
     with mp.workdps(30):
@@ -321,6 +346,10 @@ def main(argv=None):
 
     t, bench = runs["EwbBenchmark"]
     peak = float(np.max(np.abs(bench)))
+    if peak == 0.0:
+        raise UsageError("the benchmark's F_c stays 0 under this input (the pads never touch "
+                         f"the disc): there is nothing to compare; touch the disc (a smaller "
+                         f"x_gap = {full['x_gap']!r} m, a longer --duration, a larger --voltage)")
     w = np.logspace(-2, 6, 641)
     print("compare_roms: frequency responses (30-digit solves)", flush=True)
     responses = {m: frequency_response(ewb_matrices(m, full, md.modelVariables), w)

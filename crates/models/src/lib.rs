@@ -13,17 +13,23 @@
 //! - [`ecu`]: the brake ECU's sampled force controller (force-request mode);
 //! - [`vehicle`]: the quarter vehicle the brake is tried in (QuarterVehicle FMU);
 //! - [`design`]: the whole brake by its FMU parameters (installation and control too);
+//! - [`frequency`]: frequency responses accurate where double precision cancels;
+//! - [`comparison`]: which ROM is accurate enough for a design (`ewb compare`, `ewb sweep`);
+//! - [`sweep`]: the comparison over a grid of designs, on all cores;
 //! - [`catalog`]: the models' metadata and design facts as data, for tools and documentation.
 
 pub mod catalog;
+pub mod comparison;
 pub mod design;
 pub mod discretize;
 pub mod ecu;
+pub mod frequency;
 pub mod hybrid;
 pub mod modal;
 pub mod models;
 pub mod parameters;
 pub mod stepper;
+pub mod sweep;
 pub mod vehicle;
 
 pub use discretize::{Discretization, DiscretizeError, discretize};

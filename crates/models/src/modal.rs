@@ -39,7 +39,7 @@ const BALANCE_SWEEPS: usize = 100;
 /// Balances A in place by an exact power-of-two similarity, A_b = D^-1 A D (Parlett and
 /// Reinsch), and returns the diagonal of D. Bounded: nalgebra's balance_parlett_reinsch
 /// loops until it converges, which an extreme (valid) design can keep it from doing.
-fn balance(a: &mut DMatrix<f64>) -> DVector<f64> {
+pub(crate) fn balance(a: &mut DMatrix<f64>) -> DVector<f64> {
     let n = a.nrows();
     let mut d = DVector::from_element(n, 1.0);
     for _ in 0..BALANCE_SWEEPS {

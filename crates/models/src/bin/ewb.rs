@@ -1,6 +1,9 @@
 //! `ewb`: the EWB models from the command line.
 
+use ewb_models::comparison::{self, Experiment, InputKind};
+use ewb_models::design::Design;
 use ewb_models::parameters::Actuation;
+use ewb_models::sweep::{Axis, Sweep};
 use ewb_models::{ModelId, OUTPUTS, Parameters, models::INPUT};
 use serde_json::json;
 use std::process::ExitCode;
@@ -13,6 +16,9 @@ fn usage() -> String {
         "\
 usage: ewb matrices --model ID [--design FILE.toml] [--set NAME=VALUE]...
        ewb models [--json]
+       ewb compare [--design FILE.toml] [--set NAME=VALUE]... [OPTIONS]
+       ewb sweep --vary NAME=LO:HI:log|lin:N [--vary ...] [--design FILE.toml]
+                 [--set NAME=VALUE]... [OPTIONS] [--out DIR] [--rows FROM:TO] [--threads N]
 
 Prints the continuous-time state-space matrices of one model as JSON:
 {{\"model\", \"states\", \"inputs\", \"outputs\", \"A\", \"B\", \"C\", \"D\"}} (row-major).
@@ -28,9 +34,37 @@ Prints the continuous-time state-space matrices of one model as JSON:
 models prints the model IDs, one a line; with --json, each model's order, states, what it
 neglects and why, its equations, and facts of the paper design (eigenvalues, stiffness,
 the longest stable explicit-Euler step, F_c of a 12 V step).
+
+compare compares each ROM's clamping force with the benchmark's (RMSE over every sample,
+exact stepping with the design's contact law and supply limit), their frequency responses
+up to the bandwidth, and recommends the lowest-order ROM that is accurate enough: the
+numbers of scripts/compare_roms.py, as JSON in its report.json's schema. Here --design and
+--set take every FMU parameter (r_eff, n_faces, contact, x_gap, V_max, ...) too. OPTIONS:
+
+  --input step|chirp|random  step: V from t = 0; chirp: V sin, 0.1 to 20 Hz; random: levels
+                     in [-V, V] held 0.1 s each (SplitMix64, --seed) (step)
+  --voltage V        input amplitude [V] (12)
+  --duration T       simulated time [s] (2)
+  --step H           communication step [s] (1e-3)
+  --seed N           seed of the random input (1)
+  --tolerance-pct P  largest acceptable F_c RMSE in % of the benchmark's peak (1)
+  --bandwidth W      frequency [rad/s] up to which the Bode magnitude must stay within 1 dB (1e3)
+  --models A,B       the models compared (all); the benchmark is always included
+  --frequencies N    frequencies from 1e-2 to 1e6 rad/s, log-spaced ({frequencies})
+  --responses        (compare) adds each model's F_c/V_m at those frequencies to the JSON:
+                     \"frequency_response\": {{\"w_rad_s\": [...], ID: {{\"re\": [...], \"im\": [...]}}}}
+
+sweep runs compare over a grid: each --vary (one or two; any numeric parameter) from LO to
+HI in N points, log- or lin-spaced, on top of --design and --set. It uses every core
+(--threads N), reports progress on stderr and prints the table as JSON, or with --out DIR
+writes DIR/sweep.json and DIR/sweep.csv. --rows FROM:TO computes only those grid points (in
+row-major order, the first --vary slowest): a chunk, as scripts/design_map.py --dask
+distributes them. Invalid designs are rows with status \"invalid\" and the reason;
+self-locking ones are compared and marked \"self-locking\".
 ",
         models = models.join(", "),
-        actuations = actuations.join(" | ")
+        actuations = actuations.join(" | "),
+        frequencies = comparison::FREQUENCIES,
     )
 }
 
@@ -71,9 +105,11 @@ fn run(args: &[String]) -> Result<String, Failure> {
                 .into(),
         )),
         "models" => models(rest),
+        "compare" => compare(rest),
+        "sweep" => sweep(rest),
         "-h" | "--help" | "help" => Ok(usage().trim_end().to_string()),
         other => Err(Failure::Usage(format!(
-            "unknown command {other:?}: the commands are matrices and models"
+            "unknown command {other:?}: the commands are matrices, models, compare and sweep"
         ))),
     }
 }
@@ -148,4 +184,220 @@ fn matrices(args: &[String]) -> Result<String, Failure> {
         "D": column(&ss.d),
     });
     Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers and strings"))
+}
+
+/// The most threads `ewb sweep --threads` starts.
+const MAX_THREADS: usize = 1024;
+
+/// The options of `compare` and `sweep`: the design and the experiment, and what remains.
+struct Options {
+    design: Design,
+    experiment: Experiment,
+    rest: Vec<(String, String)>,
+}
+
+/// Parses the design (--design, then each --set) and the experiment's options; other
+/// options (with their values) are returned for the command to read.
+fn options(args: &[String], extra: &[&str]) -> Result<Options, Failure> {
+    let mut design_file = None;
+    let mut sets = Vec::new();
+    let mut experiment = Experiment::default();
+    let (mut kind, mut seed) = ("step".to_string(), 1_u64);
+    let mut rest = Vec::new();
+    let mut it = args.iter();
+    while let Some(flag) = it.next() {
+        let value = it
+            .next()
+            .cloned()
+            .ok_or_else(|| Failure::Usage(format!("{flag} needs a value")))?;
+        let number = |v: &str| -> Result<f64, Failure> {
+            v.parse::<f64>()
+                .map_err(|_| Failure::Input(format!("{flag} = {v:?} is not a number")))
+        };
+        match flag.as_str() {
+            "--design" => design_file = Some(value),
+            "--set" => sets.push(value),
+            "--input" => kind = value,
+            "--voltage" => experiment.voltage = number(&value)?,
+            "--duration" => experiment.duration = number(&value)?,
+            "--step" => experiment.step = number(&value)?,
+            "--tolerance-pct" => experiment.tolerance_pct = number(&value)?,
+            "--bandwidth" => experiment.bandwidth = number(&value)?,
+            "--seed" => {
+                seed = value.parse().map_err(|_| {
+                    Failure::Input(format!(
+                        "--seed = {value:?} is not allowed: it must be an integer from 0 to {}",
+                        u64::MAX
+                    ))
+                })?
+            }
+            "--frequencies" => {
+                experiment.frequencies = value.parse().map_err(|_| {
+                    Failure::Input(format!("--frequencies = {value:?} is not an integer"))
+                })?
+            }
+            "--models" => {
+                let chosen = value
+                    .split(',')
+                    .map(str::trim)
+                    .filter(|m| !m.is_empty())
+                    .map(ModelId::parse)
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(Failure::Input)?;
+                // The catalog's order, the benchmark first: the reference of every comparison.
+                experiment.models = ModelId::ALL
+                    .into_iter()
+                    .filter(|m| *m == ModelId::Benchmark || chosen.contains(m))
+                    .collect();
+            }
+            other if extra.contains(&other) => rest.push((other.to_string(), value)),
+            other => return Err(Failure::Usage(format!("unknown option {other:?}"))),
+        }
+    }
+    experiment.input = match kind.as_str() {
+        "step" => InputKind::Step,
+        "chirp" => InputKind::Chirp,
+        "random" => InputKind::Random { seed },
+        other => {
+            return Err(Failure::Input(format!(
+                "--input = {other:?} is not allowed: it must be step, chirp or random"
+            )));
+        }
+    };
+    experiment.check().map_err(Failure::Input)?;
+    let mut design = match design_file {
+        None => Design::default(),
+        Some(path) => {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| Failure::Input(format!("cannot read design file {path}: {e}")))?;
+            Design::from_toml(&text)
+                .map_err(|e| Failure::Input(format!("design file {path}: {e}")))?
+        }
+    };
+    for s in &sets {
+        let (k, v) = s
+            .split_once('=')
+            .ok_or_else(|| Failure::Usage(format!("--set takes NAME=VALUE, got {s:?}")))?;
+        design.set_text(k.trim(), v).map_err(Failure::Input)?;
+    }
+    Ok(Options {
+        design,
+        experiment,
+        rest,
+    })
+}
+
+fn compare(args: &[String]) -> Result<String, Failure> {
+    // --responses is a flag: given a value to keep one parser.
+    let with_responses = args.iter().any(|a| a == "--responses");
+    let args: Vec<String> = args
+        .iter()
+        .filter(|a| *a != "--responses")
+        .cloned()
+        .collect();
+    let o = options(&args, &[])?;
+    let c = comparison::compare(&o.design, &o.experiment).map_err(Failure::Input)?;
+    for w in &c.warnings {
+        eprintln!("ewb: warning: {w}");
+    }
+    let mut report = c.to_json();
+    if with_responses {
+        let (w, responses) = comparison::responses(&o.design, &o.experiment);
+        let mut curves = serde_json::Map::new();
+        curves.insert("w_rad_s".into(), json!(w));
+        for (id, h) in o.experiment.models.iter().zip(responses) {
+            let (re, im): (Vec<f64>, Vec<f64>) = h.iter().map(|z| (z.re, z.im)).unzip();
+            curves.insert(id.name().into(), json!({ "re": re, "im": im }));
+        }
+        report["frequency_response"] = curves.into();
+    }
+    serde_json::to_string_pretty(&report).map_err(|e| Failure::Input(e.to_string()))
+}
+
+fn sweep(args: &[String]) -> Result<String, Failure> {
+    let o = options(args, &["--vary", "--out", "--rows", "--threads"])?;
+    let (mut axes, mut out, mut rows, mut threads) = (Vec::new(), None, None, None);
+    for (flag, value) in o.rest {
+        match flag.as_str() {
+            "--vary" => axes.push(Axis::parse(&value).map_err(Failure::Input)?),
+            "--out" => out = Some(value),
+            "--rows" => rows = Some(value),
+            _ => {
+                threads = Some(
+                    value
+                        .parse::<usize>()
+                        .ok()
+                        .filter(|n| (1..=MAX_THREADS).contains(n))
+                        .ok_or_else(|| {
+                            Failure::Input(format!(
+                                "--threads = {value:?} is not allowed: it must be an integer \
+                                 from 1 to {MAX_THREADS}"
+                            ))
+                        })?,
+                )
+            }
+        }
+    }
+    for axis in &axes {
+        if !Design::affects_comparison(&axis.name) {
+            eprintln!(
+                "ewb sweep: warning: {} changes neither F_c nor its frequency response (it \
+                 belongs to T_b or to force-request mode): the map will be uniform",
+                axis.name
+            );
+        }
+    }
+    let sweep = Sweep::new(o.design, axes, o.experiment).map_err(Failure::Input)?;
+    let size = sweep.size();
+    let range = match rows {
+        None => 0..size,
+        Some(text) => {
+            let bad = || {
+                Failure::Input(format!(
+                    "--rows = {text:?} is not allowed: it must be FROM:TO with 0 <= FROM <= TO <= {size} (the grid's points)"
+                ))
+            };
+            let (a, b) = text.split_once(':').ok_or_else(bad)?;
+            let (a, b) = (
+                a.trim().parse::<usize>().map_err(|_| bad())?,
+                b.trim().parse::<usize>().map_err(|_| bad())?,
+            );
+            if a > b || b > size {
+                return Err(bad());
+            }
+            a..b
+        }
+    };
+    let threads = threads.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+    });
+    eprintln!(
+        "ewb sweep: {} of {size} designs, {} models, on {threads} threads",
+        range.len(),
+        sweep.experiment.models.len()
+    );
+    let points = sweep.run(range, threads, &|done, total, secs| {
+        let left = secs * (total - done) as f64 / done as f64;
+        eprintln!(
+            "ewb sweep: {done}/{total} designs ({:.0} %), {secs:.1} s, about {left:.0} s left",
+            100.0 * done as f64 / total as f64
+        );
+    });
+    let table = sweep.to_json(&points);
+    let json = serde_json::to_string_pretty(&table).map_err(|e| Failure::Input(e.to_string()))?;
+    let Some(dir) = out else {
+        return Ok(json);
+    };
+    let write = |name: &str, text: &str| {
+        let path = std::path::Path::new(&dir).join(name);
+        std::fs::write(&path, text)
+            .map_err(|e| Failure::Input(format!("cannot write {}: {e}", path.display())))
+    };
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| Failure::Input(format!("cannot create {dir}: {e}")))?;
+    write("sweep.json", &json)?;
+    write("sweep.csv", &sweep.to_csv(&points))?;
+    Ok(format!(
+        "ewb sweep: wrote sweep.json and sweep.csv in {dir}"
+    ))
 }
