@@ -76,14 +76,18 @@ pub fn catalog(p: &Parameters) -> Result<Vec<Entry>, String> {
 
 fn design_facts(id: ModelId, p: &Parameters) -> Result<DesignFacts, String> {
     let ss = id.state_space(p);
-    // Balanced first (an exact similarity): the entries span 20 decades in SI units.
+    // Balanced first (an exact similarity): the entries span 20 decades in SI units. Both
+    // the balancing and the QR iteration are bounded (nalgebra's own loop until they
+    // converge).
     let mut a = ss.a.clone();
-    nalgebra::linalg::balancing::balance_parlett_reinsch(&mut a);
-    let mut eigenvalues: Vec<(f64, f64)> = a
-        .complex_eigenvalues()
-        .iter()
-        .map(|l| (l.re, l.im))
-        .collect();
+    crate::modal::balance(&mut a);
+    let mut eigenvalues: Vec<(f64, f64)> =
+        nalgebra::linalg::Schur::try_new(a, f64::EPSILON, crate::modal::SCHUR_ITERATIONS)
+            .ok_or("the eigenvalues of A do not converge")?
+            .complex_eigenvalues()
+            .iter()
+            .map(|l| (l.re, l.im))
+            .collect();
     eigenvalues.sort_by(|x, y| x.0.hypot(x.1).total_cmp(&y.0.hypot(y.1)));
     let magnitude = |l: &(f64, f64)| l.0.hypot(l.1);
     let stiffness_ratio =

@@ -31,7 +31,7 @@ pub const PROPAGATOR_TOLERANCE: f64 = 1e-9;
 type C64 = Complex<f64>;
 
 /// At most this many QR iterations for the eigenvalues (a 5 x 5 matrix needs a few dozen).
-const SCHUR_ITERATIONS: usize = 10_000;
+pub(crate) const SCHUR_ITERATIONS: usize = 10_000;
 
 /// At most this many sweeps of the balancing (it converges in a few).
 const BALANCE_SWEEPS: usize = 100;
