@@ -666,10 +666,10 @@ fn main() {
          ms (powers of two, from the stability limit up) that keep F_c within 1e-6 of its peak \
          over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}{contact}{force}\n{goals}"
     );
-    std::fs::write(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../../BENCHMARKS.md"),
-        doc,
-    )
-    .unwrap();
+    // The design comparison's section (crates/models/benches/comparison.rs) is kept.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../BENCHMARKS.md");
+    let old = std::fs::read_to_string(path).unwrap_or_default();
+    let kept = old.find("\n## Design comparison").map_or("", |k| &old[k..]);
+    std::fs::write(path, format!("{}\n{kept}", doc.trim_end())).unwrap();
     println!("wrote BENCHMARKS.md");
 }
