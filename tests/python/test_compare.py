@@ -19,9 +19,10 @@ DESIGNS = os.path.join(ROOT, "scripts", "designs")
 
 
 def ewb_compare(args):
+    """The JSON `ewb compare` prints ({} when it writes report.json: --out)."""
     p = subprocess.run([EWB, "compare", *args], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
-    return json.loads(p.stdout)
+    return {} if p.stdout.startswith("ewb compare: wrote ") else json.loads(p.stdout)
 
 
 # Designs and inputs: the paper's step; a fast motor (ROM 6 suffices); the tangential wedge
@@ -46,9 +47,12 @@ def close(a, b, rel, floor=0.0):
 
 @pytest.mark.parametrize("case", CASES)
 def test_ewb_compare_equals_compare_roms(tmp_path, case):
-    args = CASES[case]
-    report = compare_roms.main(["--out", str(tmp_path), "--no-plots", *args])
-    rust = ewb_compare(args)
+    # The same command line for both: ewb compare takes compare_roms.py's options.
+    args = ["--out", str(tmp_path), "--no-plots", *CASES[case]]
+    report = compare_roms.main(args)
+    os.remove(tmp_path / "report.json")
+    assert ewb_compare(args) == {} and (tmp_path / "report.json").exists()
+    rust = json.load(open(tmp_path / "report.json"))
     assert set(rust) == set(report)
     for key in ("design", "contact_law", "input", "tolerance_pct", "bandwidth_rad_s",
                 "recommended", "reason"):

@@ -51,6 +51,8 @@ numbers of scripts/compare_roms.py, as JSON in its report.json's schema. Here --
   --bandwidth W      frequency [rad/s] up to which the Bode magnitude must stay within 1 dB (1e3)
   --models A,B       the models compared (all); the benchmark is always included
   --frequencies N    frequencies from 1e-2 to 1e6 rad/s, log-spaced ({frequencies})
+  --out DIR          (compare) writes DIR/report.json instead of printing it (--no-plots is
+                     accepted, as compare_roms.py takes it; ewb draws no plots)
   --responses        (compare) adds each model's F_c/V_m at those frequencies to the JSON:
                      \"frequency_response\": {{\"w_rad_s\": [...], ID: {{\"re\": [...], \"im\": [...]}}}}
 
@@ -288,14 +290,14 @@ fn options(args: &[String], extra: &[&str]) -> Result<Options, Failure> {
 }
 
 fn compare(args: &[String]) -> Result<String, Failure> {
-    // --responses is a flag: given a value to keep one parser.
+    // The flags: --responses, and compare_roms.py's --no-plots (ewb draws none).
     let with_responses = args.iter().any(|a| a == "--responses");
     let args: Vec<String> = args
         .iter()
-        .filter(|a| *a != "--responses")
+        .filter(|a| !matches!(a.as_str(), "--responses" | "--no-plots"))
         .cloned()
         .collect();
-    let o = options(&args, &[])?;
+    let o = options(&args, &["--out"])?;
     let c = comparison::compare(&o.design, &o.experiment).map_err(Failure::Input)?;
     for w in &c.warnings {
         eprintln!("ewb: warning: {w}");
@@ -311,7 +313,17 @@ fn compare(args: &[String]) -> Result<String, Failure> {
         }
         report["frequency_response"] = curves.into();
     }
-    serde_json::to_string_pretty(&report).map_err(|e| Failure::Input(e.to_string()))
+    let json = serde_json::to_string_pretty(&report).map_err(|e| Failure::Input(e.to_string()))?;
+    match o.rest.last() {
+        None => Ok(json),
+        Some((_, dir)) => {
+            let path = std::path::Path::new(dir).join("report.json");
+            std::fs::create_dir_all(dir)
+                .and_then(|()| std::fs::write(&path, json))
+                .map_err(|e| Failure::Input(format!("cannot write {}: {e}", path.display())))?;
+            Ok(format!("ewb compare: wrote {}", path.display()))
+        }
+    }
 }
 
 fn sweep(args: &[String]) -> Result<String, Failure> {
