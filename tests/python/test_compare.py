@@ -18,6 +18,19 @@ EWB = os.path.join(ROOT, "target", "release", "ewb")
 DESIGNS = os.path.join(ROOT, "scripts", "designs")
 
 
+def compare_roms_report(args):
+    """compare_roms.py's report.json, run in a process of its own: its fmpy logger (a
+    logger of its own, to capture the FMUs' messages) stays registered in fmpy's native
+    logger proxy after the run, and a later simulation in this process with fmpy's default
+    logger would call it after it is freed (fmpy 0.3.32)."""
+    p = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "compare_roms.py"), *args],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    out = args[args.index("--out") + 1]
+    with open(os.path.join(out, "report.json")) as f:
+        return json.load(f)
+
+
 def ewb_compare(args):
     """The JSON `ewb compare` prints ({} when it writes report.json: --out)."""
     p = subprocess.run([EWB, "compare", *args], capture_output=True, text=True)
@@ -49,7 +62,7 @@ def close(a, b, rel, floor=0.0):
 def test_ewb_compare_equals_compare_roms(tmp_path, case):
     # The same command line for both: ewb compare takes compare_roms.py's options.
     args = ["--out", str(tmp_path), "--no-plots", *CASES[case]]
-    report = compare_roms.main(args)
+    report = compare_roms_report(args)
     os.remove(tmp_path / "report.json")
     assert ewb_compare(args) == {} and (tmp_path / "report.json").exists()
     rust = json.load(open(tmp_path / "report.json"))

@@ -12,8 +12,8 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-import compare_roms  # noqa: E402
 import design_map  # noqa: E402
+from test_compare import compare_roms_report  # noqa: E402
 
 EWB = os.path.join(ROOT, "target", "release", "ewb")
 TAN_ALPHA = math.tan(0.4276056667386107)
@@ -75,7 +75,7 @@ def test_a_swept_design_equals_compare_roms_on_the_fmus(tmp_path):
     table = json.loads(sweep(["--vary", "L_m=2e-4:2e-2:log:3"]).stdout)
     row = table["rows"][0]
     assert row["L_m"] == 2e-4 and row["recommended"] == "EwbRom6"
-    report = compare_roms.main(["--out", str(tmp_path), "--no-plots", "--set", "L_m=2e-4"])
+    report = compare_roms_report(["--out", str(tmp_path), "--no-plots", "--set", "L_m=2e-4"])
     for m in report["models"]:
         if m["rmse_resolved"]:
             assert abs(row["rmse_pct"][m["id"]] - m["rmse_pct"]) <= 1e-9 * m["rmse_pct"]
