@@ -35,53 +35,102 @@ pub enum Control {
     Force,
 }
 
-/// The items of an enumeration setting in the order of their values 1, 2, ... (the FMUs'
-/// item values), with their names.
-const ACTUATION_ITEMS: [(Actuation, &str); 2] = [
-    (Actuation::Tangential, Actuation::Tangential.name()),
-    (Actuation::Optimised, Actuation::Optimised.name()),
-];
-const CONTACT_ITEMS: [(ContactLaw, &str); 2] = [
-    (ContactLaw::Linear, "linear"),
-    (ContactLaw::Unilateral, "unilateral"),
-];
-const CONTROL_ITEMS: [(Control, &str); 2] =
-    [(Control::Voltage, "voltage"), (Control::Force, "force")];
+/// The items of an enumeration setting: the value, its item value (the FMUs' and design
+/// files'), its name and its meaning.
+pub type Items<T> = [(T, i32, &'static str, &'static str)];
 
-/// The item value (1, 2, ...) of `x`.
-fn code<T: PartialEq>(items: &[(T, &str)], x: T) -> i64 {
+/// The items of `actuation`.
+pub const ACTUATIONS: [(Actuation, i32, &str, &str); 2] = [
+    (
+        Actuation::Tangential,
+        1,
+        Actuation::Tangential.name(),
+        "beta = 0: the screw acts parallel to the disc",
+    ),
+    (
+        Actuation::Optimised,
+        2,
+        Actuation::Optimised.name(),
+        "beta = alpha: the screw acts along the wedge",
+    ),
+];
+
+/// The items of `contact`.
+pub const CONTACTS: [(ContactLaw, i32, &str, &str); 2] = [
+    (
+        ContactLaw::Linear,
+        1,
+        "linear",
+        "the paper's equations for every X_w: the brake can pull (F_c < 0)",
+    ),
+    (
+        ContactLaw::Unilateral,
+        2,
+        "unilateral",
+        "no force while the pads are lifted off the disc (X_w < 0)",
+    ),
+];
+
+/// The items of `control`.
+pub const CONTROLS: [(Control, i32, &str, &str); 2] = [
+    (
+        Control::Voltage,
+        1,
+        "voltage",
+        "the input V_m drives the motor (clamped to the supply limit)",
+    ),
+    (
+        Control::Force,
+        2,
+        "force",
+        "the brake ECU's sampled controller drives the motor to track the input F_req",
+    ),
+];
+
+/// The value of an item value (`default` for a value that is no item: checks refuse those
+/// before a model sees them).
+pub fn model_value<T: Copy>(items: &Items<T>, item: i32, default: T) -> T {
     items
         .iter()
-        .position(|(y, _)| *y == x)
-        .map_or(0, |k| k as i64 + 1)
+        .find(|&&(_, value, ..)| value == item)
+        .map_or(default, |&(x, ..)| x)
 }
 
-/// The item of `value`: its name or its item value.
-fn item<T: Copy>(name: &str, items: &[(T, &str)], value: &Value) -> Result<T, String> {
+/// The item value of `x`.
+pub fn item_value<T: PartialEq>(items: &Items<T>, x: T) -> i32 {
+    items
+        .iter()
+        .find(|(y, ..)| *y == x)
+        .map_or(0, |&(_, value, ..)| value)
+}
+
+/// The name of `x` among `items`.
+fn item_name<T: PartialEq>(items: &Items<T>, x: T) -> &'static str {
+    items
+        .iter()
+        .find(|(y, ..)| *y == x)
+        .map_or("?", |&(_, _, name, _)| name)
+}
+
+/// The item of a design file's value: its name or its item value.
+fn parse_item<T: Copy>(name: &str, items: &Items<T>, value: &Value) -> Result<T, String> {
     let found = match value {
-        Value::String(s) => items.iter().find(|(_, n)| n == s),
+        Value::String(s) => items.iter().find(|(_, _, n, _)| n == s),
         Value::Number(n) => n
             .as_i64()
-            .and_then(|k| usize::try_from(k - 1).ok())
-            .and_then(|k| items.get(k)),
+            .and_then(|k| items.iter().find(|(_, v, ..)| i64::from(*v) == k)),
         _ => None,
     };
-    found.map(|(x, _)| *x).ok_or_else(|| {
+    found.map(|&(x, ..)| x).ok_or_else(|| {
         let allowed: Vec<String> = items
             .iter()
-            .enumerate()
-            .map(|(k, (_, n))| format!("{n} ({})", k + 1))
+            .map(|(_, v, n, _)| format!("{n} ({v})"))
             .collect();
         format!(
             "{name} = {value} is not allowed: it must be {}",
             allowed.join(" or ")
         )
     })
-}
-
-/// The name of `x` among `items`.
-fn item_name<T: PartialEq>(items: &[(T, &'static str)], x: T) -> &'static str {
-    items.iter().find(|(y, _)| *y == x).map_or("?", |(_, n)| n)
 }
 
 /// A whole brake, by its FMU parameters.
@@ -173,9 +222,9 @@ impl Design {
                     .and_then(|n| i32::try_from(n).ok())
                     .ok_or_else(|| format!("{name} = {value} is not an integer"))?
             }
-            "actuation" => self.parameters.actuation = item(name, &ACTUATION_ITEMS, value)?,
-            "contact" => self.contact = item(name, &CONTACT_ITEMS, value)?,
-            "control" => self.control = item(name, &CONTROL_ITEMS, value)?,
+            "actuation" => self.parameters.actuation = parse_item(name, &ACTUATIONS, value)?,
+            "contact" => self.contact = parse_item(name, &CONTACTS, value)?,
+            "control" => self.control = parse_item(name, &CONTROLS, value)?,
             "force_control" => match value {
                 Value::Bool(true) => self.control = Control::Force,
                 Value::Bool(false) => {}
@@ -284,9 +333,9 @@ impl Design {
             .into_iter()
             .map(|name| {
                 let value = match name {
-                    "actuation" => json!(code(&ACTUATION_ITEMS, self.parameters.actuation)),
-                    "contact" => json!(code(&CONTACT_ITEMS, self.contact)),
-                    "control" => json!(code(&CONTROL_ITEMS, self.control)),
+                    "actuation" => json!(item_value(&ACTUATIONS, self.parameters.actuation)),
+                    "contact" => json!(item_value(&CONTACTS, self.contact)),
+                    "control" => json!(item_value(&CONTROLS, self.control)),
                     "force_control" => json!(false),
                     "n_faces" => json!(self.n_faces),
                     _ => json!(self.real(name).unwrap_or(f64::NAN)),
@@ -298,7 +347,7 @@ impl Design {
 
     /// The name of the contact law ("linear" or "unilateral").
     pub fn contact_name(&self) -> &'static str {
-        item_name(&CONTACT_ITEMS, self.contact)
+        item_name(&CONTACTS, self.contact)
     }
 
     /// Checks every setting for model `id`, as the FMUs do at instantiation; returns the

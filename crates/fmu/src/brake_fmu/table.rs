@@ -8,10 +8,11 @@ use fmi_export::variables::{
     Causality, EnumerationType, Kind, Unit, Value, ValueReference, Variability, Variable,
 };
 
-pub use ewb_models::design::{Control, DEFAULT_N_FACES, DEFAULT_R_EFF, DEFAULT_V_MAX, MAX_N_FACES};
-
-/// The items of an enumeration: the model's value, the item's value, name and meaning.
-type Items<T> = [(T, i32, &'static str, &'static str)];
+pub use ewb_models::design::{
+    ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_N_FACES, DEFAULT_R_EFF, DEFAULT_V_MAX,
+    MAX_N_FACES,
+};
+use ewb_models::design::{Items, item_value, model_value};
 
 /// An enumeration as the modelDescription declares it.
 fn enumeration_type<T>(name: &'static str, items: &Items<T>) -> EnumerationType {
@@ -24,42 +25,8 @@ fn enumeration_type<T>(name: &'static str, items: &Items<T>) -> EnumerationType 
     }
 }
 
-/// The model's value of an enumeration item (`default` for a value that is no item: the
-/// table's check refuses those before a model sees them).
-fn model_value<T: Copy>(items: &Items<T>, item: i32, default: T) -> T {
-    items
-        .iter()
-        .find(|&&(_, value, ..)| value == item)
-        .map_or(default, |&(x, ..)| x)
-}
-
-/// The enumeration item of a model's value.
-fn item_value<T: PartialEq>(items: &Items<T>, x: T) -> i32 {
-    items
-        .iter()
-        .find(|(y, ..)| *y == x)
-        .map_or(0, |&(_, value, ..)| value)
-}
-
 /// The declared type of the `actuation` parameter.
 pub const ACTUATION_TYPE: &str = "Actuation";
-
-/// The items of the Actuation enumeration: the model's value, its item's value, name (the
-/// model's name for it) and meaning.
-pub const ACTUATIONS: [(Actuation, i32, &str, &str); 2] = [
-    (
-        Actuation::Tangential,
-        1,
-        Actuation::Tangential.name(),
-        "beta = 0: the screw acts parallel to the disc",
-    ),
-    (
-        Actuation::Optimised,
-        2,
-        Actuation::Optimised.name(),
-        "beta = alpha: the screw acts along the wedge",
-    ),
-];
 
 /// The Actuation enumeration as the modelDescription declares it.
 pub fn actuation_type() -> EnumerationType {
@@ -75,22 +42,6 @@ pub fn actuation_of(item: i32) -> Actuation {
 /// The declared type of the `contact` parameter.
 pub const CONTACT_TYPE: &str = "Contact";
 
-/// The items of the Contact enumeration: the law, its item's value, name and meaning.
-pub const CONTACTS: [(ContactLaw, i32, &str, &str); 2] = [
-    (
-        ContactLaw::Linear,
-        1,
-        "linear",
-        "the paper's equations for every X_w: the brake can pull (F_c < 0)",
-    ),
-    (
-        ContactLaw::Unilateral,
-        2,
-        "unilateral",
-        "no force while the pads are lifted off the disc (X_w < 0)",
-    ),
-];
-
 /// The Contact enumeration as the modelDescription declares it.
 pub fn contact_type() -> EnumerationType {
     enumeration_type(CONTACT_TYPE, &CONTACTS)
@@ -104,22 +55,6 @@ pub fn contact_of(item: i32) -> ContactLaw {
 
 /// The declared type of the `control` parameter.
 pub const CONTROL_TYPE: &str = "Control";
-
-/// The items of the Control enumeration: the mode, its item's value, name and meaning.
-pub const CONTROLS: [(Control, i32, &str, &str); 2] = [
-    (
-        Control::Voltage,
-        1,
-        "voltage",
-        "the input V_m drives the motor (clamped to the supply limit)",
-    ),
-    (
-        Control::Force,
-        2,
-        "force",
-        "the brake ECU's sampled controller drives the motor to track the input F_req",
-    ),
-];
 
 /// The Control enumeration as the modelDescription declares it.
 pub fn control_type() -> EnumerationType {
