@@ -6,10 +6,12 @@
 //! sweeps and the FMUs speak one language. Enumerations are given by item name or by the
 //! FMUs' item value (1, 2); `force_control` by `true`/`false`.
 
-use crate::ecu::{GAINS, Gains};
+use crate::ecu::{GAINS, Gain, Gains};
 use crate::hybrid::ContactLaw;
 use crate::models::ModelId;
-use crate::parameters::{Actuation, Parameters, REAL_PARAMETERS, Warning};
+use crate::parameters::{
+    Actuation, Parameters, REAL_PARAMETERS, Range, RealParameter, Setting, Warning,
+};
 use serde_json::{Value, json};
 
 /// The default effective friction radius of the disc [m]. The paper stops at the clamping
@@ -179,6 +181,83 @@ const INSTALLATION: [&str; 8] = [
     "force_control",
 ];
 
+/// The real settings of the installation (the others are the paper's parameters and the
+/// ECU's gains).
+const INSTALLATION_REALS: [Setting<Design>; 3] = [
+    Setting {
+        name: "r_eff",
+        unit: "m",
+        description: "Effective friction radius of the disc, for T_b",
+        range: Range::Positive,
+        get: |d| d.r_eff,
+        set: |d, v| d.r_eff = v,
+    },
+    Setting {
+        name: "x_gap",
+        unit: "m",
+        description: "Clearance: at rest the pads stand x_gap off the disc",
+        range: Range::NonNegative,
+        get: |d| d.x_gap,
+        set: |d, v| d.x_gap = v,
+    },
+    Setting {
+        name: "V_max",
+        unit: "V",
+        description: "Supply limit of the motor driver",
+        range: Range::Positive,
+        get: |d| d.v_max,
+        set: |d, v| d.v_max = v,
+    },
+];
+
+/// A real setting of a design, wherever it lives: a paper parameter, an ECU gain or an
+/// installation setting.
+#[derive(Clone, Copy)]
+enum RealSetting {
+    Paper(&'static RealParameter),
+    Gain(&'static Gain),
+    Installation(&'static Setting<Design>),
+}
+
+impl RealSetting {
+    fn find(name: &str) -> Option<RealSetting> {
+        Parameters::real(name)
+            .map(RealSetting::Paper)
+            .or_else(|| GAINS.iter().find(|g| g.name == name).map(RealSetting::Gain))
+            .or_else(|| {
+                INSTALLATION_REALS
+                    .iter()
+                    .find(|s| s.name == name)
+                    .map(RealSetting::Installation)
+            })
+    }
+
+    fn get(self, d: &Design) -> f64 {
+        match self {
+            RealSetting::Paper(p) => (p.get)(&d.parameters),
+            RealSetting::Gain(g) => (g.get)(&d.gains),
+            RealSetting::Installation(s) => (s.get)(d),
+        }
+    }
+
+    fn set(self, d: &mut Design, x: f64) {
+        match self {
+            RealSetting::Paper(p) => (p.set)(&mut d.parameters, x),
+            RealSetting::Gain(g) => (g.set)(&mut d.gains, x),
+            RealSetting::Installation(s) => (s.set)(d, x),
+        }
+    }
+
+    /// Name, unit and allowed range.
+    fn describe(self) -> (&'static str, &'static str, Range) {
+        match self {
+            RealSetting::Paper(p) => (p.name, p.unit, p.range),
+            RealSetting::Gain(g) => (g.name, g.unit, g.range),
+            RealSetting::Installation(s) => (s.name, s.unit, s.range),
+        }
+    }
+}
+
 impl Design {
     /// Every setting's name, in the FMUs' order of their parameters.
     pub fn names() -> Vec<&'static str> {
@@ -199,23 +278,14 @@ impl Design {
 
     /// Sets one setting from a value of a design file (a number, a string or a boolean).
     pub fn set(&mut self, name: &str, value: &Value) -> Result<(), String> {
-        let number = || {
-            value
+        if let Some(real) = RealSetting::find(name) {
+            let x = value
                 .as_f64()
-                .ok_or_else(|| format!("{name} = {value} is not a number"))
-        };
-        if let Some(p) = Parameters::real(name) {
-            (p.set)(&mut self.parameters, number()?);
-            return Ok(());
-        }
-        if let Some(g) = GAINS.iter().find(|g| g.name == name) {
-            (g.set)(&mut self.gains, number()?);
+                .ok_or_else(|| format!("{name} = {value} is not a number"))?;
+            real.set(self, x);
             return Ok(());
         }
         match name {
-            "r_eff" => self.r_eff = number()?,
-            "x_gap" => self.x_gap = number()?,
-            "V_max" => self.v_max = number()?,
             "n_faces" => {
                 self.n_faces = value
                     .as_i64()
@@ -264,20 +334,12 @@ impl Design {
         self.set(name, &value)
     }
 
-    /// A non-finite number for a real setting (which validation then refuses by name).
+    /// A non-finite number for a real setting (which validation then refuses by name); the
+    /// JSON values `set` takes cannot hold one.
     fn set_non_finite(&mut self, name: &str, text: &str) -> Result<(), String> {
-        let x: f64 = text.parse().unwrap_or(f64::NAN);
-        if let Some(p) = Parameters::real(name) {
-            (p.set)(&mut self.parameters, x);
-        } else if let Some(g) = GAINS.iter().find(|g| g.name == name) {
-            (g.set)(&mut self.gains, x);
-        } else {
-            match name {
-                "r_eff" => self.r_eff = x,
-                "x_gap" => self.x_gap = x,
-                "V_max" => self.v_max = x,
-                _ => return self.set(name, &Value::String(text.into())),
-            }
+        match RealSetting::find(name) {
+            Some(real) => real.set(self, text.parse().unwrap_or(f64::NAN)),
+            None => return self.set(name, &Value::String(text.into())),
         }
         Ok(())
     }
@@ -311,19 +373,12 @@ impl Design {
 
     /// The value of a real setting by name (`None` for a name that is none).
     pub fn real(&self, name: &str) -> Option<f64> {
-        if let Some(p) = Parameters::real(name) {
-            return Some((p.get)(&self.parameters));
-        }
-        if let Some(g) = GAINS.iter().find(|g| g.name == name) {
-            return Some((g.get)(&self.gains));
-        }
-        match name {
-            "r_eff" => Some(self.r_eff),
-            "x_gap" => Some(self.x_gap),
-            "V_max" => Some(self.v_max),
-            "n_faces" => Some(f64::from(self.n_faces)),
-            _ => None,
-        }
+        RealSetting::find(name).map(|real| real.get(self))
+    }
+
+    /// Whether a setting is a number (a real one, or n_faces): what a sweep can vary.
+    pub fn is_numeric(name: &str) -> bool {
+        name == "n_faces" || RealSetting::find(name).is_some()
     }
 
     /// Every setting as the FMUs' start values would give it (enumerations as item values),
@@ -354,10 +409,17 @@ impl Design {
     /// warnings of a usable design or an error naming the offending value.
     pub fn validate(&self, id: ModelId) -> Result<Vec<Warning>, String> {
         let warnings = id.validate(&self.parameters).map_err(|e| e.to_string())?;
-        for (name, value, unit) in [("r_eff", self.r_eff, "m"), ("V_max", self.v_max, "V")] {
-            if !(value.is_finite() && value > 0.0) {
+        // The paper's parameters passed id.validate; the installation's and the ECU's now.
+        let others = INSTALLATION_REALS
+            .iter()
+            .map(RealSetting::Installation)
+            .chain(GAINS.iter().map(RealSetting::Gain));
+        for real in others {
+            let (name, unit, range) = real.describe();
+            let value = real.get(self);
+            if !range.contains(value) {
                 return Err(format!(
-                    "parameter {name} = {value:?} is not allowed: it must be a finite number > 0 ({unit})"
+                    "parameter {name} = {value:?} is not allowed: it must be {range} ({unit})"
                 ));
             }
         }
@@ -367,27 +429,7 @@ impl Design {
                 self.n_faces
             ));
         }
-        for g in &GAINS {
-            let value = (g.get)(&self.gains);
-            if !g.range.contains(value) {
-                return Err(format!(
-                    "parameter {} = {value:?} is not allowed: it must be {} ({})",
-                    g.name, g.range, g.unit
-                ));
-            }
-        }
-        if self.gains.period <= 0.0 {
-            return Err(format!(
-                "parameter T_ctrl = {:?} is not allowed: it must be a finite number > 0 (s)",
-                self.gains.period
-            ));
-        }
         let x_gap = self.x_gap;
-        if !(x_gap.is_finite() && x_gap >= 0.0) {
-            return Err(format!(
-                "parameter x_gap = {x_gap:?} is not allowed: it must be a finite number >= 0 (m)"
-            ));
-        }
         if x_gap > 0.0 && self.contact == ContactLaw::Linear {
             return Err(format!(
                 "x_gap = {x_gap:?} m is not allowed with contact = linear: a clearance needs \

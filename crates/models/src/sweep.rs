@@ -40,11 +40,10 @@ impl Axis {
             .split_once('=')
             .ok_or_else(|| format!("--vary takes {form}, got {text:?}"))?;
         let name = name.trim();
-        let probe = Design::default();
-        if probe.real(name).is_none() {
+        if !Design::is_numeric(name) {
             let names: Vec<&str> = Design::names()
                 .into_iter()
-                .filter(|n| probe.real(n).is_some())
+                .filter(|n| Design::is_numeric(n))
                 .collect();
             return Err(format!(
                 "--vary {name:?}: it is not a numeric parameter; those are {}",
