@@ -12,6 +12,7 @@ use crate::design::{Control, Design};
 use crate::frequency::{frequency_response, logspace};
 use crate::hybrid::HybridStepper;
 use crate::models::{F_C, ModelId};
+use crate::parameters::Warning;
 use nalgebra::Complex;
 use serde_json::{Value, json};
 
@@ -271,28 +272,59 @@ pub struct Comparison {
     pub models: Vec<ModelFigures>,
     pub recommended: ModelId,
     pub reason: String,
-    /// The designs' warnings (a self-locking wedge), once each.
-    pub warnings: Vec<String>,
+    /// The design's warnings (a self-locking wedge), once each.
+    pub warnings: Vec<Warning>,
 }
 
+/// Why a design was not compared.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CompareError {
+    /// The options, or the design for one of the models, are not allowed: why.
+    Invalid(String),
+    /// The design is valid but its comparison failed (force-request mode, pads that never
+    /// touch, a step that fails): why.
+    Failed(String),
+}
+
+impl std::fmt::Display for CompareError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CompareError::Invalid(why) | CompareError::Failed(why) => f.write_str(why),
+        }
+    }
+}
+
+impl std::error::Error for CompareError {}
+
 /// Compares the ROMs of `experiment.models` with the benchmark for `design`.
-pub fn compare(design: &Design, experiment: &Experiment) -> Result<Comparison, String> {
-    experiment.check()?;
+pub fn compare(design: &Design, experiment: &Experiment) -> Result<Comparison, CompareError> {
+    experiment.check().map_err(CompareError::Invalid)?;
+    let mut warnings = Vec::new();
+    for &id in &experiment.models {
+        let found = design
+            .validate(id)
+            .map_err(|e| CompareError::Invalid(format!("{id}: {e}")))?;
+        for w in found {
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        }
+    }
+    compare_valid(design, experiment, warnings).map_err(CompareError::Failed)
+}
+
+/// The comparison of a design valid for every model compared, with its warnings.
+fn compare_valid(
+    design: &Design,
+    experiment: &Experiment,
+    warnings: Vec<Warning>,
+) -> Result<Comparison, String> {
     if design.control == Control::Force {
         return Err(
             "control = force is not allowed here: the comparison drives the motor \
                     voltage V_m (control = voltage)"
                 .into(),
         );
-    }
-    let mut warnings = Vec::new();
-    for &id in &experiment.models {
-        for w in design.validate(id).map_err(|e| format!("{id}: {e}"))? {
-            let w = w.to_string();
-            if !warnings.contains(&w) {
-                warnings.push(w);
-            }
-        }
     }
     let schedule = experiment.schedule();
     // The benchmark's F_c is kept; each ROM's error is summed as it is stepped.

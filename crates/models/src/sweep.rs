@@ -3,7 +3,7 @@
 //! kept in the table, marked invalid with the reason; a self-locking one is compared and
 //! marked.
 
-use crate::comparison::{Comparison, Experiment, compare};
+use crate::comparison::{CompareError, Comparison, Experiment, compare};
 use crate::design::Design;
 use crate::models::ModelId;
 use crate::parameters::Warning;
@@ -199,25 +199,19 @@ impl Sweep {
             };
             design.set(&axis.name, &value)
         });
-        let outcome = match set.and_then(|()| {
-            self.experiment.models.iter().try_for_each(|&id| {
-                design
-                    .validate(id)
-                    .map(|_| ())
-                    .map_err(|e| format!("{id}: {e}"))
-            })
-        }) {
-            Err(why) => Outcome::Invalid(why),
-            Ok(()) => match compare(&design, &self.experiment) {
-                Ok(c) => Outcome::Compared {
-                    self_locking: design
-                        .parameters
-                        .validate()
-                        .is_ok_and(|w| w.iter().any(|w| matches!(w, Warning::SelfLocking { .. }))),
-                    comparison: Box::new(c),
-                },
-                Err(why) => Outcome::Failed(why),
+        let outcome = match set
+            .map_err(CompareError::Invalid)
+            .and_then(|()| compare(&design, &self.experiment))
+        {
+            Ok(c) => Outcome::Compared {
+                self_locking: c
+                    .warnings
+                    .iter()
+                    .any(|w| matches!(w, Warning::SelfLocking { .. })),
+                comparison: Box::new(c),
             },
+            Err(CompareError::Invalid(why)) => Outcome::Invalid(why),
+            Err(CompareError::Failed(why)) => Outcome::Failed(why),
         };
         Point {
             index,

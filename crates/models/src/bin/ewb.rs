@@ -298,7 +298,8 @@ fn compare(args: &[String]) -> Result<String, Failure> {
         .cloned()
         .collect();
     let o = options(&args, &["--out"])?;
-    let c = comparison::compare(&o.design, &o.experiment).map_err(Failure::Input)?;
+    let c =
+        comparison::compare(&o.design, &o.experiment).map_err(|e| Failure::Input(e.to_string()))?;
     for w in &c.warnings {
         eprintln!("ewb: warning: {w}");
     }
