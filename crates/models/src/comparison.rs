@@ -65,6 +65,8 @@ pub struct Experiment {
     pub models: Vec<ModelId>,
     /// How many frequencies, log-spaced from 1e-2 to 1e6 rad/s.
     pub frequencies: usize,
+    /// Whether the comparison keeps the frequency responses for its report (`--responses`).
+    pub keep_responses: bool,
 }
 
 impl Default for Experiment {
@@ -78,6 +80,7 @@ impl Default for Experiment {
             bandwidth: 1e3,
             models: ModelId::ALL.to_vec(),
             frequencies: FREQUENCIES,
+            keep_responses: false,
         }
     }
 }
@@ -274,6 +277,9 @@ pub struct Comparison {
     pub reason: String,
     /// The design's warnings (a self-locking wedge), once each.
     pub warnings: Vec<Warning>,
+    /// The frequencies [rad/s] and each model's F_c/V_m at them, if the experiment keeps
+    /// them.
+    pub frequency_response: Option<Responses>,
 }
 
 /// Why a design was not compared.
@@ -337,6 +343,10 @@ fn compare_valid(
         .iter()
         .map(|&id| {
             let (mut sum, mut max_abs) = (0.0, 0.0_f64);
+            if id == experiment.models[0] {
+                // The reference against itself.
+                return Ok((sum, max_abs));
+            }
             run(id, design, &schedule, |k, f| {
                 let e = f - bench[k];
                 sum += e * e;
@@ -396,12 +406,16 @@ fn compare_valid(
         recommended,
         reason,
         warnings,
+        frequency_response: experiment.keep_responses.then_some((w, responses)),
     })
 }
 
+/// Frequencies [rad/s] and each compared model's F_c/V_m at them.
+pub type Responses = (Vec<f64>, Vec<Vec<Complex<f64>>>);
+
 /// The report's frequencies [rad/s] and each compared model's F_c/V_m at them (with the pads
 /// on the disc: the paper's linear model).
-pub fn responses(design: &Design, experiment: &Experiment) -> (Vec<f64>, Vec<Vec<Complex<f64>>>) {
+pub fn responses(design: &Design, experiment: &Experiment) -> Responses {
     let w = logspace(-2.0, 6.0, experiment.frequencies);
     let responses = experiment
         .models
@@ -587,7 +601,8 @@ fn strip_zeros(s: &str) -> &str {
 }
 
 impl Comparison {
-    /// The report in report.json's schema (without plots: `ewb compare` draws none).
+    /// The report in report.json's schema (without plots: `ewb compare` draws none), with
+    /// the frequency responses if the experiment kept them.
     pub fn to_json(&self) -> Value {
         let e = &self.experiment;
         let mut input = json!({
@@ -620,7 +635,7 @@ impl Comparison {
                 })
             })
             .collect();
-        json!({
+        let mut report = json!({
             "design": self.design.entries(),
             "contact_law": self.design.contact_name(),
             "input": input,
@@ -632,7 +647,17 @@ impl Comparison {
             "recommended": self.recommended.name(),
             "reason": self.reason,
             "plots": [],
-        })
+        });
+        if let Some((w, responses)) = &self.frequency_response {
+            let mut curves = serde_json::Map::new();
+            curves.insert("w_rad_s".into(), json!(w));
+            for (m, h) in self.models.iter().zip(responses) {
+                let (re, im): (Vec<f64>, Vec<f64>) = h.iter().map(|z| (z.re, z.im)).unzip();
+                curves.insert(m.id.name().into(), json!({ "re": re, "im": im }));
+            }
+            report["frequency_response"] = curves.into();
+        }
+        report
     }
 }
 

@@ -297,24 +297,15 @@ fn compare(args: &[String]) -> Result<String, Failure> {
         .filter(|a| !matches!(a.as_str(), "--responses" | "--no-plots"))
         .cloned()
         .collect();
-    let o = options(&args, &["--out"])?;
+    let mut o = options(&args, &["--out"])?;
+    o.experiment.keep_responses = with_responses;
     let c =
         comparison::compare(&o.design, &o.experiment).map_err(|e| Failure::Input(e.to_string()))?;
     for w in &c.warnings {
         eprintln!("ewb: warning: {w}");
     }
-    let mut report = c.to_json();
-    if with_responses {
-        let (w, responses) = comparison::responses(&o.design, &o.experiment);
-        let mut curves = serde_json::Map::new();
-        curves.insert("w_rad_s".into(), json!(w));
-        for (id, h) in o.experiment.models.iter().zip(responses) {
-            let (re, im): (Vec<f64>, Vec<f64>) = h.iter().map(|z| (z.re, z.im)).unzip();
-            curves.insert(id.name().into(), json!({ "re": re, "im": im }));
-        }
-        report["frequency_response"] = curves.into();
-    }
-    let json = serde_json::to_string_pretty(&report).map_err(|e| Failure::Input(e.to_string()))?;
+    let json =
+        serde_json::to_string_pretty(&c.to_json()).map_err(|e| Failure::Input(e.to_string()))?;
     match o.rest.last() {
         None => Ok(json),
         Some((_, dir)) => {
