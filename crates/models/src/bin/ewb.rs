@@ -150,21 +150,12 @@ fn matrices(args: &[String]) -> Result<String, Failure> {
     }
     let name = model.ok_or_else(|| Failure::Usage("--model is required".into()))?;
     let id = ModelId::parse(&name).map_err(Failure::Input)?;
-    let mut p = match design {
-        None => Parameters::default(),
-        Some(path) => {
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| Failure::Input(format!("cannot read design file {path}: {e}")))?;
-            Parameters::from_toml(&text)
-                .map_err(|e| Failure::Input(format!("design file {path}: {e}")))?
-        }
-    };
-    for s in &sets {
-        let (k, v) = s
-            .split_once('=')
-            .ok_or_else(|| Failure::Usage(format!("--set takes NAME=VALUE, got {s:?}")))?;
-        p.set_by_name(k.trim(), v.trim()).map_err(Failure::Input)?;
-    }
+    let p = read_design(
+        design,
+        &sets,
+        Parameters::from_toml,
+        Parameters::set_by_name,
+    )?;
     let warnings = id.validate(&p).map_err(|e| Failure::Input(e.to_string()))?;
     for w in warnings {
         eprintln!("ewb: warning: {w}");
@@ -186,6 +177,31 @@ fn matrices(args: &[String]) -> Result<String, Failure> {
         "D": column(&ss.d),
     });
     Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers and strings"))
+}
+
+/// A design (the paper's `Parameters`, or a whole `Design`) from `--design FILE`, then each
+/// `--set NAME=VALUE` in turn.
+fn read_design<T: Default>(
+    file: Option<String>,
+    sets: &[String],
+    from_toml: fn(&str) -> Result<T, String>,
+    set: fn(&mut T, &str, &str) -> Result<(), String>,
+) -> Result<T, Failure> {
+    let mut design = match file {
+        None => T::default(),
+        Some(path) => {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| Failure::Input(format!("cannot read design file {path}: {e}")))?;
+            from_toml(&text).map_err(|e| Failure::Input(format!("design file {path}: {e}")))?
+        }
+    };
+    for s in sets {
+        let (k, v) = s
+            .split_once('=')
+            .ok_or_else(|| Failure::Usage(format!("--set takes NAME=VALUE, got {s:?}")))?;
+        set(&mut design, k.trim(), v.trim()).map_err(Failure::Input)?;
+    }
+    Ok(design)
 }
 
 /// The most threads `ewb sweep --threads` starts.
@@ -267,21 +283,7 @@ fn options(args: &[String], extra: &[&str]) -> Result<Options, Failure> {
         }
     };
     experiment.check().map_err(Failure::Input)?;
-    let mut design = match design_file {
-        None => Design::default(),
-        Some(path) => {
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| Failure::Input(format!("cannot read design file {path}: {e}")))?;
-            Design::from_toml(&text)
-                .map_err(|e| Failure::Input(format!("design file {path}: {e}")))?
-        }
-    };
-    for s in &sets {
-        let (k, v) = s
-            .split_once('=')
-            .ok_or_else(|| Failure::Usage(format!("--set takes NAME=VALUE, got {s:?}")))?;
-        design.set_text(k.trim(), v).map_err(Failure::Input)?;
-    }
+    let design = read_design(design_file, &sets, Design::from_toml, Design::set_text)?;
     Ok(Options {
         design,
         experiment,
