@@ -454,7 +454,7 @@ fn run(
 /// The lowest-order ROM whose RMSE and Bode deviation are within the limits (ties: the
 /// smaller RMSE), or the benchmark; and why, in compare_roms.py's words.
 fn recommend(rows: &[ModelFigures], e: &Experiment) -> (ModelId, String) {
-    let tol = g(e.tolerance_pct, 17);
+    let tol = python_repr(e.tolerance_pct);
     let band = g(e.bandwidth, 6);
     let roms = &rows[1..];
     let ok = roms
@@ -528,68 +528,62 @@ fn recommend(rows: &[ModelFigures], e: &Experiment) -> (ModelId, String) {
     (best.id, reason)
 }
 
-/// `x` as Python formats it with `{x:.{precision}g}`, or with `{x}` (the shortest repr) for
-/// precision 17, as compare_roms.py prints a float option.
+/// `x` as Python formats it with `{x:.{precision}g}`.
 pub fn g(x: f64, precision: usize) -> String {
-    if precision == 17 {
-        return python_repr(x);
-    }
-    if !x.is_finite() {
-        return if x.is_nan() {
-            "nan".into()
-        } else if x > 0.0 {
-            "inf".into()
-        } else {
-            "-inf".into()
-        };
-    }
-    if x == 0.0 {
-        return if x.is_sign_negative() {
-            "-0".into()
-        } else {
-            "0".into()
-        };
+    if !x.is_finite() || x == 0.0 {
+        return special(x, "");
     }
     let p = precision.max(1);
     let sci = format!("{:.*e}", p - 1, x);
-    let (mantissa, exponent) = sci.split_once('e').unwrap_or((&sci, "0"));
-    let exponent: i32 = exponent.parse().unwrap_or(0);
+    let (mantissa, exponent) = split_exponent(&sci);
     if exponent < -4 || exponent >= p as i32 {
-        let m = strip_zeros(mantissa);
-        format!(
-            "{m}e{}{:02}",
-            if exponent < 0 { '-' } else { '+' },
-            exponent.abs()
-        )
+        scientific(strip_zeros(mantissa), exponent)
     } else {
         let decimals = (p as i32 - 1 - exponent).max(0) as usize;
         strip_zeros(&format!("{x:.decimals$}")).to_string()
     }
 }
 
-/// Python's repr of a float: the shortest round-trip digits, in fixed notation from 1e-4 to
-/// 1e16, scientific outside.
-fn python_repr(x: f64) -> String {
+/// `x` as Python prints a float (`{x}`, its repr): the shortest round-trip digits, in fixed
+/// notation from 1e-4 to 1e16, scientific outside.
+pub fn python_repr(x: f64) -> String {
     if !x.is_finite() || x == 0.0 {
-        return match g(x, 1).as_str() {
-            "0" => "0.0".into(),
-            "-0" => "-0.0".into(),
-            other => other.into(),
-        };
+        return special(x, ".0");
     }
     let sci = format!("{x:e}");
-    let (mantissa, exponent) = sci.split_once('e').unwrap_or((&sci, "0"));
-    let exponent: i32 = exponent.parse().unwrap_or(0);
+    let (mantissa, exponent) = split_exponent(&sci);
     if (-4..16).contains(&exponent) {
         let s = format!("{x}");
         if s.contains('.') { s } else { format!("{s}.0") }
     } else {
-        format!(
-            "{mantissa}e{}{:02}",
-            if exponent < 0 { '-' } else { '+' },
-            exponent.abs()
-        )
+        scientific(mantissa, exponent)
     }
+}
+
+/// Python's text of nan, inf, -inf, and of a zero (with `zero_suffix`: "0" for `g`, "0.0"
+/// for repr).
+fn special(x: f64, zero_suffix: &str) -> String {
+    if x.is_nan() {
+        "nan".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "inf".into() } else { "-inf".into() }
+    } else if x.is_sign_negative() {
+        format!("-0{zero_suffix}")
+    } else {
+        format!("0{zero_suffix}")
+    }
+}
+
+/// Rust's `1.5e3` as mantissa and exponent.
+fn split_exponent(sci: &str) -> (&str, i32) {
+    let (mantissa, exponent) = sci.split_once('e').unwrap_or((sci, "0"));
+    (mantissa, exponent.parse().unwrap_or(0))
+}
+
+/// Python's scientific notation: `1.5e+03`, at least two exponent digits.
+fn scientific(mantissa: &str, exponent: i32) -> String {
+    let sign = if exponent < 0 { '-' } else { '+' };
+    format!("{mantissa}e{sign}{:02}", exponent.abs())
 }
 
 fn strip_zeros(s: &str) -> &str {
@@ -667,17 +661,17 @@ mod tests {
 
     #[test]
     fn python_formatting() {
+        for (x, want) in [(1.0, "1.0"), (0.5, "0.5"), (1e16, "1e+16"), (0.0, "0.0")] {
+            assert_eq!(python_repr(x), want, "{x}");
+        }
         for (x, p, want) in [
-            (1.0, 17, "1.0"),
             (1e3, 6, "1000"),
-            (0.5, 17, "0.5"),
             (2.345e-5, 3, "2.35e-05"),
             (1.23456, 3, "1.23"),
             (1234.5, 3, "1.23e+03"),
             (0.0001234, 3, "0.000123"),
             (100.0, 3, "100"),
             (0.00999, 2, "0.01"),
-            (1e16, 17, "1e+16"),
             (0.0, 3, "0"),
         ] {
             assert_eq!(g(x, p), want, "{x} {p}");
