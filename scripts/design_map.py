@@ -13,6 +13,7 @@ recommended.png and rmse.png.
     .venv/bin/python scripts/design_map.py ... --dask tcp://scheduler:8786
 """
 import argparse
+import collections
 import json
 import math
 import os
@@ -296,9 +297,7 @@ def main(argv=None):
               file=sys.stderr)
         with open(os.path.join(args.out, "sweep.json"), "w") as f:
             json.dump(table, f, indent=2)
-    counts = {}
-    for r in table["rows"]:
-        counts[category(r)] = counts.get(category(r), 0) + 1
+    counts = collections.Counter(category(r) for r in table["rows"])
     print("design_map: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
     files = [] if args.table else ["sweep.json"]
     if not args.no_plots:
