@@ -252,3 +252,77 @@ fn a_clearance_starts_the_brake_lifted_at_rest() {
         fmu.free(c);
     }
 }
+
+/// With a clearance, initialization writes the rest state into the state variables; the
+/// rule against start values set together with x_gap is for what the user sets, so the
+/// instance's own state is accepted back and a tunable mu is accepted after initialization
+/// (both were refused: "x_gap = 2e-5 m and the start value X_w = -2e-5 are not allowed
+/// together"). All seven brakes, Co-Simulation and Model Exchange, both control modes.
+#[test]
+fn a_clearance_state_restores_and_mu_stays_tunable() {
+    for id in ModelId::ALL {
+        let fmu = Fmu::load(id);
+        for me in [false, true] {
+            for control in [1, 2] {
+                let name = format!("gap-state-{id}-{me}-{control}");
+                let c = if me {
+                    fmu.instantiate_me(&name)
+                } else {
+                    fmu.instantiate(&name)
+                };
+                assert_eq!(fmu.set_int(c, &[vr("control")], &[control]), OK);
+                assert_eq!(fmu.set(c, &[vr("x_gap")], &[2e-5]), OK);
+                fmu.initialize(c);
+                if !me {
+                    assert_eq!(fmu.step(c, 0.0, 1e-3), OK, "{name}: {:?}", messages(&name));
+                }
+                let state = fmu.new_state(c);
+                let blob = fmu.serialize(c, state).unwrap();
+                let mut again = std::ptr::null_mut();
+                assert_eq!(
+                    fmu.deserialize(c, &blob, &mut again),
+                    OK,
+                    "{name}: {:?}",
+                    messages(&name)
+                );
+                assert_eq!(fmu.set_state(c, again), OK, "{name}");
+                assert_eq!(
+                    fmu.set(c, &[vr("mu")], &[0.3]),
+                    OK,
+                    "{name}: {:?}",
+                    messages(&name)
+                );
+                assert_eq!(fmu.get(c, &[vr("mu")]).1[0], 0.3);
+                fmu.free(c);
+            }
+        }
+    }
+}
+
+/// A blob edited to hold a controller state in voltage mode is refused with a message of
+/// single spaces (a string literal continued without `\` carried a run of 22).
+#[test]
+fn a_controller_state_in_voltage_mode_is_refused_in_plain_words() {
+    let fmu = Fmu::load(ModelId::Rom6);
+    let c = fmu.instantiate("voltage-ecu");
+    fmu.initialize(c);
+    let state = fmu.new_state(c);
+    let blob = fmu.serialize(c, state).unwrap();
+    // The model's numbers end the blob: the ME mode, the ECU's four zeros, then the stepper's
+    // mode and its state; the four zeros lie right after the last 0 that precedes them.
+    let zero = 0f64.to_le_bytes();
+    let stepper = ModelId::Rom6.order() * 2 + 1;
+    let end = blob.len() - 8;
+    let ecu = end - 8 * (stepper + 4);
+    assert_eq!(blob[ecu..ecu + 8], zero, "the ECU's z in the blob");
+    let mut edited = blob.clone();
+    edited[ecu..ecu + 8].copy_from_slice(&1.0f64.to_le_bytes());
+    let mut out = std::ptr::null_mut();
+    assert_eq!(fmu.deserialize(c, &reseal(edited), &mut out), ERROR);
+    let refusal = messages("voltage-ecu")
+        .into_iter()
+        .find(|m| m.contains("not allowed in voltage mode"))
+        .expect("the refusal");
+    assert!(!refusal.contains("  "), "{refusal}");
+    fmu.free(c);
+}

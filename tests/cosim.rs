@@ -390,3 +390,38 @@ fn pad_friction_can_change_between_steps() {
         }
     }
 }
+
+/// A ramp whose end value overflows (1e308 V rising at 1e308 V/s over 1 s) is refused before
+/// the step, naming the input, and nothing changes: V_m reads back, the instance's own state
+/// serialises and is accepted back, and the state from before goes on (the step returned
+/// fmi2OK with V_m = inf, after which GetReal failed and the blob was refused).
+#[test]
+fn a_ramp_that_overflows_is_refused() {
+    let fmu = Fmu::load(ModelId::Rom6);
+    let derivs: Derivs = fmu.sym("fmi2SetRealInputDerivatives");
+    let c = fmu.instantiate("ramp-overflow");
+    fmu.initialize(c);
+    assert_eq!(fmu.set(c, &[vr("V_m")], &[1e308]), OK);
+    let before = fmu.new_state(c);
+    // SAFETY: arrays of one element.
+    let s = unsafe { derivs(c, [vr("V_m")].as_ptr(), 1, [1].as_ptr(), [1e308].as_ptr()) };
+    assert_eq!(s, OK);
+    assert_eq!(fmu.step(c, 0.0, 1.0), ERROR);
+    assert!(
+        logged(
+            "ramp-overflow",
+            "V_m = 1e308 ramping at 1e308 per second over 1.0 s would end at inf"
+        ),
+        "{:?}",
+        messages("ramp-overflow")
+    );
+    let (status, v) = fmu.get(c, &vrs(&["V_m", "F_c"]));
+    assert_eq!((status, v[0]), (OK, 1e308));
+    let after = fmu.new_state(c);
+    let blob = fmu.serialize(c, after).unwrap();
+    let mut back = std::ptr::null_mut();
+    assert_eq!(fmu.deserialize(c, &blob, &mut back), OK);
+    assert_eq!(fmu.set_state(c, before), OK);
+    assert_eq!(fmu.step(c, 0.0, 1e-3), OK);
+    fmu.free(c);
+}

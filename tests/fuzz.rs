@@ -228,12 +228,15 @@ fn allowed(st: St, op: &Op, me: bool) -> bool {
         | Op::FreeState(_)
         | Op::Serialize(_)
         | Op::Deserialize { .. } => st != None,
-        Op::SetReal { .. } | Op::SetInteger { .. } => {
+        // FMI 2.0 section 3.2.3: in Continuous-Time Mode fmi2SetReal (of continuous inputs)
+        // alone; fmi2SetInteger, fmi2SetBoolean and fmi2SetString only at events.
+        Op::SetReal { .. } => {
             matches!(
                 st,
                 Instantiated | Init | StepComplete | EventMode | ContinuousTime
             )
         }
+        Op::SetInteger { .. } => matches!(st, Instantiated | Init | StepComplete | EventMode),
         Op::GetReal { .. } => matches!(
             st,
             Init | StepComplete | EventMode | ContinuousTime | Terminated | Error

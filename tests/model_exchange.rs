@@ -156,3 +156,44 @@ fn the_initial_state_can_be_set_in_co_simulation_too() {
         fmu.free(c);
     }
 }
+
+/// FMI 2.0 section 3.2.3: in Continuous-Time Mode only fmi2SetReal of continuous inputs;
+/// fmi2SetInteger (and Boolean, String) and tunable parameters change at events. They were
+/// accepted there.
+#[test]
+fn continuous_time_mode_takes_continuous_inputs_only() {
+    let fmu = Fmu::load(ModelId::Rom6);
+    let c = fmu.instantiate_me("ct-mode-sets");
+    fmu.initialize(c);
+    let nds: unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status =
+        fmu.sym("fmi2NewDiscreteStates");
+    let mut event = fmi2EventInfo::default();
+    // SAFETY: a valid pointer.
+    unsafe { assert_eq!(nds(c, &mut event), OK) };
+    assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", c), OK);
+    assert_eq!(fmu.set(c, &[vr("V_m")], &[6.0]), OK);
+    assert_eq!(fmu.set_int(c, &[vr("n_faces")], &[2]), ERROR);
+    assert!(
+        logged("ct-mode-sets", "fmi2SetInteger"),
+        "{:?}",
+        messages("ct-mode-sets")
+    );
+    fmu.free(c);
+    let c = fmu.instantiate_me("ct-mode-mu");
+    fmu.initialize(c);
+    // SAFETY: a valid pointer.
+    unsafe { assert_eq!(nds(c, &mut event), OK) };
+    assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", c), OK);
+    assert_eq!(fmu.set(c, &[vr("mu")], &[0.3]), ERROR);
+    assert!(
+        logged("ct-mode-mu", "changes only in Event Mode"),
+        "{:?}",
+        messages("ct-mode-mu")
+    );
+    fmu.free(c);
+    // In Event Mode mu is tunable.
+    let c = fmu.instantiate_me("event-mode-mu");
+    fmu.initialize(c);
+    assert_eq!(fmu.set(c, &[vr("mu")], &[0.3]), OK);
+    fmu.free(c);
+}

@@ -14,6 +14,13 @@ pub trait Slave: Sized + Clone {
     /// Checks a complete set of values (parameters and inputs) as a whole. Returns warnings
     /// for a usable set, or an error that names the offending variable.
     fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String>;
+    /// Checks the start values set before initialization ends together with the rest
+    /// (e.g. start values that another parameter overrides). Not asked afterwards:
+    /// initialization, and Model Exchange's continuous states, write state values that need
+    /// not satisfy a rule for what the user may set. By default every set passes.
+    fn check_start(_info: &FmuInfo, _values: &Values) -> Result<(), String> {
+        Ok(())
+    }
     /// The model at the start time, for a set of values that passed `check`.
     fn new(info: &FmuInfo, values: &Values) -> Result<Self, String>;
     /// Advances the model over the communication step [t, t + h] with the inputs in `values`,

@@ -209,6 +209,10 @@ impl<S: Slave> Snapshot<S> {
             }
         }
         S::check(info, &values).map_err(|e| format!("the FMU state's design is invalid: {e}"))?;
+        if matches!(state, State::Instantiated | State::InitializationMode) {
+            S::check_start(info, &values)
+                .map_err(|e| format!("the FMU state's start values are invalid: {e}"))?;
+        }
         if presence == ModelPresence::Built && saved.is_none() {
             return Err(format!(
                 "the FMU state is in state {} but holds no model state",

@@ -160,10 +160,14 @@ impl Call {
                     | Terminated
                     | Error
             ),
-            Call::SetValues(_) => matches!(
-                state,
-                Instantiated | InitializationMode | EventMode | ContinuousTimeMode | StepComplete
-            ),
+            // In Continuous-Time Mode only fmi2SetReal, of continuous inputs (the variable
+            // rule is the instance's): Integer, Boolean and String change at events only.
+            Call::SetValues(f) => {
+                matches!(
+                    state,
+                    Instantiated | InitializationMode | EventMode | StepComplete
+                ) || (state == ContinuousTimeMode && f == "fmi2SetReal")
+            }
             Call::SetRealInputDerivatives => {
                 matches!(state, Instantiated | InitializationMode | StepComplete)
             }

@@ -221,6 +221,22 @@ impl Values {
         }
     }
 
+    /// The first Real that a ramp over h would carry past the largest finite number: its
+    /// value reference, value and rate.
+    pub(crate) fn ramp_overflow(
+        &self,
+        rates: &InputRates,
+        h: f64,
+    ) -> Option<(ValueReference, f64, f64)> {
+        self.slots.iter().enumerate().find_map(|(k, slot)| {
+            if slot.base != BaseType::Real {
+                return None;
+            }
+            let (x, r) = (self.reals[slot.index], rates.rates[slot.index]);
+            (!(x + r * h).is_finite()).then_some((ValueReference::at(k), x, r))
+        })
+    }
+
     /// The values of each base type, for the serialised FMU state.
     pub(crate) fn parts(&self) -> (&[f64], &[i32], &[bool], &[CString]) {
         (&self.reals, &self.integers, &self.booleans, &self.strings)

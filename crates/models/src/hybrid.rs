@@ -46,9 +46,12 @@ pub enum ContactLaw {
 #[derive(Clone, Debug, PartialEq)]
 pub enum HybridError {
     Step(DiscretizeError),
-    /// More than [`MAX_EVENTS_PER_STEP`] events within one step.
+    /// More than [`MAX_EVENTS_PER_STEP`] events within one step, of which `switches` were
+    /// confirmed switches (the others crossings the modal form found and the exact solution
+    /// did not confirm).
     Chatter {
         h: f64,
+        switches: usize,
     },
     /// The modal form of a mode could not be built (a defective A, or eigenvalues that do
     /// not converge).
@@ -65,10 +68,18 @@ impl fmt::Display for HybridError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             HybridError::Step(e) => e.fmt(f),
-            HybridError::Chatter { h } => write!(
+            // Real chatter: a shorter step holds fewer switches.
+            HybridError::Chatter { h, switches } if 2 * switches > MAX_EVENTS_PER_STEP => write!(
                 f,
                 "the pads touched and left the disc more than {MAX_EVENTS_PER_STEP} times \
                  within one step of {h} s: use a shorter step"
+            ),
+            HybridError::Chatter { h, switches } => write!(
+                f,
+                "the contact events within one step of {h} s could not be resolved: the modal \
+                 form of this design reported {MAX_EVENTS_PER_STEP} crossings of X_w = 0 that \
+                 the exact solution confirmed only {switches} times (a shorter step does not \
+                 help): use contact = linear, or change the design slightly"
             ),
             HybridError::NotDiagonalisable(pads) => write!(
                 f,
@@ -364,7 +375,7 @@ impl HybridStepper {
             return Ok(self.active_mut().stepper.step(u, du, h)?);
         }
         let mut next = self.clone();
-        let mut events = 0;
+        let mut events = Events::default();
         for (length, u, du) in self.pieces(v_m, dv_m, h) {
             next.step_piece(u, du, length, h, &mut events)?;
         }
@@ -397,7 +408,7 @@ impl HybridStepper {
         du: f64,
         length: f64,
         h: f64,
-        events: &mut usize,
+        events: &mut Events,
     ) -> Result<(), HybridError> {
         let mut done = 0.0;
         loop {
@@ -417,9 +428,12 @@ impl HybridStepper {
                 self.active_mut().stepper.step_within(u_now, du, rest, h)?;
                 return Ok(());
             };
-            *events += 1;
-            if *events > MAX_EVENTS_PER_STEP {
-                return Err(HybridError::Chatter { h });
+            events.found += 1;
+            if events.found > MAX_EVENTS_PER_STEP {
+                return Err(HybridError::Chatter {
+                    h,
+                    switches: events.switches,
+                });
             }
             let (trial, confirmed) = self.to_crossing(u_now, du, t, rest, h)?;
             let at = trial.h;
@@ -434,6 +448,7 @@ impl HybridStepper {
                 self.pads = other;
                 self.active_mut().stepper.carry_state_from(&from);
                 self.switches += 1;
+                events.switches += 1;
             }
             if done >= length {
                 return Ok(());
@@ -499,6 +514,13 @@ impl HybridStepper {
     }
 }
 
+/// The contact events of one step: crossings the scan found, and those confirmed.
+#[derive(Default)]
+struct Events {
+    found: usize,
+    switches: usize,
+}
+
 /// A stepper advanced by h.
 struct Trial {
     stepper: Stepper,
@@ -519,15 +541,15 @@ fn scan(
     pads: Pads,
 ) -> Option<f64> {
     let n = modal.modes();
-    let other = |x: f64| match pads {
-        Pads::Contact => x < 0.0,
-        Pads::Lifted => x >= 0.0,
-    };
-    // Clearly on the other side: beyond the modal form's rounding (a crossing within it is
-    // left to the exact solution at the next step's start).
-    let beyond = |(x, noise): (f64, f64)| match pads {
-        Pads::Contact => x < -noise,
-        Pads::Lifted => x > noise,
+    // Clearly on the other side at time s: beyond the modal form's rounding and its drift
+    // from the exact solution since the start (a crossing within them is left to the exact
+    // solution at the next step's start).
+    let beyond = |s: f64, (x, noise): (f64, f64)| {
+        let margin = noise + modal.drift(z, u, du, s);
+        match pads {
+            Pads::Contact => x < -margin,
+            Pads::Lifted => x > margin,
+        }
     };
     let periods = length * modal.omega_max / std::f64::consts::TAU;
     let cells = ((8.0 * periods).ceil() as usize).clamp(16, 4096);
@@ -542,10 +564,15 @@ fn scan(
         let t = dt * i as f64;
         let (start, u_start) = (q, u + du * t);
         modal.propagate(&mut q, &cell, u_start, du);
-        // Within the cell, X_w from its start's amplitudes (for the bisection).
-        let within = |s: f64| modal.travel_after(&start[..n], u_start, du, s - t) + bias;
-        if beyond(with_bias(modal.travel_and_noise(&q[..n]))) {
-            return Some(bisect(&within, &other, t, t + dt));
+        let noise = modal.travel_and_noise(&q[..n]).1;
+        // Within the cell, whether X_w (from its start's amplitudes) is clearly on the other
+        // side at s (for the bisection).
+        let within = |s: f64| {
+            let x = modal.travel_after(&start[..n], u_start, du, s - t) + bias;
+            beyond(s, (x, noise))
+        };
+        if beyond(t + dt, with_bias(modal.travel_and_noise(&q[..n]))) {
+            return Some(bisect(&within, t, t + dt));
         }
         let reach = modal.reach_with(&start[..n], u_start, du, &cell);
         if !Modal::clear(modal.travel(&start[..n]) + bias, reach, pads) {
@@ -553,8 +580,9 @@ fn scan(
             for j in 1..8 {
                 let tj = t + dt * (j - 1) as f64 / 8.0;
                 modal.propagate(&mut inner, &sub, u + du * tj, du);
-                if beyond(with_bias(modal.travel_and_noise(&inner[..n]))) {
-                    return Some(bisect(&within, &other, tj, tj + dt / 8.0));
+                let end = tj + dt / 8.0;
+                if beyond(end, with_bias(modal.travel_and_noise(&inner[..n]))) {
+                    return Some(bisect(&within, tj, end));
                 }
             }
         }
@@ -562,16 +590,16 @@ fn scan(
     None
 }
 
-/// The first time at which `at` is on the other side, given that it is not at `lo` and is at
-/// `hi`, to 2^-40 of the bracket (Newton's method on the exact solution takes it from there).
-fn bisect(at: &impl Fn(f64) -> f64, other: &impl Fn(f64) -> bool, lo: f64, hi: f64) -> f64 {
+/// The first time at which `other` holds, given that it does not at `lo` and does at `hi`,
+/// to 2^-40 of the bracket (Newton's method on the exact solution takes it from there).
+fn bisect(other: &impl Fn(f64) -> bool, lo: f64, hi: f64) -> f64 {
     let (mut lo, mut hi) = (lo, hi);
     for _ in 0..40 {
         let mid = 0.5 * (lo + hi);
         if mid <= lo || mid >= hi {
             break;
         }
-        if other(at(mid)) {
+        if other(mid) {
             hi = mid;
         } else {
             lo = mid;
@@ -600,6 +628,61 @@ mod tests {
         assert_eq!((pieces[0].1, pieces[0].2), (10.0, 4000.0));
         assert_eq!((pieces[1].1, pieces[1].2), (12.0, 0.0));
         assert_eq!(s.pieces(20.0, 0.0, 1e-3), vec![(1e-3, 12.0, 0.0)]);
+    }
+
+    /// ROM 3 with a stiff screw (a mode near -1e15 rad/s) from rest under 12 V: X_w rises
+    /// from 0 and never goes below it, so the unilateral law steps as the linear law does.
+    /// The modal form's slow modes drifted by about 1e-6 of their terms from the exact X_w,
+    /// and every step was refused as chatter.
+    #[test]
+    fn a_stiff_rom3_leaves_rest_as_the_linear_law_does() {
+        let designs = [
+            ("K_a", 7.5e10),
+            ("K_a", 2.4e10),
+            ("K_a", 5.62e11),
+            ("D_a", 1e-6),
+        ];
+        for (name, value) in designs {
+            let mut p = Parameters::default();
+            match name {
+                "K_a" => p.k_a = value,
+                _ => p.d_a = value,
+            }
+            for h in [1e-3, 1e-5, 1e-8] {
+                let new = |law| HybridStepper::new(ModelId::Rom3, &p, law, 12.0).unwrap();
+                let (mut linear, mut unilateral) =
+                    (new(ContactLaw::Linear), new(ContactLaw::Unilateral));
+                for k in 0..20 {
+                    linear.step(12.0, 0.0, h).unwrap();
+                    unilateral
+                        .step(12.0, 0.0, h)
+                        .unwrap_or_else(|e| panic!("{name} = {value}, h = {h}, step {k}: {e}"));
+                    let (x_l, x_u) = (linear.output(TRAVEL, 12.0), unilateral.output(TRAVEL, 12.0));
+                    assert!(x_l >= 0.0, "{name} = {value}: the linear X_w = {x_l} < 0");
+                    assert!(
+                        (x_u - x_l).abs() <= 1e-12 * x_l.abs(),
+                        "{name} = {value}, h = {h}, step {k}: X_w {x_u} against {x_l}"
+                    );
+                }
+                assert_eq!(unilateral.switches(), 0);
+            }
+        }
+    }
+
+    #[test]
+    fn chatter_advice_depends_on_what_a_shorter_step_does() {
+        let real = HybridError::Chatter {
+            h: 1e-3,
+            switches: 60,
+        }
+        .to_string();
+        assert!(real.contains("use a shorter step"), "{real}");
+        let unresolved = HybridError::Chatter {
+            h: 1e-3,
+            switches: 0,
+        }
+        .to_string();
+        assert!(unresolved.contains("does not help"), "{unresolved}");
     }
 
     #[test]

@@ -116,6 +116,15 @@ pub struct Modal {
     slack: f64,
     /// The relative rounding of a modal sum (from the conditioning of V).
     noise: f64,
+    /// How far the modal form's X_w drifts from the exact one, per unit of time and input:
+    /// the residuals of its first two Markov parameters, |sum_k w_k beta_k lambda_k^j -
+    /// c A^j b| (j = 0, 1), and of its rate per unit of each state, |sum_k w_k lambda_k
+    /// V^-1_k - c A|. The scan takes the bias out at its start; these grow from there. In a
+    /// stiff model (ROM 3 with a stiff screw: a mode near -1e15 rad/s) the slow modes' w and
+    /// beta carry errors far above the rounding of the sum, because balancing scales c and b
+    /// by factors that do not cancel in their products (see [`Modal::drift`]).
+    forced_drift: [f64; 2],
+    free_drift: [f64; MAX_ORDER],
 }
 
 /// |z|, without hypot's care for overflow (the amplitudes here are far from it): the bound
@@ -215,6 +224,7 @@ impl Modal {
             }
         }
         let omega_max = eigenvalues.iter().map(|l| l.im.abs()).fold(0.0, f64::max);
+        let (forced_drift, free_drift) = drifts(ss, row, &lambda, &w, &beta, &v_inv_kept);
         let safe_div = |b: C64, l: C64| {
             if l.norm() > 0.0 {
                 b / l
@@ -249,7 +259,28 @@ impl Modal {
             omega_max,
             slack: 1e-6 + condition * 1e-14,
             noise: 1e-12 + condition * 1e-15,
+            forced_drift,
+            free_drift,
         })
+    }
+
+    /// How far the modal X_w, with its bias taken out at the start, may have drifted from
+    /// the exact X_w after time s from the state z with the input u + du t: twice the
+    /// residuals' first-order effect (the Taylor terms of the step and ramp responses, and
+    /// the rate's error times the state).
+    pub fn drift(&self, z: &[f64], u: f64, du: f64, s: f64) -> f64 {
+        let [r0, r1] = self.forced_drift;
+        let (u, du) = (u.abs(), du.abs());
+        let forced =
+            r0 * (u * s + du * s * s / 2.0) + r1 * (u * s * s / 2.0 + du * s * s * s / 6.0);
+        let free: f64 = self
+            .free_drift
+            .iter()
+            .zip(z)
+            .map(|(r, x)| r * x.abs())
+            .sum::<f64>()
+            * s;
+        2.0 * (forced + free)
     }
 
     /// The modal amplitudes of a state in the stepping coordinates.
@@ -386,4 +417,36 @@ impl Modal {
         }
         bound * (1.0 + 1e-6) + self.slack * size
     }
+}
+
+/// The modal form's residuals for [`Modal::drift`]: its first two Markov parameters of X_w
+/// against c b and c A b, and its rate row against c A (all in the stepping coordinates;
+/// c b is exact where c and b do not overlap, c A's own rounding counts once more).
+fn drifts(
+    ss: &StateSpace,
+    row: usize,
+    lambda: &[C64],
+    w: &[C64],
+    beta: &[C64],
+    v_inv: &[[C64; MAX_ORDER]; MAX_ORDER],
+) -> ([f64; 2], [f64; MAX_ORDER]) {
+    let n = ss.order();
+    let c = ss.c.row(row);
+    let ca = c * &ss.a;
+    let exact = [(c * &ss.b)[0], (&ca * &ss.b)[0]];
+    let mut forced = [0.0; 2];
+    for (j, (f, e)) in forced.iter_mut().zip(exact).enumerate() {
+        let modal: f64 = (0..lambda.len())
+            .map(|k| (w[k] * beta[k] * lambda[k].powu(j as u32)).re)
+            .sum();
+        *f = (modal - e).abs();
+    }
+    let mut free = [0.0; MAX_ORDER];
+    for (i, f) in free.iter_mut().enumerate().take(n) {
+        let modal: f64 = (0..lambda.len())
+            .map(|k| (w[k] * lambda[k] * v_inv[k][i]).re)
+            .sum();
+        *f = (modal - ca[i]).abs();
+    }
+    (forced, free)
 }

@@ -131,6 +131,7 @@ impl<S: Slave> Instance<S> {
         // First every value on its own; nothing is taken yet.
         let mut parameters_changed = false;
         let before_end = matches!(self.state, State::Instantiated | State::InitializationMode);
+        let continuous_time = self.state == State::ContinuousTimeMode;
         for (vr, value) in new() {
             let v = &self.info.variables[vr.index()];
             let settable = match (v.causality, v.variability) {
@@ -138,7 +139,14 @@ impl<S: Slave> Instance<S> {
                 (Causality::Output, _) if v.start.is_some() && before_end => Ok(()),
                 (Causality::Output, _) => Err("it is an output"),
                 (Causality::Local, _) => Err("it is a state derivative"),
+                (Causality::Input, Variability::Continuous) => Ok(()),
+                (Causality::Input, _) if continuous_time => Err(
+                    "it is a discrete input, which changes only at events, not in Continuous-Time Mode",
+                ),
                 (Causality::Input, _) => Ok(()),
+                (Causality::Parameter, Variability::Tunable) if continuous_time => Err(
+                    "it is a tunable parameter, which changes only in Event Mode, not in Continuous-Time Mode",
+                ),
                 (Causality::Parameter, Variability::Tunable) => Ok(()),
                 (Causality::Parameter, _) if !before_end => {
                     Err("it is a fixed parameter, which can only be set before initialization ends")
@@ -173,6 +181,9 @@ impl<S: Slave> Instance<S> {
             tentative.set(vr, value);
         }
         let warnings = S::check(&self.info, &tentative)?;
+        if before_end {
+            S::check_start(&self.info, &tentative)?;
+        }
         match self.slave.as_mut() {
             // Between steps only tunable parameters get here: the model continues from its
             // state with the new design.

@@ -39,6 +39,17 @@ impl<S: Slave> Instance<S> {
                 t + h
             )));
         }
+        if self.ramping
+            && let Some((vr, x, r)) = self.values.ramp_overflow(&self.rates, h)
+        {
+            return Err(Fault::Error(format!(
+                "the input {} = {x:?} ramping at {r:?} per second over {h:?} s would end at {:?}: \
+                 an input must stay finite; set a smaller derivative \
+                 (fmi2SetRealInputDerivatives) or take a shorter step",
+                self.info.variables[vr.index()].name,
+                x + r * h
+            )));
+        }
         self.slave()?;
         let Instance {
             slave,

@@ -403,6 +403,11 @@ impl<M: Model> Slave for BrakeSlave<M> {
     fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {
         let layout = Layout::of::<M>(info)?;
         let warnings = layout.design(values).validate(M::ID)?;
+        Ok(warnings.iter().map(|w| w.to_string()).collect())
+    }
+
+    fn check_start(info: &FmuInfo, values: &Values) -> Result<(), String> {
+        let layout = Layout::of::<M>(info)?;
         let x_gap = values.real(layout.x_gap);
         if x_gap > 0.0 {
             // One rule for the start: the clearance defines it, or the start values do.
@@ -419,7 +424,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
                 ));
             }
         }
-        Ok(warnings.iter().map(|w| w.to_string()).collect())
+        Ok(())
     }
 
     fn new(info: &FmuInfo, values: &Values) -> Result<Self, String> {
@@ -615,7 +620,8 @@ impl<M: Model> Slave for BrakeSlave<M> {
             Some(saved) => saved.restore(ecu)?,
             None if ecu.iter().any(|&x| x != 0.0) => {
                 return Err(format!(
-                    "the saved controller state {ecu:?} is not allowed in voltage mode                      (control = voltage has no controller: it must be zeros)"
+                    "the saved controller state {ecu:?} is not allowed in voltage mode \
+                     (control = voltage has no controller: it must be zeros)"
                 ));
             }
             None => {}
