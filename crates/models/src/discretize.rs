@@ -137,8 +137,9 @@ pub fn discretize(
     m.view_mut((0, n), (n, 1)).copy_from(b);
     m[(n, n + 1)] = 1.0;
 
-    // 1. Exact balancing: m <- D^-1 m D with D diagonal, powers of two.
-    let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
+    // 1. Exact balancing: m <- D^-1 m D with D diagonal, powers of two; bounded (nalgebra's
+    // balance_parlett_reinsch loops forever once a column's squared norm overflows).
+    let d = crate::modal::balance(&mut m);
 
     // 2. M h in double-double (each product is exact), then scaled by 2^-s (exact).
     let column_norm = (0..k)
@@ -268,6 +269,20 @@ fn times_power_of_two(x: f64, e: i32) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An entry whose square overflows (1e200) kept nalgebra's balancing looping forever;
+    /// the bounded balancing returns, and so does the step (with matrices or an error).
+    #[test]
+    fn an_extreme_matrix_is_discretised_in_bounded_time() {
+        let (done, finished) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let a = DMatrix::from_row_slice(2, 2, &[-1e200, 1.0, 1.0, -1.0]);
+            let r = discretize(&a, &DVector::from_element(2, 1.0), 1e-3);
+            done.send(r.is_ok()).unwrap();
+        });
+        let returned = finished.recv_timeout(std::time::Duration::from_secs(20));
+        assert!(returned.is_ok(), "discretize did not return within 20 s");
+    }
 
     #[test]
     fn scalar_decay_and_integrator() {
