@@ -111,3 +111,21 @@ fn every_state_has_its_derivative_variable() {
         }
     }
 }
+
+/// The README's facts that the code defines: the blob's format and where the derivative
+/// variables start (it said format 2 and 26 after both had changed).
+#[test]
+fn the_readme_states_the_blob_format_and_derivative_references_of_the_code() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md"))
+        .unwrap();
+    let format = format!(
+        "a versioned blob (format {})",
+        ewb::fmi::snapshot::STATE_VERSION
+    );
+    assert!(readme.contains(&format), "the README lacks {format:?}");
+    let first = format!(
+        "(value references from {})",
+        ewb::brake_fmu::common_variables()
+    );
+    assert!(readme.contains(&first), "the README lacks {first:?}");
+}

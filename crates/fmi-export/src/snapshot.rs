@@ -24,7 +24,7 @@ pub struct Snapshot<S> {
 /// identifier, GUID, the interface, the state, and an FNV-1a checksum of all that precedes it.
 /// Format 2 added the interface and the stop time; format 3 holds the values by type (Real,
 /// Integer, Boolean, String) and the input rates of the Real variables only.
-const STATE_VERSION: u32 = 3;
+pub const STATE_VERSION: u32 = 3;
 
 fn fnv64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf29ce484222325, |h, &b| {
