@@ -200,7 +200,7 @@
       <Enumeration declaredType="Contact" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="x_gap" valueReference="28" description="Clearance: at rest the pads stand x_gap off the disc (the start state is then X_w = -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0"/>
+      <Real unit="m" min="0" max="0.01" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="V_max" valueReference="29" description="Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver saturates; default 12 V)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V" min="0" start="12"/>
@@ -227,7 +227,7 @@
       <Real unit="V/rad" min="0" start="7"/>
     </ScalarVariable>
     <ScalarVariable name="T_ctrl" valueReference="37" description="Force-request mode: the controller's sample period" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.001"/>
+      <Real unit="s" min="0.000001" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="der(theta_m)" valueReference="38" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="rad/s" derivative="6"/>

@@ -183,7 +183,7 @@ type Refusal = (
 #[test]
 fn clearance_and_supply_limit_are_checked() {
     let fmu = Fmu::load(ModelId::Rom5);
-    let cases: [Refusal; 4] = [
+    let cases: [Refusal; 6] = [
         (
             "gap-and-start",
             &[("x_gap", 1e-4), ("theta_m", 1.0)],
@@ -206,7 +206,21 @@ fn clearance_and_supply_limit_are_checked() {
             "negative-gap",
             &[("x_gap", -1e-3)],
             &[],
-            "x_gap = -0.001 is not allowed: it must be a finite number >= 0 (m)",
+            "x_gap = -0.001 is not allowed: it must be a number with 0.0 <= value <= 0.01 (m)",
+        ),
+        // A clearance has a physical bound (it initialised into theta_m = -inf at 1e304 m,
+        // and took 1 km silently).
+        (
+            "huge-gap",
+            &[("x_gap", 1e304)],
+            &[],
+            "x_gap = 1e304 is not allowed: it must be a number with 0.0 <= value <= 0.01 (m)",
+        ),
+        (
+            "kilometre-gap",
+            &[("x_gap", 1e3)],
+            &[],
+            "x_gap = 1000.0 is not allowed: it must be a number with 0.0 <= value <= 0.01 (m)",
         ),
     ];
     for (name, reals, integers, message) in cases {

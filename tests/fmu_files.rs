@@ -116,8 +116,8 @@ fn every_state_has_its_derivative_variable() {
 /// variables start (it said format 2 and 26 after both had changed).
 #[test]
 fn the_readme_states_the_blob_format_and_derivative_references_of_the_code() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md"))
-        .unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
     let format = format!(
         "a versioned blob (format {})",
         ewb::fmi::snapshot::STATE_VERSION

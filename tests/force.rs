@@ -101,6 +101,16 @@ fn a_blob_with_an_ecu_state_out_of_reach_is_refused() {
             edit(at + 16, 2.5),
             "the controller's saved instant index 2.5",
         ),
+        // Clocks no run reaches at the state's time (1 ms): not yet started, started long
+        // ago with its next instant far behind, the next instant far ahead; and z beyond
+        // V_max/Ki.
+        (edit(at + 8, 1e300), "does not fit the FMU state's time"),
+        (edit(at + 8, -1e300), "does not fit the FMU state's time"),
+        (
+            edit(at + 16, 2f64.powi(53)),
+            "does not fit the FMU state's time",
+        ),
+        (edit(at - 8, 1e300), "is beyond V_max/Ki"),
     ] {
         let name = format!("ecu-victim-{message}");
         let victim = force_instance(&fmu, &name, 0.0);
@@ -127,7 +137,7 @@ fn the_controller_parameters_are_checked() {
         (
             "T_ctrl",
             0.0,
-            "parameter T_ctrl = 0.0 is not allowed: it must be a finite number > 0",
+            "parameter T_ctrl = 0.0 is not allowed: it must be a finite number >= 1e-6 (s)",
         ),
         ("Kp", -1.0, "Kp = -1"),
         ("K_theta", f64::INFINITY, "K_theta = inf"),
@@ -160,17 +170,94 @@ fn a_step_with_too_many_instants_is_refused_and_changes_nothing() {
     let fmu = Fmu::load(ModelId::Rom5);
     let c = fmu.instantiate("instants");
     assert_eq!(fmu.set_int(c, &[vr("control")], &[2]), OK);
-    assert_eq!(fmu.set(c, &[vr("T_ctrl")], &[1e-9]), OK);
+    assert_eq!(fmu.set(c, &[vr("T_ctrl")], &[1e-6]), OK);
     fmu.initialize(c);
     let before = fmu.get(c, &vrs(&["F_c", "theta_m", "V_drive"])).1;
-    // 1 s of 1 ns instants: 1e9, beyond the bound of 1e7 per step.
+    // 1 s of 1 us instants: 1e6, beyond the bound of 20,000 per step (a second's work).
     assert_eq!(fmu.step(c, 0.0, 1.0), ERROR);
     assert!(
-        logged("instants", "holds more than 10000000 controller instants"),
+        logged("instants", "holds more than 20000 controller instants"),
         "{:?}",
         messages("instants")
     );
     assert_eq!(fmu.get(c, &vrs(&["F_c", "theta_m", "V_drive"])).1, before);
+    fmu.free(c);
+}
+
+/// A sample period below 1 us is refused when set (1 ns made one step of 1 ms cost 37 s,
+/// and 1e-17 s at startTime = 1 kept Model Exchange at one time forever).
+#[test]
+fn a_sample_period_below_a_microsecond_is_refused() {
+    let fmu = Fmu::load(ModelId::Rom5);
+    for (name, period) in [("period-1ns", 1e-9), ("period-1e-17", 1e-17)] {
+        let c = fmu.instantiate_me(name);
+        assert_eq!(fmu.set_int(c, &[vr("control")], &[2]), OK);
+        assert_eq!(fmu.set(c, &[vr("T_ctrl")], &[period]), ERROR);
+        assert!(
+            logged(name, "it must be a finite number >= 1e-6 (s)"),
+            "{:?}",
+            messages(name)
+        );
+        fmu.free(c);
+    }
+}
+
+/// Model Exchange from a start time where T_ctrl is below the resolution of time (1 us at
+/// 1e11 s) is refused at fmi2ExitInitializationMode: every next event time would equal the
+/// current time and the importer would hang. Co-Simulation refuses the same start.
+#[test]
+fn a_clock_that_cannot_advance_is_refused_at_initialization() {
+    let fmu = Fmu::load(ModelId::Rom6);
+    for me in [true, false] {
+        let name = format!("late-start-{me}");
+        let c = if me {
+            fmu.instantiate_me(&name)
+        } else {
+            fmu.instantiate(&name)
+        };
+        assert_eq!(fmu.set_int(c, &[vr("control")], &[2]), OK);
+        assert_eq!(fmu.set(c, &[vr("T_ctrl")], &[1e-6]), OK);
+        assert_eq!(fmu.setup_with(c, 1e11, None), OK);
+        assert_eq!(fmu.one("fmi2EnterInitializationMode", c), OK);
+        assert_eq!(fmu.one("fmi2ExitInitializationMode", c), ERROR);
+        assert!(
+            logged(
+                &name,
+                "below the resolution of time at the start time 100000000000.0 s"
+            ),
+            "{:?}",
+            messages(&name)
+        );
+        fmu.free(c);
+    }
+}
+
+/// Kp = Ki = 0 with F_req = 1.7e308 N (each allowed): the integrator stays finite and every
+/// step succeeds (z overflowed after about 1058 instants and the step failed with advice to
+/// take shorter steps).
+#[test]
+fn a_huge_request_keeps_the_integrator_finite() {
+    let fmu = Fmu::load(ModelId::Rom6);
+    let c = fmu.instantiate("huge-request");
+    assert_eq!(fmu.set_int(c, &[vr("control")], &[2]), OK);
+    assert_eq!(fmu.set(c, &vrs(&["Kp", "Ki"]), &[0.0, 0.0]), OK);
+    fmu.initialize(c);
+    for k in 0..2000 {
+        assert_eq!(fmu.set(c, &[vr("F_req")], &[1.7e308]), OK);
+        assert_eq!(
+            fmu.step(c, k as f64 * 1e-3, 1e-3),
+            OK,
+            "step {k}: {:?}",
+            messages("huge-request")
+        );
+    }
+    let y = fmu.get(c, &vrs(&["F_c", "V_drive"]));
+    assert_eq!(y.0, OK);
+    assert!(y.1.iter().all(|x| x.is_finite()), "{:?}", y.1);
+    let state = fmu.new_state(c);
+    let blob = fmu.serialize(c, state).unwrap();
+    let mut back = std::ptr::null_mut();
+    assert_eq!(fmu.deserialize(c, &blob, &mut back), OK);
     fmu.free(c);
 }
 

@@ -330,7 +330,7 @@ impl<S: Slave> Instance<S> {
     pub fn exit_initialization_mode(&mut self) -> Outcome {
         self.slave()?;
         if let Some(slave) = &mut self.slave {
-            slave.start(&self.values, self.time);
+            slave.start(&self.values, self.time)?;
             for (vr, value) in slave.initial_values(&self.values) {
                 self.values.set(vr, value);
             }

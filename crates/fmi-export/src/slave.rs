@@ -60,12 +60,16 @@ pub trait Slave: Sized + Clone {
     ) -> f64;
     /// The model's exact state as numbers, for serialised FMU states.
     fn save(&self) -> Vec<f64>;
-    /// The model for `values` in a state from `save`.
-    fn restore(info: &FmuInfo, values: &Values, saved: &[f64]) -> Result<Self, String>;
+    /// The model for `values` in a state from `save`, for an instance at `time` (a model
+    /// with a clock of its own accepts only a clock that a run reaches by then).
+    fn restore(info: &FmuInfo, values: &Values, saved: &[f64], time: f64) -> Result<Self, String>;
 
     /// Initialization ends at `time` with the inputs in `values`: the model's clock starts
-    /// (a sampled controller runs its first instant); by default nothing happens.
-    fn start(&mut self, _values: &Values, _time: f64) {}
+    /// (a sampled controller runs its first instant), or the model refuses a start it could
+    /// not run from, changing nothing; by default nothing happens.
+    fn start(&mut self, _values: &Values, _time: f64) -> Result<(), String> {
+        Ok(())
+    }
 
     /// Values the model sets when initialization ends (its continuous states, where they
     /// start elsewhere than at their start values); by default none.

@@ -322,8 +322,9 @@ impl Slave for VehicleSlave {
         })
     }
 
-    fn start(&mut self, _: &Values, time: f64) {
+    fn start(&mut self, _: &Values, time: f64) -> Result<(), String> {
         self.start = time;
+        Ok(())
     }
 
     fn do_step(&mut self, values: &Values, _: &InputRates, _: f64, h: f64) -> Result<(), String> {
@@ -378,7 +379,7 @@ impl Slave for VehicleSlave {
         saved
     }
 
-    fn restore(info: &FmuInfo, values: &Values, saved: &[f64]) -> Result<Self, String> {
+    fn restore(info: &FmuInfo, values: &Values, saved: &[f64], _: f64) -> Result<Self, String> {
         let mut slave = Self::new(info, values)?;
         let (&start, rest) = saved
             .split_first()

@@ -168,6 +168,10 @@ impl Default for Design {
     }
 }
 
+/// The largest clearance [m]: a caliper's pads stand a fraction of a millimetre off the
+/// disc; 10 mm is beyond any brake, and the wedge travel to close it stays far from overflow.
+pub const MAX_X_GAP: f64 = 1e-2;
+
 /// The settings that are neither a real parameter of the paper nor an ECU gain, in the FMUs'
 /// order (after the paper's 15).
 const INSTALLATION: [&str; 8] = [
@@ -196,7 +200,7 @@ const INSTALLATION_REALS: [Setting<Design>; 3] = [
         name: "x_gap",
         unit: "m",
         description: "Clearance: at rest the pads stand x_gap off the disc",
-        range: Range::NonNegative,
+        range: Range::Within(0.0, MAX_X_GAP),
         get: |d| d.x_gap,
         set: |d, v| d.x_gap = v,
     },

@@ -90,7 +90,7 @@ pub const GAINS: [Gain; 5] = [
         name: "T_ctrl",
         unit: "s",
         description: "Force-request mode: the controller's sample period",
-        range: Range::Positive,
+        range: Range::AtLeast(MIN_PERIOD),
         get: |g| g.period,
         set: |g, v| g.period = v,
     },
@@ -100,8 +100,14 @@ pub const GAINS: [Gain; 5] = [
 /// (a master's accumulated time differs from t_start + k T_ctrl in its last bits).
 pub const SAME_INSTANT: f64 = 1e-9;
 
-/// The most controller instants one step may hold: a bound on the work of one call.
-pub const MAX_INSTANTS_PER_STEP: u64 = 10_000_000;
+/// The shortest sample period [s]: brake ECUs sample at 1 to 10 kHz; 1 MHz is far beyond
+/// them, and keeps t + T_ctrl apart from t for every time below 4e9 s.
+pub const MIN_PERIOD: f64 = 1e-6;
+
+/// The most controller instants one step may hold: a bound on the work of one call. An
+/// instant near X_w = 0 costs up to about 40 us on a 2-core VM (a plant step at a new
+/// offset, scanned for contact), so that one call returns within about a second.
+pub const MAX_INSTANTS_PER_STEP: u64 = 20_000;
 
 /// What the ECU reads at an instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -180,6 +186,28 @@ impl Ecu {
         SAME_INSTANT * self.gains.period
     }
 
+    /// Whether the clock can start at t_0: the instants t_0 + k T_ctrl must be distinct
+    /// times, which they are not once T_ctrl is below the resolution of time at t_0 (a
+    /// Model Exchange importer would then wait for a time event at the current time forever).
+    pub fn check_start(&self, t0: f64) -> Result<(), String> {
+        let period = self.gains.period;
+        let first = t0 + period;
+        if !(first.is_finite() && first - t0 >= 0.5 * period) {
+            return Err(format!(
+                "T_ctrl = {period:?} s is below the resolution of time at the start time \
+                 {t0:?} s (t + T_ctrl rounds to {first:?}): the instants would not advance; \
+                 use a longer T_ctrl or an earlier start time"
+            ));
+        }
+        Ok(())
+    }
+
+    /// The largest |z| that can matter: beyond V_max/Ki the integral term alone saturates
+    /// the drive, so z is kept within it (and finite when Ki is 0 or denormal).
+    fn integral_limit(&self) -> f64 {
+        (self.v_max / self.gains.ki).min(f64::MAX)
+    }
+
     /// Starts the clock at t_0 and runs instant 0, so that the voltage is defined from the
     /// start.
     pub fn start(&mut self, t0: f64, reading: Reading) {
@@ -192,17 +220,21 @@ impl Ecu {
     /// Runs the instant t_next for a reading at it.
     fn sample(&mut self, r: Reading) {
         let g = self.gains;
+        // Each term within +-f64::MAX/4, so that their sum is a number (a huge request and
+        // a huge speed would otherwise give inf - inf); the clamp to V_max follows.
+        let term = |x: f64| x.clamp(-f64::MAX / 4.0, f64::MAX / 4.0);
         let v = if r.f_req <= 0.0 {
             self.integral = 0.0;
-            -g.k_theta * (r.theta_m - self.theta_rest) - g.kw * r.omega_m
+            term(-g.k_theta * (r.theta_m - self.theta_rest)) - term(g.kw * r.omega_m)
         } else {
-            let e = r.f_req - r.f_c;
-            let law = |z: f64| g.kp * e + g.ki * z - g.kw * r.omega_m;
+            let e = term(r.f_req - r.f_c);
+            let law = |z: f64| term(g.kp * e) + term(g.ki * z) - term(g.kw * r.omega_m);
             let v = law(self.integral);
             if v.abs() >= self.v_max && v.signum() == e.signum() {
                 v
             } else {
-                self.integral += g.period * e;
+                let limit = self.integral_limit();
+                self.integral = (self.integral + g.period * e).clamp(-limit, limit);
                 law(self.integral)
             }
         };
@@ -309,8 +341,10 @@ impl Ecu {
         [self.integral, self.held, self.start, self.next as f64]
     }
 
-    /// Restores a state from `save`, refusing values no run can reach.
-    pub fn restore(&mut self, saved: &[f64]) -> Result<(), String> {
+    /// Restores a state from `save` for an instance at `time`, refusing values no run can
+    /// reach: z beyond its limit, a clock that has not started by `time`, or a next instant
+    /// that is not the first one after the last instant at or before `time`.
+    pub fn restore(&mut self, saved: &[f64], time: f64) -> Result<(), String> {
         let &[integral, held, start, next] = saved else {
             return Err(format!(
                 "the controller's saved state has {} numbers; it has 4 (z, held voltage, \
@@ -334,6 +368,30 @@ impl Ecu {
         if next.is_nan() || next < 0.0 || next.fract() != 0.0 || next > 2f64.powi(53) {
             return Err(format!(
                 "the controller's saved instant index {next} is not a whole number >= 0"
+            ));
+        }
+        let limit = self.integral_limit();
+        if integral.abs() > limit {
+            return Err(format!(
+                "the controller's saved integrator z = {integral:?} N s is beyond V_max/Ki = \
+                 {limit:?} N s, which it never exceeds"
+            ));
+        }
+        let mut trial = self.clone();
+        (trial.start, trial.next) = (start, next as u64);
+        let (tol, at) = (trial.tolerance(), trial.next_instant());
+        // After instant 0 at t_start, the next instant lies within one period after `time`
+        // (at `time` itself in Model Exchange, before its time event is handled).
+        if !(next >= 1.0
+            && start <= time + tol
+            && at >= time - tol
+            && at <= time + self.gains.period + tol)
+        {
+            return Err(format!(
+                "the controller's saved clock (t_start = {start:?} s, next instant {next} at \
+                 {at:?} s) does not fit the FMU state's time {time:?} s: the clock starts at or \
+                 before that time and its next instant lies within T_ctrl = {:?} s after it",
+                self.gains.period
             ));
         }
         self.integral = integral;
@@ -388,6 +446,50 @@ mod tests {
         assert_eq!(ecu.held(), -7.0 * (0.25 + 0.5) - 2.0 * 0.1);
     }
 
+    /// Kp = Ki = 0 with a request of 1.7e308 N (each allowed), and a denormal Ki: z stays
+    /// finite (it reached inf after about 1058 instants) and the voltage is a number.
+    #[test]
+    fn the_integrator_stays_finite_for_any_request() {
+        for ki in [0.0, 5e-324, 2e-3] {
+            let gains = Gains {
+                kp: 0.0,
+                ki,
+                ..Gains::default()
+            };
+            let mut ecu = Ecu::new(gains, 0.0, 12.0);
+            ecu.start(0.0, reading(1.7e308, 0.0, 0.0, 0.0));
+            for _ in 0..3000 {
+                ecu.sample(reading(1.7e308, -1.7e308, 0.0, 1e308));
+                assert!(
+                    ecu.integral().is_finite(),
+                    "Ki = {ki}: z = {}",
+                    ecu.integral()
+                );
+                assert!(ecu.held().abs() <= 12.0, "Ki = {ki}: {}", ecu.held());
+            }
+        }
+    }
+
+    #[test]
+    fn a_period_below_the_resolution_of_time_cannot_start() {
+        let gains = Gains {
+            period: 1e-17,
+            ..Gains::default()
+        };
+        let ecu = Ecu::new(gains, 0.0, 12.0);
+        assert!(ecu.check_start(0.0).is_ok());
+        let refused = ecu.check_start(1.0).unwrap_err();
+        assert!(
+            refused.contains("below the resolution of time"),
+            "{refused}"
+        );
+        assert!(
+            Ecu::new(Gains::default(), 0.0, 12.0)
+                .check_start(1e6)
+                .is_ok()
+        );
+    }
+
     #[test]
     fn instants_near_a_step_end_belong_to_the_next_step() {
         let mut ecu = Ecu::new(Gains::default(), 0.0, 12.0);
@@ -411,9 +513,20 @@ mod tests {
             [0.0, 0.0, 0.0, 1.5],
             [0.0, 0.0, 0.0, -1.0],
         ] {
-            assert!(ecu.restore(&bad).is_err(), "{bad:?}");
+            assert!(ecu.restore(&bad, 0.0).is_err(), "{bad:?}");
         }
-        assert!(ecu.restore(&[1.0, -12.0, 0.5, 3.0]).is_ok());
+        assert!(ecu.restore(&[1.0, -12.0, 0.5, 3.0], 0.502).is_ok());
         assert_eq!(ecu.save(), [1.0, -12.0, 0.5, 3.0]);
+        // Clocks no run reaches: not started, started long ago with the next instant far
+        // behind, the next instant far ahead, z beyond V_max/Ki.
+        for (bad, time) in [
+            ([0.0, 0.0, 1e300, 1.0], 0.0),
+            ([0.0, 0.0, -1e300, 1.0], 0.0),
+            ([0.0, 0.0, 0.0, 30.0], 1e6),
+            ([0.0, 0.0, 0.0, 2f64.powi(53)], 0.001),
+            ([1e300, 0.0, 0.0, 1.0], 0.001),
+        ] {
+            assert!(ecu.restore(&bad, time).is_err(), "{bad:?} at {time}");
+        }
     }
 }

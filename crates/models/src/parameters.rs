@@ -125,6 +125,10 @@ pub enum Range {
     Fraction,
     /// 0 < value < pi/2
     AcuteAngle,
+    /// min <= value <= max (a physical bound on both sides)
+    Within(f64, f64),
+    /// value >= min (a physical lower bound)
+    AtLeast(f64),
 }
 
 impl Range {
@@ -135,6 +139,8 @@ impl Range {
                 Range::NonNegative => v >= 0.0,
                 Range::Fraction => v > 0.0 && v <= 1.0,
                 Range::AcuteAngle => v > 0.0 && v < FRAC_PI_2,
+                Range::Within(min, max) => v >= min && v <= max,
+                Range::AtLeast(min) => v >= min,
             }
     }
 
@@ -145,18 +151,22 @@ impl Range {
             Range::Positive | Range::NonNegative => (0.0, None),
             Range::Fraction => (0.0, Some(1.0)),
             Range::AcuteAngle => (0.0, Some(FRAC_PI_2)),
+            Range::Within(min, max) => (min, Some(max)),
+            Range::AtLeast(min) => (min, None),
         }
     }
 }
 
 impl fmt::Display for Range {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Range::Positive => "a finite number > 0",
-            Range::NonNegative => "a finite number >= 0",
-            Range::Fraction => "a number with 0 < value <= 1",
-            Range::AcuteAngle => "an angle with 0 < value < pi/2 rad (90 deg)",
-        })
+        match self {
+            Range::Positive => f.write_str("a finite number > 0"),
+            Range::NonNegative => f.write_str("a finite number >= 0"),
+            Range::Fraction => f.write_str("a number with 0 < value <= 1"),
+            Range::AcuteAngle => f.write_str("an angle with 0 < value < pi/2 rad (90 deg)"),
+            Range::Within(min, max) => write!(f, "a number with {min:?} <= value <= {max:?}"),
+            Range::AtLeast(min) => write!(f, "a finite number >= {min:?}"),
+        }
     }
 }
 
@@ -396,6 +406,8 @@ mod tests {
                 Range::NonNegative => {}
                 Range::Fraction => bad.extend([0.0, 1.0 + 1e-12]),
                 Range::AcuteAngle => bad.extend([0.0, FRAC_PI_2, 2.0]),
+                Range::Within(min, max) => bad.extend([min - 1e-12, max * (1.0 + 1e-12)]),
+                Range::AtLeast(min) => bad.push(min * (1.0 - 1e-12)),
             }
             for v in bad {
                 let mut params = Parameters::default();

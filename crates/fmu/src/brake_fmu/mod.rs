@@ -597,7 +597,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         saved
     }
 
-    fn restore(info: &FmuInfo, values: &Values, saved: &[f64]) -> Result<Self, String> {
+    fn restore(info: &FmuInfo, values: &Values, saved: &[f64], time: f64) -> Result<Self, String> {
         let mut slave = Self::new(info, values)?;
         let (&code, rest) = saved
             .split_first()
@@ -617,7 +617,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         }
         let (ecu, rest) = rest.split_at(ECU_SAVED);
         match &mut slave.ecu {
-            Some(saved) => saved.restore(ecu)?,
+            Some(saved) => saved.restore(ecu, time)?,
             None if ecu.iter().any(|&x| x != 0.0) => {
                 return Err(format!(
                     "the saved controller state {ecu:?} is not allowed in voltage mode \
@@ -630,11 +630,13 @@ impl<M: Model> Slave for BrakeSlave<M> {
         Ok(slave)
     }
 
-    fn start(&mut self, values: &Values, time: f64) {
+    fn start(&mut self, values: &Values, time: f64) -> Result<(), String> {
         if let Some(ecu) = &mut self.ecu {
+            ecu.check_start(time)?;
             let f_req = values.real(self.layout.f_req);
             ecu.start(time, Reading::of(&self.stepper, ecu.held(), f_req));
         }
+        Ok(())
     }
 
     fn initial_values(&self, _: &Values) -> Vec<(ValueReference, Value)> {

@@ -265,7 +265,7 @@ pub fn variables<M: Model>() -> Vec<Variable> {
             .into(),
         causality: Causality::Parameter,
         variability: Variability::Fixed,
-        kind: real("m", Some(0.0), None),
+        kind: real("m", Some(0.0), Some(ewb_models::design::MAX_X_GAP)),
         start: Some(Value::Real(0.0)),
         derivative: None,
     });
