@@ -67,40 +67,40 @@
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="m" valueReference="9" description="Quarter-vehicle mass (the load on this wheel)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="400"/>
+      <Real unit="kg" min="1" max="100000" start="400"/>
     </ScalarVariable>
     <ScalarVariable name="J_w" valueReference="10" description="Wheel inertia (with the brake disc)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="1.17"/>
+      <Real unit="kg.m2" min="0.001" max="1000" start="1.17"/>
     </ScalarVariable>
     <ScalarVariable name="R_w" valueReference="11" description="Rolling radius of the wheel" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.3"/>
+      <Real unit="m" min="0.05" max="2" start="0.3"/>
     </ScalarVariable>
     <ScalarVariable name="c1" valueReference="12" description="Burckhardt tyre curve mu(s) = c1 (1 - exp(-c2 s)) - c3 s: c1 (dry asphalt; wet 0.857)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" start="1.2801"/>
+      <Real unit="1" min="0.01" max="2" start="1.2801"/>
     </ScalarVariable>
     <ScalarVariable name="c2" valueReference="13" description="Burckhardt tyre curve: c2 (dry asphalt; wet 33.822)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" start="23.99"/>
+      <Real unit="1" min="1" max="1000" start="23.99"/>
     </ScalarVariable>
     <ScalarVariable name="c3" valueReference="14" description="Burckhardt tyre curve: c3 (dry asphalt; wet 0.347)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" start="0.52"/>
+      <Real unit="1" min="0" max="1" start="0.52"/>
     </ScalarVariable>
     <ScalarVariable name="v0" valueReference="15" description="Initial speed (the wheel rolls freely)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0" start="27.77777777777778"/>
+      <Real unit="m/s" min="0" max="100" start="27.77777777777778"/>
     </ScalarVariable>
     <ScalarVariable name="v_stop" valueReference="16" description="Speed taken as standstill: the stop is located where v reaches it" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0" start="0.1"/>
+      <Real unit="m/s" min="0.01" max="1" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="dt_max" valueReference="17" description="Longest integration sub-step (RK4; shorter at low speed, where the slip is fast)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.0001"/>
+      <Real unit="s" min="0.0000001" max="0.01" start="0.0001"/>
     </ScalarVariable>
     <ScalarVariable name="F_peak" valueReference="18" description="The driver's brake request after the ramp (output F_req)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0" start="8000"/>
+      <Real unit="N" min="0" max="1000000" start="8000"/>
     </ScalarVariable>
     <ScalarVariable name="t_brake" valueReference="19" description="When the driver starts braking" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0"/>
+      <Real unit="s" min="0" max="1000000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="t_rise" valueReference="20" description="Ramp time of the request (0: a step)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.3"/>
+      <Real unit="s" min="0" max="1000" start="0.3"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

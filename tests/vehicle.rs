@@ -112,3 +112,81 @@ fn it_stops_says_so_and_continues_bit_for_bit_from_a_saved_state() {
     assert_eq!(run(c, 300), first);
     fmu.free(c);
 }
+
+/// Parameters beyond any vehicle are refused when set, naming the range (c3 = DBL_MAX gave
+/// v = NaN, v0 = 1e308 distance = inf and c3 = 1e300 propelled the car to 1e299 m/s, each
+/// with fmi2OK), and so is a tyre whose friction at lock-up is negative.
+#[test]
+fn parameters_beyond_any_vehicle_are_refused() {
+    let fmu = vehicle();
+    let cases: [(&[(&str, f64)], &str); 6] = [
+        (
+            &[("c3", f64::MAX)],
+            "c3 = 1.7976931348623157e308 is not allowed",
+        ),
+        (&[("c3", 1e300)], "c3 = 1e300 is not allowed"),
+        (&[("v0", 1e308)], "v0 = 1e308 is not allowed"),
+        (&[("m", 1e9)], "m = 1000000000.0 is not allowed"),
+        // Each within its range, but c3 above c1 (1 - exp(-c2)) = 0.9.
+        (&[("c1", 0.9), ("c3", 0.95)], "the friction at lock-up"),
+        // Item 9: below 1 cm/s the last approach to standstill needs 1/v_stop sub-steps.
+        (&[("v_stop", 1e-6)], "v_stop = 1e-6 is not allowed"),
+    ];
+    for (k, (settings, message)) in cases.into_iter().enumerate() {
+        let instance_name = format!("vehicle-bounds-{k}");
+        let c = instance(&fmu, &instance_name, fmi2Type_fmi2CoSimulation);
+        let refused = settings
+            .iter()
+            .any(|(name, value)| fmu.set(c, &[vr(name)], &[*value]) == ERROR);
+        assert!(refused, "{settings:?}");
+        assert!(
+            logged(&instance_name, message),
+            "{settings:?}: {:?}",
+            messages(&instance_name)
+        );
+        fmu.free(c);
+    }
+}
+
+/// At the lowest v_stop (1 cm/s) and h = 1 ms the vehicle brakes from 100 km/h to a stop,
+/// every step accepted (at 1 um/s the stop was out of reach: 3.7e7 sub-steps refused, with
+/// advice to lengthen dt_max that could not help).
+#[test]
+fn the_lowest_standstill_speed_is_reached_at_millisecond_steps() {
+    let fmu = vehicle();
+    let c = instance(&fmu, "vehicle-slow-stop", fmi2Type_fmi2CoSimulation);
+    assert_eq!(fmu.set(c, &[vr("v_stop")], &[ewb::vehicle::MIN_V_STOP]), OK);
+    fmu.initialize(c);
+    assert_eq!(fmu.set(c, &[vr("T_b")], &[1500.0]), OK);
+    let mut k = 0;
+    while fmu.get(c, &[vr("v")]).1[0] > 0.0 {
+        assert_eq!(
+            fmu.step(c, k as f64 * 1e-3, 1e-3),
+            OK,
+            "{:?}",
+            messages("vehicle-slow-stop")
+        );
+        k += 1;
+        assert!(k < 20_000, "no stop within 20 s");
+    }
+    fmu.free(c);
+}
+
+#[test]
+fn the_advice_for_too_many_substeps_names_what_helps() {
+    use ewb::vehicle::VehicleError;
+    let slip = VehicleError::TooLong {
+        h: 1.0,
+        substeps: 1e8,
+        slip_bound: true,
+    }
+    .to_string();
+    assert!(slip.contains("a larger v_stop"), "{slip}");
+    let dt = VehicleError::TooLong {
+        h: 1.0,
+        substeps: 1e8,
+        slip_bound: false,
+    }
+    .to_string();
+    assert!(dt.contains("a longer dt_max"), "{dt}");
+}

@@ -4,6 +4,8 @@
 //! T_b to its T_b) it is the braking manoeuvre of scripts/braking.py, for co-simulation
 //! engines and system descriptions (scripts/systems/).
 
+use ewb_models::parameters::Range;
+use ewb_models::vehicle::MIN_V_STOP;
 use ewb_models::vehicle::{QuarterVehicle, VehicleParameters};
 use fmi_export::slave::Slave;
 use fmi_export::values::{BooleanVariable, InputRates, RealVariable, Values};
@@ -12,9 +14,10 @@ use fmi_export::variables::{
     stable_guid,
 };
 
-/// A Real parameter of the table: name, unit, description, default, and whether it must be
-/// > 0 (else >= 0).
-type Parameter = (&'static str, &'static str, &'static str, f64, bool);
+/// A Real parameter of the table: name, unit, description, default, and its physical range
+/// (a passenger car's or a truck's wheel on any of Burckhardt's roads, with room to spare;
+/// beyond it the manoeuvre overflows or a step's work has no bound).
+type Parameter = (&'static str, &'static str, &'static str, f64, Range);
 
 /// The parameters, with braking.py's defaults.
 fn parameters() -> Vec<Parameter> {
@@ -25,72 +28,84 @@ fn parameters() -> Vec<Parameter> {
             "kg",
             "Quarter-vehicle mass (the load on this wheel)",
             p.mass,
-            true,
+            Range::Within(1.0, 1e5),
         ),
         (
             "J_w",
             "kg.m2",
             "Wheel inertia (with the brake disc)",
             p.inertia,
-            true,
+            Range::Within(1e-3, 1e3),
         ),
-        ("R_w", "m", "Rolling radius of the wheel", p.radius, true),
+        (
+            "R_w",
+            "m",
+            "Rolling radius of the wheel",
+            p.radius,
+            Range::Within(0.05, 2.0),
+        ),
         (
             "c1",
             "1",
             "Burckhardt tyre curve mu(s) = c1 (1 - exp(-c2 s)) - c3 s: c1 (dry asphalt; wet 0.857)",
             p.tyre.c1,
-            true,
+            Range::Within(1e-2, 2.0),
         ),
         (
             "c2",
             "1",
             "Burckhardt tyre curve: c2 (dry asphalt; wet 33.822)",
             p.tyre.c2,
-            true,
+            Range::Within(1.0, 1e3),
         ),
         (
             "c3",
             "1",
             "Burckhardt tyre curve: c3 (dry asphalt; wet 0.347)",
             p.tyre.c3,
-            false,
+            Range::Within(0.0, 1.0),
         ),
         (
             "v0",
             "m/s",
             "Initial speed (the wheel rolls freely)",
             100.0 / 3.6,
-            false,
+            Range::Within(0.0, 100.0),
         ),
         (
             "v_stop",
             "m/s",
             "Speed taken as standstill: the stop is located where v reaches it",
             p.v_stop,
-            true,
+            Range::Within(MIN_V_STOP, 1.0),
         ),
         (
             "dt_max",
             "s",
             "Longest integration sub-step (RK4; shorter at low speed, where the slip is fast)",
             p.dt_max,
-            true,
+            Range::Within(1e-7, 1e-2),
         ),
         (
             "F_peak",
             "N",
             "The driver's brake request after the ramp (output F_req)",
             8e3,
-            false,
+            Range::Within(0.0, 1e6),
         ),
-        ("t_brake", "s", "When the driver starts braking", 0.0, false),
+        (
+            "t_brake",
+            "s",
+            "When the driver starts braking",
+            0.0,
+            Range::Within(0.0, 1e6),
+        ),
         (
             "t_rise",
             "s",
             "Ramp time of the request (0: a step)",
             0.3,
-            false,
+            Range::Within(0.0, 1e3),
         ),
     ]
 }
@@ -114,12 +129,12 @@ const OUTPUTS: [(&str, &str, &str); 7] = [
     ),
 ];
 
-fn real(unit: &'static str, min: Option<f64>) -> Kind {
+fn real(unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
     Kind::Real {
         unit,
         display_unit: None,
         min,
-        max: None,
+        max,
     }
 }
 
@@ -129,7 +144,7 @@ fn table() -> Vec<Variable> {
         description: "Brake torque (a magnitude >= 0, against the wheel's rotation)".into(),
         causality: Causality::Input,
         variability: Variability::Continuous,
-        kind: real("N.m", Some(0.0)),
+        kind: real("N.m", Some(0.0), None),
         start: Some(Value::Real(0.0)),
         derivative: None,
     }];
@@ -139,7 +154,7 @@ fn table() -> Vec<Variable> {
             description: description.into(),
             causality: Causality::Output,
             variability: Variability::Continuous,
-            kind: real(unit, None),
+            kind: real(unit, None, None),
             start: None,
             derivative: None,
         });
@@ -153,13 +168,14 @@ fn table() -> Vec<Variable> {
         start: None,
         derivative: None,
     });
-    for (name, unit, description, default, _) in parameters() {
+    for (name, unit, description, default, range) in parameters() {
+        let (min, max) = range.bounds();
         v.push(Variable {
             name,
             description: description.into(),
             causality: Causality::Parameter,
             variability: Variability::Fixed,
-            kind: real(unit, Some(0.0)),
+            kind: real(unit, Some(min), max),
             start: Some(Value::Real(default)),
             derivative: None,
         });
@@ -282,15 +298,26 @@ impl Slave for VehicleSlave {
 
     fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {
         let layout = Layout::of(info)?;
-        // The layer has checked each is finite and >= 0; some must be > 0.
-        for ((name, unit, _, _, positive), &v) in parameters().iter().zip(&layout.parameters) {
+        // The layer has checked each against min and max; the same rule, named.
+        for ((name, unit, _, _, range), &v) in parameters().iter().zip(&layout.parameters) {
             let value = values.real(v);
-            if *positive && value <= 0.0 {
+            if !range.contains(value) {
                 return Err(format!(
-                    "parameter {name} = {value:?} is not allowed: it must be a finite number > 0 \
-                     ({unit})"
+                    "parameter {name} = {value:?} is not allowed: it must be {range} ({unit})"
                 ));
             }
+        }
+        // Burckhardt's curve brakes at every slip: mu(s) >= 0 on [0, 1] holds where it
+        // does at lock-up (mu is concave), else a locked wheel would push the car.
+        let get = |name| layout.parameter(values, name);
+        let (c1, c2, c3) = (get("c1"), get("c2"), get("c3"));
+        let locked = c1 * (1.0 - (-c2).exp());
+        if c3 > locked {
+            return Err(format!(
+                "c3 = {c3:?} is not allowed with c1 = {c1:?} and c2 = {c2:?}: the friction at \
+                 lock-up, c1 (1 - exp(-c2)) - c3, would be negative (a locked wheel would push \
+                 the car); c3 must be <= {locked:?}"
+            ));
         }
         Ok(vec![])
     }

@@ -90,11 +90,23 @@ impl Default for VehicleParameters {
 /// The most sub-steps one step may take: a bound on the work of one call.
 pub const MAX_SUBSTEPS: u64 = 10_000_000;
 
+/// The lowest standstill speed [m/s]: the slip's rate grows as 1/v, so the sub-steps of the
+/// last approach grow as 1/v_stop (about 4,000 per millisecond at 1 cm/s on dry asphalt,
+/// 3.7e7 at 1 um/s).
+pub const MIN_V_STOP: f64 = 1e-2;
+
 /// Why a step was refused; the vehicle is unchanged.
 #[derive(Clone, Debug, PartialEq)]
 pub enum VehicleError {
-    /// The step needs more than [`MAX_SUBSTEPS`] sub-steps.
-    TooLong { h: f64, substeps: f64 },
+    /// The step needs more than [`MAX_SUBSTEPS`] sub-steps; `slip_bound` when the slip's rate
+    /// (at v_stop), not dt_max, sets their length.
+    TooLong {
+        h: f64,
+        substeps: f64,
+        slip_bound: bool,
+    },
+    /// The step's result is not finite (parameters beyond any vehicle).
+    NotFinite { h: f64 },
     /// The brake torque is negative or not finite.
     Torque(f64),
 }
@@ -102,10 +114,24 @@ pub enum VehicleError {
 impl std::fmt::Display for VehicleError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            VehicleError::TooLong { h, substeps } => write!(
+            VehicleError::TooLong {
+                h,
+                substeps,
+                slip_bound,
+            } => write!(
                 f,
                 "a step of {h} s needs {substeps:e} integration sub-steps, more than \
-                 {MAX_SUBSTEPS}: use shorter steps or a longer dt_max"
+                 {MAX_SUBSTEPS}: use shorter steps or {}",
+                if *slip_bound {
+                    "a larger v_stop (the slip's rate near standstill sets the sub-steps)"
+                } else {
+                    "a longer dt_max"
+                }
+            ),
+            VehicleError::NotFinite { h } => write!(
+                f,
+                "the vehicle's state after a step of {h} s is not finite: its parameters are \
+                 beyond any vehicle (see their ranges)"
             ),
             VehicleError::Torque(t) => write!(
                 f,
@@ -204,7 +230,11 @@ impl QuarterVehicle {
         let dt = p.dt_max.min(0.25 / rate);
         let substeps = (h / dt).ceil();
         if substeps.is_nan() || substeps > MAX_SUBSTEPS as f64 {
-            return Err(VehicleError::TooLong { h, substeps });
+            return Err(VehicleError::TooLong {
+                h,
+                substeps,
+                slip_bound: dt < p.dt_max,
+            });
         }
         let n = (substeps as u64).max(1);
         let dt = h / n as f64;
@@ -216,12 +246,18 @@ impl QuarterVehicle {
                 // step's length (v falls monotonically there), to 1e-12 m/s.
                 let tau = stop_within(&p, torque, x, dt);
                 let at = rk4(&p, torque, x, tau);
+                if !(self.distance + at[2]).is_finite() {
+                    return Err(VehicleError::NotFinite { h });
+                }
                 self.distance += at[2];
                 self.stand(self.elapsed + k as f64 * dt + tau);
                 self.elapsed += h;
                 return Ok(());
             }
             x = next;
+        }
+        if !(x.iter().all(|x| x.is_finite()) && (self.distance + x[2]).is_finite()) {
+            return Err(VehicleError::NotFinite { h });
         }
         self.v = x[0];
         self.omega = x[1];
