@@ -251,7 +251,7 @@
       <Unknown index="6" dependencies="6"/>
       <Unknown index="7" dependencies="7"/>
       <Unknown index="8" dependencies="8"/>
-      <Unknown index="9" dependencies="4"/>
+      <Unknown index="9" dependencies="1"/>
     </Outputs>
     <Derivatives>
       <Unknown index="39" dependencies="4 6 7"/>
@@ -260,14 +260,14 @@
       <Unknown index="42" dependencies="1 7 8"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="2"/>
-      <Unknown index="3"/>
-      <Unknown index="5"/>
-      <Unknown index="9"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
+      <Unknown index="2" dependencies="4 22 23 28 29"/>
+      <Unknown index="3" dependencies="4 22 23 24 25 26 28 29"/>
+      <Unknown index="5" dependencies="4 6 7 16 17 18 19 22 23 24 27 28 29"/>
+      <Unknown index="9" dependencies="1 4 6 7 16 19 22 23 27 28 29 30 31 32 33 34 35 36 37 38"/>
+      <Unknown index="39" dependencies="4 6 7 16 17 18 19 22 23 24 27 28 29"/>
+      <Unknown index="40" dependencies="7 28 29"/>
+      <Unknown index="41" dependencies="4 7 8 13 14 15 16 19 20 22 23 24 27 28 29"/>
+      <Unknown index="42" dependencies="1 4 6 7 8 10 11 12 16 19 22 23 27 28 29 30 31 32 33 34 35 36 37 38"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -115,14 +115,14 @@
       <Unknown index="9" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="2"/>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
+      <Unknown index="2" dependencies="16 17"/>
+      <Unknown index="3" dependencies="12 16 17"/>
+      <Unknown index="4" dependencies="12 16 17"/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies="10 12 13 14 15 16 17"/>
+      <Unknown index="7" dependencies="19 20 21"/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies="16 17"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

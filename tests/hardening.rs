@@ -49,6 +49,8 @@ fn every_bad_parameter_is_named_and_reset_recovers() {
             Range::NonNegative => {}
             Range::Fraction => bad.extend([0.0, 1.5]),
             Range::AcuteAngle => bad.extend([0.0, std::f64::consts::FRAC_PI_2, 3.0]),
+            Range::Within(min, max) => bad.extend([min - 1.0, max * 2.0]),
+            Range::AtLeast(min) => bad.push(min / 2.0),
         }
         for v in bad {
             let name = format!("bad-{}-{v}", p.name);

@@ -289,10 +289,35 @@ impl Slave for VehicleSlave {
             event_indicators: 0,
             model_exchange: false,
         };
-        // No output depends on T_b directly (it acts through the step); all are computed.
+        // No output depends on T_b directly (it acts through the step); all are computed,
+        // at initialization from the parameters alone: the vehicle rolls freely at v0 (or
+        // stands, at or below v_stop), the request is its ramp at the start time.
         let outputs = info.with_causality(Causality::Output);
         info.output_dependencies = outputs.iter().map(|&vr| (vr, vec![])).collect();
-        info.initial_dependencies = outputs.iter().map(|&vr| (vr, None)).collect();
+        let rolling: &[&str] = &["v0", "R_w", "v_stop"];
+        let initial = |name: &str| -> Vec<&str> {
+            match name {
+                "v" => vec!["v0", "v_stop"],
+                "omega_wheel" | "slip" => rolling.to_vec(),
+                "F_x" => [rolling, &["m", "c1", "c2", "c3"]].concat(),
+                "F_req" => vec!["F_peak", "t_brake", "t_rise"],
+                // distance 0, t_stop 0 (a stop at the start is at time 0), stopped.
+                "stopped" => vec!["v0", "v_stop"],
+                _ => vec![],
+            }
+        };
+        info.initial_dependencies = outputs
+            .iter()
+            .filter(|vr| info.variables[vr.index()].start.is_none())
+            .map(|&vr| {
+                let mut deps: Vec<ValueReference> = initial(info.variables[vr.index()].name)
+                    .into_iter()
+                    .filter_map(|n| info.value_reference(n))
+                    .collect();
+                deps.sort();
+                (vr, Some(deps))
+            })
+            .collect();
         info
     }
 

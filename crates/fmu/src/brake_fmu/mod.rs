@@ -3,6 +3,7 @@
 //! nothing of brakes; the models (crate `ewb-models`) know nothing of FMI; this module is
 //! where they meet. Variables are found in the table by name, once, when a model is built.
 
+mod structure;
 mod table;
 
 pub use table::{ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_R_EFF, DEFAULT_V_MAX};
@@ -299,49 +300,6 @@ const SATURATION_NOTICE: f64 = 1e-9;
 /// The row of X_w in the model outputs.
 const TRAVEL: usize = 1;
 
-/// For each of some variables, the variables it depends on.
-type Dependencies = Vec<(ValueReference, Vec<ValueReference>)>;
-
-/// The table's dependencies: each output on the states in its row of C and, where the model
-/// feeds it through (D != 0), on V_m; each derivative on the states in its row of A and,
-/// where B != 0, on V_m.
-fn dependencies(
-    info: &FmuInfo,
-    ss: &StateSpace,
-    states: &[ValueReference],
-) -> (Dependencies, Dependencies) {
-    let v_m = info.value_reference("V_m");
-    let depends = |row: Vec<f64>, direct: f64| -> Vec<ValueReference> {
-        let mut deps: Vec<ValueReference> = row
-            .iter()
-            .zip(states)
-            .filter(|(c, _)| **c != 0.0)
-            .map(|(_, s)| *s)
-            .collect();
-        deps.extend(v_m.filter(|_| direct != 0.0));
-        deps.sort();
-        deps
-    };
-    let outputs = info
-        .with_causality(Causality::Output)
-        .into_iter()
-        .map(|vr| {
-            let row = table::output_index(info.variables[vr.index()].name);
-            (
-                vr,
-                depends(ss.c.row(row).iter().copied().collect(), ss.d[row]),
-            )
-        })
-        .collect();
-    let derivatives = info
-        .derivatives()
-        .into_iter()
-        .enumerate()
-        .map(|(k, vr)| (vr, depends(ss.a.row(k).iter().copied().collect(), ss.b[k])))
-        .collect();
-    (outputs, derivatives)
-}
-
 impl<M: Model> Slave for BrakeSlave<M> {
     fn info() -> FmuInfo {
         let id = M::ID;
@@ -384,19 +342,13 @@ impl<M: Model> Slave for BrakeSlave<M> {
             .iter()
             .filter_map(|s| info.value_reference(s))
             .collect();
-        let (outputs, derivatives) =
-            dependencies(&info, &M::state_space(&Parameters::default()), &info.states);
-        // Initial values depend on all knowns (the states' start values): the computed
-        // outputs and the derivatives are initial unknowns.
-        let mut initial: Vec<(ValueReference, Option<Vec<ValueReference>>)> = outputs
-            .iter()
-            .filter(|(vr, _)| info.variables[vr.index()].start.is_none())
-            .map(|(vr, _)| (*vr, None))
-            .collect();
-        initial.extend(derivatives.iter().map(|(vr, _)| (*vr, None)));
+        let (outputs, derivatives) = structure::continuous::<M>(&info);
         info.output_dependencies = outputs;
         info.derivative_dependencies = derivatives;
-        info.initial_dependencies = initial;
+        info.initial_dependencies = structure::initial::<M>(&info)
+            .into_iter()
+            .map(|(vr, deps)| (vr, Some(deps)))
+            .collect();
         info
     }
 

@@ -1,0 +1,183 @@
+//! ModelStructure: what each output and state derivative depends on, read off the model's
+//! matrices in both contact modes (a structural zero stays zero for every design).
+//!
+//! - At communication points and in Continuous-Time Mode (Outputs, Derivatives) the knowns
+//!   are the inputs and the continuous states: a row of C (A) names its states, and V_m
+//!   feeds through where D (B) does not vanish; V_drive is V_m clamped. F_req feeds nothing
+//!   through: the ECU samples it at its instants, which are events.
+//! - In Initialization Mode (InitialUnknowns) the knowns are the inputs and the variables
+//!   with initial = "exact" (parameters and the states' start values). A row depends on the
+//!   parameters that change its coefficients, on x_gap and contact where it has states
+//!   (the clearance sets the start state and the lifted mode), and where the drive enters it
+//!   (V_drive, D or B != 0) on all that instant 0 of the ECU reads at
+//!   fmi2ExitInitializationMode: both inputs, the supply limit, the control mode and gains,
+//!   and what F_c, theta_m and omega_m depend on.
+
+use super::table;
+use ewb_models::design::rest_state;
+use ewb_models::ecu::GAINS;
+use ewb_models::models::{F_C, Model, OMEGA_M, StateSpace, THETA_M};
+use ewb_models::parameters::{Actuation, Pads, Parameters, REAL_PARAMETERS};
+use fmi_export::variables::{Causality, FmuInfo, ValueReference};
+
+/// For each of some variables, the variables it depends on.
+pub type Dependencies = Vec<(ValueReference, Vec<ValueReference>)>;
+
+/// A row of the model: the coefficients of the states and of the drive.
+type Row = (Vec<f64>, f64);
+
+/// Which model row a table variable is: an output row of C and D or a derivative row of A
+/// and B.
+#[derive(Clone, Copy)]
+enum Of {
+    Output(usize),
+    Derivative(usize),
+}
+
+fn row(ss: &StateSpace, of: Of) -> Row {
+    match of {
+        Of::Output(r) => (ss.c.row(r).iter().copied().collect(), ss.d[r]),
+        Of::Derivative(k) => (ss.a.row(k).iter().copied().collect(), ss.b[k]),
+    }
+}
+
+/// The row in both contact modes of design `p`.
+fn rows<M: Model>(p: &Parameters, of: Of) -> [Row; 2] {
+    [Pads::Contact, Pads::Lifted].map(|pads| row(&M::state_space_in(p, pads), of))
+}
+
+/// The states a row names in either mode, and whether the drive enters it.
+fn structure<M: Model>(of: Of) -> (Vec<usize>, bool) {
+    let both = rows::<M>(&Parameters::default(), of);
+    let states = (0..M::STATES.len())
+        .filter(|&j| both.iter().any(|(c, _)| c[j] != 0.0))
+        .collect();
+    (states, both.iter().any(|(_, d)| *d != 0.0))
+}
+
+/// The names of the design's parameters whose change changes the row's coefficients (in
+/// either mode) or the rest state that x_gap sets for the row's states.
+fn parameters_of<M: Model>(of: Of, states: &[usize]) -> Vec<&'static str> {
+    let base = Parameters::default();
+    let rest = |p: &Parameters| {
+        let x = rest_state(p, 1e-4, M::STATES);
+        states.iter().map(|&j| x[j]).collect::<Vec<f64>>()
+    };
+    let changes =
+        |p: &Parameters| rows::<M>(p, of) != rows::<M>(&base, of) || rest(p) != rest(&base);
+    let mut names: Vec<&'static str> = REAL_PARAMETERS
+        .iter()
+        .filter(|rp| {
+            let mut p = base;
+            (rp.set)(&mut p, (rp.get)(&base) * 1.01);
+            changes(&p)
+        })
+        .map(|rp| rp.name)
+        .collect();
+    let tangential = Parameters {
+        actuation: Actuation::Tangential,
+        ..base
+    };
+    if changes(&tangential) {
+        names.push("actuation");
+    }
+    names
+}
+
+/// Sorted value references of the named variables (each in the table).
+fn named(info: &FmuInfo, names: impl IntoIterator<Item = &'static str>) -> Vec<ValueReference> {
+    names
+        .into_iter()
+        .filter_map(|n| info.value_reference(n))
+        .collect()
+}
+
+fn sorted(mut v: Vec<ValueReference>) -> Vec<ValueReference> {
+    v.sort();
+    v.dedup();
+    v
+}
+
+/// The model row of an output or derivative variable; V_drive has none (it is the drive).
+fn of(info: &FmuInfo, vr: ValueReference, derivatives: &[ValueReference]) -> Option<Of> {
+    let v = &info.variables[vr.index()];
+    match v.causality {
+        Causality::Output if v.name == "V_drive" => None,
+        Causality::Output => Some(Of::Output(table::output_index(v.name))),
+        _ => derivatives
+            .iter()
+            .position(|&d| d == vr)
+            .map(Of::Derivative),
+    }
+}
+
+/// The Outputs and Derivatives dependencies (communication points, Continuous-Time Mode).
+pub fn continuous<M: Model>(info: &FmuInfo) -> (Dependencies, Dependencies) {
+    let v_m = info.value_reference("V_m");
+    let derivatives = info.derivatives();
+    let depends = |vr: ValueReference| -> Vec<ValueReference> {
+        match of(info, vr, &derivatives) {
+            None => v_m.into_iter().collect(),
+            Some(of) => {
+                let (states, drive) = structure::<M>(of);
+                let mut deps: Vec<ValueReference> =
+                    states.iter().map(|&j| info.states[j]).collect();
+                deps.extend(v_m.filter(|_| drive));
+                sorted(deps)
+            }
+        }
+    };
+    let outputs = info
+        .with_causality(Causality::Output)
+        .into_iter()
+        .map(|vr| (vr, depends(vr)))
+        .collect();
+    let derivative_deps = derivatives.iter().map(|&vr| (vr, depends(vr))).collect();
+    (outputs, derivative_deps)
+}
+
+/// The InitialUnknowns: the outputs without a start value and the derivatives, each with
+/// the knowns of Initialization Mode it depends on.
+pub fn initial<M: Model>(info: &FmuInfo) -> Dependencies {
+    let derivatives = info.derivatives();
+    // What a row depends on at initialization, apart from the drive.
+    let own = |of: Of| -> Vec<ValueReference> {
+        let (states, _) = structure::<M>(of);
+        let mut deps: Vec<ValueReference> = states.iter().map(|&j| info.states[j]).collect();
+        deps.extend(named(info, parameters_of::<M>(of, &states)));
+        if !states.is_empty() {
+            deps.extend(named(info, ["x_gap", "contact"]));
+        }
+        deps
+    };
+    // The drive at instant 0: V_m clamped, or the ECU's voltage from its first reading.
+    let mut drive: Vec<ValueReference> = named(
+        info,
+        ["V_m", "F_req", "V_max", "control", "force_control"]
+            .into_iter()
+            .chain(GAINS.iter().map(|g| g.name)),
+    );
+    for reading in [F_C, THETA_M, OMEGA_M] {
+        drive.extend(own(Of::Output(reading)));
+    }
+    let depends = |vr: ValueReference| -> Vec<ValueReference> {
+        let Some(of) = of(info, vr, &derivatives) else {
+            return sorted(drive.clone());
+        };
+        let mut deps = own(of);
+        if structure::<M>(of).1 {
+            deps.extend(drive.iter().copied());
+        }
+        // T_b = n_faces mu r_eff F_c.
+        if info.variables[vr.index()].name == "T_b" {
+            deps.extend(named(info, ["mu", "r_eff", "n_faces"]));
+        }
+        sorted(deps)
+    };
+    info.with_causality(Causality::Output)
+        .into_iter()
+        .filter(|vr| info.variables[vr.index()].start.is_none())
+        .chain(derivatives.iter().copied())
+        .map(|vr| (vr, depends(vr)))
+        .collect()
+}
