@@ -72,7 +72,7 @@ fn output_dependencies_follow_the_feed_through() {
         let feeds = id
             .neglects()
             .contains(&ewb::models::Neglected::MotorInductance);
-        let i = info(id);
+        let i = ewb::brake_fmu::described_info(id);
         let vr = |name| i.value_reference(name).unwrap();
         let deps = |name| {
             &i.output_dependencies

@@ -7,7 +7,7 @@ mod common;
 
 use common::ffi::*;
 use ewb::ModelId;
-use ewb::brake_fmu::info;
+use ewb::brake_fmu::described_info as info;
 use ewb::fmi::sys::*;
 use ewb::fmi::variables::{Causality, FmuInfo, Kind, Value, ValueReference};
 

@@ -41,47 +41,75 @@ fn row(ss: &StateSpace, of: Of) -> Row {
     }
 }
 
-/// The row in both contact modes of design `p`.
-fn rows<M: Model>(p: &Parameters, of: Of) -> [Row; 2] {
-    [Pads::Contact, Pads::Lifted].map(|pads| row(&M::state_space_in(p, pads), of))
+/// A design's model in both contact modes, and its rest state 0.1 mm off the disc.
+struct Variant {
+    modes: [StateSpace; 2],
+    rest: Vec<f64>,
 }
 
-/// The states a row names in either mode, and whether the drive enters it.
-fn structure<M: Model>(of: Of) -> (Vec<usize>, bool) {
-    let both = rows::<M>(&Parameters::default(), of);
-    let states = (0..M::STATES.len())
-        .filter(|&j| both.iter().any(|(c, _)| c[j] != 0.0))
-        .collect();
-    (states, both.iter().any(|(_, d)| *d != 0.0))
-}
-
-/// The names of the design's parameters whose change changes the row's coefficients (in
-/// either mode) or the rest state that x_gap sets for the row's states.
-fn parameters_of<M: Model>(of: Of, states: &[usize]) -> Vec<&'static str> {
-    let base = Parameters::default();
-    let rest = |p: &Parameters| {
-        let x = rest_state(p, 1e-4, M::STATES);
-        states.iter().map(|&j| x[j]).collect::<Vec<f64>>()
-    };
-    let changes =
-        |p: &Parameters| rows::<M>(p, of) != rows::<M>(&base, of) || rest(p) != rest(&base);
-    let mut names: Vec<&'static str> = REAL_PARAMETERS
-        .iter()
-        .filter(|rp| {
-            let mut p = base;
-            (rp.set)(&mut p, (rp.get)(&base) * 1.01);
-            changes(&p)
-        })
-        .map(|rp| rp.name)
-        .collect();
-    let tangential = Parameters {
-        actuation: Actuation::Tangential,
-        ..base
-    };
-    if changes(&tangential) {
-        names.push("actuation");
+impl Variant {
+    fn of<M: Model>(p: &Parameters) -> Variant {
+        Variant {
+            modes: [Pads::Contact, Pads::Lifted].map(|pads| M::state_space_in(p, pads)),
+            rest: rest_state(p, 1e-4, M::STATES),
+        }
     }
-    names
+
+    fn rows(&self, of: Of) -> [Row; 2] {
+        [row(&self.modes[0], of), row(&self.modes[1], of)]
+    }
+}
+
+/// The default design and, for each parameter (the 15 reals, 1 % larger, and the other
+/// actuation), the design changed in it: built once per table, asked for every row.
+pub struct Sensitivity {
+    base: Variant,
+    changed: Vec<(&'static str, Variant)>,
+}
+
+impl Sensitivity {
+    pub fn of<M: Model>() -> Sensitivity {
+        let base = Parameters::default();
+        let mut changed: Vec<(&'static str, Variant)> = REAL_PARAMETERS
+            .iter()
+            .map(|rp| {
+                let mut p = base;
+                (rp.set)(&mut p, (rp.get)(&base) * 1.01);
+                (rp.name, Variant::of::<M>(&p))
+            })
+            .collect();
+        let tangential = Parameters {
+            actuation: Actuation::Tangential,
+            ..base
+        };
+        changed.push(("actuation", Variant::of::<M>(&tangential)));
+        Sensitivity {
+            base: Variant::of::<M>(&base),
+            changed,
+        }
+    }
+
+    /// The states a row names in either mode, and whether the drive enters it.
+    fn structure(&self, of: Of) -> (Vec<usize>, bool) {
+        let both = self.base.rows(of);
+        let n = both[0].0.len();
+        let states = (0..n)
+            .filter(|&j| both.iter().any(|(c, _)| c[j] != 0.0))
+            .collect();
+        (states, both.iter().any(|(_, d)| *d != 0.0))
+    }
+
+    /// The parameters whose change changes the row's coefficients (in either mode) or the
+    /// rest state that x_gap sets for the row's states.
+    fn parameters(&self, of: Of, states: &[usize]) -> Vec<&'static str> {
+        let rest = |v: &Variant| states.iter().map(|&j| v.rest[j]).collect::<Vec<f64>>();
+        let (rows, at_rest) = (self.base.rows(of), rest(&self.base));
+        self.changed
+            .iter()
+            .filter(|(_, v)| v.rows(of) != rows || rest(v) != at_rest)
+            .map(|(name, _)| *name)
+            .collect()
+    }
 }
 
 /// Sorted value references of the named variables (each in the table).
@@ -112,14 +140,14 @@ fn of(info: &FmuInfo, vr: ValueReference, derivatives: &[ValueReference]) -> Opt
 }
 
 /// The Outputs and Derivatives dependencies (communication points, Continuous-Time Mode).
-pub fn continuous<M: Model>(info: &FmuInfo) -> (Dependencies, Dependencies) {
+pub fn continuous(info: &FmuInfo, sensitivity: &Sensitivity) -> (Dependencies, Dependencies) {
     let v_m = info.value_reference("V_m");
     let derivatives = info.derivatives();
     let depends = |vr: ValueReference| -> Vec<ValueReference> {
         match of(info, vr, &derivatives) {
             None => v_m.into_iter().collect(),
             Some(of) => {
-                let (states, drive) = structure::<M>(of);
+                let (states, drive) = sensitivity.structure(of);
                 let mut deps: Vec<ValueReference> =
                     states.iter().map(|&j| info.states[j]).collect();
                 deps.extend(v_m.filter(|_| drive));
@@ -138,13 +166,13 @@ pub fn continuous<M: Model>(info: &FmuInfo) -> (Dependencies, Dependencies) {
 
 /// The InitialUnknowns: the outputs without a start value and the derivatives, each with
 /// the knowns of Initialization Mode it depends on.
-pub fn initial<M: Model>(info: &FmuInfo) -> Dependencies {
+pub fn initial(info: &FmuInfo, sensitivity: &Sensitivity) -> Dependencies {
     let derivatives = info.derivatives();
     // What a row depends on at initialization, apart from the drive.
     let own = |of: Of| -> Vec<ValueReference> {
-        let (states, _) = structure::<M>(of);
+        let (states, _) = sensitivity.structure(of);
         let mut deps: Vec<ValueReference> = states.iter().map(|&j| info.states[j]).collect();
-        deps.extend(named(info, parameters_of::<M>(of, &states)));
+        deps.extend(named(info, sensitivity.parameters(of, &states)));
         if !states.is_empty() {
             deps.extend(named(info, ["x_gap", "contact"]));
         }
@@ -165,7 +193,7 @@ pub fn initial<M: Model>(info: &FmuInfo) -> Dependencies {
             return sorted(drive.clone());
         };
         let mut deps = own(of);
-        if structure::<M>(of).1 {
+        if sensitivity.structure(of).1 {
             deps.extend(drive.iter().copied());
         }
         // T_b = n_faces mu r_eff F_c.
