@@ -129,10 +129,10 @@ fn model_exchange_switches_the_mode_in_event_mode() {
         assert_eq!(unsafe { indicators(c, z.as_mut_ptr(), 1) }, OK);
         assert_eq!(
             z[0],
-            fmu.get(c, &[vr("X_w")]).1[0],
-            "{id}: the indicator is X_w"
+            -fmu.get(c, &[vr("X_w")]).1[0],
+            "{id}: the indicator is -X_w"
         );
-        assert!(z[0] < 0.0);
+        assert!(z[0] > 0.0, "lifted: the domain z > 0");
         // The solver found the sign change: Event Mode switches the mode.
         assert_eq!(fmu.one("fmi2EnterEventMode", c), OK);
         // SAFETY: a valid event info.
@@ -339,4 +339,54 @@ fn a_controller_state_in_voltage_mode_is_refused_in_plain_words() {
         .expect("the refusal");
     assert!(!refusal.contains("  "), "{refusal}");
     fmu.free(c);
+}
+
+/// FMI's event-indicator domains are z > 0 and z <= 0. The indicator -X_w puts the rest
+/// state (X_w = 0, pads touching) in the contact domain with every X_w > 0, so a brake
+/// leaving rest into the disc has no event (X_w itself changed domain as it left 0: CVODE
+/// stopped at 3.3e-9 s); under the linear law the indicator never changes.
+#[test]
+fn leaving_rest_into_the_disc_changes_no_event_domain() {
+    for id in ModelId::ALL {
+        let fmu = Fmu::load(id);
+        let indicators: EventIndicators = fmu.sym("fmi2GetEventIndicators");
+        for linear in [false, true] {
+            let name = format!("rest-domain-{id}-{linear}");
+            let c = fmu.instantiate_me(&name);
+            if linear {
+                assert_eq!(fmu.set_int(c, &[vr("contact")], &[1]), OK);
+            }
+            fmu.initialize(c);
+            let z = |x: &[f64]| {
+                assert_eq!(fmu.set_states(c, x), OK);
+                let mut z = [f64::NAN];
+                // SAFETY: an array of one indicator.
+                assert_eq!(unsafe { indicators(c, z.as_mut_ptr(), 1) }, OK);
+                z[0]
+            };
+            let n = id.order();
+            let theta = id.states().iter().position(|s| *s == "theta_m").unwrap();
+            let mut pressed = vec![0.0; n];
+            pressed[theta] = 1e-9;
+            let mut lifted = vec![0.0; n];
+            lifted[theta] = -1e-9;
+            if let Some(k) = id.states().iter().position(|s| *s == "X_w") {
+                pressed[k] = 1e-15;
+                lifted[k] = -1e-15;
+            }
+            let new_discrete: NewDiscrete = fmu.sym("fmi2NewDiscreteStates");
+            let mut info = fmi2EventInfo::default();
+            // SAFETY: a valid event info.
+            assert_eq!(unsafe { new_discrete(c, &mut info) }, OK);
+            assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", c), OK);
+            let (rest, into, off) = (z(&vec![0.0; n]), z(&pressed), z(&lifted));
+            assert!(rest <= 0.0 && into <= 0.0, "{name}: {rest}, {into}");
+            if linear {
+                assert_eq!((rest, into, off), (-1.0, -1.0, -1.0), "{name}");
+            } else {
+                assert!(off > 0.0, "{name}: lifted is the other domain");
+            }
+            fmu.free(c);
+        }
+    }
 }

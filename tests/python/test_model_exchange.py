@@ -22,3 +22,18 @@ def test_cvode_agrees_with_co_simulation(model, rtol):
         # CVODE controls the local error to rtol; the global error over 2 s measured at most
         # 25 times that (ROM 4 at rtol = 1e-9, whose 5e4 rad/s wedge mode is undamped).
         assert err <= 100 * rtol, (name, err)
+
+
+@pytest.mark.parametrize("model", ref.MODELS)
+@pytest.mark.parametrize("contact", [1, 2])
+def test_leaving_rest_into_the_disc_is_no_event(model, contact):
+    """From rest (X_w = 0, the pads touching) under 12 V the pads press into the disc: no
+    mode changes, so CVODE meets no event, under either law (the indicator X_w changed
+    FMI's domain as it left 0, and CVODE stopped at 3.3e-9 s)."""
+    result = simulate_fmu(fmu(model), fmi_type="ModelExchange", stop_time=0.05,
+                          output_interval=1e-3, input=signal([0.0], [12.0]), output=["F_c"],
+                          start_values={"contact": contact}, record_events=True)
+    times = result["time"]
+    events = times[1:][np.diff(times) == 0.0]
+    assert len(events) == 0, events
+    assert np.min(result["F_c"]) >= 0.0 and result["F_c"][-1] > 0.0

@@ -342,13 +342,8 @@ impl<M: Model> Slave for BrakeSlave<M> {
             .iter()
             .filter_map(|s| info.value_reference(s))
             .collect();
-        let (outputs, derivatives) = structure::continuous::<M>(&info);
-        info.output_dependencies = outputs;
-        info.derivative_dependencies = derivatives;
-        info.initial_dependencies = structure::initial::<M>(&info)
-            .into_iter()
-            .map(|(vr, deps)| (vr, Some(deps)))
-            .collect();
+        // ModelStructure is left to `described_info`: the instances never read it, and it
+        // costs some thirty state-space builds (fmi2Instantiate asks for the info).
         info
     }
 
@@ -620,9 +615,15 @@ impl<M: Model> Slave for BrakeSlave<M> {
         )]
     }
 
+    /// -X_w (-g theta_m in ROMs 5, 6): FMI's domains z > 0 and z <= 0 are then exactly the
+    /// modes, lifted (X_w < 0) and in contact (X_w >= 0), so a brake leaving rest at X_w = 0
+    /// into the disc changes no domain. Under the linear law there is no switch: -1, always.
     fn event_indicators(&self, values: &Values, out: &mut [f64]) {
         if let Some(z) = out.first_mut() {
-            *z = self.me_travel(values);
+            *z = match self.law {
+                ContactLaw::Linear => -1.0,
+                ContactLaw::Unilateral => -self.me_travel(values),
+            };
         }
     }
 
@@ -676,9 +677,33 @@ pub fn info(id: ModelId) -> FmuInfo {
     }
 }
 
+/// The FMU's info with its ModelStructure (outputs', derivatives' and initial unknowns'
+/// dependencies), for the modelDescription.
+pub fn described_info(id: ModelId) -> FmuInfo {
+    use ewb_models::models::*;
+    let sensitivity = match id {
+        ModelId::Benchmark => structure::Sensitivity::of::<Benchmark>(),
+        ModelId::Rom1 => structure::Sensitivity::of::<Rom1>(),
+        ModelId::Rom2 => structure::Sensitivity::of::<Rom2>(),
+        ModelId::Rom3 => structure::Sensitivity::of::<Rom3>(),
+        ModelId::Rom4 => structure::Sensitivity::of::<Rom4>(),
+        ModelId::Rom5 => structure::Sensitivity::of::<Rom5>(),
+        ModelId::Rom6 => structure::Sensitivity::of::<Rom6>(),
+    };
+    let mut info = info(id);
+    let (outputs, derivatives) = structure::continuous(&info, &sensitivity);
+    info.output_dependencies = outputs;
+    info.derivative_dependencies = derivatives;
+    info.initial_dependencies = structure::initial(&info, &sensitivity)
+        .into_iter()
+        .map(|(vr, deps)| (vr, Some(deps)))
+        .collect();
+    info
+}
+
 /// The modelDescription.xml of a model's FMU.
 pub fn model_description(id: ModelId) -> String {
-    fmi_export::description::model_description(&info(id))
+    fmi_export::description::model_description(&described_info(id))
 }
 
 /// The number of variables all seven FMUs share (the state derivatives of Model Exchange
