@@ -28,12 +28,12 @@ def test_cvode_agrees_with_co_simulation(model, rtol):
 @pytest.mark.parametrize("contact", [1, 2])
 def test_leaving_rest_into_the_disc_is_no_event(model, contact):
     """From rest (X_w = 0, the pads touching) under 12 V the pads press into the disc: no
-    mode changes, so CVODE meets no event, under either law (the indicator X_w changed
-    FMI's domain as it left 0, and CVODE stopped at 3.3e-9 s)."""
+    mode changes, so CVODE meets no event under either law (fmi2EnterEventMode is never
+    called after initialization)."""
+    calls = []
     result = simulate_fmu(fmu(model), fmi_type="ModelExchange", stop_time=0.05,
                           output_interval=1e-3, input=signal([0.0], [12.0]), output=["F_c"],
-                          start_values={"contact": contact}, record_events=True)
-    times = result["time"]
-    events = times[1:][np.diff(times) == 0.0]
-    assert len(events) == 0, events
+                          start_values={"contact": contact}, record_events=True,
+                          fmi_call_logger=lambda *call: calls.append(" ".join(map(str, call))))
+    assert not [c for c in calls if c.startswith("fmi2EnterEventMode")]
     assert np.min(result["F_c"]) >= 0.0 and result["F_c"][-1] > 0.0
