@@ -11,8 +11,8 @@ returns its torque T_b. Three engines run the same system, Jacobi-coupled at a f
   ssp       fmpy's simulate_ssp on the SSP package target/systems/Braking.ssp.
 libcosim ignores Enumeration variables, so the system files select force-request mode by
 the Boolean force_control; fmpy's simulate_ssp ignores the SSD's ParameterBindings, so the
-road's parameter set (.ssv) is passed explicitly. Running it with each of the seven FMUs shows
-what a simpler brake model costs in stopping distance. Writes braking.json (the summary and
+road's parameter set (.ssv) and force_control are passed explicitly. Running it with each of
+the seven FMUs shows what a simpler brake model costs in stopping distance. Writes braking.json (the summary and
 the time traces) and braking.png into --out.
 
     .venv/bin/python scripts/braking.py --out target/braking --engines fmpy,libcosim,ssp
@@ -63,10 +63,10 @@ def _restore_fmpy_printer():
 
 
 def road_parameters(road):
-    """The vehicle's tyre parameters of a road, from its parameter set (.ssv)."""
+    """The vehicle's tyre parameters of a road, from its parameter set (.ssv, bound to the
+    vehicle component: the names are the vehicle's own)."""
     from fmpy.ssp.ssd import read_ssv
-    return {p.name.split(".", 1)[1]: float(p.value)
-            for p in read_ssv(ROAD_FILES[road]).parameters if p.name.startswith("vehicle.")}
+    return {p.name: float(p.value) for p in read_ssv(ROAD_FILES[road]).parameters}
 
 
 def vehicle_parameters(args, road):
@@ -253,10 +253,16 @@ def run_ssp(brake_path, road, args, design):
                     if swaps != 1:
                         raise UsageError(f"{package} has no Component named brake")
                 dst.writestr(item, data)
+        # The road's set is the vehicle's (component-relative names); simulate_ssp takes
+        # system-level names.
         with zipfile.ZipFile(package) as src:
             with tempfile.TemporaryDirectory() as d:
                 src.extract(f"resources/{road}.ssv", d)
                 parameters = read_ssv(os.path.join(d, "resources", f"{road}.ssv"))
+        for p in parameters.parameters:
+            p.name = f"vehicle.{p.name}"
+        parameters.parameters.append(Parameter(name="brake.force_control", type="Boolean",
+                                               value=True))
         for component, values in (("brake", brake_parameters(args, design)),
                                   ("vehicle", vehicle_parameters(args, road))):
             for name, value in values.items():
