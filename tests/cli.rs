@@ -198,3 +198,75 @@ fn models_lists_the_seven_and_their_facts() {
     assert_eq!(code, 2);
     assert!(err.contains("models takes --json or nothing"));
 }
+
+/// Options that were accepted silently or broke the command: each is refused with exit 1
+/// and a message naming the value and what is allowed (a huge --frequencies panicked or
+/// aborted, --bandwidth beyond the grid was reported as met, --models "" gave an empty
+/// report, non-integer n_faces were compared, LO > HI ran, an unwritable --out failed only
+/// after the whole grid).
+#[test]
+fn bad_comparison_and_sweep_options_are_refused_before_any_work() {
+    let file = env!("CARGO_MANIFEST_DIR").to_string() + "/Cargo.toml";
+    for (args, message) in [
+        (
+            vec!["compare", "--frequencies", "18446744073709551615"],
+            "--frequencies = 18446744073709551615 is not allowed: it must be an integer from 2 to 100000",
+        ),
+        (
+            vec![
+                "sweep",
+                "--vary",
+                "L_m=1e-3:1e-2:log:2",
+                "--frequencies",
+                "300000000",
+            ],
+            "it must be an integer from 2 to 100000",
+        ),
+        (
+            vec!["compare", "--bandwidth", "1e300"],
+            "--bandwidth = 1e300 rad/s is not allowed: it must lie within the frequency grid",
+        ),
+        (vec!["compare", "--models", ""], "--models names no model"),
+        (
+            vec!["sweep", "--vary", "n_faces=0.5:4:lin:3"],
+            "n_faces takes whole numbers",
+        ),
+        (
+            vec!["sweep", "--vary", "K_a=1e9:1e8:log:3"],
+            "LO = 1000000000.0 is above HI = 100000000.0",
+        ),
+        (
+            vec!["sweep", "--vary", "K_a=1e8:1e9:log:3", "--out", &file],
+            "is a file, not a folder",
+        ),
+        (
+            vec![
+                "sweep",
+                "--vary",
+                "K_a=1e8:1e9:log:3",
+                "--out",
+                "/proc/ewb/out",
+            ],
+            "cannot be written",
+        ),
+    ] {
+        let (code, out, err) = ewb(&args);
+        assert_eq!(code, 1, "{args:?}: {out} {err}");
+        assert!(err.contains(message), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
+/// A sweep says how large it is and what it will cost before it starts.
+#[test]
+fn a_sweep_estimates_its_cost_at_the_start() {
+    let (code, _, err) = ewb(&["sweep", "--vary", "L_m=1e-3:1e-2:log:3", "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let first = err.lines().next().unwrap();
+    assert!(
+        first.contains("3 of 3 designs")
+            && first.contains("about")
+            && first.contains("ms per design"),
+        "{first}"
+    );
+}

@@ -23,6 +23,12 @@ pub const RESOLUTION: f64 = 1e-14;
 /// The report's frequency grid: `FREQUENCIES` points from 1e-2 to 1e6 rad/s.
 pub const FREQUENCIES: usize = 641;
 
+/// The frequency grid's ends [rad/s] (log-spaced between them).
+pub const FREQUENCY_RANGE: (f64, f64) = (1e-2, 1e6);
+
+/// The most frequencies: 1e5 take about 2 s per design on this machine (641: 13 ms).
+pub const MAX_FREQUENCIES: usize = 100_000;
+
 /// The largest number of communication steps of one run.
 pub const MAX_STEPS: f64 = 1e7;
 
@@ -93,7 +99,6 @@ impl Experiment {
             ("duration", self.duration, true),
             ("step", self.step, true),
             ("tolerance-pct", self.tolerance_pct, true),
-            ("bandwidth", self.bandwidth, true),
         ] {
             if !v.is_finite() || (positive && v <= 0.0) {
                 return Err(format!(
@@ -114,11 +119,29 @@ impl Experiment {
                 self.duration / self.step
             ));
         }
-        if self.frequencies < 2 {
+        if !(2..=MAX_FREQUENCIES).contains(&self.frequencies) {
             return Err(format!(
-                "--frequencies = {} is not allowed: it must be at least 2",
+                "--frequencies = {} is not allowed: it must be an integer from 2 to \
+                 {MAX_FREQUENCIES}",
                 self.frequencies
             ));
+        }
+        // The deviation is checked on the grid: a bandwidth beyond it would be reported as
+        // met without a frequency checked there.
+        let (lowest, highest) = FREQUENCY_RANGE;
+        if !(self.bandwidth.is_finite() && (lowest..=highest).contains(&self.bandwidth)) {
+            return Err(format!(
+                "--bandwidth = {:?} rad/s is not allowed: it must lie within the frequency \
+                 grid, {lowest:e} to {highest:e} rad/s",
+                self.bandwidth
+            ));
+        }
+        if self.models.len() < 2 {
+            return Err(
+                "--models names no model to compare with the benchmark: give one \
+                        or more of EwbRom1 ... EwbRom6 (or leave --models out for all)"
+                    .into(),
+            );
         }
         if self.models.first() != Some(&ModelId::Benchmark) {
             return Err("the benchmark must be the first model compared".into());

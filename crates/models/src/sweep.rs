@@ -82,13 +82,30 @@ impl Axis {
             .ok_or_else(|| {
                 format!("--vary {name}: N = {points:?} is not allowed: it must be an integer from 1 to {MAX_POINTS}")
             })?;
-        Ok(Axis {
+        if lo > hi {
+            return Err(format!(
+                "--vary {name}: LO = {lo:?} is above HI = {hi:?}: give the range from low to \
+                 high"
+            ));
+        }
+        let axis = Axis {
             name: name.to_string(),
             lo,
             hi,
             scale,
             points,
-        })
+        };
+        // n_faces is a count: every point must be one (the FMUs refuse others).
+        if name == "n_faces"
+            && let Some(k) = (0..points).find(|&k| axis.value(k).fract() != 0.0)
+        {
+            return Err(format!(
+                "--vary n_faces: point {k} is {:?}, and n_faces takes whole numbers: use lin \
+                 with whole LO and HI and (HI - LO) a multiple of N - 1",
+                axis.value(k)
+            ));
+        }
+        Ok(axis)
     }
 
     /// The value of point `k`: LO + k (HI - LO)/(N - 1), or the same in log10; the ends exact.

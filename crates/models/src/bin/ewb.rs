@@ -251,7 +251,11 @@ fn options(args: &[String], extra: &[&str]) -> Result<Options, Failure> {
             }
             "--frequencies" => {
                 experiment.frequencies = value.parse().map_err(|_| {
-                    Failure::Input(format!("--frequencies = {value:?} is not an integer"))
+                    Failure::Input(format!(
+                        "--frequencies = {value:?} is not allowed: it must be an integer from \
+                         2 to {}",
+                        comparison::MAX_FREQUENCIES
+                    ))
                 })?
             }
             "--models" => {
@@ -320,6 +324,27 @@ fn compare(args: &[String]) -> Result<String, Failure> {
     }
 }
 
+/// Refuses an output folder that cannot be written: an existing file, or a place where no
+/// folder can be made or written to (checked by writing and removing a probe file).
+fn writable(dir: &str) -> Result<(), Failure> {
+    let path = std::path::Path::new(dir);
+    if path.exists() && !path.is_dir() {
+        return Err(Failure::Input(format!(
+            "--out = {dir:?} is a file, not a folder: name a folder to write sweep.json and \
+             sweep.csv into"
+        )));
+    }
+    let probe = path.join(".ewb-sweep-probe");
+    std::fs::create_dir_all(path)
+        .and_then(|()| std::fs::write(&probe, b""))
+        .and_then(|()| std::fs::remove_file(&probe))
+        .map_err(|e| {
+            Failure::Input(format!(
+                "--out = {dir:?} cannot be written ({e}): name a folder you can write to"
+            ))
+        })
+}
+
 fn sweep(args: &[String]) -> Result<String, Failure> {
     let o = options(args, &["--vary", "--out", "--rows", "--threads"])?;
     let (mut axes, mut out, mut rows, mut threads) = (Vec::new(), None, None, None);
@@ -353,6 +378,10 @@ fn sweep(args: &[String]) -> Result<String, Failure> {
             );
         }
     }
+    // The output first: a grid computed for an unwritable place would be lost.
+    if let Some(dir) = &out {
+        writable(dir)?;
+    }
     let sweep = Sweep::new(o.design, axes, o.experiment).map_err(Failure::Input)?;
     let size = sweep.size();
     let range = match rows {
@@ -377,10 +406,18 @@ fn sweep(args: &[String]) -> Result<String, Failure> {
     let threads = threads.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
     });
+    // An estimate before a long run: one design's comparison, timed, times the designs
+    // per thread.
+    let started = std::time::Instant::now();
+    let _ = comparison::compare(&sweep.base, &sweep.experiment);
+    let each = started.elapsed().as_secs_f64();
     eprintln!(
-        "ewb sweep: {} of {size} designs, {} models, on {threads} threads",
+        "ewb sweep: {} of {size} designs, {} models, on {threads} threads: about {:.1} s \
+         ({:.1} ms per design)",
         range.len(),
-        sweep.experiment.models.len()
+        sweep.experiment.models.len(),
+        each * range.len() as f64 / threads.min(range.len().max(1)) as f64,
+        1e3 * each
     );
     let points = sweep.run(range, threads, &|done, total, secs| {
         let left = secs * (total - done) as f64 / done as f64;
