@@ -30,6 +30,7 @@ from ctypes import byref
 
 import numpy as np
 
+from cli_checks import names, writable_folder
 from ewb_catalog import MODELS, ROOT
 
 SYSTEMS = os.path.join(ROOT, "target", "systems")
@@ -307,8 +308,9 @@ def run(engine, brake_path, road, args, design):
         "model": os.path.basename(brake_path)[:-4],
         "engine": engine,
         "road": road,
-        "stopping_distance_m": result["distance"],
-        "stopping_time_s": result["t_stop"] if result["stopped"] else float("nan"),
+        # A run that never stopped has no stopping distance or time (null in braking.json).
+        "stopping_distance_m": result["distance"] if result["stopped"] else None,
+        "stopping_time_s": result["t_stop"] if result["stopped"] else None,
         "peak_slip": peak_slip,
         "force_rms_error_N": math.sqrt(sum(errors) / max(len(errors), 1)),
         "min_F_c_N": min(trace["F_c"]),
@@ -362,20 +364,14 @@ def parse_args(argv):
             ap.error(f"--{name.replace('_', '-')} = {v} is not allowed: it must be a finite number > 0")
     if a.trace_every < 1:
         ap.error(f"--trace-every = {a.trace_every} is not allowed: it must be >= 1")
-    a.models = [m.strip() for m in a.models.split(",") if m.strip()]
-    for m in a.models:
-        if m not in MODELS:
-            ap.error(f"unknown model {m!r}: the models are {', '.join(MODELS)}")
-    a.roads = [r.strip() for r in a.roads.split(",") if r.strip()]
-    for r in a.roads:
-        if r not in ROAD_FILES:
-            ap.error(f"unknown road {r!r}: the roads are {', '.join(ROAD_FILES)}")
-    a.engines = [e.strip() for e in a.engines.split(",") if e.strip()]
-    for e in a.engines:
-        if e not in ENGINES:
-            ap.error(f"unknown engine {e!r}: the engines are {', '.join(ENGINES)}")
+    a.models = names(ap, "--models", a.models, MODELS)
+    a.roads = names(ap, "--roads", a.roads, list(ROAD_FILES))
+    a.engines = names(ap, "--engines", a.engines, ENGINES)
     if a.max_time / a.step > 1e7:
         ap.error(f"--max-time / --step = {a.max_time / a.step:.3g} steps: at most 1e7")
+    why = writable_folder(a.out)
+    if why:
+        ap.error(why)
     return a
 
 
@@ -398,7 +394,6 @@ def main(argv=None):
     contact = contact_law(full, variables)
     print(f"braking: {contact} contact law, from {args.speed:g} km/h, engines "
           f"{', '.join(args.engines)}")
-    os.makedirs(args.out, exist_ok=True)
     runs, traces = [], {}
     total = len(args.models) * len(args.roads) * len(args.engines)
     for road in args.roads:
@@ -417,19 +412,24 @@ def main(argv=None):
                     raise UsageError(f"{model} on {engine} refused the run: {e}")
                 runs.append(summary)
                 traces.setdefault((model, road), trace)
-                print(f" {summary['stopping_distance_m']:.4f} m in "
-                      f"{summary['stopping_time_s']:.3f} s ({summary['wall_s']:.2f} s wall)",
-                      flush=True)
+                if summary["stopped"]:
+                    print(f" {summary['stopping_distance_m']:.4f} m in "
+                          f"{summary['stopping_time_s']:.3f} s ({summary['wall_s']:.2f} s wall)",
+                          flush=True)
+                else:
+                    print(f" did not stop within --max-time = {args.max_time:g} s "
+                          f"({summary['wall_s']:.2f} s wall)", flush=True)
                 for message in summary["warnings"]:
                     print(f"    warning from {model}: {message}")
     for r in runs:
         same = lambda b, **k: b["road"] == r["road"] and all(b[x] == y for x, y in k.items())
+        diff = lambda a, b, key: None if a[key] is None or b[key] is None else a[key] - b[key]
         base = next((b for b in runs if same(b, model="EwbBenchmark", engine=r["engine"])), None)
         if base:
-            r["distance_diff_m"] = r["stopping_distance_m"] - base["stopping_distance_m"]
-            r["time_diff_s"] = r["stopping_time_s"] - base["stopping_time_s"]
+            r["distance_diff_m"] = diff(r, base, "stopping_distance_m")
+            r["time_diff_s"] = diff(r, base, "stopping_time_s")
         first = next(b for b in runs if same(b, model=r["model"]))
-        r["engine_diff_m"] = r["stopping_distance_m"] - first["stopping_distance_m"]
+        r["engine_diff_m"] = diff(r, first, "stopping_distance_m")
     with open(os.path.join(args.out, "braking.json"), "w") as f:
         json.dump({"speed_kmh": args.speed, "requested_force_N": args.force,
                    "peak_slip_above_m_s": args.slip_speed, "contact_law": contact,
@@ -437,18 +437,22 @@ def main(argv=None):
                    "runs": runs, "trace_every": args.trace_every,
                    "traces": [{"model": m, "road": r, **thin(tr, args.trace_every)}
                               for (m, r), tr in traces.items()]},
-                  f)
+                  f, allow_nan=False)
     print(f"\n{'model':13} {'road':4} {'engine':8} {'distance [m]':>12} {'diff [m]':>9} "
           f"{'vs {0} [m]'.format(args.engines[0]):>14} {'time [s]':>8} {'peak slip':>9} "
           f"{'F_c RMS err [N]':>15} {'wall [s]':>8}")
+    shown = lambda x, form, width: f"{'-':>{width}}" if x is None else f"{x:{width}{form}}"
     for r in runs:
-        print(f"{r['model']:13} {r['road']:4} {r['engine']:8} {r['stopping_distance_m']:12.4f} "
-              f"{r.get('distance_diff_m', 0):9.3f} {r['engine_diff_m']:14.2e} "
-              f"{r['stopping_time_s']:8.3f} {r['peak_slip']:9.4f} "
-              f"{r['force_rms_error_N']:15.1f} {r['wall_s']:8.2f}")
-    if len(args.engines) > 1:
-        worst = max(abs(r["engine_diff_m"]) for r in runs)
-        print(f"the engines agree on every stopping distance to {worst:.2e} m")
+        print(f"{r['model']:13} {r['road']:4} {r['engine']:8} "
+              f"{shown(r['stopping_distance_m'], '.4f', 12)} "
+              f"{shown(r.get('distance_diff_m', 0), '.3f', 9)} "
+              f"{shown(r['engine_diff_m'], '.2e', 14)} "
+              f"{shown(r['stopping_time_s'], '.3f', 8)} {r['peak_slip']:9.4f} "
+              f"{r['force_rms_error_N']:15.1f} {r['wall_s']:8.2f}"
+              f"{'' if r['stopped'] else '  did not stop'}")
+    diffs = [abs(r["engine_diff_m"]) for r in runs if r["engine_diff_m"] is not None]
+    if len(args.engines) > 1 and diffs:
+        print(f"the engines agree on every stopping distance to {max(diffs):.2e} m")
     if not args.no_plot:
         plot(args, traces)
     print(f"wrote braking.json{'' if args.no_plot else ', braking.png'} in {args.out}")

@@ -22,10 +22,13 @@ import tomllib
 
 import numpy as np
 
+from cli_checks import names, writable_folder
 from ewb_catalog import MODELS, NEGLECTS, ORDER, ROOT
 # The FMUs' F_c is exact to within 5e-15 of its peak (tests/accuracy.rs, test_fmus.py); the
 # difference of two models is resolved to twice that. A smaller RMSE cannot be told from 0.
 RESOLUTION = 1e-14
+# The frequency grid's ends [rad/s], as in ewb compare.
+FREQUENCY_RANGE = (1e-2, 1e6)
 
 
 class UsageError(Exception):
@@ -72,12 +75,19 @@ def parse_args(argv):
         ap.error(f"--step = {a.step} s is longer than --duration = {a.duration} s")
     if a.duration / a.step > 1e7:
         ap.error(f"--duration / --step = {a.duration / a.step:.3g} steps: at most 1e7")
-    chosen = [m.strip() for m in a.models.split(",") if m.strip()]
-    for m in chosen:
-        if m not in MODELS:
-            ap.error(f"unknown model {m!r}: the models are {', '.join(MODELS)}")
+    # The deviation is checked on the frequency grid: a bandwidth beyond it is never checked.
+    if not FREQUENCY_RANGE[0] <= a.bandwidth <= FREQUENCY_RANGE[1]:
+        ap.error(f"--bandwidth = {a.bandwidth:g} rad/s is not allowed: it must lie within the "
+                 f"frequency grid, {FREQUENCY_RANGE[0]:g} to {FREQUENCY_RANGE[1]:g} rad/s")
+    chosen = names(ap, "--models", a.models, MODELS)
     # The catalog's order, the benchmark first: it is the reference of every comparison.
     a.models = [m for m in MODELS if m == MODELS[0] or m in chosen]
+    if len(a.models) < 2:
+        ap.error("--models names no model to compare with the benchmark: give one or more of "
+                 "EwbRom1 ... EwbRom6 (or leave --models out for all)")
+    why = writable_folder(a.out)
+    if why:
+        ap.error(why)
     return a
 
 
@@ -111,6 +121,9 @@ def read_design(args, variables):
             raise UsageError(f"cannot read design file {args.design}: {e.strerror}")
         except tomllib.TOMLDecodeError as e:
             raise UsageError(f"design file {args.design} is not valid TOML: {e}")
+        except UnicodeDecodeError as e:
+            raise UsageError(f"design file {args.design} is not UTF-8 text (byte {e.start}): "
+                             f"TOML files are UTF-8")
     for s in args.set:
         if "=" not in s:
             raise UsageError(f"--set takes NAME=VALUE, got {s!r}")

@@ -21,6 +21,8 @@ import subprocess
 import sys
 import time
 
+from cli_checks import writable_folder
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EWB = os.path.join(ROOT, "target", "release", "ewb")
 
@@ -57,6 +59,9 @@ def parse_args(argv):
         ap.error(f"give one or two --vary, not {len(a.vary)}")
     if a.chunks < 0:
         ap.error(f"--chunks = {a.chunks} is not allowed: it must be >= 1 (or 0: automatic)")
+    why = writable_folder(a.out)
+    if why:
+        ap.error(why)
     return a
 
 
@@ -102,7 +107,12 @@ def sweep_on_dask(args, arguments):
     import cloudpickle
     from dask.distributed import Client, as_completed
     size = grid_size(args.ewb, arguments)
-    with Client(args.dask) as client:
+    try:
+        client = Client(args.dask, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as e:
+        raise UsageError(f"--dask {args.dask}: no dask scheduler answers there ({e}); start "
+                         f"one (dask scheduler) or give its address as tcp://HOST:PORT")
+    with client:
         threads = sum(client.nthreads().values())
         if threads == 0:
             raise UsageError(f"the dask scheduler {args.dask} has no workers")
@@ -281,10 +291,17 @@ def main(argv=None):
     args = parse_args(argv if argv is not None else sys.argv[1:])
     if not args.table and not os.path.exists(args.ewb) and not args.dask:
         raise UsageError(f"{args.ewb} is missing: build it with ./build_fmu.sh")
-    os.makedirs(args.out, exist_ok=True)
     if args.table:
-        with open(args.table) as f:
-            table = json.load(f)
+        try:
+            with open(args.table) as f:
+                table = json.load(f)
+        except OSError as e:
+            raise UsageError(f"--table {args.table}: cannot read it ({e.strerror})")
+        except (json.JSONDecodeError, UnicodeDecodeError) as e:
+            raise UsageError(f"--table {args.table} is not a sweep.json of ewb sweep: {e}")
+        if not isinstance(table, dict) or not isinstance(table.get("rows"), list):
+            raise UsageError(f"--table {args.table} is JSON but not a sweep.json of ewb sweep "
+                             f"(it has no \"rows\")")
     else:
         arguments = sweep_args(args)
         start = time.perf_counter()
