@@ -364,9 +364,9 @@ def parse_args(argv):
             ap.error(f"--{name.replace('_', '-')} = {v} is not allowed: it must be a finite number > 0")
     if a.trace_every < 1:
         ap.error(f"--trace-every = {a.trace_every} is not allowed: it must be >= 1")
-    a.models = names(ap, "--models", a.models, MODELS)
-    a.roads = names(ap, "--roads", a.roads, list(ROAD_FILES))
-    a.engines = names(ap, "--engines", a.engines, ENGINES)
+    a.models = names(ap, "--models", a.models, MODELS, "model")
+    a.roads = names(ap, "--roads", a.roads, list(ROAD_FILES), "road")
+    a.engines = names(ap, "--engines", a.engines, ENGINES, "engine")
     if a.max_time / a.step > 1e7:
         ap.error(f"--max-time / --step = {a.max_time / a.step:.3g} steps: at most 1e7")
     why = writable_folder(a.out)

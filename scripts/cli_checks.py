@@ -19,13 +19,13 @@ def writable_folder(path):
     return None
 
 
-def names(ap, flag, text, allowed):
-    """The comma-separated names of `text`, each one of `allowed` and at least one (else
-    ap.error, exit 2)."""
+def names(ap, flag, text, allowed, noun):
+    """The comma-separated names of `text`, each one of `allowed` (a `noun` each) and at
+    least one (else ap.error, exit 2)."""
     chosen = [n.strip() for n in text.split(",") if n.strip()]
     if not chosen:
         ap.error(f"{flag} = {text!r} names none: give one or more of {', '.join(allowed)}")
     for n in chosen:
         if n not in allowed:
-            ap.error(f"{flag}: unknown {n!r}: allowed are {', '.join(allowed)}")
+            ap.error(f"unknown {noun} {n!r}: the {noun}s are {', '.join(allowed)}")
     return chosen

@@ -79,7 +79,7 @@ def parse_args(argv):
     if not FREQUENCY_RANGE[0] <= a.bandwidth <= FREQUENCY_RANGE[1]:
         ap.error(f"--bandwidth = {a.bandwidth:g} rad/s is not allowed: it must lie within the "
                  f"frequency grid, {FREQUENCY_RANGE[0]:g} to {FREQUENCY_RANGE[1]:g} rad/s")
-    chosen = names(ap, "--models", a.models, MODELS)
+    chosen = names(ap, "--models", a.models, MODELS, "model")
     # The catalog's order, the benchmark first: it is the reference of every comparison.
     a.models = [m for m in MODELS if m == MODELS[0] or m in chosen]
     if len(a.models) < 2:
