@@ -336,7 +336,7 @@ impl Slave for VehicleSlave {
         // does at lock-up (mu is concave), else a locked wheel would push the car.
         let get = |name| layout.parameter(values, name);
         let (c1, c2, c3) = (get("c1"), get("c2"), get("c3"));
-        let locked = c1 * (1.0 - (-c2).exp());
+        let locked = ewb_models::vehicle::Tyre { c1, c2, c3: 0.0 }.friction(1.0);
         if c3 > locked {
             return Err(format!(
                 "c3 = {c3:?} is not allowed with c1 = {c1:?} and c2 = {c2:?}: the friction at \

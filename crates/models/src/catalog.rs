@@ -88,8 +88,8 @@ fn design_facts(id: ModelId, p: &Parameters) -> Result<DesignFacts, String> {
             .iter()
             .map(|l| (l.re, l.im))
             .collect();
-    eigenvalues.sort_by(|x, y| x.0.hypot(x.1).total_cmp(&y.0.hypot(y.1)));
-    let magnitude = |l: &(f64, f64)| l.0.hypot(l.1);
+    let magnitude = |l: &(f64, f64)| libm::hypot(l.0, l.1);
+    eigenvalues.sort_by(|x, y| magnitude(x).total_cmp(&magnitude(y)));
     let stiffness_ratio =
         eigenvalues.last().map_or(1.0, magnitude) / eigenvalues.first().map_or(1.0, magnitude);
     let explicit_euler_max_step = eigenvalues

@@ -162,7 +162,7 @@ impl Experiment {
                     .map(|k| {
                         let t = k as f64 * self.step;
                         let phase = f0 * t + (f1 - f0) * t * t / (2.0 * t_end);
-                        (t, v * (2.0 * std::f64::consts::PI * phase).sin())
+                        (t, v * libm::sin(2.0 * std::f64::consts::PI * phase))
                     })
                     .collect()
             }
@@ -397,7 +397,7 @@ fn compare_valid(
             let (mut dev, mut phase, mut departs) = (0.0_f64, 0.0_f64, None);
             for ((h, hb), &omega) in response.iter().zip(&responses[0]).zip(&w) {
                 let ratio = h / hb;
-                let db = 20.0 * ratio.norm().log10();
+                let db = 20.0 * libm::log10(libm::hypot(ratio.re, ratio.im));
                 if omega <= experiment.bandwidth {
                     dev = dev.max(db.abs());
                     phase = phase.max(ratio.arg().to_degrees().abs());

@@ -153,9 +153,9 @@ pub fn discretize(
     // both factors are finite: every loop below is bounded.
     let twice_norm = column_norm * h / 0.5;
     let s = if !twice_norm.is_finite() {
-        (column_norm.log2() + h.log2() + 1.0).ceil() as i32
+        (libm::log2(column_norm) + libm::log2(h) + 1.0).ceil() as i32
     } else if twice_norm > 1.0 {
-        twice_norm.log2().ceil() as i32
+        libm::log2(twice_norm).ceil() as i32
     } else {
         0
     };

@@ -168,7 +168,7 @@ pub fn logspace(lo: f64, hi: f64, count: usize) -> Vec<f64> {
             } else {
                 lo + k as f64 * step
             };
-            10f64.powf(e)
+            libm::pow(10.0, e)
         })
         .collect()
 }

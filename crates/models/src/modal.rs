@@ -52,7 +52,7 @@ pub(crate) fn balance(a: &mut DMatrix<f64>) -> DVector<f64> {
                 continue;
             }
             // The power of two nearest to sqrt(r / c) evens the column's and row's norms.
-            let f = 2f64.powi((0.5 * (r / c).log2()).round() as i32);
+            let f = 2f64.powi((0.5 * libm::log2(r / c)).round() as i32);
             if f != 1.0 && c * f + r / f < 0.95 * (c + r) {
                 converged = false;
                 d[i] *= f;
@@ -128,21 +128,29 @@ pub struct Modal {
 }
 
 /// |z|, without hypot's care for overflow (the amplitudes here are far from it): the bound
-/// runs at every step.
+/// runs at every step. Only IEEE operations, so every platform gets the same bits (hypot,
+/// which Complex::norm calls, is the platform's).
 fn abs(z: C64) -> f64 {
     (z.re * z.re + z.im * z.im).sqrt()
+}
+
+/// e^z from the pure-Rust libm (Complex::exp calls the platform's exp, sin and cos, whose
+/// last bits differ between glibc and MinGW).
+fn exp(z: C64) -> C64 {
+    let m = libm::exp(z.re);
+    C64::new(m * libm::cos(z.im), m * libm::sin(z.im))
 }
 
 /// phi_1 and phi_2 of lambda t.
 fn phi(lambda: C64, t: f64) -> (C64, C64) {
     let z = lambda * t;
-    if z.norm() < SERIES_BELOW {
+    if abs(z) < SERIES_BELOW {
         // t (1 + z/2 + z^2/6 + z^3/24), t^2 (1/2 + z/6 + z^2/24 + z^3/120)
         let p1 = C64::new(t, 0.0) * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)));
         let p2 = C64::new(t * t, 0.0) * (0.5 + z * (1.0 / 6.0 + z * (1.0 / 24.0 + z / 120.0)));
         (p1, p2)
     } else {
-        let e = z.exp();
+        let e = exp(z);
         ((e - 1.0) / lambda, (e - 1.0 - z) / (lambda * lambda))
     }
 }
@@ -174,7 +182,7 @@ impl Modal {
                 let l = eigenvalues[k];
                 // A shift off the eigenvalue, so that A_b - sigma I is not singular (a
                 // lifted brake has lambda = 0).
-                let off = (l.norm() * 1e-9).max(scale * 1e-15);
+                let off = (abs(l) * 1e-9).max(scale * 1e-15);
                 let sigma = l + C64::new(off, off);
                 let m = &ac - DMatrix::<C64>::identity(n, n) * sigma;
                 let y = m.lu().solve(&x)?;
@@ -226,7 +234,7 @@ impl Modal {
         let omega_max = eigenvalues.iter().map(|l| l.im.abs()).fold(0.0, f64::max);
         let (forced_drift, free_drift) = drifts(ss, row, &lambda, &w, &beta, &v_inv_kept);
         let safe_div = |b: C64, l: C64| {
-            if l.norm() > 0.0 {
+            if abs(l) > 0.0 {
                 b / l
             } else {
                 C64::new(0.0, 0.0)
@@ -234,9 +242,9 @@ impl Modal {
         };
         Some(Modal {
             n,
-            w_norm: w.iter().map(|w| w.norm()).collect(),
-            lambda_norm: lambda.iter().map(|l| l.norm()).collect(),
-            beta_norm: beta.iter().map(|b| b.norm()).collect(),
+            w_norm: w.iter().map(|&w| abs(w)).collect(),
+            lambda_norm: lambda.iter().map(|&l| abs(l)).collect(),
+            beta_norm: beta.iter().map(|&b| abs(b)).collect(),
             beta_by_lambda: beta
                 .iter()
                 .zip(&lambda)
@@ -245,7 +253,7 @@ impl Modal {
             beta_by_lambda_norm: beta
                 .iter()
                 .zip(&lambda)
-                .map(|(&b, &l)| safe_div(b, l).norm())
+                .map(|(&b, &l)| abs(safe_div(b, l)))
                 .collect(),
             beta_by_lambda2: beta
                 .iter()
@@ -327,12 +335,12 @@ impl Modal {
         for k in 0..self.lambda.len() {
             let l = self.lambda[k];
             let (p1, p2) = phi(l, dt);
-            p.e[k] = (l * dt).exp();
+            p.e[k] = exp(l * dt);
             p.forced_hold[k] = self.beta[k] * p1;
             p.forced_ramp[k] = self.beta[k] * p2;
-            let lh = l.norm() * dt;
+            let lh = abs(l) * dt;
             if lh < 1.0 {
-                p.grow[k] = lh.exp();
+                p.grow[k] = libm::exp(lh);
             } else if l.re <= 0.0 {
                 p.swing[k] = lh.min(2.0);
             } else {
@@ -367,7 +375,7 @@ impl Modal {
             .enumerate()
             .map(|(k, &qk)| {
                 let (p1, p2) = phi(self.lambda[k], t);
-                let qt = (self.lambda[k] * t).exp() * qk + self.beta[k] * (p1 * u + p2 * du);
+                let qt = exp(self.lambda[k] * t) * qk + self.beta[k] * (p1 * u + p2 * du);
                 (qt * self.w[k]).re
             })
             .sum()
@@ -385,7 +393,7 @@ impl Modal {
         for (q, w) in q.iter().zip(&self.w) {
             let term = q * w;
             sum += term.re;
-            size += term.norm();
+            size += abs(term);
         }
         (sum, size * self.noise)
     }

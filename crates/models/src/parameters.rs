@@ -303,13 +303,13 @@ impl Parameters {
     /// K_cal tan(alpha) X_w of eq. (7) vanish, so a_1 = 0 and F_c = 0; the screw (K_a, D_a),
     /// the wedge mass and the motor stay.
     pub fn coefficients_in(&self, pads: Pads) -> Coefficients {
-        let tan_a = self.alpha.tan();
+        let tan_a = libm::tan(self.alpha);
         let touching = match pads {
             Pads::Contact => 1.0,
             Pads::Lifted => 0.0,
         };
         let a1 = touching * self.k_cal * tan_a * (tan_a - self.mu);
-        let a4 = self.beta().cos();
+        let a4 = libm::cos(self.beta());
         Coefficients {
             a1,
             a2: self.m_w * (tan_a * tan_a + 1.0),
@@ -346,7 +346,7 @@ impl Parameters {
                 ),
             });
         }
-        let tan_alpha = self.alpha.tan();
+        let tan_alpha = libm::tan(self.alpha);
         let mut warnings = Vec::new();
         if self.mu >= tan_alpha {
             warnings.push(Warning::SelfLocking {
@@ -441,7 +441,7 @@ mod tests {
     #[test]
     fn self_locking_is_a_warning() {
         let mut p = Parameters::default();
-        p.mu = p.alpha.tan();
+        p.mu = libm::tan(p.alpha);
         let w = p.validate().unwrap();
         assert!(matches!(w[..], [Warning::SelfLocking { .. }]));
         p.mu = 0.6;
@@ -460,8 +460,8 @@ mod tests {
     fn vanishing_wedge_stiffness_is_an_error() {
         let mut p = Parameters::default();
         // K_a + a_1 a_4^2 = 0  <=>  mu = tan(alpha) + K_a / (K_cal tan(alpha) cos^2(beta)).
-        let t = p.alpha.tan();
-        p.mu = t + p.k_a / (p.k_cal * t * p.beta().cos().powi(2));
+        let t = libm::tan(p.alpha);
+        p.mu = t + p.k_a / (p.k_cal * t * libm::cos(p.beta()).powi(2));
         let err = p.validate().unwrap_err();
         assert_eq!(err.name, "mu");
         assert!(err.allowed.contains("K_a + a_1 a_4^2"));

@@ -119,7 +119,10 @@ impl Axis {
         let f = k as f64 / (self.points - 1) as f64;
         match self.scale {
             Scale::Lin => self.lo + f * (self.hi - self.lo),
-            Scale::Log => 10f64.powf(self.lo.log10() + f * (self.hi.log10() - self.lo.log10())),
+            Scale::Log => libm::pow(
+                10.0,
+                libm::log10(self.lo) + f * (libm::log10(self.hi) - libm::log10(self.lo)),
+            ),
         }
     }
 
@@ -407,7 +410,7 @@ mod tests {
             frequencies: 20,
             ..Experiment::default()
         };
-        let tan_alpha = Design::default().parameters.alpha.tan();
+        let tan_alpha = libm::tan(Design::default().parameters.alpha);
         let axes = vec![
             Axis::parse(&format!("mu=0.1:{}:lin:2", 1.2 * tan_alpha)).unwrap(),
             Axis::parse("K_a=0:1e8:lin:2").unwrap(),

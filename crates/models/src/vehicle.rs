@@ -30,7 +30,7 @@ pub struct Tyre {
 impl Tyre {
     /// The friction coefficient at slip s.
     pub fn friction(&self, slip: f64) -> f64 {
-        self.c1 * (1.0 - (-self.c2 * slip).exp()) - self.c3 * slip
+        self.c1 * (1.0 - libm::exp(-self.c2 * slip)) - self.c3 * slip
     }
 }
 

@@ -196,7 +196,11 @@ pub(crate) fn finite_matrices(r: &Realization, p: &Parameters) -> Result<(), Par
         .iter()
         .map(|rp| (rp.name, (rp.get)(p)))
         .filter(|(_, v)| *v != 0.0)
-        .max_by(|a, b| a.1.abs().log10().abs().total_cmp(&b.1.abs().log10().abs()))
+        .max_by(|a, b| {
+            libm::log10(a.1.abs())
+                .abs()
+                .total_cmp(&libm::log10(b.1.abs()).abs())
+        })
         .expect("the design has non-zero parameters");
     Err(ParameterError {
         name: culprit.0,
