@@ -79,6 +79,34 @@ for id in $FMUS; do
     cp "$libraries/lib$id.so" "target/binaries/linux64/$id.so"
 done
 
+# Windows (win64): the same libraries for x86_64-pc-windows-gnu, built with Debian's Rust and
+# MinGW (scripts/windows/toolchain.sh installs them once). EWB_NO_WINDOWS=1 skips it on
+# purpose; where the toolchain cannot be installed the build says so and goes on without.
+rm -rf target/binaries/win64
+source scripts/windows/toolchain.sh
+windows=""
+if [ "${EWB_NO_WINDOWS:-0}" = 1 ]; then
+    echo "build_fmu.sh: WARNING: EWB_NO_WINDOWS=1: the FMUs carry NO win64 binaries" >&2
+elif windows_toolchain; then
+    echo "build_fmu.sh: building the FMU libraries for Windows (cargo build --target $WINDOWS_TARGET -Zbuild-std; Debian's Rust $(/usr/bin/rustc --version | cut -d' ' -f2), MinGW)"
+    windows_build
+    mkdir -p target/binaries/win64
+    for id in $FMUS; do
+        dll="$WINDOWS_DIR/$WINDOWS_TARGET/release/examples/$id.dll"
+        # The DLL exports exactly what the Linux library exports.
+        exports=$(x86_64-w64-mingw32-objdump -p "$dll" |
+            sed -n '/\[Ordinal\/Name Pointer\] Table/,/^$/p' | awk 'NR > 1 && NF {print $NF}' | sort)
+        linux=$(nm -D --defined-only "target/binaries/linux64/$id.so" | awk '{print $3}' | sort)
+        if [ "$exports" != "$linux" ]; then
+            echo "build_fmu.sh: $dll does not export exactly the fmi2 functions of $id.so:" >&2
+            diff <(echo "$linux") <(echo "$exports") >&2 || true
+            exit 1
+        fi
+        x86_64-w64-mingw32-strip -o "target/binaries/win64/$id.dll" "$dll"
+    done
+    windows=win64
+fi
+
 out=target/fmu
 rm -rf "$out"
 mkdir -p "$out"
@@ -115,11 +143,13 @@ for id in $FMUS; do
 
     # Checks: the archive's layout, that the library exports the fmi2 functions only, and the
     # newest glibc symbol version it needs.
-    python3 - "$out/$id.fmu" "$id" <<'EOF'
+    python3 - "$out/$id.fmu" "$id" $windows <<'EOF'
 import sys, zipfile
 path, ident = sys.argv[1], sys.argv[2]
 names = set(zipfile.ZipFile(path).namelist())
 need = {"modelDescription.xml", "model.png", f"binaries/linux64/{ident}.so", "documentation/index.html"}
+if "win64" in sys.argv[3:]:
+    need.add(f"binaries/win64/{ident}.dll")
 missing = need - names
 if missing:
     sys.exit(f"build_fmu.sh: {path} lacks {sorted(missing)}")

@@ -91,14 +91,7 @@ fn thousand_cycles_per_model() {
 fn vehicle_cycles(cycles: usize) {
     use ewb::fmi::slave::Slave;
     use ewb::vehicle_fmu::VehicleSlave;
-    let path = match std::env::var_os("EWB_FMU_LIBRARIES") {
-        Some(dir) => std::path::Path::new(&dir).join("QuarterVehicle.so"),
-        None => {
-            let exe = std::env::current_exe().unwrap();
-            let dir = exe.parent().unwrap().parent().unwrap().join("examples");
-            dir.join("libQuarterVehicle.so")
-        }
-    };
+    let path = library("QuarterVehicle");
     // The id is unused: the instances carry the vehicle's own GUID.
     let fmu = Fmu::load_from(ModelId::Benchmark, &path);
     let info = VehicleSlave::info();

@@ -40,7 +40,7 @@ fn the_shipped_libraries_behave_bit_for_bit_like_the_native_build() {
     let shipped_dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
         .join("target/binaries/linux64");
     for id in ModelId::ALL {
-        let path = shipped_dir.join(format!("{id}.so"));
+        let path = shipped_library(&shipped_dir, id.name());
         assert!(
             path.exists(),
             "{} is missing: run ./build_fmu.sh first",

@@ -13,19 +13,8 @@ type GetB = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut i32) -> 
 
 /// The vehicle's library, found as the brakes' are (`Fmu::load`).
 fn vehicle() -> Fmu {
-    let path = match std::env::var_os("EWB_FMU_LIBRARIES") {
-        Some(dir) => std::path::Path::new(&dir).join("QuarterVehicle.so"),
-        None => {
-            let exe = std::env::current_exe().unwrap();
-            exe.parent()
-                .unwrap()
-                .parent()
-                .unwrap()
-                .join("examples/libQuarterVehicle.so")
-        }
-    };
     // The id is unused: instances are made with the vehicle's own GUID below.
-    Fmu::load_from(ModelId::Benchmark, &path)
+    Fmu::load_from(ModelId::Benchmark, &library("QuarterVehicle"))
 }
 
 fn vr(name: &str) -> u32 {

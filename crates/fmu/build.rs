@@ -3,8 +3,10 @@
 //! - ELF targets (Linux, the BSDs, illumos): a GNU version script (exports.map),
 //!   which GNU ld, gold, lld and Zig's linker understand;
 //! - Apple targets: ld64's `-exported_symbols_list` with the pattern `_fmi2*`;
-//! - Windows: nothing to pass, since a Rust cdylib exports only its `#[no_mangle]` public
-//!   functions there (the C code of fmi-sys is not `dllexport`).
+//! - Windows: nothing here. rustc hands the linker a .def file with every `#[no_mangle]`
+//!   function of every linked crate, fmi-sys's `callback_log` included; for the GNU target
+//!   the linker wrapper scripts/windows/linker.sh cuts it to the fmi2 functions
+//!   (build_fmu.sh checks the DLL's exports against the Linux library's).
 use std::env;
 
 fn main() {

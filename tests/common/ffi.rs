@@ -65,6 +65,31 @@ pub fn callbacks() -> fmi2CallbackFunctions {
 
 // ---- the library ----
 
+/// An FMU library as the FMU carries it in binaries/<platform>/: <ID>.so on Linux, <ID>.dll on
+/// Windows.
+pub fn shipped_library(dir: &std::path::Path, id: &str) -> std::path::PathBuf {
+    dir.join(format!("{id}{}", std::env::consts::DLL_SUFFIX))
+}
+
+/// An FMU library as cargo builds it beside the test executable: examples/lib<ID>.so,
+/// examples/<ID>.dll.
+pub fn built_library(id: &str) -> std::path::PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let dir = exe.parent().unwrap().parent().unwrap().join("examples");
+    let (prefix, suffix) = (std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX);
+    dir.join(format!("{prefix}{id}{suffix}"))
+}
+
+/// The library under test: the shipped one from the directory `EWB_FMU_LIBRARIES` names (as
+/// scripts/test.sh sets it: target/binaries/linux64 or win64, the builds packed into the
+/// FMUs), else the native build beside the test executable.
+pub fn library(id: &str) -> std::path::PathBuf {
+    match std::env::var_os("EWB_FMU_LIBRARIES") {
+        Some(dir) => shipped_library(std::path::Path::new(&dir), id),
+        None => built_library(id),
+    }
+}
+
 pub struct Fmu {
     pub lib: Library,
     pub id: ModelId,
@@ -91,17 +116,12 @@ impl Fmu {
     /// scripts/test.sh sets it: target/binaries/linux64, the portable build packed into the
     /// FMUs), else the native build of the examples beside the test executable.
     pub fn load(id: ModelId) -> Fmu {
-        match std::env::var_os("EWB_FMU_LIBRARIES") {
-            Some(dir) => Fmu::load_from(id, &std::path::Path::new(&dir).join(format!("{id}.so"))),
-            None => Fmu::load_native(id),
-        }
+        Fmu::load_from(id, &library(id.name()))
     }
 
     /// The native build of the FMU's library (target/release/examples).
     pub fn load_native(id: ModelId) -> Fmu {
-        let exe = std::env::current_exe().unwrap();
-        let dir = exe.parent().unwrap().parent().unwrap().join("examples");
-        Fmu::load_from(id, &dir.join(format!("lib{}.so", id.name())))
+        Fmu::load_from(id, &built_library(id.name()))
     }
 
     pub fn load_from(id: ModelId, path: &std::path::Path) -> Fmu {
