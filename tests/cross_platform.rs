@@ -3,7 +3,8 @@
 //! platform: the Windows build of it, run under Wine on the win64 DLLs, writes it to the file
 //! `EWB_TRACE_WRITE` names; the Linux build compares its own trace, on the linux64 libraries,
 //! with the file `EWB_TRACE_COMPARE` names, line by line (scripts/test.sh runs both). With
-//! neither set it checks that two traces of one process agree.
+//! neither set it checks that two traces of one process agree. The seven brakes and the
+//! QuarterVehicle.
 mod common;
 
 use common::ffi::*;
@@ -116,11 +117,51 @@ fn brake_trace(id: ModelId, lines: &mut Vec<String>) {
     fmu.free(me);
 }
 
+/// The QuarterVehicle braking from 100 km/h to its stop under a held torque (RK4 sub-steps,
+/// the Burckhardt tyre's exp, the stop located within a sub-step).
+fn vehicle_trace(lines: &mut Vec<String>) {
+    use ewb::fmi::slave::Slave;
+    use ewb::vehicle_fmu::VehicleSlave;
+    let info = VehicleSlave::info();
+    let vr = |name: &str| info.value_reference(name).unwrap().0;
+    let outputs: Vec<u32> = [
+        "v",
+        "omega_wheel",
+        "slip",
+        "distance",
+        "F_x",
+        "F_req",
+        "t_stop",
+    ]
+    .iter()
+    .map(|n| vr(n))
+    .collect();
+    let fmu = Fmu::load_from(ModelId::Benchmark, &library("QuarterVehicle"));
+    let c = fmu.instantiate_with(
+        Some("trace-vehicle"),
+        fmi2Type_fmi2CoSimulation,
+        &info.guid,
+        Some(&callbacks()),
+    );
+    fmu.initialize(c);
+    for k in 0..4000 {
+        let torque = if k < 2000 { 1500.0 } else { 3000.0 };
+        assert_eq!(fmu.set(c, &[vr("T_b")], &[torque]), OK);
+        assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
+        lines.push(format!(
+            "QuarterVehicle {k}: {}",
+            bits(&fmu.get(c, &outputs).1)
+        ));
+    }
+    fmu.free(c);
+}
+
 fn trace() -> Vec<String> {
     let mut lines = Vec::new();
     for id in ModelId::ALL {
         brake_trace(id, &mut lines);
     }
+    vehicle_trace(&mut lines);
     lines
 }
 

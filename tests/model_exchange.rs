@@ -163,34 +163,28 @@ fn the_initial_state_can_be_set_in_co_simulation_too() {
 #[test]
 fn continuous_time_mode_takes_continuous_inputs_only() {
     let fmu = Fmu::load(ModelId::Rom6);
-    let c = fmu.instantiate_me("ct-mode-sets");
-    fmu.initialize(c);
     let nds: unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status =
         fmu.sym("fmi2NewDiscreteStates");
-    let mut event = fmi2EventInfo::default();
-    // SAFETY: a valid pointer.
-    unsafe { assert_eq!(nds(c, &mut event), OK) };
-    assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", c), OK);
-    assert_eq!(fmu.set(c, &[vr("V_m")], &[6.0]), OK);
-    assert_eq!(fmu.set_int(c, &[vr("n_faces")], &[2]), ERROR);
-    assert!(
-        logged("ct-mode-sets", "fmi2SetInteger"),
-        "{:?}",
-        messages("ct-mode-sets")
-    );
-    fmu.free(c);
-    let c = fmu.instantiate_me("ct-mode-mu");
-    fmu.initialize(c);
-    // SAFETY: a valid pointer.
-    unsafe { assert_eq!(nds(c, &mut event), OK) };
-    assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", c), OK);
-    assert_eq!(fmu.set(c, &[vr("mu")], &[0.3]), ERROR);
-    assert!(
-        logged("ct-mode-mu", "changes only in Event Mode"),
-        "{:?}",
-        messages("ct-mode-mu")
-    );
-    fmu.free(c);
+    // Each refusal in an instance of its own (a refused call ends in the Error state).
+    for (name, refused, message) in [
+        ("ct-mode-n_faces", "n_faces", "fmi2SetInteger"),
+        ("ct-mode-mu", "mu", "changes only in Event Mode"),
+    ] {
+        let c = fmu.instantiate_me(name);
+        fmu.initialize(c);
+        let mut event = fmi2EventInfo::default();
+        // SAFETY: a valid pointer.
+        unsafe { assert_eq!(nds(c, &mut event), OK) };
+        assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", c), OK);
+        assert_eq!(fmu.set(c, &[vr("V_m")], &[6.0]), OK, "a continuous input");
+        let status = match refused {
+            "n_faces" => fmu.set_int(c, &[vr(refused)], &[2]),
+            _ => fmu.set(c, &[vr(refused)], &[0.3]),
+        };
+        assert_eq!(status, ERROR, "{name}");
+        assert!(logged(name, message), "{:?}", messages(name));
+        fmu.free(c);
+    }
     // In Event Mode mu is tunable.
     let c = fmu.instantiate_me("event-mode-mu");
     fmu.initialize(c);

@@ -164,18 +164,13 @@ fn the_lowest_standstill_speed_is_reached_at_millisecond_steps() {
 #[test]
 fn the_advice_for_too_many_substeps_names_what_helps() {
     use ewb::vehicle::VehicleError;
-    let slip = VehicleError::TooLong {
-        h: 1.0,
-        substeps: 1e8,
-        slip_bound: true,
+    for (slip_bound, advice) in [(true, "a larger v_stop"), (false, "a longer dt_max")] {
+        let e = VehicleError::TooLong {
+            h: 1.0,
+            substeps: 1e8,
+            slip_bound,
+        }
+        .to_string();
+        assert!(e.contains(advice), "{e}");
     }
-    .to_string();
-    assert!(slip.contains("a larger v_stop"), "{slip}");
-    let dt = VehicleError::TooLong {
-        h: 1.0,
-        substeps: 1e8,
-        slip_bound: false,
-    }
-    .to_string();
-    assert!(dt.contains("a longer dt_max"), "{dt}");
 }
