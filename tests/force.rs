@@ -286,3 +286,32 @@ fn model_exchange_reports_the_instants_as_time_events() {
         fmu.free(c);
     }
 }
+
+/// A Model Exchange integrator that has passed instants it has not handled yet (the time
+/// 5 ms, the next instant still at 1 ms) is a state the FMU wrote itself: it is accepted back.
+/// Co-Simulation, which runs every instant before a step's end, refuses such a clock.
+#[test]
+fn a_model_exchange_state_past_its_time_event_is_accepted_back() {
+    let fmu = Fmu::load(ModelId::Rom6);
+    let c = fmu.instantiate_me("me-past-event");
+    assert_eq!(fmu.set_int(c, &[vr("control")], &[2]), OK);
+    fmu.initialize(c);
+    let nds: NewDiscrete = fmu.sym("fmi2NewDiscreteStates");
+    let mut info = fmi2EventInfo::default();
+    // SAFETY: a valid instance and event info.
+    assert_eq!(unsafe { nds(c, &mut info) }, OK);
+    assert_eq!((info.nextEventTimeDefined, info.nextEventTime), (1, 1e-3));
+    assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", c), OK);
+    assert_eq!(fmu.set_time(c, 5e-3), OK);
+    let state = fmu.new_state(c);
+    let blob = fmu.serialize(c, state).unwrap();
+    let mut back = std::ptr::null_mut();
+    assert_eq!(
+        fmu.deserialize(c, &blob, &mut back),
+        OK,
+        "{:?}",
+        messages("me-past-event")
+    );
+    assert_eq!(fmu.set_state(c, back), OK);
+    fmu.free(c);
+}

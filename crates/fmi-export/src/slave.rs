@@ -1,6 +1,7 @@
 //! What a model provides to be served as an FMU: [`Slave`]. The model sees typed values and
 //! value references, never FMI calls, states or pointers.
 
+use crate::state::Interface;
 use crate::values::{InputRates, Values};
 use crate::variables::{FmuInfo, Value, ValueReference};
 
@@ -60,9 +61,16 @@ pub trait Slave: Sized + Clone {
     ) -> f64;
     /// The model's exact state as numbers, for serialised FMU states.
     fn save(&self) -> Vec<f64>;
-    /// The model for `values` in a state from `save`, for an instance at `time` (a model
-    /// with a clock of its own accepts only a clock that a run reaches by then).
-    fn restore(info: &FmuInfo, values: &Values, saved: &[f64], time: f64) -> Result<Self, String>;
+    /// The model for `values` in a state from `save`, for an instance of `interface` at
+    /// `time` (a model with a clock of its own accepts only a clock that a run of that
+    /// interface reaches by then).
+    fn restore(
+        info: &FmuInfo,
+        values: &Values,
+        saved: &[f64],
+        interface: Interface,
+        time: f64,
+    ) -> Result<Self, String>;
 
     /// Initialization ends at `time` with the inputs in `values`: the model's clock starts
     /// (a sampled controller runs its first instant), or the model refuses a start it could

@@ -220,7 +220,7 @@ impl<S: Slave> Snapshot<S> {
             ));
         }
         let slave = saved
-            .map(|saved| S::restore(info, &values, &saved, time))
+            .map(|saved| S::restore(info, &values, &saved, interface, time))
             .transpose()
             .map_err(|e| format!("the FMU state's model state is invalid: {e}"))?;
         Ok(Snapshot {

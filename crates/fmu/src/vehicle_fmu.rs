@@ -8,6 +8,7 @@ use ewb_models::parameters::Range;
 use ewb_models::vehicle::MIN_V_STOP;
 use ewb_models::vehicle::{QuarterVehicle, VehicleParameters};
 use fmi_export::slave::Slave;
+use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, RealVariable, Values};
 use fmi_export::variables::{
     Capabilities, Causality, FmuInfo, Kind, Unit, Value, ValueReference, Variability, Variable,
@@ -431,7 +432,13 @@ impl Slave for VehicleSlave {
         saved
     }
 
-    fn restore(info: &FmuInfo, values: &Values, saved: &[f64], _: f64) -> Result<Self, String> {
+    fn restore(
+        info: &FmuInfo,
+        values: &Values,
+        saved: &[f64],
+        _: Interface,
+        _: f64,
+    ) -> Result<Self, String> {
         let mut slave = Self::new(info, values)?;
         let (&start, rest) = saved
             .split_first()

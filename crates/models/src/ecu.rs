@@ -342,9 +342,10 @@ impl Ecu {
     }
 
     /// Restores a state from `save` for an instance at `time`, refusing values no run can
-    /// reach: z beyond its limit, a clock that has not started by `time`, or a next instant
-    /// that is not the first one after the last instant at or before `time`.
-    pub fn restore(&mut self, saved: &[f64], time: f64) -> Result<(), String> {
+    /// reach: z beyond its limit, a clock that has not started by `time`, a next instant more
+    /// than T_ctrl after `time`, or, where every instant before `time` has run (`caught_up`:
+    /// Co-Simulation), one before it.
+    pub fn restore(&mut self, saved: &[f64], time: f64, caught_up: bool) -> Result<(), String> {
         let &[integral, held, start, next] = saved else {
             return Err(format!(
                 "the controller's saved state has {} numbers; it has 4 (z, held voltage, \
@@ -381,11 +382,9 @@ impl Ecu {
         (trial.start, trial.next) = (start, next as u64);
         let (tol, at) = (trial.tolerance(), trial.next_instant());
         // After instant 0 at t_start, the next instant lies within one period after `time`
-        // (at `time` itself in Model Exchange, before its time event is handled).
-        if !(next >= 1.0
-            && start <= time + tol
-            && at >= time - tol
-            && at <= time + self.gains.period + tol)
+        // (at `time` itself, or before it in Model Exchange, before its time event is handled).
+        let behind = caught_up && at < time - tol;
+        if !(next >= 1.0 && start <= time + tol && !behind && at <= time + self.gains.period + tol)
         {
             return Err(format!(
                 "the controller's saved clock (t_start = {start:?} s, next instant {next} at \
@@ -470,6 +469,16 @@ mod tests {
         }
     }
 
+    /// A Model Exchange integrator may pass instants before it handles their time event:
+    /// a clock behind the time is reachable there, not in Co-Simulation.
+    #[test]
+    fn a_clock_behind_the_time_is_reachable_in_model_exchange_only() {
+        let mut ecu = Ecu::new(Gains::default(), 0.0, 12.0);
+        let behind = [0.0, 0.0, 0.0, 1.0];
+        assert!(ecu.restore(&behind, 0.005, false).is_ok());
+        assert!(ecu.restore(&behind, 0.005, true).is_err());
+    }
+
     #[test]
     fn a_period_below_the_resolution_of_time_cannot_start() {
         let gains = Gains {
@@ -513,9 +522,9 @@ mod tests {
             [0.0, 0.0, 0.0, 1.5],
             [0.0, 0.0, 0.0, -1.0],
         ] {
-            assert!(ecu.restore(&bad, 0.0).is_err(), "{bad:?}");
+            assert!(ecu.restore(&bad, 0.0, true).is_err(), "{bad:?}");
         }
-        assert!(ecu.restore(&[1.0, -12.0, 0.5, 3.0], 0.502).is_ok());
+        assert!(ecu.restore(&[1.0, -12.0, 0.5, 3.0], 0.502, true).is_ok());
         assert_eq!(ecu.save(), [1.0, -12.0, 0.5, 3.0]);
         // Clocks no run reaches: not started, started long ago with the next instant far
         // behind, the next instant far ahead, z beyond V_max/Ki.
@@ -526,7 +535,7 @@ mod tests {
             ([0.0, 0.0, 0.0, 2f64.powi(53)], 0.001),
             ([1e300, 0.0, 0.0, 1.0], 0.001),
         ] {
-            assert!(ecu.restore(&bad, time).is_err(), "{bad:?} at {time}");
+            assert!(ecu.restore(&bad, time, true).is_err(), "{bad:?} at {time}");
         }
     }
 }

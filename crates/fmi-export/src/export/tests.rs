@@ -119,7 +119,13 @@ impl Slave for Panicky {
     fn save(&self) -> Vec<f64> {
         vec![]
     }
-    fn restore(info: &FmuInfo, values: &Values, _: &[f64], _: f64) -> Result<Self, String> {
+    fn restore(
+        info: &FmuInfo,
+        values: &Values,
+        _: &[f64],
+        _: crate::state::Interface,
+        _: f64,
+    ) -> Result<Self, String> {
         Self::new(info, values)
     }
     fn output(&self, _: ValueReference, values: &Values) -> f64 {

@@ -14,6 +14,7 @@ use ewb_models::hybrid::{ContactLaw, HybridStepper, drive};
 use ewb_models::models::{Model, ModelId, StateSpace};
 use ewb_models::parameters::{Pads, Parameters, REAL_PARAMETERS};
 use fmi_export::slave::Slave;
+use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, IntegerVariable, RealVariable, Values};
 use fmi_export::variables::{Capabilities, Causality, FmuInfo, Value, ValueReference, stable_guid};
 use std::marker::PhantomData;
@@ -544,7 +545,13 @@ impl<M: Model> Slave for BrakeSlave<M> {
         saved
     }
 
-    fn restore(info: &FmuInfo, values: &Values, saved: &[f64], time: f64) -> Result<Self, String> {
+    fn restore(
+        info: &FmuInfo,
+        values: &Values,
+        saved: &[f64],
+        interface: Interface,
+        time: f64,
+    ) -> Result<Self, String> {
         let mut slave = Self::new(info, values)?;
         let (&code, rest) = saved
             .split_first()
@@ -564,7 +571,9 @@ impl<M: Model> Slave for BrakeSlave<M> {
         }
         let (ecu, rest) = rest.split_at(ECU_SAVED);
         match &mut slave.ecu {
-            Some(saved) => saved.restore(ecu, time)?,
+            // Co-Simulation runs every instant before the step's end; a Model Exchange
+            // integrator may have passed instants it has not handled yet.
+            Some(saved) => saved.restore(ecu, time, interface == Interface::CoSimulation)?,
             None if ecu.iter().any(|&x| x != 0.0) => {
                 return Err(format!(
                     "the saved controller state {ecu:?} is not allowed in voltage mode \
