@@ -689,16 +689,7 @@ pub fn info(id: ModelId) -> FmuInfo {
 /// The FMU's info with its ModelStructure (outputs', derivatives' and initial unknowns'
 /// dependencies), for the modelDescription.
 pub fn described_info(id: ModelId) -> FmuInfo {
-    use ewb_models::models::*;
-    let sensitivity = match id {
-        ModelId::Benchmark => structure::Sensitivity::of::<Benchmark>(),
-        ModelId::Rom1 => structure::Sensitivity::of::<Rom1>(),
-        ModelId::Rom2 => structure::Sensitivity::of::<Rom2>(),
-        ModelId::Rom3 => structure::Sensitivity::of::<Rom3>(),
-        ModelId::Rom4 => structure::Sensitivity::of::<Rom4>(),
-        ModelId::Rom5 => structure::Sensitivity::of::<Rom5>(),
-        ModelId::Rom6 => structure::Sensitivity::of::<Rom6>(),
-    };
+    let sensitivity = structure::Sensitivity::of(id);
     let mut info = info(id);
     let (outputs, derivatives) = structure::continuous(&info, &sensitivity);
     info.output_dependencies = outputs;

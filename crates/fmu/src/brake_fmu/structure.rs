@@ -16,7 +16,7 @@
 use super::table;
 use ewb_models::design::rest_state;
 use ewb_models::ecu::GAINS;
-use ewb_models::models::{F_C, Model, OMEGA_M, StateSpace, THETA_M};
+use ewb_models::models::{F_C, ModelId, OMEGA_M, StateSpace, THETA_M};
 use ewb_models::parameters::{Actuation, Pads, Parameters, REAL_PARAMETERS};
 use fmi_export::variables::{Causality, FmuInfo, ValueReference};
 
@@ -48,10 +48,10 @@ struct Variant {
 }
 
 impl Variant {
-    fn of<M: Model>(p: &Parameters) -> Variant {
+    fn of(id: ModelId, p: &Parameters) -> Variant {
         Variant {
-            modes: [Pads::Contact, Pads::Lifted].map(|pads| M::state_space_in(p, pads)),
-            rest: rest_state(p, 1e-4, M::STATES),
+            modes: [Pads::Contact, Pads::Lifted].map(|pads| id.state_space_in(p, pads)),
+            rest: rest_state(p, 1e-4, id.states()),
         }
     }
 
@@ -68,23 +68,23 @@ pub struct Sensitivity {
 }
 
 impl Sensitivity {
-    pub fn of<M: Model>() -> Sensitivity {
+    pub fn of(id: ModelId) -> Sensitivity {
         let base = Parameters::default();
         let mut changed: Vec<(&'static str, Variant)> = REAL_PARAMETERS
             .iter()
             .map(|rp| {
                 let mut p = base;
                 (rp.set)(&mut p, (rp.get)(&base) * 1.01);
-                (rp.name, Variant::of::<M>(&p))
+                (rp.name, Variant::of(id, &p))
             })
             .collect();
         let tangential = Parameters {
             actuation: Actuation::Tangential,
             ..base
         };
-        changed.push(("actuation", Variant::of::<M>(&tangential)));
+        changed.push(("actuation", Variant::of(id, &tangential)));
         Sensitivity {
-            base: Variant::of::<M>(&base),
+            base: Variant::of(id, &base),
             changed,
         }
     }
