@@ -564,14 +564,14 @@ fn scan(
         let t = dt * i as f64;
         let (start, u_start) = (q, u + du * t);
         modal.propagate(&mut q, &cell, u_start, du);
-        let noise = modal.travel_and_noise(&q[..n]).1;
+        let (end, noise) = modal.travel_and_noise(&q[..n]);
         // Within the cell, whether X_w (from its start's amplitudes) is clearly on the other
         // side at s (for the bisection).
         let within = |s: f64| {
             let x = modal.travel_after(&start[..n], u_start, du, s - t) + bias;
             beyond(s, (x, noise))
         };
-        if beyond(t + dt, with_bias(modal.travel_and_noise(&q[..n]))) {
+        if beyond(t + dt, (end + bias, noise)) {
             return Some(bisect(&within, t, t + dt));
         }
         let reach = modal.reach_with(&start[..n], u_start, du, &cell);
