@@ -406,26 +406,33 @@ fn sweep(args: &[String]) -> Result<String, Failure> {
     let threads = threads.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
     });
-    // An estimate before a long run: one design's comparison, timed, times the designs
-    // per thread.
+    // An estimate before a long run: the range's first design, timed, times the designs
+    // per thread. It is the sweep's own first point, not a comparison more.
+    let total = range.len();
+    let mut rest = range;
     let started = std::time::Instant::now();
-    let _ = comparison::compare(&sweep.base, &sweep.experiment);
+    let mut points: Vec<_> = rest
+        .next()
+        .map(|first| sweep.point(first))
+        .into_iter()
+        .collect();
     let each = started.elapsed().as_secs_f64();
     eprintln!(
-        "ewb sweep: {} of {size} designs, {} models, on {threads} threads: about {:.1} s \
+        "ewb sweep: {total} of {size} designs, {} models, on {threads} threads: about {:.1} s \
          ({:.1} ms per design)",
-        range.len(),
         sweep.experiment.models.len(),
-        each * range.len() as f64 / threads.min(range.len().max(1)) as f64,
+        each * total as f64 / threads.min(total.max(1)) as f64,
         1e3 * each
     );
-    let points = sweep.run(range, threads, &|done, total, secs| {
+    // Progress over the whole range, the first design included.
+    points.extend(sweep.run(rest, threads, &|done, _, secs| {
+        let (done, secs) = (done + 1, secs + each);
         let left = secs * (total - done) as f64 / done as f64;
         eprintln!(
             "ewb sweep: {done}/{total} designs ({:.0} %), {secs:.1} s, about {left:.0} s left",
             100.0 * done as f64 / total as f64
         );
-    });
+    }));
     let table = sweep.to_json(&points);
     let json = serde_json::to_string_pretty(&table).map_err(|e| Failure::Input(e.to_string()))?;
     let Some(dir) = out else {
