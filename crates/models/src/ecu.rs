@@ -378,8 +378,13 @@ impl Ecu {
                  {limit:?} N s, which it never exceeds"
             ));
         }
-        let mut trial = self.clone();
-        (trial.start, trial.next) = (start, next as u64);
+        let trial = Ecu {
+            integral,
+            held,
+            start,
+            next: next as u64,
+            ..self.clone()
+        };
         let (tol, at) = (trial.tolerance(), trial.next_instant());
         // After instant 0 at t_start, the next instant lies within one period after `time`
         // (at `time` itself, or before it in Model Exchange, before its time event is handled).
@@ -393,10 +398,7 @@ impl Ecu {
                 self.gains.period
             ));
         }
-        self.integral = integral;
-        self.held = held;
-        self.start = start;
-        self.next = next as u64;
+        *self = trial;
         Ok(())
     }
 }
