@@ -21,7 +21,7 @@ if [ -d target/binaries/win64 ]; then
     echo "test.sh: Rust C-ABI tests for Windows, under Wine, on the DLLs in target/binaries/win64"
     trace="$WINDOWS_DIR/trace.txt"
     rm -f "$trace"
-    EWB_TRACE_WRITE="$trace" windows_test --quiet --test c_abi --test c_abi_attacks \
+    EWB_TRACE_WRITE="$trace" windows_test --quiet -p ewb-fmu --test c_abi --test c_abi_attacks \
         --test contact --test force --test fuzz --test cosim --test model_exchange \
         --test hardening --test vehicle --test model_structure --test cross_platform
     export EWB_TRACE_COMPARE="$trace"

@@ -156,9 +156,7 @@ fn input(k: usize) -> f64 {
     if k % 2000 < 1000 { 12.0 } else { -6.0 }
 }
 
-#[path = "../../../tests/common/heap.rs"]
-mod heap;
-use heap::heap_in_use;
+use ewb_test_support::heap::heap_in_use;
 
 /// ns per FMU step at a fixed h, warm cache, on a fresh instance.
 fn fixed_step_ns(api: &Api, h: f64) -> f64 {
@@ -666,7 +664,7 @@ fn main() {
          ms (powers of two, from the stability limit up) that keep F_c within 1e-6 of its peak \
          over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}{contact}{force}\n{goals}"
     );
-    // The design comparison's section (crates/models/benches/comparison.rs) is kept.
+    // The design comparison's section (crates/analysis/benches/comparison.rs) is kept.
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../BENCHMARKS.md");
     let old = std::fs::read_to_string(path).unwrap_or_default();
     let kept = old.find("\n## Design comparison").map_or("", |k| &old[k..]);

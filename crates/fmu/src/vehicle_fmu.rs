@@ -4,7 +4,7 @@
 //! T_b to its T_b) it is the braking manoeuvre of scripts/braking.py, for co-simulation
 //! engines and system descriptions (scripts/systems/).
 
-use ewb_models::parameters::Range;
+use ewb_models::brake::parameters::Range;
 use ewb_models::vehicle::MIN_V_STOP;
 use ewb_models::vehicle::{QuarterVehicle, VehicleParameters};
 use fmi_export::slave::Slave;

@@ -12,9 +12,10 @@
 //! and resets z; without this the frozen integrator keeps driving and the wedge retracts
 //! without bound.
 
+use crate::brake::parameters::{Range, Setting};
+use crate::brake::{F_C, OMEGA_M, THETA_M};
 use crate::hybrid::{HybridError, HybridStepper};
-use crate::models::{F_C, OMEGA_M, THETA_M};
-use crate::parameters::{Range, Setting};
+use std::fmt;
 
 /// The controller's gains and sample period.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -108,6 +109,36 @@ pub const MIN_PERIOD: f64 = 1e-6;
 /// instant near X_w = 0 costs up to about 40 us on a 2-core VM (a plant step at a new
 /// offset, scanned for contact), so that one call returns within about a second.
 pub const MAX_INSTANTS_PER_STEP: u64 = 20_000;
+
+/// Why a force-request step failed; nothing has changed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EcuError {
+    /// The plant's step between two instants failed.
+    Plant(HybridError),
+    /// A step holding more than [`MAX_INSTANTS_PER_STEP`] controller instants.
+    TooManyInstants { step: f64, period: f64 },
+}
+
+impl fmt::Display for EcuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EcuError::Plant(e) => e.fmt(f),
+            EcuError::TooManyInstants { step, period } => write!(
+                f,
+                "a step of {step} s holds more than {MAX_INSTANTS_PER_STEP} controller \
+                 instants of T_ctrl = {period} s: use shorter steps or a longer T_ctrl"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for EcuError {}
+
+impl From<HybridError> for EcuError {
+    fn from(e: HybridError) -> Self {
+        EcuError::Plant(e)
+    }
+}
 
 /// What the ECU reads at an instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -253,11 +284,11 @@ impl Ecu {
         h: f64,
         f_req: f64,
         df_req: f64,
-    ) -> Result<(), HybridError> {
+    ) -> Result<(), EcuError> {
         let (end, tol) = (t + h, self.tolerance());
         let due = |ecu: &Ecu| ecu.next_instant() < end - tol;
         if !due(self) {
-            return plant.step(self.held, 0.0, h);
+            return Ok(plant.step(self.held, 0.0, h)?);
         }
         // The usual step (h <= T_ctrl, the instant at its start): sample, then one plant
         // step, which changes nothing on error; the ECU is committed after it. No copy of the
@@ -279,7 +310,7 @@ impl Ecu {
         let count = ((end - tol - self.next_instant()) / self.gains.period).ceil();
         // NaN (an infinite step) is refused too.
         if count.is_nan() || count > MAX_INSTANTS_PER_STEP as f64 {
-            return Err(HybridError::TooManyInstants {
+            return Err(EcuError::TooManyInstants {
                 step: h,
                 period: self.gains.period,
             });
@@ -418,7 +449,7 @@ mod tests {
 
     #[test]
     fn the_readings_are_the_named_outputs() {
-        use crate::models::OUTPUTS;
+        use crate::brake::OUTPUTS;
         assert_eq!(
             [OUTPUTS[F_C], OUTPUTS[THETA_M], OUTPUTS[OMEGA_M]],
             ["F_c", "theta_m", "omega_m"]

@@ -8,11 +8,11 @@ mod table;
 
 pub use table::{ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_R_EFF, DEFAULT_V_MAX};
 
-use ewb_models::design::Design;
-use ewb_models::ecu::{Ecu, GAINS, Gains, Reading};
+use ewb_models::brake::design::Design;
+use ewb_models::brake::parameters::{Pads, Parameters, REAL_PARAMETERS};
+use ewb_models::brake::{Model, ModelId, StateSpace};
+use ewb_models::ecu::{Ecu, EcuError, GAINS, Gains, Reading};
 use ewb_models::hybrid::{ContactLaw, HybridStepper, drive};
-use ewb_models::models::{Model, ModelId, StateSpace};
-use ewb_models::parameters::{Pads, Parameters, REAL_PARAMETERS};
 use fmi_export::slave::Slave;
 use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, IntegerVariable, RealVariable, Values};
@@ -136,13 +136,13 @@ impl Layout {
     }
 
     /// The start state: the lifted rest state x_gap off the disc
-    /// ([`rest_state`](ewb_models::design::rest_state)), or the states' start values.
+    /// ([`rest_state`](ewb_models::brake::design::rest_state)), or the states' start values.
     fn start_state(&self, names: &[&str], values: &Values, p: &Parameters) -> Vec<f64> {
         let x_gap = values.real(self.x_gap);
         if x_gap == 0.0 {
             return self.states.iter().map(|&s| values.real(s)).collect();
         }
-        ewb_models::design::rest_state(p, x_gap, names)
+        ewb_models::brake::design::rest_state(p, x_gap, names)
     }
 
     /// The whole design from the values of the parameter variables.
@@ -278,9 +278,9 @@ impl<M: Model> BrakeSlave<M> {
             |row: usize| self.times_states(ss.c.row(row).iter().copied(), values) + ss.d[row] * u;
         Reading {
             f_req: values.real(self.layout.f_req),
-            f_c: output(ewb_models::models::F_C),
-            theta_m: output(ewb_models::models::THETA_M),
-            omega_m: output(ewb_models::models::OMEGA_M),
+            f_c: output(ewb_models::brake::F_C),
+            theta_m: output(ewb_models::brake::THETA_M),
+            omega_m: output(ewb_models::brake::OMEGA_M),
         }
     }
 
@@ -423,7 +423,9 @@ impl<M: Model> Slave for BrakeSlave<M> {
             }
             None => {
                 let v_m = self.layout.v_m;
-                self.stepper.step(values.real(v_m), rates.rate(v_m), h)
+                self.stepper
+                    .step(values.real(v_m), rates.rate(v_m), h)
+                    .map_err(EcuError::from)
             }
         };
         result.map_err(|e| e.to_string())
@@ -674,7 +676,7 @@ impl<M: Model> BrakeSlave<M> {
 
 /// The FMU's info for a model chosen at run time.
 pub fn info(id: ModelId) -> FmuInfo {
-    use ewb_models::models::*;
+    use ewb_models::brake::*;
     match id {
         ModelId::Benchmark => BrakeSlave::<Benchmark>::info(),
         ModelId::Rom1 => BrakeSlave::<Rom1>::info(),
@@ -727,13 +729,13 @@ mod tests {
         for id in ModelId::ALL {
             let info = info(id);
             let layout = match id {
-                ModelId::Benchmark => Layout::of::<ewb_models::models::Benchmark>(&info),
-                ModelId::Rom1 => Layout::of::<ewb_models::models::Rom1>(&info),
-                ModelId::Rom2 => Layout::of::<ewb_models::models::Rom2>(&info),
-                ModelId::Rom3 => Layout::of::<ewb_models::models::Rom3>(&info),
-                ModelId::Rom4 => Layout::of::<ewb_models::models::Rom4>(&info),
-                ModelId::Rom5 => Layout::of::<ewb_models::models::Rom5>(&info),
-                ModelId::Rom6 => Layout::of::<ewb_models::models::Rom6>(&info),
+                ModelId::Benchmark => Layout::of::<ewb_models::brake::Benchmark>(&info),
+                ModelId::Rom1 => Layout::of::<ewb_models::brake::Rom1>(&info),
+                ModelId::Rom2 => Layout::of::<ewb_models::brake::Rom2>(&info),
+                ModelId::Rom3 => Layout::of::<ewb_models::brake::Rom3>(&info),
+                ModelId::Rom4 => Layout::of::<ewb_models::brake::Rom4>(&info),
+                ModelId::Rom5 => Layout::of::<ewb_models::brake::Rom5>(&info),
+                ModelId::Rom6 => Layout::of::<ewb_models::brake::Rom6>(&info),
             }
             .unwrap();
             assert_eq!(layout.states.len(), id.order(), "{id}");
@@ -741,7 +743,7 @@ mod tests {
                 let expected = match (v.causality, *role) {
                     // T_b is F_c's row times the torque factor; the others their own row.
                     (Causality::Output, Role::Output { row, torque }) => {
-                        ewb_models::models::OUTPUTS[row] == if torque { "F_c" } else { v.name }
+                        ewb_models::brake::OUTPUTS[row] == if torque { "F_c" } else { v.name }
                     }
                     (Causality::Output, Role::Drive) => v.name == "V_drive",
                     (Causality::Local, Role::Derivative(k)) => {

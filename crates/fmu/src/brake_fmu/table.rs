@@ -1,18 +1,18 @@
 //! The one table of variables all seven brake FMUs share, with its units and enumeration.
 
+use ewb_models::brake::parameters::{Actuation, Parameters, REAL_PARAMETERS};
+use ewb_models::brake::{Model, OUTPUT_UNITS, OUTPUTS};
 use ewb_models::ecu::{GAINS, Gains};
 use ewb_models::hybrid::ContactLaw;
-use ewb_models::models::{Model, OUTPUT_UNITS, OUTPUTS};
-use ewb_models::parameters::{Actuation, Parameters, REAL_PARAMETERS};
 use fmi_export::variables::{
     Causality, EnumerationType, Kind, Unit, Value, ValueReference, Variability, Variable,
 };
 
-pub use ewb_models::design::{
+pub use ewb_models::brake::design::{
     ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_N_FACES, DEFAULT_R_EFF, DEFAULT_V_MAX,
     MAX_N_FACES,
 };
-use ewb_models::design::{Items, item_value, model_value};
+use ewb_models::brake::design::{Items, item_value, model_value};
 
 /// An enumeration as the modelDescription declares it.
 fn enumeration_type<T>(name: &'static str, items: &Items<T>) -> EnumerationType {
@@ -265,7 +265,7 @@ pub fn variables<M: Model>() -> Vec<Variable> {
             .into(),
         causality: Causality::Parameter,
         variability: Variability::Fixed,
-        kind: real("m", Some(0.0), Some(ewb_models::design::MAX_X_GAP)),
+        kind: real("m", Some(0.0), Some(ewb_models::brake::design::MAX_X_GAP)),
         start: Some(Value::Real(0.0)),
         derivative: None,
     });

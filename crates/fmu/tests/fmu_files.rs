@@ -1,0 +1,131 @@
+//! The committed modelDescription files, and the interface the seven FMUs share.
+use ewb::ModelId;
+use ewb::brake_fmu::{info, model_description};
+use ewb::fmi::variables::Value;
+
+#[test]
+fn committed_model_descriptions_are_what_the_code_generates() {
+    for id in ModelId::ALL {
+        let path = format!(
+            "{}/modelDescription/{}.xml",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../.."),
+            id.name()
+        );
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == model_description(id),
+            "{path} differs from the generated one; regenerate with \
+             `cargo run --release --bin ewb-fmu -- model-description --out modelDescription`"
+        );
+    }
+}
+
+#[test]
+fn all_seven_share_one_interface() {
+    let base = info(ModelId::Benchmark);
+    let mut guids = vec![];
+    for id in ModelId::ALL {
+        let i = info(id);
+        assert_eq!(i.model_identifier, id.name());
+        // The common table (vr 0 ... 25); after it, each model's state derivatives (ME).
+        let common = ewb::brake_fmu::common_variables();
+        assert_eq!(i.variables.len(), common + id.order());
+        for (a, b) in i.variables.iter().zip(&base.variables).take(common) {
+            assert_eq!(
+                (a.name, a.causality, a.variability, a.kind),
+                (b.name, b.causality, b.variability, b.kind),
+                "{id}"
+            );
+            // Start values agree, except that a state has one (0) and a computed output none.
+            let is_state = id.states().contains(&a.name);
+            match a.causality {
+                ewb::fmi::variables::Causality::Output => {
+                    assert_eq!(a.start, is_state.then_some(Value::Real(0.0)))
+                }
+                _ => assert_eq!(a.start, b.start, "{id} {}", a.name),
+            }
+        }
+        // Neglected parameters say so.
+        for n in id.neglects() {
+            let v = i
+                .variable(i.value_reference(n.parameter()).unwrap())
+                .unwrap();
+            assert!(
+                v.description.contains("ignored by this model"),
+                "{id} {}",
+                v.name
+            );
+        }
+        assert!(i.description.contains(&format!("order {}", id.order())));
+        assert_eq!(i.guid, info(id).guid, "the GUID is deterministic");
+        guids.push(i.guid);
+    }
+    guids.sort();
+    guids.dedup();
+    assert_eq!(guids.len(), 7, "each model has its own GUID");
+}
+
+#[test]
+fn output_dependencies_follow_the_feed_through() {
+    for id in ModelId::ALL {
+        let xml = model_description(id);
+        let feeds = id
+            .neglects()
+            .contains(&ewb::brake::Neglected::MotorInductance);
+        let i = ewb::brake_fmu::described_info(id);
+        let vr = |name| i.value_reference(name).unwrap();
+        let deps = |name| {
+            &i.output_dependencies
+                .iter()
+                .find(|(v, _)| *v == vr(name))
+                .unwrap()
+                .1
+        };
+        // I_m depends on V_m exactly where it feeds through; F_c never does, but depends on
+        // the states that make X_w.
+        assert_eq!(deps("I_m").contains(&vr("V_m")), feeds, "{id}");
+        assert!(
+            !deps("F_c").contains(&vr("V_m")) && !deps("F_c").is_empty(),
+            "{id}"
+        );
+        for d in deps("F_c") {
+            assert!(i.states.contains(d), "{id}: F_c depends on a state");
+        }
+        assert!(xml.contains("<Derivatives>"), "{id}");
+    }
+}
+
+#[test]
+fn every_state_has_its_derivative_variable() {
+    for id in ModelId::ALL {
+        let info = info(id);
+        let derivatives = info.derivatives();
+        assert_eq!(derivatives.len(), info.states.len(), "{id}");
+        for (&state, &der) in info.states.iter().zip(&derivatives) {
+            let name = info.variable(state).unwrap().name;
+            assert_eq!(
+                info.variable(der).unwrap().name,
+                format!("der({name})"),
+                "{id}"
+            );
+        }
+    }
+}
+
+/// The README's facts that the code defines: the blob's format and where the derivative
+/// variables start (it said format 2 and 26 after both had changed).
+#[test]
+fn the_readme_states_the_blob_format_and_derivative_references_of_the_code() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let format = format!(
+        "a versioned blob (format {})",
+        ewb::fmi::snapshot::STATE_VERSION
+    );
+    assert!(readme.contains(&format), "the README lacks {format:?}");
+    let first = format!(
+        "(value references from {})",
+        ewb::brake_fmu::common_variables()
+    );
+    assert!(readme.contains(&first), "the README lacks {first:?}");
+}

@@ -1,0 +1,338 @@
+//! A whole brake as its FMUs are parametrised: the paper's parameters ([`Parameters`]), how
+//! the brake is installed (friction radius and faces, contact law, clearance, supply limit)
+//! and how it is commanded (voltage or the ECU's force request, with the ECU's gains).
+//!
+//! Every setting has the name of its FMU parameter, so design files, `--set NAME=VALUE`,
+//! sweeps and the FMUs speak one language. Enumerations are given by item name or by the
+//! FMUs' item value (1, 2); `force_control` by `true`/`false`.
+
+use crate::brake::ModelId;
+use crate::brake::parameters::{
+    Actuation, Parameters, REAL_PARAMETERS, Range, RealParameter, Setting, Warning,
+};
+use crate::ecu::{GAINS, Gain, Gains};
+use crate::hybrid::ContactLaw;
+
+/// The default effective friction radius of the disc [m]. The paper stops at the clamping
+/// force and its design gives no disc; 0.12 m is an assumption: a typical passenger-car front
+/// disc of about 300 mm diameter with the pads' centre of pressure at 0.8 of its radius.
+pub const DEFAULT_R_EFF: f64 = 0.12;
+
+/// The default supply limit [V]: the paper's 12 V step input is the supply voltage.
+pub const DEFAULT_V_MAX: f64 = 12.0;
+
+/// The default number of friction faces on the disc.
+pub const DEFAULT_N_FACES: i32 = 2;
+
+/// The largest number of friction faces allowed.
+pub const MAX_N_FACES: i32 = 16;
+
+/// How the motor is commanded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    /// The input V_m drives the motor.
+    Voltage,
+    /// The brake ECU's sampled controller drives the motor to track the input F_req.
+    Force,
+}
+
+/// The items of an enumeration setting: the value, its item value (the FMUs' and design
+/// files'), its name and its meaning.
+pub type Items<T> = [(T, i32, &'static str, &'static str)];
+
+/// The items of `actuation`.
+pub const ACTUATIONS: [(Actuation, i32, &str, &str); 2] = [
+    (
+        Actuation::Tangential,
+        1,
+        Actuation::Tangential.name(),
+        "beta = 0: the screw acts parallel to the disc",
+    ),
+    (
+        Actuation::Optimised,
+        2,
+        Actuation::Optimised.name(),
+        "beta = alpha: the screw acts along the wedge",
+    ),
+];
+
+/// The items of `contact`.
+pub const CONTACTS: [(ContactLaw, i32, &str, &str); 2] = [
+    (
+        ContactLaw::Linear,
+        1,
+        "linear",
+        "the paper's equations for every X_w: the brake can pull (F_c < 0)",
+    ),
+    (
+        ContactLaw::Unilateral,
+        2,
+        "unilateral",
+        "no force while the pads are lifted off the disc (X_w < 0)",
+    ),
+];
+
+/// The items of `control`.
+pub const CONTROLS: [(Control, i32, &str, &str); 2] = [
+    (
+        Control::Voltage,
+        1,
+        "voltage",
+        "the input V_m drives the motor (clamped to the supply limit)",
+    ),
+    (
+        Control::Force,
+        2,
+        "force",
+        "the brake ECU's sampled controller drives the motor to track the input F_req",
+    ),
+];
+
+/// The value of an item value (`default` for a value that is no item: checks refuse those
+/// before a model sees them).
+pub fn model_value<T: Copy>(items: &Items<T>, item: i32, default: T) -> T {
+    items
+        .iter()
+        .find(|&&(_, value, ..)| value == item)
+        .map_or(default, |&(x, ..)| x)
+}
+
+/// The item value of `x`.
+pub fn item_value<T: PartialEq>(items: &Items<T>, x: T) -> i32 {
+    items
+        .iter()
+        .find(|(y, ..)| *y == x)
+        .map_or(0, |&(_, value, ..)| value)
+}
+
+/// The name of `x` among `items`.
+pub fn item_name<T: PartialEq>(items: &Items<T>, x: T) -> &'static str {
+    items
+        .iter()
+        .find(|(y, ..)| *y == x)
+        .map_or("?", |&(_, _, name, _)| name)
+}
+
+/// A whole brake, by its FMU parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Design {
+    pub parameters: Parameters,
+    /// Effective friction radius r_eff [m].
+    pub r_eff: f64,
+    /// Friction faces on the disc.
+    pub n_faces: i32,
+    pub contact: ContactLaw,
+    /// Clearance x_gap [m]: at rest the pads stand x_gap off the disc.
+    pub x_gap: f64,
+    /// Supply limit V_max [V].
+    pub v_max: f64,
+    pub control: Control,
+    pub gains: Gains,
+}
+
+impl Default for Design {
+    /// The paper's design, installed as the FMUs' defaults.
+    fn default() -> Self {
+        Design {
+            parameters: Parameters::default(),
+            r_eff: DEFAULT_R_EFF,
+            n_faces: DEFAULT_N_FACES,
+            contact: ContactLaw::Unilateral,
+            x_gap: 0.0,
+            v_max: DEFAULT_V_MAX,
+            control: Control::Voltage,
+            gains: Gains::default(),
+        }
+    }
+}
+
+/// The largest clearance [m]: a caliper's pads stand a fraction of a millimetre off the
+/// disc; 10 mm is beyond any brake, and the wedge travel to close it stays far from overflow.
+pub const MAX_X_GAP: f64 = 1e-2;
+
+/// The settings that are neither a real parameter of the paper nor an ECU gain, in the FMUs'
+/// order (after the paper's 15).
+const INSTALLATION: [&str; 8] = [
+    "r_eff",
+    "n_faces",
+    "actuation",
+    "contact",
+    "x_gap",
+    "V_max",
+    "control",
+    "force_control",
+];
+
+/// The real settings of the installation (the others are the paper's parameters and the
+/// ECU's gains).
+const INSTALLATION_REALS: [Setting<Design>; 3] = [
+    Setting {
+        name: "r_eff",
+        unit: "m",
+        description: "Effective friction radius of the disc, for T_b",
+        range: Range::Positive,
+        get: |d| d.r_eff,
+        set: |d, v| d.r_eff = v,
+    },
+    Setting {
+        name: "x_gap",
+        unit: "m",
+        description: "Clearance: at rest the pads stand x_gap off the disc",
+        range: Range::Within(0.0, MAX_X_GAP),
+        get: |d| d.x_gap,
+        set: |d, v| d.x_gap = v,
+    },
+    Setting {
+        name: "V_max",
+        unit: "V",
+        description: "Supply limit of the motor driver",
+        range: Range::Positive,
+        get: |d| d.v_max,
+        set: |d, v| d.v_max = v,
+    },
+];
+
+/// A real setting of a design, wherever it lives: a paper parameter, an ECU gain or an
+/// installation setting.
+#[derive(Clone, Copy)]
+enum RealSetting {
+    Paper(&'static RealParameter),
+    Gain(&'static Gain),
+    Installation(&'static Setting<Design>),
+}
+
+impl RealSetting {
+    fn find(name: &str) -> Option<RealSetting> {
+        Parameters::real(name)
+            .map(RealSetting::Paper)
+            .or_else(|| GAINS.iter().find(|g| g.name == name).map(RealSetting::Gain))
+            .or_else(|| {
+                INSTALLATION_REALS
+                    .iter()
+                    .find(|s| s.name == name)
+                    .map(RealSetting::Installation)
+            })
+    }
+
+    fn get(self, d: &Design) -> f64 {
+        match self {
+            RealSetting::Paper(p) => (p.get)(&d.parameters),
+            RealSetting::Gain(g) => (g.get)(&d.gains),
+            RealSetting::Installation(s) => (s.get)(d),
+        }
+    }
+
+    fn set(self, d: &mut Design, x: f64) {
+        match self {
+            RealSetting::Paper(p) => (p.set)(&mut d.parameters, x),
+            RealSetting::Gain(g) => (g.set)(&mut d.gains, x),
+            RealSetting::Installation(s) => (s.set)(d, x),
+        }
+    }
+
+    /// Name, unit and allowed range.
+    fn describe(self) -> (&'static str, &'static str, Range) {
+        match self {
+            RealSetting::Paper(p) => (p.name, p.unit, p.range),
+            RealSetting::Gain(g) => (g.name, g.unit, g.range),
+            RealSetting::Installation(s) => (s.name, s.unit, s.range),
+        }
+    }
+}
+
+impl Design {
+    /// Every setting's name, in the FMUs' order of their parameters.
+    pub fn names() -> Vec<&'static str> {
+        REAL_PARAMETERS
+            .iter()
+            .map(|p| p.name)
+            .chain(INSTALLATION)
+            .chain(GAINS.iter().map(|g| g.name))
+            .collect()
+    }
+
+    /// Whether a setting can change the comparison of ROMs (F_c under V_m, and its frequency
+    /// response): not r_eff and n_faces (they scale T_b) nor the ECU's gains (force-request
+    /// mode).
+    pub fn affects_comparison(name: &str) -> bool {
+        !matches!(name, "r_eff" | "n_faces") && !GAINS.iter().any(|g| g.name == name)
+    }
+
+    /// Sets a real setting by name (a paper parameter, an ECU gain or an installation
+    /// setting); false for a name that is none. The value is not checked here: see
+    /// [`Design::validate`].
+    pub fn set_real(&mut self, name: &str, x: f64) -> bool {
+        RealSetting::find(name)
+            .map(|real| real.set(self, x))
+            .is_some()
+    }
+
+    /// The value of a real setting by name (`None` for a name that is none).
+    pub fn real(&self, name: &str) -> Option<f64> {
+        RealSetting::find(name).map(|real| real.get(self))
+    }
+
+    /// Whether a setting is a number (a real one, or n_faces): what a sweep can vary.
+    pub fn is_numeric(name: &str) -> bool {
+        name == "n_faces" || RealSetting::find(name).is_some()
+    }
+
+    /// The name of the contact law ("linear" or "unilateral").
+    pub fn contact_name(&self) -> &'static str {
+        item_name(&CONTACTS, self.contact)
+    }
+
+    /// Checks every setting for model `id`, as the FMUs do at instantiation; returns the
+    /// warnings of a usable design or an error naming the offending value.
+    pub fn validate(&self, id: ModelId) -> Result<Vec<Warning>, String> {
+        let warnings = id.validate(&self.parameters).map_err(|e| e.to_string())?;
+        // The paper's parameters passed id.validate; the installation's and the ECU's now.
+        let others = INSTALLATION_REALS
+            .iter()
+            .map(RealSetting::Installation)
+            .chain(GAINS.iter().map(RealSetting::Gain));
+        for real in others {
+            let (name, unit, range) = real.describe();
+            let value = real.get(self);
+            if !range.contains(value) {
+                return Err(format!(
+                    "parameter {name} = {value:?} is not allowed: it must be {range} ({unit})"
+                ));
+            }
+        }
+        if !(1..=MAX_N_FACES).contains(&self.n_faces) {
+            return Err(format!(
+                "parameter n_faces = {} is not allowed: it must be an integer from 1 to {MAX_N_FACES}",
+                self.n_faces
+            ));
+        }
+        let x_gap = self.x_gap;
+        if x_gap > 0.0 && self.contact == ContactLaw::Linear {
+            return Err(format!(
+                "x_gap = {x_gap:?} m is not allowed with contact = linear: a clearance needs \
+                 the unilateral contact law (contact = 2)"
+            ));
+        }
+        Ok(warnings)
+    }
+
+    /// The rest state of model `id` x_gap off the disc, in its state order (see
+    /// [`rest_state`]).
+    pub fn rest_state(&self, id: ModelId) -> Vec<f64> {
+        rest_state(&self.parameters, self.x_gap, id.states())
+    }
+}
+
+/// The rest state x_gap off the disc for the states named `states`: X_w = -x_gap, theta_m =
+/// -x_gap/(a_3 a_4), all else 0 (in ROMs 5, 6 theta_m alone).
+pub fn rest_state(p: &Parameters, x_gap: f64, states: &[&str]) -> Vec<f64> {
+    let c = p.coefficients();
+    states
+        .iter()
+        .map(|&name| match name {
+            "X_w" => -x_gap,
+            "theta_m" => -x_gap / (c.a3 * c.a4),
+            _ => 0.0,
+        })
+        .collect()
+}

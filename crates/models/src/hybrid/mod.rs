@@ -1,0 +1,545 @@
+//! Exact stepping of a brake whose pads can lift off the disc, with a supply limit.
+//!
+//! The paper's equations hold while the pads touch the disc (X_w >= 0). Lifted (X_w < 0)
+//! the caliper exerts no force: the same model with a_1 = 0 and F_c = 0
+//! ([`Parameters::coefficients_in`]). The vector field is continuous at X_w = 0, so the
+//! state is continuous at a switch; the mode is a function of the state: lifted exactly when
+//! X_w < 0 (at rest at X_w = 0 the pads touch).
+//!
+//! A step is cut where the held or ramped input meets the supply limit and where the pads
+//! touch or leave the disc. Within each piece the step is the exact ZOH/FOH solution of one
+//! mode. A piece that the modal bound ([`Modal::reach_with`]) proves free of crossings (most of
+//! them) costs one bound; the others are scanned on the modal form, at least 8 points per
+//! period of the fastest oscillation and at least 16 per piece, and each crossing found is
+//! placed on the exact solution: the stepper steps exactly to it, corrects it by Newton's
+//! method on the exact X_w and its rate, and continues in the other mode from there. Those
+//! part-steps are sums of exact steps of h/2, h/4, ... (the binary digits of the time),
+//! made once per step size h ([`Stepper::step_within`]). A dip
+//! through zero and back within less than 1/64 of the fastest period can be missed: such a
+//! dip moves F_c by less than 1e-12 of its peak on the designs tested.
+
+use crate::brake::ModelId;
+use crate::brake::parameters::{Pads, Parameters};
+use crate::numerics::discretize::DiscretizeError;
+use crate::numerics::modal::{Modal, PROPAGATOR_TOLERANCE, Propagator};
+use crate::numerics::stepper::Stepper;
+use std::fmt;
+
+/// The output that decides contact: X_w (in ROMs 5 and 6 X_w = g theta_m with g > 0 in both
+/// modes, so the surface is theta_m = 0).
+const TRAVEL: usize = 1;
+
+/// At most this many contact events (switches, and crossings the exact solution did not
+/// confirm) within one step.
+pub const MAX_EVENTS_PER_STEP: usize = 64;
+
+/// How the pads meet the disc.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactLaw {
+    /// The paper's equations for every X_w: the brake can pull (F_c < 0).
+    Linear,
+    /// No force while lifted (X_w < 0).
+    Unilateral,
+}
+
+/// Why a hybrid step failed; the state is unchanged.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HybridError {
+    Step(DiscretizeError),
+    /// More than [`MAX_EVENTS_PER_STEP`] events within one step, of which `switches` were
+    /// confirmed switches (the others crossings the modal form found and the exact solution
+    /// did not confirm).
+    Chatter {
+        h: f64,
+        switches: usize,
+    },
+    /// The modal form of a mode could not be built (a defective A, or eigenvalues that do
+    /// not converge).
+    NotDiagonalisable(Pads),
+}
+
+impl fmt::Display for HybridError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            HybridError::Step(e) => e.fmt(f),
+            // Real chatter: a shorter step holds fewer switches.
+            HybridError::Chatter { h, switches } if 2 * switches > MAX_EVENTS_PER_STEP => write!(
+                f,
+                "the pads touched and left the disc more than {MAX_EVENTS_PER_STEP} times \
+                 within one step of {h} s: use a shorter step"
+            ),
+            HybridError::Chatter { h, switches } => write!(
+                f,
+                "the contact events within one step of {h} s could not be resolved: the modal \
+                 form of this design reported {MAX_EVENTS_PER_STEP} crossings of X_w = 0 that \
+                 the exact solution confirmed only {switches} times (a shorter step does not \
+                 help): use contact = linear, or change the design slightly"
+            ),
+            HybridError::NotDiagonalisable(pads) => write!(
+                f,
+                "the modal form of the {} model of this design cannot be computed (a \
+                 defective A, with coinciding eigenvalues, or an eigenvalue iteration that \
+                 does not converge for such extreme parameters), so the contact events \
+                 cannot be bounded: use contact = linear, or change the design slightly",
+                if *pads == Pads::Contact {
+                    "contact"
+                } else {
+                    "lifted"
+                }
+            ),
+        }
+    }
+}
+
+impl std::error::Error for HybridError {}
+
+impl From<DiscretizeError> for HybridError {
+    fn from(e: DiscretizeError) -> Self {
+        HybridError::Step(e)
+    }
+}
+
+/// One mode: its exact stepper, its modal form, and the bound's factors for the last step
+/// size (computed once per step size, like the stepper's matrices).
+#[derive(Clone, Debug)]
+struct Mode {
+    stepper: Stepper,
+    /// Shared by copies: it does not change.
+    modal: Option<std::sync::Arc<Modal>>,
+    bound: Option<Propagator>,
+}
+
+impl PartialEq for Mode {
+    fn eq(&self, other: &Self) -> bool {
+        // The bound's factors are a cache.
+        self.stepper == other.stepper && self.modal == other.modal
+    }
+}
+
+/// A brake model stepped exactly across lift-off and re-contact, with the motor voltage
+/// clamped to the supply limit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HybridStepper {
+    contact: Mode,
+    lifted: Mode,
+    pads: Pads,
+    law: ContactLaw,
+    v_max: f64,
+    switches: u64,
+    /// How many pieces of steps the modal bound could not clear and were scanned.
+    scans: u64,
+}
+
+/// The voltage the motor sees: V_m clamped to [-v_max, v_max].
+pub fn drive(v_m: f64, v_max: f64) -> f64 {
+    v_m.clamp(-v_max, v_max)
+}
+
+impl HybridStepper {
+    /// The model `id` for design `p`, at rest with the pads touching (X_w = 0).
+    pub fn new(
+        id: ModelId,
+        p: &Parameters,
+        law: ContactLaw,
+        v_max: f64,
+    ) -> Result<Self, HybridError> {
+        let mode = |pads| -> Result<Mode, HybridError> {
+            let r = id.realization_in(p, pads);
+            let modal = match law {
+                ContactLaw::Linear => None,
+                ContactLaw::Unilateral => Some(std::sync::Arc::new(
+                    Modal::new(&r.ss, TRAVEL).ok_or(HybridError::NotDiagonalisable(pads))?,
+                )),
+            };
+            Ok(Mode {
+                stepper: Stepper::new(r),
+                modal,
+                bound: None,
+            })
+        };
+        Ok(HybridStepper {
+            contact: mode(Pads::Contact)?,
+            lifted: mode(Pads::Lifted)?,
+            pads: Pads::Contact,
+            law,
+            v_max,
+            switches: 0,
+            scans: 0,
+        })
+    }
+
+    pub fn pads(&self) -> Pads {
+        self.pads
+    }
+
+    pub fn law(&self) -> ContactLaw {
+        self.law
+    }
+
+    pub fn v_max(&self) -> f64 {
+        self.v_max
+    }
+
+    /// How many times the pads touched or left the disc.
+    pub fn switches(&self) -> u64 {
+        self.switches
+    }
+
+    /// How many pieces of steps were scanned for a crossing (the modal bound could not
+    /// rule one out): the slow path.
+    pub fn scans(&self) -> u64 {
+        self.scans
+    }
+
+    fn active(&self) -> &Mode {
+        match self.pads {
+            Pads::Contact => &self.contact,
+            Pads::Lifted => &self.lifted,
+        }
+    }
+
+    fn active_mut(&mut self) -> &mut Mode {
+        match self.pads {
+            Pads::Contact => &mut self.contact,
+            Pads::Lifted => &mut self.lifted,
+        }
+    }
+
+    /// The stepper of the current mode.
+    pub fn stepper(&self) -> &Stepper {
+        &self.active().stepper
+    }
+
+    /// The mode a state belongs to: lifted exactly when X_w < 0 (unilateral law).
+    fn pads_for(&self, travel: f64) -> Pads {
+        match self.law {
+            ContactLaw::Unilateral if travel < 0.0 => Pads::Lifted,
+            _ => Pads::Contact,
+        }
+    }
+
+    /// Starts from the model's own state x (the paper's state vector), in the mode it
+    /// belongs to.
+    pub fn set_state(&mut self, x: &[f64]) {
+        self.contact.stepper.set_state(x);
+        let travel = self.contact.stepper.output(TRAVEL, 0.0);
+        self.pads = self.pads_for(travel);
+        if self.pads == Pads::Lifted {
+            self.lifted.stepper.set_state(x);
+        }
+    }
+
+    /// The model's own state x.
+    pub fn state(&self) -> Vec<f64> {
+        self.stepper().state()
+    }
+
+    /// The exact state and mode: the mode (0 contact, 1 lifted) and the stepper's state.
+    pub fn save(&self) -> Vec<f64> {
+        let mut saved = vec![match self.pads {
+            Pads::Contact => 0.0,
+            Pads::Lifted => 1.0,
+        }];
+        saved.extend(self.stepper().save());
+        saved
+    }
+
+    /// Restores a state from `save`: refuses an unknown mode and a mode the state does not
+    /// belong to (lifted with X_w >= 0, in contact with X_w < 0, lifted under the linear law).
+    pub fn restore(&mut self, saved: &[f64]) -> Result<(), String> {
+        let (&code, rest) = saved
+            .split_first()
+            .ok_or("a saved state holds at least its mode")?;
+        let pads = if code == 0.0 {
+            Pads::Contact
+        } else if code == 1.0 {
+            Pads::Lifted
+        } else {
+            return Err(format!(
+                "the saved mode {code} is neither 0 (pads in contact) nor 1 (lifted)"
+            ));
+        };
+        let mut trial = self.clone();
+        trial.pads = pads;
+        trial.active_mut().stepper.restore(rest)?;
+        let travel = trial.stepper().output(TRAVEL, 0.0);
+        if trial.pads_for(travel) != pads {
+            return Err(format!(
+                "the saved mode ({}) does not fit the saved state (X_w = {travel:e}): the pads \
+                 are lifted exactly when X_w < 0, and never under the linear contact law",
+                if pads == Pads::Lifted {
+                    "lifted"
+                } else {
+                    "in contact"
+                }
+            ));
+        }
+        *self = trial;
+        Ok(())
+    }
+
+    /// Continues with a changed design (a tunable parameter), from the same state and mode.
+    pub fn retarget(&mut self, id: ModelId, p: &Parameters) -> Result<(), HybridError> {
+        let mut next = HybridStepper::new(id, p, self.law, self.v_max)?;
+        next.pads = self.pads;
+        next.switches = self.switches;
+        let (from, to) = (self.stepper(), &mut next.active_mut().stepper);
+        to.carry_state_from(from);
+        *self = next;
+        Ok(())
+    }
+
+    /// X_w from the exact state.
+    fn travel(&self) -> f64 {
+        self.stepper().output(TRAVEL, 0.0)
+    }
+
+    /// Output `i` (in the order of `OUTPUTS`) for the current state and the voltage V_m.
+    pub fn output(&self, i: usize, v_m: f64) -> f64 {
+        self.stepper().output(i, drive(v_m, self.v_max))
+    }
+
+    /// The time derivative of output `i` for V_m changing at dv_m.
+    pub fn output_derivative(&self, i: usize, v_m: f64, dv_m: f64) -> f64 {
+        let (u, du) = self.drive_and_rate(v_m, dv_m);
+        self.stepper().output_derivative(i, u, du)
+    }
+
+    /// The clamped voltage and its rate (0 beyond the limit, and at it when moving out).
+    fn drive_and_rate(&self, v_m: f64, dv_m: f64) -> (f64, f64) {
+        let u = drive(v_m, self.v_max);
+        let outward = (v_m >= self.v_max && dv_m > 0.0) || (v_m <= -self.v_max && dv_m < 0.0);
+        let du = if v_m.abs() > self.v_max || outward {
+            0.0
+        } else {
+            dv_m
+        };
+        (u, du)
+    }
+
+    /// The pieces of a step over which the clamped input is one line: (length, start
+    /// value, rate), cut where V_m + dv_m t meets +-v_max.
+    fn pieces(&self, v_m: f64, dv_m: f64, h: f64) -> Vec<(f64, f64, f64)> {
+        let mut cuts = vec![0.0];
+        if dv_m != 0.0 {
+            for limit in [-self.v_max, self.v_max] {
+                let t = (limit - v_m) / dv_m;
+                if t > 0.0 && t < h {
+                    cuts.push(t);
+                }
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.push(h);
+        cuts.windows(2)
+            .filter(|w| w[1] > w[0])
+            .map(|w| {
+                let mid = v_m + dv_m * 0.5 * (w[0] + w[1]);
+                let start = v_m + dv_m * w[0];
+                if mid.abs() >= self.v_max {
+                    (w[1] - w[0], drive(mid, self.v_max), 0.0)
+                } else {
+                    (w[1] - w[0], start, dv_m)
+                }
+            })
+            .collect()
+    }
+
+    /// Advances over h with V_m + dv_m t, the motor seeing it clamped to the supply limit.
+    /// On error nothing changes.
+    pub fn step(&mut self, v_m: f64, dv_m: f64, h: f64) -> Result<(), HybridError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(DiscretizeError::BadStep(h).into());
+        }
+        let (u, du) = self.drive_and_rate(v_m, dv_m);
+        let (end, limit) = (v_m + dv_m * h, self.v_max);
+        let one_piece = dv_m == 0.0
+            || (v_m.abs() <= limit && end.abs() <= limit)
+            || (v_m >= limit && end >= limit)
+            || (v_m <= -limit && end <= -limit);
+        // The fast path: one piece the modal bound clears, stepped in place (the stepper
+        // changes nothing on error).
+        if one_piece && !self.may_cross(u, du, h) {
+            return Ok(self.active_mut().stepper.step(u, du, h)?);
+        }
+        let mut next = self.clone();
+        let mut events = Events::default();
+        for (length, u, du) in self.pieces(v_m, dv_m, h) {
+            next.step_piece(u, du, length, h, &mut events)?;
+        }
+        *self = next;
+        Ok(())
+    }
+
+    /// Whether the modal bound leaves a crossing possible within h.
+    fn may_cross(&mut self, u: f64, du: f64, h: f64) -> bool {
+        let pads = self.pads;
+        let mode = self.active_mut();
+        let Some(modal) = &mode.modal else {
+            return false;
+        };
+        let cached = mode
+            .bound
+            .filter(|p| (h - p.dt).abs() <= PROPAGATOR_TOLERANCE * p.dt);
+        let bound = match cached {
+            Some(p) => p,
+            None => *mode.bound.insert(modal.propagator(h)),
+        };
+        modal.may_cross(mode.stepper.stepping_state(), u, du, &bound, pads)
+    }
+
+    /// One piece of a step with the input u + du t over `length`, switching modes where the
+    /// pads touch or leave the disc.
+    fn step_piece(
+        &mut self,
+        u: f64,
+        du: f64,
+        length: f64,
+        h: f64,
+        events: &mut Events,
+    ) -> Result<(), HybridError> {
+        let mut done = 0.0;
+        loop {
+            let rest = length - done;
+            let u_now = u + du * done;
+            let scanned = self.may_cross(u_now, du, rest);
+            let crossing = match &self.active().modal {
+                Some(modal) if scanned => {
+                    let (z, exact) = (self.stepper().stepping_state(), self.travel());
+                    scan(modal, z, exact, u_now, du, rest, self.pads)
+                }
+                _ => None,
+            };
+            self.scans += u64::from(scanned);
+            let Some(t) = crossing else {
+                // The rest of a step after a switch or a cut: by the halvings of h.
+                self.active_mut().stepper.step_within(u_now, du, rest, h)?;
+                return Ok(());
+            };
+            events.found += 1;
+            if events.found > MAX_EVENTS_PER_STEP {
+                return Err(HybridError::Chatter {
+                    h,
+                    switches: events.switches,
+                });
+            }
+            let (trial, confirmed) = self.to_crossing(u_now, du, t, rest, h)?;
+            let at = trial.h;
+            self.active_mut().stepper = trial.stepper;
+            done += at;
+            if confirmed {
+                let other = match self.pads {
+                    Pads::Contact => Pads::Lifted,
+                    Pads::Lifted => Pads::Contact,
+                };
+                let from = self.active().stepper.clone();
+                self.pads = other;
+                self.active_mut().stepper.carry_state_from(&from);
+                self.switches += 1;
+                events.switches += 1;
+            }
+            if done >= length {
+                return Ok(());
+            }
+        }
+    }
+}
+
+mod events;
+
+use events::{Events, scan};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_clamped_input_is_cut_where_it_meets_the_limit() {
+        let s = HybridStepper::new(
+            ModelId::Rom6,
+            &Parameters::default(),
+            ContactLaw::Linear,
+            12.0,
+        )
+        .unwrap();
+        // 10 V rising at 4000 V/s meets 12 V at 0.5 ms.
+        let pieces = s.pieces(10.0, 4000.0, 1e-3);
+        assert_eq!(pieces.len(), 2);
+        assert!((pieces[0].0 - 5e-4).abs() < 1e-15);
+        assert_eq!((pieces[0].1, pieces[0].2), (10.0, 4000.0));
+        assert_eq!((pieces[1].1, pieces[1].2), (12.0, 0.0));
+        assert_eq!(s.pieces(20.0, 0.0, 1e-3), vec![(1e-3, 12.0, 0.0)]);
+    }
+
+    /// ROM 3 with a stiff screw (a mode near -1e15 rad/s) from rest under 12 V: X_w rises
+    /// from 0 and never goes below it, so the unilateral law steps as the linear law does.
+    /// The modal form's slow modes drifted by about 1e-6 of their terms from the exact X_w,
+    /// and every step was refused as chatter.
+    #[test]
+    fn a_stiff_rom3_leaves_rest_as_the_linear_law_does() {
+        let designs = [
+            ("K_a", 7.5e10),
+            ("K_a", 2.4e10),
+            ("K_a", 5.62e11),
+            ("D_a", 1e-6),
+        ];
+        for (name, value) in designs {
+            let mut p = Parameters::default();
+            match name {
+                "K_a" => p.k_a = value,
+                _ => p.d_a = value,
+            }
+            for h in [1e-3, 1e-5, 1e-8] {
+                let new = |law| HybridStepper::new(ModelId::Rom3, &p, law, 12.0).unwrap();
+                let (mut linear, mut unilateral) =
+                    (new(ContactLaw::Linear), new(ContactLaw::Unilateral));
+                for k in 0..20 {
+                    linear.step(12.0, 0.0, h).unwrap();
+                    unilateral
+                        .step(12.0, 0.0, h)
+                        .unwrap_or_else(|e| panic!("{name} = {value}, h = {h}, step {k}: {e}"));
+                    let (x_l, x_u) = (linear.output(TRAVEL, 12.0), unilateral.output(TRAVEL, 12.0));
+                    assert!(x_l >= 0.0, "{name} = {value}: the linear X_w = {x_l} < 0");
+                    assert!(
+                        (x_u - x_l).abs() <= 1e-12 * x_l.abs(),
+                        "{name} = {value}, h = {h}, step {k}: X_w {x_u} against {x_l}"
+                    );
+                }
+                assert_eq!(unilateral.switches(), 0);
+            }
+        }
+    }
+
+    #[test]
+    fn chatter_advice_depends_on_what_a_shorter_step_does() {
+        let real = HybridError::Chatter {
+            h: 1e-3,
+            switches: 60,
+        }
+        .to_string();
+        assert!(real.contains("use a shorter step"), "{real}");
+        let unresolved = HybridError::Chatter {
+            h: 1e-3,
+            switches: 0,
+        }
+        .to_string();
+        assert!(unresolved.contains("does not help"), "{unresolved}");
+    }
+
+    #[test]
+    fn a_saved_mode_must_fit_its_state() {
+        let mut s = HybridStepper::new(
+            ModelId::Benchmark,
+            &Parameters::default(),
+            ContactLaw::Unilateral,
+            12.0,
+        )
+        .unwrap();
+        let mut saved = s.save();
+        assert_eq!(saved[0], 0.0, "at rest the pads touch");
+        saved[0] = 1.0;
+        assert!(s.restore(&saved).unwrap_err().contains("does not fit"));
+        saved[0] = 0.5;
+        assert!(s.restore(&saved).unwrap_err().contains("neither 0"));
+    }
+}

@@ -1,0 +1,507 @@
+//! Exact stepping of a model, with its discretisations cached per step size.
+//!
+//! # Rounding
+//! The slow modes of the brake move little in one step: e^{Ah} is close to I, and a plain
+//! recurrence x <- A_d x + B_d u rounds A_d's entries (relative 1e-16 of 1, which is a
+//! relative 1e-16 / (h |lambda|) of the step's change) and adds a rounding of x at every
+//! step; over 2000 steps of the paper design that leaves about 4e-14 of F_c's peak. The
+//! stepper instead adds the increment (e^{Ah} - I) x + B_d u, computed from e^{Ah} - I as
+//! rounded once from extended precision, to a state kept in double-double (x = hi + lo).
+//! What remains is the rounding of each increment, about 1e-16 of the change it makes.
+
+use crate::brake::{MAX_ORDER, OUTPUTS, Realization, StateSpace};
+use crate::numerics::discretize::{Discretization, DiscretizeError, discretize};
+use crate::numerics::double_double;
+use nalgebra::DVector;
+
+/// How many step sizes are kept. A co-simulation master uses one or two step sizes (the
+/// regular one and a shorter last step); a few more cover event-driven steps.
+const CACHE_SIZE: usize = 8;
+
+/// A cached discretisation may serve a step size h that differs from its own h_c by at most
+/// this relative amount.
+///
+/// Masters compute h as t_next - t, so the same nominal step differs in its last bits from
+/// step to step (by up to one ulp of t, i.e. 2.2e-16 t). The step over h is then taken as
+/// the exact step over h_c followed by the exact first-order correction
+/// x(h) = x(h_c) + (h - h_c) (A x(h_c) + B u(h_c)), whose error is
+/// O(((h - h_c) |lambda|)^2) for each mode still alive at the end of the step. With
+/// |h - h_c| <= 1e-9 h and h |lambda| large only for modes that have decayed within the
+/// step, that error stays below 1e-16 relative for every model here; the tests check it.
+pub const STEP_TOLERANCE: f64 = 1e-9;
+
+/// The step matrices in fixed-size arrays, so that a step allocates nothing.
+#[derive(Clone, Debug, PartialEq)]
+struct Step {
+    h: f64,
+    /// e^{Ah} - I
+    a_d_minus_identity: [[f64; MAX_ORDER]; MAX_ORDER],
+    b_hold: [f64; MAX_ORDER],
+    b_ramp: [f64; MAX_ORDER],
+    last_use: u64,
+}
+
+impl Step {
+    fn new(d: &Discretization, last_use: u64) -> Step {
+        let n = d.a_d.nrows();
+        let mut s = Step {
+            h: d.h,
+            a_d_minus_identity: [[0.0; MAX_ORDER]; MAX_ORDER],
+            b_hold: [0.0; MAX_ORDER],
+            b_ramp: [0.0; MAX_ORDER],
+            last_use,
+        };
+        for i in 0..n {
+            for j in 0..n {
+                s.a_d_minus_identity[i][j] = d.a_d_minus_identity[(i, j)];
+            }
+            s.b_hold[i] = d.b_hold[i];
+            s.b_ramp[i] = d.b_ramp[i];
+        }
+        s
+    }
+}
+
+/// The continuous matrices in fixed-size arrays.
+#[derive(Clone, Debug, PartialEq)]
+struct Continuous {
+    a: [[f64; MAX_ORDER]; MAX_ORDER],
+    b: [f64; MAX_ORDER],
+    c: [[f64; MAX_ORDER]; OUTPUTS.len()],
+    d: [f64; OUTPUTS.len()],
+}
+
+/// How many halvings of a step are kept: any time in (0, h] is a sum of h/2, h/4, ...,
+/// h/2^64 (its binary digits), to below an ulp of it.
+const HALVINGS: usize = 64;
+
+/// Exact steps of h/2, h/4, ... of one step size h, each made (by `discretize`) when first
+/// needed: a switch at an arbitrary time within a step is stepped to, and from, by sums of
+/// them (multiplications), not by a new discretisation each time.
+#[derive(Clone, Debug, PartialEq)]
+struct Halvings {
+    h: f64,
+    steps: Vec<Option<Step>>,
+}
+
+/// A model's state, stepped exactly for inputs held (or ramped) over each step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stepper {
+    /// Shared by copies (a hybrid step copies the stepper to try a crossing).
+    model: std::sync::Arc<StateSpace>,
+    to_state: Option<std::sync::Arc<nalgebra::DMatrix<f64>>>,
+    continuous: Continuous,
+    n: usize,
+    /// The state in double-double: x = x + x_lo, |x_lo| <= ulp(x) / 2.
+    x: [f64; MAX_ORDER],
+    x_lo: [f64; MAX_ORDER],
+    cache: Vec<Step>,
+    uses: u64,
+    discretizations: u64,
+    /// Shared by the copies a hybrid step makes (it only grows, copied on write).
+    halvings: Option<std::sync::Arc<Halvings>>,
+}
+
+impl Stepper {
+    /// Starts at x = 0 (the brake released and at rest).
+    pub fn new(realization: Realization) -> Stepper {
+        let Realization {
+            ss: model,
+            to_state,
+        } = realization;
+        let n = model.order();
+        assert!(n <= MAX_ORDER, "model order {n} exceeds {MAX_ORDER}");
+        let mut c = Continuous {
+            a: [[0.0; MAX_ORDER]; MAX_ORDER],
+            b: [0.0; MAX_ORDER],
+            c: [[0.0; MAX_ORDER]; OUTPUTS.len()],
+            d: [0.0; OUTPUTS.len()],
+        };
+        for i in 0..n {
+            for j in 0..n {
+                c.a[i][j] = model.a[(i, j)];
+            }
+            c.b[i] = model.b[i];
+        }
+        for (i, row) in c.c.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate().take(n) {
+                *v = model.c[(i, j)];
+            }
+            c.d[i] = model.d[i];
+        }
+        Stepper {
+            model: std::sync::Arc::new(model),
+            to_state: to_state.map(std::sync::Arc::new),
+            continuous: c,
+            n,
+            x: [0.0; MAX_ORDER],
+            x_lo: [0.0; MAX_ORDER],
+            cache: Vec::with_capacity(CACHE_SIZE),
+            uses: 0,
+            discretizations: 0,
+            halvings: None,
+        }
+    }
+
+    /// The model in its stepping coordinates.
+    pub fn model(&self) -> &StateSpace {
+        &self.model
+    }
+
+    /// The model's own state x (the paper's state vector).
+    pub fn state(&self) -> Vec<f64> {
+        let z = DVector::from_row_slice(self.stepping_state());
+        match &self.to_state {
+            None => z.as_slice().to_vec(),
+            Some(p) => (&**p * z).as_slice().to_vec(),
+        }
+    }
+
+    /// The state in the stepping coordinates (equal to `state` for most models), rounded to
+    /// f64 from the double-double the stepper keeps.
+    pub fn stepping_state(&self) -> &[f64] {
+        // |x_lo| <= ulp(x) / 2 after every step: x alone is the correctly rounded state.
+        &self.x[..self.n]
+    }
+
+    /// Starts from the model's own state x (the paper's state vector).
+    pub fn set_state(&mut self, x: &[f64]) {
+        let x = DVector::from_row_slice(x);
+        let z = match &self.to_state {
+            None => x,
+            Some(p) => (**p).clone().lu().solve(&x).expect("P is invertible"),
+        };
+        self.x[..self.n].copy_from_slice(z.as_slice());
+        self.x_lo = [0.0; MAX_ORDER];
+    }
+
+    /// The exact stepping state, hi and lo parts (2 n numbers): what to save and restore to
+    /// continue bit for bit.
+    pub fn save(&self) -> Vec<f64> {
+        self.x[..self.n]
+            .iter()
+            .chain(&self.x_lo[..self.n])
+            .copied()
+            .collect()
+    }
+
+    /// Restores a state from `save`; refuses one of another length, with a part that is not
+    /// finite, or whose low parts are not below half an ulp of their high parts (a state
+    /// `step` cannot have made).
+    pub fn restore(&mut self, saved: &[f64]) -> Result<(), String> {
+        let n = self.n;
+        if saved.len() != 2 * n {
+            return Err(format!(
+                "a saved state of this model has {} numbers (the {n} states, high and low \
+                 parts), not {}",
+                2 * n,
+                saved.len()
+            ));
+        }
+        if let Some(k) = saved.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "number {k} of the saved state is {}: it must be finite",
+                saved[k]
+            ));
+        }
+        let (hi, lo) = saved.split_at(n);
+        if let Some(k) = (0..n).find(|&k| hi[k] + lo[k] != hi[k]) {
+            return Err(format!(
+                "state {k} of the saved state, {:e} + {:e}, is not a normalised double-double \
+                 (the low part must be below half an ulp of the high part)",
+                hi[k], lo[k]
+            ));
+        }
+        self.x[..n].copy_from_slice(hi);
+        self.x_lo[..n].copy_from_slice(lo);
+        Ok(())
+    }
+
+    /// Continues with a changed design (a tunable parameter): the model's own state x is
+    /// kept, the step matrices are computed anew. Between stepping coordinates z = P^-1 x the
+    /// state is carried as z + P_new^-1 (P_old - P_new) z, which keeps its digits when the
+    /// coordinates barely change.
+    pub fn retarget(&mut self, realization: Realization) {
+        let n = self.n;
+        assert_eq!(realization.ss.order(), n, "a retarget keeps the model");
+        let identity = nalgebra::DMatrix::<f64>::identity(n, n);
+        let p_old = self
+            .to_state
+            .as_deref()
+            .cloned()
+            .unwrap_or_else(|| identity.clone());
+        let p_new = realization
+            .to_state
+            .clone()
+            .unwrap_or_else(|| identity.clone());
+        if p_old != p_new {
+            let correction = p_new
+                .clone()
+                .lu()
+                .solve(&(p_old - &p_new))
+                .expect("P is invertible");
+            let z = DVector::from_row_slice(&self.x[..n]);
+            let dz = correction * z;
+            for (x, d) in self.x.iter_mut().zip(dz.iter()) {
+                *x += d;
+            }
+        }
+        let (x, x_lo) = (self.x, self.x_lo);
+        *self = Stepper::new(realization);
+        self.x = x;
+        self.x_lo = x_lo;
+    }
+
+    /// Takes over the state of `other`, a stepper of the same model in other stepping
+    /// coordinates (the other contact mode): z = z_o + P^-1 (P_o - P) z_o, which keeps every
+    /// digit (hi and lo) when the coordinates are the same and nearly all when they are close.
+    pub fn carry_state_from(&mut self, other: &Stepper) {
+        let n = self.n;
+        self.x = other.x;
+        self.x_lo = other.x_lo;
+        if self.to_state == other.to_state {
+            return;
+        }
+        let p = |s: &Stepper| {
+            s.to_state
+                .as_deref()
+                .cloned()
+                .unwrap_or_else(|| nalgebra::DMatrix::identity(n, n))
+        };
+        let (p_other, p_self) = (p(other), p(self));
+        if let Some(correction) = p_self.clone().lu().solve(&(p_other - &p_self)) {
+            let z = DVector::from_row_slice(&other.x[..n]);
+            let dz = correction * z;
+            for (x, d) in self.x.iter_mut().zip(dz.iter()) {
+                *x += d;
+            }
+        }
+    }
+
+    /// How many discretisations have been computed (cache misses).
+    pub fn discretizations(&self) -> u64 {
+        self.discretizations
+    }
+
+    /// Makes sure the step matrices for h are cached, computing them if needed, and returns
+    /// the index of the cached entry. Nothing changes on error.
+    fn prepare(&mut self, h: f64) -> Result<usize, DiscretizeError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(DiscretizeError::BadStep(h));
+        }
+        self.uses += 1;
+        if let Some(i) = self
+            .cache
+            .iter()
+            .position(|s| (h - s.h).abs() <= STEP_TOLERANCE * s.h)
+        {
+            self.cache[i].last_use = self.uses;
+            return Ok(i);
+        }
+        let d = discretize(&self.model.a, &self.model.b, h)?;
+        self.discretizations += 1;
+        let step = Step::new(&d, self.uses);
+        if self.cache.len() < CACHE_SIZE {
+            self.cache.push(step);
+            Ok(self.cache.len() - 1)
+        } else {
+            let (i, _) = self
+                .cache
+                .iter()
+                .enumerate()
+                .min_by_key(|(_, s)| s.last_use)
+                .expect("the cache is full, so not empty");
+            self.cache[i] = step;
+            Ok(i)
+        }
+    }
+
+    /// Advances the state over h for the input u + du (t - t_k): a zero-order hold when
+    /// du = 0, a first-order hold otherwise. On error the state is unchanged.
+    pub fn step(&mut self, u: f64, du: f64, h: f64) -> Result<(), DiscretizeError> {
+        let i = self.prepare(h)?;
+        let (hi, lo) = self.advanced_state(&self.cache[i], u, du, h)?;
+        self.x = hi;
+        self.x_lo = lo;
+        Ok(())
+    }
+
+    /// Advances the state over tau, a part of a step of h (0 < tau <= h), by the exact steps
+    /// of the binary digits of tau/h (h/2, h/4, ...; each made once per h): exact for any
+    /// tau, at the cost of a few dozen multiplications of the state once the halvings of h
+    /// exist. On error the state is unchanged.
+    pub fn step_within(
+        &mut self,
+        u: f64,
+        du: f64,
+        tau: f64,
+        h: f64,
+    ) -> Result<(), DiscretizeError> {
+        if !(tau.is_finite() && tau > 0.0 && tau <= h) {
+            return Err(DiscretizeError::BadStep(tau));
+        }
+        if (h - tau).abs() <= STEP_TOLERANCE * h {
+            return self.step(u, du, tau);
+        }
+        let mut table = match self.halvings.take() {
+            Some(t) if t.h == h => t,
+            _ => std::sync::Arc::new(Halvings {
+                h,
+                steps: vec![None; HALVINGS],
+            }),
+        };
+        let result = self.step_by_halvings(&mut table, u, du, tau);
+        self.halvings = Some(table);
+        result
+    }
+
+    fn step_by_halvings(
+        &mut self,
+        table: &mut std::sync::Arc<Halvings>,
+        u: f64,
+        du: f64,
+        tau: f64,
+    ) -> Result<(), DiscretizeError> {
+        let (mut hi, mut lo) = (self.x, self.x_lo);
+        let (mut rest, mut at) = (tau, 0.0);
+        let mut piece = table.h;
+        for j in 0..HALVINGS {
+            if rest <= 0.0 {
+                break;
+            }
+            piece *= 0.5;
+            if rest < piece {
+                continue;
+            }
+            if table.steps[j].is_none() {
+                let d = discretize(&self.model.a, &self.model.b, piece)?;
+                self.discretizations += 1;
+                std::sync::Arc::make_mut(table).steps[j] = Some(Step::new(&d, 0));
+            }
+            if let Some(step) = table.steps[j].as_ref() {
+                let (x, x_lo) = (self.x, self.x_lo);
+                self.x = hi;
+                self.x_lo = lo;
+                let advanced = self.advanced_state(step, u + du * at, du, piece);
+                self.x = x;
+                self.x_lo = x_lo;
+                (hi, lo) = advanced?;
+            }
+            rest -= piece;
+            at += piece;
+        }
+        self.x = hi;
+        self.x_lo = lo;
+        Ok(())
+    }
+
+    /// The state after the cached step `s` serves a step of h (within the cache's tolerance
+    /// of its own), in double-double; the stepper is unchanged.
+    #[inline]
+    fn advanced_state(
+        &self,
+        s: &Step,
+        u: f64,
+        du: f64,
+        h: f64,
+    ) -> Result<([f64; MAX_ORDER], [f64; MAX_ORDER]), DiscretizeError> {
+        let n = self.n;
+        // The increment over the cached step h_c: (e^{A h_c} - I) x + B_hold u + B_ramp du.
+        let mut delta = [0.0; MAX_ORDER];
+        for (r, out) in delta.iter_mut().enumerate().take(n) {
+            let mut acc = s.b_hold[r] * u + s.b_ramp[r] * du;
+            for j in 0..n {
+                // x_lo's share (below half an ulp of x) is below this sum's own rounding.
+                acc += s.a_d_minus_identity[r][j] * self.x[j];
+            }
+            *out = acc;
+        }
+        let dh = h - s.h;
+        if dh != 0.0 {
+            // Exact first-order correction for the small difference in step size: the
+            // derivative of the exact step with respect to h is dx/dt at the step's end.
+            let mut end = self.x;
+            for (x, d) in end.iter_mut().zip(&delta).take(n) {
+                *x += d;
+            }
+            let dx = self.rate(&end, u + du * s.h);
+            for (d, v) in delta.iter_mut().zip(dx).take(n) {
+                *d += dh * v;
+            }
+        }
+        let mut hi = self.x;
+        let mut lo = self.x_lo;
+        for r in 0..n {
+            (hi[r], lo[r]) = double_double::add(hi[r], lo[r], delta[r]);
+        }
+        if hi[..n].iter().chain(&lo[..n]).any(|v| !v.is_finite()) {
+            return Err(DiscretizeError::Overflow { h });
+        }
+        Ok((hi, lo))
+    }
+
+    /// The state after a step over tau within a step of h (see [`Stepper::step_within`]),
+    /// leaving this stepper's state as it is (but keeping the halvings it made).
+    pub fn advanced_within(
+        &mut self,
+        u: f64,
+        du: f64,
+        tau: f64,
+        h: f64,
+    ) -> Result<Stepper, DiscretizeError> {
+        let mut next = self.clone();
+        next.step_within(u, du, tau, h)?;
+        self.halvings.clone_from(&next.halvings);
+        Ok(next)
+    }
+
+    /// Output `i` (in the order of `OUTPUTS`) for the current state and input u.
+    pub fn output(&self, i: usize, u: f64) -> f64 {
+        let c = &self.continuous;
+        let mut acc = c.d[i] * u;
+        for j in 0..self.n {
+            acc += c.c[i][j] * self.x[j] + c.c[i][j] * self.x_lo[j];
+        }
+        acc
+    }
+
+    /// The outputs y = C x + D u for the current state and input u.
+    pub fn outputs(&self, u: f64) -> [f64; OUTPUTS.len()] {
+        std::array::from_fn(|i| self.output(i, u))
+    }
+
+    /// The time derivative of output `i`: C_i (A x + B u) + D_i du.
+    pub fn output_derivative(&self, i: usize, u: f64, du: f64) -> f64 {
+        self.output_rate(i, &self.rate(&self.x, u), du)
+    }
+
+    /// The time derivatives dy/dt = C (A x + B u) + D du of the outputs.
+    pub fn output_derivatives(&self, u: f64, du: f64) -> [f64; OUTPUTS.len()] {
+        let dx = self.rate(&self.x, u);
+        std::array::from_fn(|i| self.output_rate(i, &dx, du))
+    }
+
+    /// dx/dt = A x + B u for a state x in the stepping coordinates.
+    fn rate(&self, x: &[f64; MAX_ORDER], u: f64) -> [f64; MAX_ORDER] {
+        let c = &self.continuous;
+        let mut dx = [0.0; MAX_ORDER];
+        for (r, out) in dx.iter_mut().enumerate().take(self.n) {
+            let mut acc = c.b[r] * u;
+            for (a, x) in c.a[r].iter().zip(x).take(self.n) {
+                acc += a * x;
+            }
+            *out = acc;
+        }
+        dx
+    }
+
+    /// dy_i/dt = C_i dx/dt + D_i du.
+    fn output_rate(&self, i: usize, dx: &[f64; MAX_ORDER], du: f64) -> f64 {
+        let c = &self.continuous;
+        let mut acc = c.d[i] * du;
+        for (cij, v) in c.c[i].iter().zip(dx).take(self.n) {
+            acc += cij * v;
+        }
+        acc
+    }
+}

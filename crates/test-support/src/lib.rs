@@ -1,0 +1,13 @@
+//! What the tests, the fuzzer and the benchmarks of the workspace share (dev only):
+//!
+//! - [`reference`]: the 320-bit reference the numerics are tested against (no FMI);
+//! - [`ffi`] (feature `ffi`): an FMU library loaded through libloading, its calls and its log;
+//! - [`heap`] (feature `ffi`, glibc): the process's heap in use.
+
+pub mod reference;
+
+#[cfg(feature = "ffi")]
+pub mod ffi;
+
+#[cfg(all(feature = "ffi", target_os = "linux"))]
+pub mod heap;
