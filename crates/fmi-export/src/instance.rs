@@ -13,7 +13,7 @@ mod model_exchange;
 pub use crate::fault::{Fault, Outcome};
 pub use crate::slave::Slave;
 pub use crate::snapshot::Snapshot;
-pub use crate::state::{Call, Interface, State, Status};
+pub use crate::state::{Call, Interface, Standard, State, Status};
 pub use crate::time::{ME_STOP_MARGIN, StopTime, TIME_ULPS};
 
 use crate::values::{InputRates, Values};
@@ -74,6 +74,8 @@ pub fn value_references(vrs: &[u32]) -> Vec<ValueReference> {
 pub struct Instance<S: Slave> {
     pub name: String,
     interface: Interface,
+    /// The FMI version's function names and state machine.
+    standard: Standard,
     info: FmuInfo,
     state: State,
     values: Values,
@@ -95,7 +97,7 @@ pub struct Instance<S: Slave> {
 }
 
 impl<S: Slave> Instance<S> {
-    pub fn new(name: &str, interface: Interface, logging_on: bool) -> Self {
+    pub fn new(name: &str, interface: Interface, logging_on: bool, standard: Standard) -> Self {
         let info = S::info();
         let values = Values::start(&info);
         let rates = InputRates::hold(&info);
@@ -104,6 +106,7 @@ impl<S: Slave> Instance<S> {
         let mut instance = Instance {
             name: name.to_string(),
             interface,
+            standard,
             state: State::Instantiated,
             rates,
             ramping: false,
@@ -117,7 +120,8 @@ impl<S: Slave> Instance<S> {
             log: Vec::new(),
             derivative_vrs,
         };
-        instance.debug(|| "fmi2Instantiate: instantiated".to_string());
+        let name = instance.function(Call::Instantiate);
+        instance.debug(|| format!("{name}: instantiated"));
         instance
     }
 
@@ -135,6 +139,11 @@ impl<S: Slave> Instance<S> {
 
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// The C function of `call` in this instance's FMI version, for messages.
+    pub fn function(&self, call: Call) -> &'static str {
+        (self.standard.function)(call)
     }
 
     /// Takes the messages queued since the last call.
@@ -179,7 +188,7 @@ impl<S: Slave> Instance<S> {
         self.log.push(LogRecord {
             status: Status::Error,
             category: "logStatusError",
-            message: format!("{}: {message}", call.name()),
+            message: format!("{}: {message}", self.function(call)),
         });
         if self.state != State::Fatal {
             self.state = State::Error;
@@ -192,7 +201,7 @@ impl<S: Slave> Instance<S> {
         self.log.push(LogRecord {
             status: Status::Discard,
             category: "logStatusDiscard",
-            message: format!("{}: {message}", call.name()),
+            message: format!("{}: {message}", self.function(call)),
         });
         Status::Discard
     }
@@ -209,14 +218,14 @@ impl<S: Slave> Instance<S> {
 
     /// Checks that `call` is allowed now; logs and fails otherwise.
     fn enter(&mut self, call: Call) -> Result<(), Status> {
-        if call.allowed_in(self.state, self.interface) {
+        if (self.standard.allows)(call, self.state, self.interface) {
             Ok(())
         } else if self.state == State::Fatal {
             // No state change out of Fatal, and no new error state.
             self.log.push(LogRecord {
                 status: Status::Error,
                 category: "logStatusError",
-                message: format!("{}: illegal call in state Fatal", call.name()),
+                message: format!("{}: illegal call in state Fatal", self.function(call)),
             });
             Err(Status::Error)
         } else {
@@ -246,7 +255,8 @@ impl<S: Slave> Instance<S> {
     }
 
     /// Logs the model's notes on its inputs as warnings (the call's status is its own).
-    fn take_notes(&mut self, call: &str) {
+    fn take_notes(&mut self, call: Call) {
+        let call = self.function(call);
         let notes = match &mut self.slave {
             Some(slave) => slave.notes(&self.values),
             None => return,
@@ -293,12 +303,8 @@ impl<S: Slave> Instance<S> {
         }
         self.logging_on = on;
         self.categories = enabled;
-        self.debug(|| {
-            format!(
-                "fmi2SetDebugLogging: logging {}",
-                if on { "on" } else { "off" }
-            )
-        });
+        let name = self.function(Call::SetDebugLogging);
+        self.debug(|| format!("{name}: logging {}", if on { "on" } else { "off" }));
         Ok(Status::Ok)
     }
 
@@ -314,14 +320,16 @@ impl<S: Slave> Instance<S> {
         }
         self.time = start;
         self.stop_time = stop.map(|stop| StopTime { stop, start });
-        self.debug(|| format!("fmi2SetupExperiment: startTime = {start}, stopTime = {stop:?}"));
+        let name = self.function(Call::SetupExperiment);
+        self.debug(|| format!("{name}: startTime = {start}, stopTime = {stop:?}"));
         Ok(Status::Ok)
     }
 
     /// A call without arguments that only moves the state machine.
     pub fn transition(&mut self, call: Call, to: State) -> Outcome {
         self.state = to;
-        self.debug(|| call.name().to_string());
+        let name = self.function(call);
+        self.debug(|| name.to_string());
         Ok(Status::Ok)
     }
 
@@ -338,18 +346,20 @@ impl<S: Slave> Instance<S> {
                 self.values.set(vr, value);
             }
         }
-        self.take_notes("fmi2ExitInitializationMode");
+        self.take_notes(Call::ExitInitializationMode);
         self.state = match self.interface {
             Interface::CoSimulation => State::StepComplete,
             Interface::ModelExchange => State::EventMode,
         };
-        self.debug(|| "fmi2ExitInitializationMode".to_string());
+        let name = self.function(Call::ExitInitializationMode);
+        self.debug(|| name.to_string());
         Ok(Status::Ok)
     }
 
     /// fmi2FreeInstance: allowed in every state.
     pub fn free(&mut self) -> Outcome {
-        self.debug(|| "fmi2FreeInstance".to_string());
+        let name = self.function(Call::FreeInstance);
+        self.debug(|| name.to_string());
         Ok(Status::Ok)
     }
 
@@ -362,7 +372,8 @@ impl<S: Slave> Instance<S> {
         self.time = 0.0;
         self.stop_time = None;
         self.state = State::Instantiated;
-        self.debug(|| "fmi2Reset: start values restored".to_string());
+        let name = self.function(Call::Reset);
+        self.debug(|| format!("{name}: start values restored"));
         Ok(Status::Ok)
     }
 
@@ -403,7 +414,8 @@ impl<S: Slave> Instance<S> {
         self.ramping = self.rates.any();
         self.slave.clone_from(&snapshot.slave);
         let (state, time) = (self.state.name(), self.time);
-        self.debug(|| format!("fmi2SetFMUstate: restored to {state} at t = {time}"));
+        let name = self.function(Call::FmuState(crate::state::StateCall::Set));
+        self.debug(|| format!("{name}: restored to {state} at t = {time}"));
         Ok(Status::Ok)
     }
 

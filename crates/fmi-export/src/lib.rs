@@ -1,28 +1,29 @@
-//! A generic FMI 2.0 export layer (Co-Simulation and Model Exchange): it knows FMI, not
-//! brakes. A model implements [`slave::Slave`] and fills an [`variables::FmuInfo`]; the crate
-//! that builds an FMU's shared library calls [`export_fmu!`] once.
+//! An FMI export layer (Co-Simulation and Model Exchange) that knows FMI, not brakes: a
+//! version-neutral core and, beside it, one front end per FMI version ([`fmi2`]). A model
+//! implements [`slave::Slave`] and builds an [`variables::FmuInfo`]; the crate that builds an
+//! FMU's shared library calls [`export_fmu!`] once.
 //!
-//! - [`variables`]: the table of variables and the FMU's fixed facts;
+//! The core:
+//! - [`variables`]: the table of variables and the FMU's fixed facts, with their builders;
 //! - [`values`]: an instance's values, typed, and the handles a model reads them through;
-//! - [`slave`]: what a model provides;
+//! - [`slave`]: what a model provides (the model contract) and its typed error;
 //! - [`fault`]: the one error type of the calls, answered once at the C boundary;
-//! - [`description`]: modelDescription.xml from that table;
-//! - [`state`]: the FMI 2.0 state machines and which call is allowed where;
+//! - [`state`]: an instance's states and calls, named independently of a version, and what a
+//!   front end tells an instance ([`state::Standard`]);
 //! - [`instance`]: the values, state and log of one instance, in safe Rust (Model Exchange in
 //!   its own file);
 //! - [`snapshot`]: FMU states and their serialised form, with the checks a blob must pass;
-//! - [`time`]: the instance's clock and stopTime;
-//! - [`export`]: the C functions, the only `unsafe` code of the crate, and
-//!   [`export_fmu!`], which defines the unprefixed symbols.
+//! - [`time`]: the instance's clock and stopTime.
+//!
+//! The FMI 2.0 front end, [`fmi2`]: its state machine, modelDescription.xml, C functions and
+//! stubs.
 
-pub mod description;
-pub mod export;
 pub mod fault;
+pub mod fmi2;
 pub mod instance;
 pub mod slave;
 pub mod snapshot;
 pub mod state;
-mod stubs;
 pub mod time;
 pub mod values;
 pub mod variables;

@@ -1,7 +1,8 @@
-//! The FMI 2.0 state machines: the states, the functions whose calls depend on them, and
-//! which call the standard allows in which state of which interface.
+//! The states of an instance, the calls whose answer depends on them, named independently of
+//! an FMI version, and what a version's front end tells the instance about them
+//! ([`Standard`]: its function names and its state machine, e.g. `fmi2::state_machine`).
 
-/// fmi2Status, as this layer returns it.
+/// A call's status, as the FMI standards number it (fmi2Status).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
     Ok = 0,
@@ -11,14 +12,14 @@ pub enum Status {
     Fatal = 4,
 }
 
-/// Which interface an instance serves (the fmuType of fmi2Instantiate).
+/// Which interface an instance serves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interface {
     ModelExchange,
     CoSimulation,
 }
 
-/// The states of the FMI 2.0 state machines (sections 3.2.3 and 4.2.4) after instantiation.
+/// The states of an instance after instantiation (FMI 2.0's, sections 3.2.3 and 4.2.4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum State {
     Instantiated,
@@ -33,6 +34,8 @@ pub enum State {
     Error,
     Fatal,
 }
+
+use crate::variables::BaseType;
 
 impl State {
     pub fn name(self) -> &'static str {
@@ -50,9 +53,21 @@ impl State {
     }
 }
 
-/// The FMI functions whose calls depend on the state.
+/// Which FMU state function a call is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StateCall {
+    Get,
+    Set,
+    Free,
+    SerializedSize,
+    Serialize,
+    Deserialize,
+}
+
+/// The calls of an instance, by what they do (a front end names their C functions).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Call {
+    Instantiate,
     SetDebugLogging,
     FreeInstance,
     SetupExperiment,
@@ -60,15 +75,16 @@ pub enum Call {
     ExitInitializationMode,
     Terminate,
     Reset,
-    GetValues(&'static str),
-    SetValues(&'static str),
-    FmuState(&'static str),
+    GetValues(BaseType),
+    SetValues(BaseType),
+    FmuState(StateCall),
     GetDirectionalDerivative,
     SetRealInputDerivatives,
     GetRealOutputDerivatives,
     DoStep,
     CancelStep,
-    GetStatus(&'static str),
+    /// fmi2GetStatus (`None`) or the status of one base type.
+    GetStatus(Option<BaseType>),
     EnterEventMode,
     NewDiscreteStates,
     EnterContinuousTimeMode,
@@ -82,34 +98,6 @@ pub enum Call {
 }
 
 impl Call {
-    pub fn name(self) -> &'static str {
-        match self {
-            Call::SetDebugLogging => "fmi2SetDebugLogging",
-            Call::FreeInstance => "fmi2FreeInstance",
-            Call::SetupExperiment => "fmi2SetupExperiment",
-            Call::EnterInitializationMode => "fmi2EnterInitializationMode",
-            Call::ExitInitializationMode => "fmi2ExitInitializationMode",
-            Call::Terminate => "fmi2Terminate",
-            Call::Reset => "fmi2Reset",
-            Call::GetValues(f) | Call::SetValues(f) | Call::FmuState(f) | Call::GetStatus(f) => f,
-            Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            Call::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            Call::DoStep => "fmi2DoStep",
-            Call::CancelStep => "fmi2CancelStep",
-            Call::EnterEventMode => "fmi2EnterEventMode",
-            Call::NewDiscreteStates => "fmi2NewDiscreteStates",
-            Call::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
-            Call::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
-            Call::SetTime => "fmi2SetTime",
-            Call::SetContinuousStates => "fmi2SetContinuousStates",
-            Call::GetEventIndicators => "fmi2GetEventIndicators",
-            Call::GetContinuousStates => "fmi2GetContinuousStates",
-            Call::GetDerivatives => "fmi2GetDerivatives",
-            Call::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
-        }
-    }
-
     /// The interface a function belongs to; `None` for the functions common to both.
     pub fn interface(self) -> Option<Interface> {
         match self {
@@ -131,74 +119,16 @@ impl Call {
             _ => None,
         }
     }
+}
 
-    /// Whether the standard allows the call in `state` of an instance of `interface` (the
-    /// tables of sections 3.2.3 and 4.2.4, as the Reference FMUs encode them; a function of
-    /// the other interface is never allowed).
-    pub fn allowed_in(self, state: State, interface: Interface) -> bool {
-        use State::*;
-        if self.interface().is_some_and(|i| i != interface) {
-            return false;
-        }
-        let any_but_fatal = state != Fatal;
-        match self {
-            Call::FreeInstance => true,
-            Call::SetDebugLogging | Call::Reset | Call::FmuState(_) => any_but_fatal,
-            Call::SetupExperiment | Call::EnterInitializationMode => state == Instantiated,
-            Call::ExitInitializationMode => state == InitializationMode,
-            Call::Terminate => matches!(
-                state,
-                EventMode | ContinuousTimeMode | StepComplete | StepFailed
-            ),
-            Call::GetValues(_) | Call::GetDirectionalDerivative => matches!(
-                state,
-                InitializationMode
-                    | EventMode
-                    | ContinuousTimeMode
-                    | StepComplete
-                    | StepFailed
-                    | Terminated
-                    | Error
-            ),
-            // In Continuous-Time Mode only fmi2SetReal, of continuous inputs (the variable
-            // rule is the instance's): Integer, Boolean and String change at events only.
-            Call::SetValues(f) => {
-                matches!(
-                    state,
-                    Instantiated | InitializationMode | EventMode | StepComplete
-                ) || (state == ContinuousTimeMode && f == "fmi2SetReal")
-            }
-            Call::SetRealInputDerivatives => {
-                matches!(state, Instantiated | InitializationMode | StepComplete)
-            }
-            Call::GetRealOutputDerivatives => {
-                matches!(state, StepComplete | StepFailed | Terminated | Error)
-            }
-            Call::DoStep => state == StepComplete,
-            Call::CancelStep => false,
-            Call::GetStatus(_) => matches!(state, StepComplete | StepFailed | Terminated),
-            Call::EnterEventMode | Call::SetTime => matches!(state, EventMode | ContinuousTimeMode),
-            Call::NewDiscreteStates | Call::EnterContinuousTimeMode => state == EventMode,
-            Call::CompletedIntegratorStep | Call::SetContinuousStates => {
-                state == ContinuousTimeMode
-            }
-            Call::GetEventIndicators | Call::GetContinuousStates => {
-                matches!(
-                    state,
-                    InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error
-                )
-            }
-            Call::GetDerivatives => {
-                matches!(state, EventMode | ContinuousTimeMode | Terminated | Error)
-            }
-            Call::GetNominalsOfContinuousStates => {
-                matches!(
-                    state,
-                    Instantiated | EventMode | ContinuousTimeMode | Terminated | Error
-                )
-            }
-        }
-    }
+/// What an FMI version's front end gives the version-neutral instance: the names of its C
+/// functions (for messages) and its state machine.
+#[derive(Clone, Copy)]
+pub struct Standard {
+    /// The C function that makes a call, e.g. "fmi2DoStep".
+    pub function: fn(Call) -> &'static str,
+    /// Whether the version's state machine allows a call in a state of an interface.
+    pub allows: fn(Call, State, Interface) -> bool,
 }
 
 impl State {

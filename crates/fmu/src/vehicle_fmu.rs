@@ -480,5 +480,5 @@ fn units() -> Vec<Unit> {
 
 /// The modelDescription.xml of the QuarterVehicle FMU.
 pub fn model_description() -> String {
-    fmi_export::description::model_description(&VehicleSlave::info())
+    fmi_export::fmi2::description::model_description(&VehicleSlave::info())
 }

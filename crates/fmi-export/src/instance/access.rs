@@ -4,7 +4,7 @@
 use super::{Instance, Slave};
 use crate::fault::{Fault, Outcome};
 use crate::snapshot::value_error;
-use crate::state::{Interface, State, Status};
+use crate::state::{Call, Interface, State, Status};
 use crate::values::Values;
 use crate::variables::{BaseType, Causality, Value, ValueReference, Variability};
 use std::ffi::CStr;
@@ -124,8 +124,9 @@ impl<S: Slave> Instance<S> {
         base: BaseType,
         vrs: &[ValueReference],
         value: impl Fn(usize) -> Value,
-        call: &str,
+        call: Call,
     ) -> Outcome {
+        let name = self.function(call);
         self.lookup(vrs, base)?;
         let new = || vrs.iter().enumerate().map(|(k, &vr)| (vr, value(k)));
         // First every value on its own; nothing is taken yet.
@@ -172,7 +173,7 @@ impl<S: Slave> Instance<S> {
                 self.values.set(vr, value);
             }
             self.take_notes(call);
-            self.debug(|| format!("{call}: {} value(s) set", vrs.len()));
+            self.debug(|| format!("{name}: {} value(s) set", vrs.len()));
             return Ok(Status::Ok);
         }
         // Then the design as a whole, on a copy.
@@ -191,11 +192,11 @@ impl<S: Slave> Instance<S> {
                 slave.retune(&self.info, &tentative)?;
                 let t = self.time;
                 for (vr, value) in new() {
-                    let name = self.info.variables[vr.index()].name;
+                    let variable = self.info.variables[vr.index()].name;
                     let old = self.values.get(vr).map(|v| v.shown()).unwrap_or_default();
                     self.debug(|| {
                         format!(
-                            "{call}: {name} changed from {old} to {} at t = {t}",
+                            "{name}: {variable} changed from {old} to {} at t = {t}",
                             value.shown()
                         )
                     });
@@ -204,12 +205,12 @@ impl<S: Slave> Instance<S> {
             _ => self.slave = None,
         }
         self.values = tentative;
-        self.debug(|| format!("{call}: {} value(s) set", vrs.len()));
+        self.debug(|| format!("{name}: {} value(s) set", vrs.len()));
         if warnings.is_empty() {
             return Ok(Status::Ok);
         }
         for w in warnings {
-            self.warn(format!("{call}: {w}"));
+            self.warn(format!("{name}: {w}"));
         }
         Ok(Status::Warning)
     }

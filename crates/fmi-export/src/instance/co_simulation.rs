@@ -3,7 +3,7 @@
 
 use super::{Instance, Slave, directional};
 use crate::fault::{Fault, Outcome};
-use crate::state::{Interface, Status};
+use crate::state::{Call, Interface, Status};
 use crate::time::{StopTime, time_tolerance};
 use crate::values::Values;
 use crate::variables::{Causality, ValueReference};
@@ -34,9 +34,9 @@ impl<S: Slave> Instance<S> {
             && t + h > self.stop_limit(h)
         {
             return Err(Fault::Error(format!(
-                "the step from {t} over {h} s ends at {} s, past stopTime = {stop} s \
-                 (fmi2SetupExperiment)",
-                t + h
+                "the step from {t} over {h} s ends at {} s, past stopTime = {stop} s ({})",
+                t + h,
+                self.function(Call::SetupExperiment)
             )));
         }
         if self.ramping
@@ -44,10 +44,10 @@ impl<S: Slave> Instance<S> {
         {
             return Err(Fault::Error(format!(
                 "the input {} = {x:?} ramping at {r:?} per second over {h:?} s would end at {:?}: \
-                 an input must stay finite; set a smaller derivative \
-                 (fmi2SetRealInputDerivatives) or take a shorter step",
+                 an input must stay finite; set a smaller derivative ({}) or take a shorter step",
                 self.info.variables[vr.index()].name,
-                x + r * h
+                x + r * h,
+                self.function(Call::SetRealInputDerivatives)
             )));
         }
         self.slave()?;
@@ -68,10 +68,11 @@ impl<S: Slave> Instance<S> {
             self.values.ramp(&mut self.rates, h);
             self.ramping = false;
         }
-        self.take_notes("fmi2DoStep");
+        self.take_notes(Call::DoStep);
         // The master's clock is the reference: the new time is its point plus the step.
         self.time = t + h;
-        self.debug(|| format!("fmi2DoStep: {t} + {h} s"));
+        let name = self.function(Call::DoStep);
+        self.debug(|| format!("{name}: {t} + {h} s"));
         Ok(Status::Ok)
     }
 
@@ -126,12 +127,8 @@ impl<S: Slave> Instance<S> {
             }
             self.ramping |= v != 0.0;
         }
-        self.debug(|| {
-            format!(
-                "fmi2SetRealInputDerivatives: {} input(s) ramp over the next step",
-                vrs.len()
-            )
-        });
+        let name = self.function(Call::SetRealInputDerivatives);
+        self.debug(|| format!("{name}: {} input(s) ramp over the next step", vrs.len()));
         Ok(Status::Ok)
     }
 

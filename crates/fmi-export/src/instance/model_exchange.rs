@@ -3,7 +3,7 @@
 
 use super::{Instance, Slave};
 use crate::fault::{Fault, Outcome};
-use crate::state::{State, Status};
+use crate::state::{Call, State, Status};
 use crate::time::{ME_STOP_MARGIN, StopTime};
 use crate::variables::{Causality, Value, ValueReference};
 
@@ -18,8 +18,9 @@ impl<S: Slave> Instance<S> {
         {
             let margin = ME_STOP_MARGIN * 100.0;
             return Err(Fault::Error(format!(
-                "time = {t} s is past stopTime = {stop} s (fmi2SetupExperiment), beyond the \
-                 {margin} % of the experiment an integrator may step past it"
+                "time = {t} s is past stopTime = {stop} s ({}), beyond the {margin} % of the \
+                 experiment an integrator may step past it",
+                self.function(Call::SetupExperiment)
             )));
         }
         self.time = t;
@@ -119,7 +120,8 @@ impl<S: Slave> Instance<S> {
             .as_mut()
             .and_then(|slave| slave.update_discrete(&self.values, time));
         self.state = State::EventMode;
-        self.debug(|| format!("fmi2NewDiscreteStates at t = {time}: next time event {next:?}"));
+        let name = self.function(Call::NewDiscreteStates);
+        self.debug(|| format!("{name} at t = {time}: next time event {next:?}"));
         Ok((Status::Ok, next))
     }
 

@@ -705,7 +705,7 @@ pub fn described_info(id: ModelId) -> FmuInfo {
 
 /// The modelDescription.xml of a model's FMU.
 pub fn model_description(id: ModelId) -> String {
-    fmi_export::description::model_description(&described_info(id))
+    fmi_export::fmi2::description::model_description(&described_info(id))
 }
 
 /// The number of variables all seven FMUs share (the state derivatives of Model Exchange

@@ -6,8 +6,8 @@
 //! themselves are defined by [`export_fmu!`] in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
-use super::instance::{Call, Fault, Instance, Interface, LogRecord, Outcome, Slave, State, Status};
-use super::variables::{Capabilities, ValueReference};
+use crate::instance::{Call, Fault, Instance, Interface, LogRecord, Outcome, Slave, State, Status};
+use crate::variables::{Capabilities, ValueReference};
 use fmi_sys::fmi2::*;
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -167,7 +167,7 @@ unsafe fn checked<S: Slave>(
     body: impl FnOnce(&mut Instance<S>) -> Outcome,
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
-    unsafe { with::<S>(c, call.name(), |i| i.run(call, body)) }
+    unsafe { with::<S>(c, super::state_machine::function(call), |i| i.run(call, body)) }
 }
 
 /// A capability a call needs: its flag's name, and where the description declares it.
@@ -186,7 +186,7 @@ unsafe fn with_states<S: Slave>(
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe {
-        with_parts::<S>(c, call.name(), |i, states| {
+        with_parts::<S>(c, super::state_machine::function(call), |i, states| {
             i.run(call, |i| {
                 i.require(flag, declared)?;
                 body(i, states)
@@ -348,7 +348,7 @@ pub unsafe fn instantiate<S: Slave>(
                 ));
             }
         }
-        let mut instance = Instance::<S>::new(name, interface, logging_on != 0);
+        let mut instance = Instance::<S>::new(name, interface, logging_on != 0, super::FMI2);
         let records = instance.take_log();
         let component = Box::new(Component {
             header: header(MAGIC),

@@ -235,7 +235,7 @@ fn messages(name: &std::ffi::CStr) -> Vec<String> {
 
 #[test]
 fn undeclared_capabilities_are_refused_and_not_declared() {
-    let xml = crate::description::model_description(&Panicky::info());
+    let xml = crate::fmi2::description::model_description(&Panicky::info());
     for flag in [
         "canGetAndSetFMUstate=\"false\"",
         "canSerializeFMUstate=\"false\"",
@@ -351,7 +351,7 @@ fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
         assert_eq!(
             set_values::<Panicky, f64>(
                 c,
-                Call::SetValues("fmi2SetReal"),
+                Call::SetValues(BaseType::Real),
                 BaseType::Real,
                 [0].as_ptr(),
                 1,
@@ -376,7 +376,7 @@ fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
 
 #[test]
 fn boolean_and_string_variables_are_described_with_their_start_values() {
-    let xml = crate::description::model_description(&Panicky::info());
+    let xml = crate::fmi2::description::model_description(&Panicky::info());
     assert!(xml.contains("<Boolean start=\"true\"/>"), "{xml}");
     assert!(xml.contains("<String start=\"brake\"/>"), "{xml}");
 }
@@ -396,7 +396,7 @@ unsafe fn get_boolean(c: fmi2Component, name: &str) -> (fmi2Status, fmi2Boolean)
     let status = unsafe {
         get_values::<Panicky, fmi2Boolean>(
             c,
-            Call::GetValues("fmi2GetBoolean"),
+            Call::GetValues(BaseType::Boolean),
             BaseType::Boolean,
             &vr(name),
             1,
@@ -436,7 +436,7 @@ fn boolean_and_string_values_round_trip_and_a_refused_set_changes_nothing() {
         let set_flag = |c, b: fmi2Boolean| {
             set_values::<Panicky, fmi2Boolean>(
                 c,
-                Call::SetValues("fmi2SetBoolean"),
+                Call::SetValues(BaseType::Boolean),
                 BaseType::Boolean,
                 &vr("enabled"),
                 1,

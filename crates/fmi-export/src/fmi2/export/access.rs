@@ -18,7 +18,7 @@ pub unsafe fn get_reals<S: Slave>(
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe {
-        checked::<S>(c, Call::GetValues("fmi2GetReal"), |i| {
+        checked::<S>(c, Call::GetValues(BaseType::Real), |i| {
             let vrs = value_refs(vr, n, "vr[]")?;
             i.get_reals(vrs, array_mut(value, n, "value[]")?)
         })
@@ -59,7 +59,7 @@ pub unsafe fn get_strings<S: Slave>(
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe {
-        checked::<S>(c, Call::GetValues("fmi2GetString"), |i| {
+        checked::<S>(c, Call::GetValues(BaseType::String), |i| {
             let vrs = value_refs(vr, n, "vr[]")?;
             let out = array_mut(value, n, "value[]")?;
             i.get_strings(vrs, |k, s| out[k] = s.as_ptr())
@@ -85,7 +85,7 @@ pub unsafe fn set_values<S: Slave, T: Copy>(
         checked::<S>(c, call, |i| {
             let vrs = value_refs(vr, n, "vr[]")?;
             let values = array(value, n, "value[]")?;
-            i.set(base, vrs, |k| from_c(values[k]), call.name())
+            i.set(base, vrs, |k| from_c(values[k]), call)
         })
     }
 }
@@ -100,7 +100,7 @@ pub unsafe fn set_strings<S: Slave>(
     n: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    let call = Call::SetValues("fmi2SetString");
+    let call = Call::SetValues(BaseType::String);
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, call, |i| {
@@ -118,7 +118,7 @@ pub unsafe fn set_strings<S: Slave>(
                 BaseType::String,
                 vrs,
                 |k| Value::String(strings[k].clone()),
-                call.name(),
+                call,
             )
         })
     }

@@ -10,8 +10,8 @@ macro_rules! export_fmu {
     ($slave:ty) => {
         mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
-            use $crate::export as x;
-            use $crate::instance::{Call, State};
+            use $crate::fmi2::export as x;
+            use $crate::state::{Call, State, StateCall};
             use $crate::sys::*;
             use $crate::variables::{BaseType, Value};
             type S = $slave;
@@ -47,14 +47,14 @@ macro_rules! export_fmu {
                     v: *mut fmi2Real) -> fmi2Status => x::get_reals::<S>(c, vr, n, v);
                 fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *mut fmi2Integer) -> fmi2Status
-                    => x::get_values::<S, fmi2Integer>(c, Call::GetValues("fmi2GetInteger"),
+                    => x::get_values::<S, fmi2Integer>(c, Call::GetValues(BaseType::Integer),
                         BaseType::Integer, vr, n, v, |v| match v {
                             Value::Integer(i) => i,
                             _ => 0,
                         });
                 fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *mut fmi2Boolean) -> fmi2Status
-                    => x::get_values::<S, fmi2Boolean>(c, Call::GetValues("fmi2GetBoolean"),
+                    => x::get_values::<S, fmi2Boolean>(c, Call::GetValues(BaseType::Boolean),
                         BaseType::Boolean, vr, n, v, |v| {
                             fmi2Boolean::from(v == Value::Boolean(true))
                         });
@@ -62,16 +62,16 @@ macro_rules! export_fmu {
                     v: *mut fmi2String) -> fmi2Status => x::get_strings::<S>(c, vr, n, v);
                 fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *const fmi2Real) -> fmi2Status
-                    => x::set_values::<S, fmi2Real>(c, Call::SetValues("fmi2SetReal"),
+                    => x::set_values::<S, fmi2Real>(c, Call::SetValues(BaseType::Real),
                         BaseType::Real, vr, n, v, Value::Real);
                 fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *const fmi2Integer) -> fmi2Status
-                    => x::set_values::<S, fmi2Integer>(c, Call::SetValues("fmi2SetInteger"),
+                    => x::set_values::<S, fmi2Integer>(c, Call::SetValues(BaseType::Integer),
                         BaseType::Integer, vr, n, v, Value::Integer);
                 // Any non-zero fmi2Boolean is true (fmi2True is 1, but C code passes others).
                 fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *const fmi2Boolean) -> fmi2Status
-                    => x::set_values::<S, fmi2Boolean>(c, Call::SetValues("fmi2SetBoolean"),
+                    => x::set_values::<S, fmi2Boolean>(c, Call::SetValues(BaseType::Boolean),
                         BaseType::Boolean, vr, n, v, |b| Value::Boolean(b != 0));
                 fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                     v: *const fmi2String) -> fmi2Status => x::set_strings::<S>(c, vr, n, v);
@@ -128,24 +128,24 @@ macro_rules! export_fmu {
                     => x::unsupported::<S>(c, Call::CancelStep, "canRunAsynchronuously = false");
                 fmi2GetStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Status)
                     -> fmi2Status
-                    => x::get_status::<S, fmi2Status>(c, "fmi2GetStatus", k, v, |_, _| None);
+                    => x::get_status::<S, fmi2Status>(c, None, k, v, |_, _| None);
                 fmi2GetRealStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Real)
                     -> fmi2Status
-                    => x::get_status::<S, fmi2Real>(c, "fmi2GetRealStatus", k, v, |k, t| {
+                    => x::get_status::<S, fmi2Real>(c, Some(BaseType::Real), k, v, |k, t| {
                         (k == fmi2StatusKind_fmi2LastSuccessfulTime).then_some(t)
                     });
                 fmi2GetIntegerStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Integer)
                     -> fmi2Status
-                    => x::get_status::<S, fmi2Integer>(c, "fmi2GetIntegerStatus", k, v,
+                    => x::get_status::<S, fmi2Integer>(c, Some(BaseType::Integer), k, v,
                         |_, _| None);
                 fmi2GetBooleanStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Boolean)
                     -> fmi2Status
-                    => x::get_status::<S, fmi2Boolean>(c, "fmi2GetBooleanStatus", k, v, |k, _| {
+                    => x::get_status::<S, fmi2Boolean>(c, Some(BaseType::Boolean), k, v, |k, _| {
                         (k == fmi2StatusKind_fmi2Terminated).then_some(fmi2False as fmi2Boolean)
                     });
                 fmi2GetStringStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2String)
                     -> fmi2Status
-                    => x::get_status::<S, fmi2String>(c, "fmi2GetStringStatus", k, v,
+                    => x::get_status::<S, fmi2String>(c, Some(BaseType::String), k, v,
                         |_, _| None);
             }
         }

@@ -4,6 +4,7 @@
 
 use super::{Header, Needs, array, array_mut, header, library_tag, with_states};
 use crate::instance::{Call, Fault, Slave, Snapshot, Status};
+use crate::state::StateCall;
 use fmi_sys::fmi2::*;
 
 /// The capabilities the state functions need.
@@ -96,7 +97,7 @@ unsafe fn resolve<S: Slave>(
 /// # Safety
 /// As for [`with`]; `out` NULL or valid.
 pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, out: *mut fmi2FMUstate) -> fmi2Status {
-    let call = Call::FmuState("fmi2GetFMUstate");
+    let call = Call::FmuState(StateCall::Get);
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, FMU_STATE, |i, states| {
@@ -129,7 +130,7 @@ pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, out: *mut fmi2FMUstate) 
 /// # Safety
 /// As for [`with`]; `state` as for [`resolve`].
 pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    let call = Call::FmuState("fmi2SetFMUstate");
+    let call = Call::FmuState(StateCall::Set);
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, FMU_STATE, |i, states| {
@@ -143,7 +144,7 @@ pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// # Safety
 /// As for [`with`]; `state` NULL or valid, `*state` as for [`resolve`].
 pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    let call = Call::FmuState("fmi2FreeFMUstate");
+    let call = Call::FmuState(StateCall::Free);
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, FMU_STATE, |_, states| {
@@ -181,7 +182,7 @@ pub unsafe fn serialized_size<S: Slave>(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    let call = Call::FmuState("fmi2SerializedFMUstateSize");
+    let call = Call::FmuState(StateCall::SerializedSize);
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, SERIALIZE, |i, states| {
@@ -205,7 +206,7 @@ pub unsafe fn serialize_fmu_state<S: Slave>(
     buffer: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    let call = Call::FmuState("fmi2SerializeFMUstate");
+    let call = Call::FmuState(StateCall::Serialize);
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, SERIALIZE, |i, states| {
@@ -234,7 +235,7 @@ pub unsafe fn deserialize_fmu_state<S: Slave>(
     size: usize,
     out: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    let call = Call::FmuState("fmi2DeSerializeFMUstate");
+    let call = Call::FmuState(StateCall::Deserialize);
     // SAFETY: by this function's contract.
     unsafe {
         with_states::<S>(c, call, SERIALIZE, |i, states| {

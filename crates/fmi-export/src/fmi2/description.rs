@@ -1,6 +1,6 @@
 //! modelDescription.xml, written from the same table the FMU's get and set use.
 
-use super::variables::{Causality, FmuInfo, Kind, Value, ValueReference, Variability};
+use crate::variables::{Causality, FmuInfo, Kind, Value, ValueReference, Variability};
 use serde::Serialize;
 
 #[derive(Serialize)]

@@ -3,6 +3,7 @@
 
 use super::{array, array_mut, checked, value_refs};
 use crate::instance::{Call, Fault, Slave, Status};
+use crate::variables::BaseType;
 use fmi_sys::fmi2::*;
 
 /// The fmi2Get*Status functions: this FMU never computes asynchronously, so the only
@@ -12,14 +13,14 @@ use fmi_sys::fmi2::*;
 /// As for [`with`](super::with); `value` NULL or valid.
 pub unsafe fn get_status<S: Slave, T>(
     c: fmi2Component,
-    call: &'static str,
+    base: Option<BaseType>,
     kind: fmi2StatusKind,
     value: *mut T,
     answer: impl FnOnce(fmi2StatusKind, f64) -> Option<T>,
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe {
-        checked::<S>(c, Call::GetStatus(call), |i| {
+        checked::<S>(c, Call::GetStatus(base), |i| {
             if value.is_null() {
                 return Err(Fault::null("value"));
             }
