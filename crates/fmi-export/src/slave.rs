@@ -1,11 +1,67 @@
 //! What a model provides to be served as an FMU: [`Slave`]. The model sees typed values and
 //! value references, never FMI calls, states or pointers.
 
+use crate::fault::Fault;
 use crate::state::Interface;
 use crate::values::{InputRates, Values};
 use crate::variables::{FmuInfo, Value, ValueReference};
+use std::fmt;
 
-/// A model served as an FMI 2.0 FMU (Co-Simulation, and Model Exchange if its info says so).
+/// Why a model could not do what was asked; the message names the offending value and what
+/// is allowed. Nothing of the model has changed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// The request cannot be met (a value, a state, a step the model refuses): fmi2Error.
+    Refused(String),
+    /// The model cannot answer now, and the importer may retry otherwise (a shorter step, other
+    /// states): fmi2Discard where the standard allows it (fmi2DoStep, whose instance then
+    /// enters StepFailed; Model Exchange's evaluations), fmi2Error elsewhere.
+    Discard(String),
+}
+
+impl ModelError {
+    /// The message, without the call's name.
+    pub fn message(&self) -> &str {
+        match self {
+            ModelError::Refused(m) | ModelError::Discard(m) => m,
+        }
+    }
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.message())
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// A message is a refusal.
+impl From<String> for ModelError {
+    fn from(message: String) -> ModelError {
+        ModelError::Refused(message)
+    }
+}
+
+impl From<&str> for ModelError {
+    fn from(message: &str) -> ModelError {
+        ModelError::Refused(message.to_string())
+    }
+}
+
+impl From<ModelError> for Fault {
+    fn from(e: ModelError) -> Fault {
+        match e {
+            ModelError::Refused(m) => Fault::Error(m),
+            ModelError::Discard(m) => Fault::Discard(m),
+        }
+    }
+}
+
+/// What a model's methods answer.
+pub type ModelResult<T> = Result<T, ModelError>;
+
+/// A model served as an FMU (Co-Simulation, and Model Exchange if its info says so).
 /// Its Real outputs are computed on request; its Integer, Boolean and String variables are
 /// parameters, inputs or discrete outputs (`discrete_outputs`), which the layer keeps.
 /// A model finds its variables in `info` by name, once, in `check` and `new`.
@@ -14,51 +70,62 @@ pub trait Slave: Sized + Clone {
     fn info() -> FmuInfo;
     /// Checks a complete set of values (parameters and inputs) as a whole. Returns warnings
     /// for a usable set, or an error that names the offending variable.
-    fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String>;
+    fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>>;
     /// Checks the start values set before initialization ends together with the rest
     /// (e.g. start values that another parameter overrides). Not asked afterwards:
     /// initialization, and Model Exchange's continuous states, write state values that need
     /// not satisfy a rule for what the user may set. By default every set passes.
-    fn check_start(_info: &FmuInfo, _values: &Values) -> Result<(), String> {
+    fn check_start(_info: &FmuInfo, _values: &Values) -> ModelResult<()> {
         Ok(())
     }
     /// The model at the start time, for a set of values that passed `check`.
-    fn new(info: &FmuInfo, values: &Values) -> Result<Self, String>;
+    fn new(info: &FmuInfo, values: &Values) -> ModelResult<Self>;
     /// Advances the model over the communication step [t, t + h] with the inputs in `values`,
     /// each changing at its rate in `rates`. On error nothing changes.
-    fn do_step(
-        &mut self,
-        values: &Values,
-        rates: &InputRates,
-        t: f64,
-        h: f64,
-    ) -> Result<(), String>;
+    fn do_step(&mut self, values: &Values, rates: &InputRates, t: f64, h: f64) -> ModelResult<()>;
     /// The Real output `vr` for the current state and the inputs in `values` (computed on
     /// request, so that a master pays only for what it reads).
     fn output(&self, vr: ValueReference, values: &Values) -> f64;
-    /// The time derivative of output `vr` for inputs changing at `rates`.
-    fn output_derivative(&self, vr: ValueReference, values: &Values, rates: &InputRates) -> f64;
+    /// The time derivative of output `vr` for inputs changing at `rates`. Asked only of a
+    /// model whose capabilities declare maxOutputDerivativeOrder >= 1; by default NaN.
+    fn output_derivative(&self, _vr: ValueReference, _values: &Values, _rates: &InputRates) -> f64 {
+        f64::NAN
+    }
     /// The partial derivative of output `output` with respect to input `input` (its direct
-    /// feed-through) at the current point.
+    /// feed-through) at the current point. Asked only of a model whose capabilities declare
+    /// providesDirectionalDerivative; by default NaN.
     fn partial_derivative(
         &self,
-        output: ValueReference,
-        input: ValueReference,
-        values: &Values,
-    ) -> f64;
+        _output: ValueReference,
+        _input: ValueReference,
+        _values: &Values,
+    ) -> f64 {
+        f64::NAN
+    }
     /// Continues with changed tunable parameters (checked by `check`) from the current state.
-    fn retune(&mut self, info: &FmuInfo, values: &Values) -> Result<(), String>;
+    /// Asked only of a model with tunable parameters; by default refused.
+    fn retune(&mut self, _info: &FmuInfo, _values: &Values) -> ModelResult<()> {
+        Err(ModelError::Refused(
+            "this model has no tunable parameters".to_string(),
+        ))
+    }
     /// Model Exchange: the output or state derivative `vr` for the continuous states and
-    /// inputs in `values`.
-    fn continuous(&self, vr: ValueReference, values: &Values) -> f64;
+    /// inputs in `values`. Asked only of a model whose info declares Model Exchange; by
+    /// default NaN.
+    fn continuous(&self, _vr: ValueReference, _values: &Values) -> f64 {
+        f64::NAN
+    }
     /// Model Exchange: the partial derivative of an output or state derivative with respect
-    /// to a continuous state or an input, at the point in `values`.
+    /// to a continuous state or an input, at the point in `values`. Asked as `continuous`;
+    /// by default NaN.
     fn continuous_partial(
         &self,
-        unknown: ValueReference,
-        known: ValueReference,
-        values: &Values,
-    ) -> f64;
+        _unknown: ValueReference,
+        _known: ValueReference,
+        _values: &Values,
+    ) -> f64 {
+        f64::NAN
+    }
     /// The model's exact state as numbers, for serialised FMU states.
     fn save(&self) -> Vec<f64>;
     /// The model for `values` in a state from `save`, for an instance of `interface` at
@@ -70,12 +137,12 @@ pub trait Slave: Sized + Clone {
         saved: &[f64],
         interface: Interface,
         time: f64,
-    ) -> Result<Self, String>;
+    ) -> ModelResult<Self>;
 
     /// Initialization ends at `time` with the inputs in `values`: the model's clock starts
     /// (a sampled controller runs its first instant), or the model refuses a start it could
     /// not run from, changing nothing; by default nothing happens.
-    fn start(&mut self, _values: &Values, _time: f64) -> Result<(), String> {
+    fn start(&mut self, _values: &Values, _time: f64) -> ModelResult<()> {
         Ok(())
     }
 

@@ -261,7 +261,7 @@ pub(crate) fn value_error<S: Slave>(
     let mut probe = values.clone();
     probe.set(vr, value.clone());
     Some(match S::check(info, &probe) {
-        Err(e) => e,
+        Err(e) => e.message().to_string(),
         Ok(_) => format!(
             "{} = {} is not allowed: {}",
             v.name,

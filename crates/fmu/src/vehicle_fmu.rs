@@ -7,7 +7,7 @@
 use ewb_models::brake::parameters::Range;
 use ewb_models::vehicle::MIN_V_STOP;
 use ewb_models::vehicle::{QuarterVehicle, VehicleParameters};
-use fmi_export::slave::Slave;
+use fmi_export::slave::{ModelError, ModelResult, Slave};
 use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, RealVariable, Values};
 use fmi_export::variables::{
@@ -322,7 +322,7 @@ impl Slave for VehicleSlave {
         info
     }
 
-    fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {
+    fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>> {
         let layout = Layout::of(info)?;
         // The layer has checked each against min and max; the same rule, named.
         for ((name, unit, _, _, range), &v) in parameters().iter().zip(&layout.parameters) {
@@ -330,7 +330,8 @@ impl Slave for VehicleSlave {
             if !range.contains(value) {
                 return Err(format!(
                     "parameter {name} = {value:?} is not allowed: it must be {range} ({unit})"
-                ));
+                )
+                .into());
             }
         }
         // Burckhardt's curve brakes at every slip: mu(s) >= 0 on [0, 1] holds where it
@@ -343,12 +344,13 @@ impl Slave for VehicleSlave {
                 "c3 = {c3:?} is not allowed with c1 = {c1:?} and c2 = {c2:?}: the friction at \
                  lock-up, c1 (1 - exp(-c2)) - c3, would be negative (a locked wheel would push \
                  the car); c3 must be <= {locked:?}"
-            ));
+            )
+            .into());
         }
         Ok(vec![])
     }
 
-    fn new(info: &FmuInfo, values: &Values) -> Result<Self, String> {
+    fn new(info: &FmuInfo, values: &Values) -> ModelResult<Self> {
         let layout = Layout::of(info)?;
         let get = |name| layout.parameter(values, name);
         let p = VehicleParameters {
@@ -375,15 +377,15 @@ impl Slave for VehicleSlave {
         })
     }
 
-    fn start(&mut self, _: &Values, time: f64) -> Result<(), String> {
+    fn start(&mut self, _: &Values, time: f64) -> ModelResult<()> {
         self.start = time;
         Ok(())
     }
 
-    fn do_step(&mut self, values: &Values, _: &InputRates, _: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &Values, _: &InputRates, _: f64, h: f64) -> ModelResult<()> {
         self.vehicle
             .advance(values.real(self.layout.torque), h)
-            .map_err(|e| e.to_string())
+            .map_err(|e| ModelError::Refused(e.to_string()))
     }
 
     fn output(&self, vr: ValueReference, _: &Values) -> f64 {
@@ -401,31 +403,6 @@ impl Slave for VehicleSlave {
         }
     }
 
-    fn output_derivative(&self, _: ValueReference, _: &Values, _: &InputRates) -> f64 {
-        // maxOutputDerivativeOrder = 0: the layer refuses the call before it comes here.
-        f64::NAN
-    }
-
-    fn partial_derivative(&self, _: ValueReference, _: ValueReference, _: &Values) -> f64 {
-        // providesDirectionalDerivative = false: the layer refuses the call.
-        f64::NAN
-    }
-
-    fn retune(&mut self, _: &FmuInfo, _: &Values) -> Result<(), String> {
-        // No tunable parameters: the layer never asks.
-        Ok(())
-    }
-
-    fn continuous(&self, _: ValueReference, _: &Values) -> f64 {
-        // Co-Simulation only: a Model Exchange instance is refused at fmi2Instantiate.
-        f64::NAN
-    }
-
-    fn continuous_partial(&self, _: ValueReference, _: ValueReference, _: &Values) -> f64 {
-        // Co-Simulation only, as above.
-        f64::NAN
-    }
-
     fn save(&self) -> Vec<f64> {
         let mut saved = vec![self.start];
         saved.extend(self.vehicle.save());
@@ -438,13 +415,13 @@ impl Slave for VehicleSlave {
         saved: &[f64],
         _: Interface,
         _: f64,
-    ) -> Result<Self, String> {
+    ) -> ModelResult<Self> {
         let mut slave = Self::new(info, values)?;
         let (&start, rest) = saved
             .split_first()
             .ok_or("a saved vehicle state holds its start time first")?;
         if !start.is_finite() {
-            return Err(format!("the saved start time {start} is not finite"));
+            return Err(format!("the saved start time {start} is not finite").into());
         }
         slave.start = start;
         slave.vehicle.restore(rest)?;

@@ -167,7 +167,11 @@ unsafe fn checked<S: Slave>(
     body: impl FnOnce(&mut Instance<S>) -> Outcome,
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
-    unsafe { with::<S>(c, super::state_machine::function(call), |i| i.run(call, body)) }
+    unsafe {
+        with::<S>(c, super::state_machine::function(call), |i| {
+            i.run(call, body)
+        })
+    }
 }
 
 /// A capability a call needs: its flag's name, and where the description declares it.

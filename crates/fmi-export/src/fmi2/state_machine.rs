@@ -110,9 +110,7 @@ pub fn allows(call: Call, state: State, interface: Interface) -> bool {
         Call::GetStatus(_) => matches!(state, StepComplete | StepFailed | Terminated),
         Call::EnterEventMode | Call::SetTime => matches!(state, EventMode | ContinuousTimeMode),
         Call::NewDiscreteStates | Call::EnterContinuousTimeMode => state == EventMode,
-        Call::CompletedIntegratorStep | Call::SetContinuousStates => {
-            state == ContinuousTimeMode
-        }
+        Call::CompletedIntegratorStep | Call::SetContinuousStates => state == ContinuousTimeMode,
         Call::GetEventIndicators | Call::GetContinuousStates => {
             matches!(
                 state,

@@ -3,7 +3,8 @@
 
 use super::{Instance, Slave, directional};
 use crate::fault::{Fault, Outcome};
-use crate::state::{Call, Interface, Status};
+use crate::slave::ModelError;
+use crate::state::{Call, Interface, State, Status};
 use crate::time::{StopTime, time_tolerance};
 use crate::values::Values;
 use crate::variables::{Causality, ValueReference};
@@ -58,7 +59,14 @@ impl<S: Slave> Instance<S> {
             ..
         } = self;
         if let Some(slave) = slave {
-            slave.do_step(values, rates, t, h)?;
+            if let Err(e) = slave.do_step(values, rates, t, h) {
+                // fmi2Discard: the step could not be completed; only the status, the outputs
+                // at the communication point and termination remain (StepFailed).
+                if matches!(e, ModelError::Discard(_)) {
+                    self.state = State::StepFailed;
+                }
+                return Err(e.into());
+            }
             for (vr, value) in slave.discrete_outputs(values) {
                 values.set(vr, value);
             }

@@ -13,7 +13,7 @@ use ewb_models::brake::parameters::{Pads, Parameters, REAL_PARAMETERS};
 use ewb_models::brake::{Model, ModelId, StateSpace};
 use ewb_models::ecu::{Ecu, EcuError, GAINS, Gains, Reading};
 use ewb_models::hybrid::{ContactLaw, HybridStepper, drive};
-use fmi_export::slave::Slave;
+use fmi_export::slave::{ModelError, ModelResult, Slave};
 use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, IntegerVariable, RealVariable, Values};
 use fmi_export::variables::{Capabilities, Causality, FmuInfo, Value, ValueReference, stable_guid};
@@ -348,13 +348,13 @@ impl<M: Model> Slave for BrakeSlave<M> {
         info
     }
 
-    fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {
+    fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>> {
         let layout = Layout::of::<M>(info)?;
         let warnings = layout.design(values).validate(M::ID)?;
         Ok(warnings.iter().map(|w| w.to_string()).collect())
     }
 
-    fn check_start(info: &FmuInfo, values: &Values) -> Result<(), String> {
+    fn check_start(info: &FmuInfo, values: &Values) -> ModelResult<()> {
         let layout = Layout::of::<M>(info)?;
         let x_gap = values.real(layout.x_gap);
         if x_gap > 0.0 {
@@ -369,13 +369,14 @@ impl<M: Model> Slave for BrakeSlave<M> {
                     "x_gap = {x_gap:?} m and the start value {name} = {value:?} are not allowed \
                      together: with a clearance the brake starts at rest x_gap off the disc; set \
                      either x_gap or the start values"
-                ));
+                )
+                .into());
             }
         }
         Ok(())
     }
 
-    fn new(info: &FmuInfo, values: &Values) -> Result<Self, String> {
+    fn new(info: &FmuInfo, values: &Values) -> ModelResult<Self> {
         let layout = Layout::of::<M>(info)?;
         let p = layout.parameters(values);
         M::validate(&p).map_err(|e| e.to_string())?;
@@ -403,13 +404,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         })
     }
 
-    fn do_step(
-        &mut self,
-        values: &Values,
-        rates: &InputRates,
-        t: f64,
-        h: f64,
-    ) -> Result<(), String> {
+    fn do_step(&mut self, values: &Values, rates: &InputRates, t: f64, h: f64) -> ModelResult<()> {
         let result = match &mut self.ecu {
             Some(ecu) => {
                 let f_req = self.layout.f_req;
@@ -428,7 +423,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
                     .map_err(EcuError::from)
             }
         };
-        result.map_err(|e| e.to_string())
+        result.map_err(|e| ModelError::Refused(e.to_string()))
     }
 
     fn output(&self, vr: ValueReference, values: &Values) -> f64 {
@@ -472,7 +467,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         factor * self.stepper.stepper().model().d[row] * slope
     }
 
-    fn retune(&mut self, info: &FmuInfo, values: &Values) -> Result<(), String> {
+    fn retune(&mut self, info: &FmuInfo, values: &Values) -> ModelResult<()> {
         let p = self.layout.parameters(values);
         M::validate(&p).map_err(|e| e.to_string())?;
         debug_assert_eq!(info.variables.len(), self.layout.roles.len());
@@ -553,7 +548,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         saved: &[f64],
         interface: Interface,
         time: f64,
-    ) -> Result<Self, String> {
+    ) -> ModelResult<Self> {
         let mut slave = Self::new(info, values)?;
         let (&code, rest) = saved
             .split_first()
@@ -566,7 +561,8 @@ impl<M: Model> Slave for BrakeSlave<M> {
             return Err(format!(
                 "the saved Model Exchange mode {code} is neither 0 (pads in contact) nor, under \
                  the unilateral law, 1 (lifted)"
-            ));
+            )
+            .into());
         };
         if rest.len() < ECU_SAVED {
             return Err("a saved state holds the controller's state after its mode".into());
@@ -580,7 +576,8 @@ impl<M: Model> Slave for BrakeSlave<M> {
                 return Err(format!(
                     "the saved controller state {ecu:?} is not allowed in voltage mode \
                      (control = voltage has no controller: it must be zeros)"
-                ));
+                )
+                .into());
             }
             None => {}
         }
@@ -588,7 +585,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         Ok(slave)
     }
 
-    fn start(&mut self, values: &Values, time: f64) -> Result<(), String> {
+    fn start(&mut self, values: &Values, time: f64) -> ModelResult<()> {
         if let Some(ecu) = &mut self.ecu {
             ecu.check_start(time)?;
             let f_req = values.real(self.layout.f_req);

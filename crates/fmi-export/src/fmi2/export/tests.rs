@@ -3,6 +3,7 @@
 //! the input 13.
 
 use super::*;
+use crate::slave::{ModelError, ModelResult};
 use crate::values::{BooleanVariable, InputRates, RealVariable, StringVariable, Values};
 use crate::variables::{
     BaseType, Capabilities, Causality, FmuInfo, Kind, Value, Variability, Variable,
@@ -85,20 +86,25 @@ impl Slave for Panicky {
             model_exchange: true,
         }
     }
-    fn check(info: &FmuInfo, values: &Values) -> Result<Vec<String>, String> {
+    fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>> {
         match values.string(label(info)?) {
             "" => Err("label = \"\" is not allowed: it must not be empty".into()),
             _ => Ok(vec![]),
         }
     }
-    fn new(info: &FmuInfo, _: &Values) -> Result<Self, String> {
+    fn new(info: &FmuInfo, _: &Values) -> ModelResult<Self> {
         Ok(Panicky {
             u: info.real("u")?,
             enabled: info.boolean("enabled")?,
         })
     }
-    fn do_step(&mut self, values: &Values, _: &InputRates, _: f64, _: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &Values, _: &InputRates, _: f64, _: f64) -> ModelResult<()> {
         assert!(values.real(self.u) != 13.0, "unlucky input");
+        if values.real(self.u) == 7.0 {
+            return Err(ModelError::Discard(
+                "u = 7 needs a shorter step".to_string(),
+            ));
+        }
         Ok(())
     }
     fn output_derivative(&self, _: ValueReference, _: &Values, _: &InputRates) -> f64 {
@@ -107,7 +113,7 @@ impl Slave for Panicky {
     fn partial_derivative(&self, _: ValueReference, _: ValueReference, _: &Values) -> f64 {
         1.0
     }
-    fn retune(&mut self, _: &FmuInfo, _: &Values) -> Result<(), String> {
+    fn retune(&mut self, _: &FmuInfo, _: &Values) -> ModelResult<()> {
         Ok(())
     }
     fn continuous(&self, vr: ValueReference, values: &Values) -> f64 {
@@ -125,7 +131,7 @@ impl Slave for Panicky {
         _: &[f64],
         _: crate::state::Interface,
         _: f64,
-    ) -> Result<Self, String> {
+    ) -> ModelResult<Self> {
         Self::new(info, values)
     }
     fn output(&self, _: ValueReference, values: &Values) -> f64 {
@@ -339,6 +345,47 @@ fn log_categories_are_the_descriptions() {
                 .iter()
                 .any(|m| m.contains("unknown log category \"logAll\""))
         );
+        free_instance::<Panicky>(c);
+    }
+}
+
+/// A model's Discard of a step is fmi2Discard, and the instance is in StepFailed: it answers
+/// getters and fmi2GetStatus, refuses a further step and may terminate.
+#[test]
+fn a_discarded_step_is_fmi2discard_and_step_failed() {
+    // SAFETY: valid pointers; the component is used until it is freed.
+    unsafe {
+        let c = initialised(c"discards");
+        let set_u = |u: f64| {
+            set_values::<Panicky, f64>(
+                c,
+                Call::SetValues(BaseType::Real),
+                BaseType::Real,
+                [0].as_ptr(),
+                1,
+                [u].as_ptr(),
+                Value::Real,
+            )
+        };
+        assert_eq!(set_u(7.0), fmi2Status_fmi2OK);
+        assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 1), fmi2Status_fmi2Discard);
+        assert!(
+            messages(c"discards")
+                .iter()
+                .any(|m| m == "fmi2DoStep: u = 7 needs a shorter step")
+        );
+        let component = &*(c as *const Component<Panicky>);
+        assert_eq!(
+            component.instance.state(),
+            crate::instance::State::StepFailed
+        );
+        let mut y = f64::NAN;
+        assert_eq!(
+            get_reals::<Panicky>(c, [1].as_ptr(), 1, &mut y),
+            fmi2Status_fmi2OK
+        );
+        assert_eq!(y, 7.0);
+        assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 1), fmi2Status_fmi2Error);
         free_instance::<Panicky>(c);
     }
 }
