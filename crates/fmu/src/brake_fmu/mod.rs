@@ -3,8 +3,14 @@
 //! nothing of brakes; the models (crate `ewb-models`) know nothing of FMI; this module is
 //! where they meet. Variables are found in the table by name, once, when a model is built.
 
+mod describe;
+mod layout;
+mod saved;
 mod structure;
 mod table;
+
+pub use describe::{common_variables, described_info, info, model_description};
+use layout::{Layout, Role};
 
 pub use table::{ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_R_EFF, DEFAULT_V_MAX};
 
@@ -19,161 +25,6 @@ use fmi_export::values::{BooleanVariable, InputRates, IntegerVariable, RealVaria
 use fmi_export::variables::{Capabilities, Causality, FmuInfo, Value, ValueReference, stable_guid};
 use std::marker::PhantomData;
 use std::sync::Arc;
-
-/// What a variable of the table is to the model.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Role {
-    /// Row `row` of the model's output (in `OUTPUTS`), times n_faces mu r_eff for T_b.
-    Output { row: usize, torque: bool },
-    /// The time derivative of the model's state `k`.
-    Derivative(usize),
-    /// The voltage the motor sees.
-    Drive,
-    /// The requested clamping force (force-request mode).
-    Request,
-    /// A parameter or the input: a value, not a model quantity.
-    Value,
-}
-
-/// The variables the glue uses, found by name in the table.
-#[derive(Clone, Debug)]
-struct Layout {
-    v_m: RealVariable,
-    f_req: RealVariable,
-    control: IntegerVariable,
-    force_control: BooleanVariable,
-    /// The ECU's settings, in the order of `GAINS`.
-    gains: Vec<RealVariable>,
-    parameters: Vec<RealVariable>,
-    r_eff: RealVariable,
-    n_faces: IntegerVariable,
-    actuation: IntegerVariable,
-    contact: IntegerVariable,
-    x_gap: RealVariable,
-    v_max: RealVariable,
-    /// The model's states, in its order.
-    states: Vec<RealVariable>,
-    /// The role of each variable, by value reference.
-    roles: Vec<Role>,
-}
-
-impl Layout {
-    fn of<M: Model>(info: &FmuInfo) -> Result<Layout, String> {
-        let states = M::STATES
-            .iter()
-            .map(|s| info.real(s))
-            .collect::<Result<Vec<_>, _>>()?;
-        let roles = info
-            .variables
-            .iter()
-            .map(|v| match (v.causality, v.derivative) {
-                (Causality::Output, _) if v.name == "V_drive" => Role::Drive,
-                (Causality::Input, _) if v.name == "F_req" => Role::Request,
-                (Causality::Output, _) => Role::Output {
-                    row: table::output_index(v.name),
-                    torque: v.name == "T_b",
-                },
-                (Causality::Local, Some(of)) => states
-                    .iter()
-                    .position(|s| s.vr() == of)
-                    .map_or(Role::Value, Role::Derivative),
-                _ => Role::Value,
-            })
-            .collect();
-        Ok(Layout {
-            v_m: info.real("V_m")?,
-            f_req: info.real("F_req")?,
-            control: info.integer("control")?,
-            force_control: info.boolean("force_control")?,
-            gains: GAINS
-                .iter()
-                .map(|g| info.real(g.name))
-                .collect::<Result<_, _>>()?,
-            parameters: REAL_PARAMETERS
-                .iter()
-                .map(|rp| info.real(rp.name))
-                .collect::<Result<_, _>>()?,
-            r_eff: info.real("r_eff")?,
-            n_faces: info.integer("n_faces")?,
-            actuation: info.integer("actuation")?,
-            contact: info.integer("contact")?,
-            x_gap: info.real("x_gap")?,
-            v_max: info.real("V_max")?,
-            states,
-            roles,
-        })
-    }
-
-    fn law(&self, values: &Values) -> ContactLaw {
-        table::contact_of(values.integer(self.contact))
-    }
-
-    /// Force-request mode when control = force, or force_control = true (for importers
-    /// that cannot set the Enumeration).
-    fn control(&self, values: &Values) -> Control {
-        if values.boolean(self.force_control) {
-            Control::Force
-        } else {
-            table::control_of(values.integer(self.control))
-        }
-    }
-
-    /// The ECU's settings from the values of their variables.
-    fn gains(&self, values: &Values) -> Gains {
-        let mut g = Gains::default();
-        for (gain, &v) in GAINS.iter().zip(&self.gains) {
-            (gain.set)(&mut g, values.real(v));
-        }
-        g
-    }
-
-    /// The ECU of force-request mode (none in voltage mode), holding 0 V until it starts.
-    fn ecu(&self, values: &Values, p: &Parameters) -> Option<Ecu> {
-        let c = p.coefficients();
-        let theta_rest = -values.real(self.x_gap) / (c.a3 * c.a4);
-        (self.control(values) == Control::Force)
-            .then(|| Ecu::new(self.gains(values), theta_rest, values.real(self.v_max)))
-    }
-
-    /// The start state: the lifted rest state x_gap off the disc
-    /// ([`rest_state`](ewb_models::brake::design::rest_state)), or the states' start values.
-    fn start_state(&self, names: &[&str], values: &Values, p: &Parameters) -> Vec<f64> {
-        let x_gap = values.real(self.x_gap);
-        if x_gap == 0.0 {
-            return self.states.iter().map(|&s| values.real(s)).collect();
-        }
-        ewb_models::brake::design::rest_state(p, x_gap, names)
-    }
-
-    /// The whole design from the values of the parameter variables.
-    fn design(&self, values: &Values) -> Design {
-        Design {
-            parameters: self.parameters(values),
-            r_eff: values.real(self.r_eff),
-            n_faces: values.integer(self.n_faces),
-            contact: self.law(values),
-            x_gap: values.real(self.x_gap),
-            v_max: values.real(self.v_max),
-            control: self.control(values),
-            gains: self.gains(values),
-        }
-    }
-
-    /// The design from the values of the parameter variables.
-    fn parameters(&self, values: &Values) -> Parameters {
-        let mut p = Parameters::default();
-        for (rp, &v) in REAL_PARAMETERS.iter().zip(&self.parameters) {
-            (rp.set)(&mut p, values.real(v));
-        }
-        p.actuation = table::actuation_of(values.integer(self.actuation));
-        p
-    }
-
-    /// n_faces * mu * r_eff [m]: T_b per unit F_c.
-    fn torque_per_force(&self, values: &Values, p: &Parameters) -> f64 {
-        f64::from(values.integer(self.n_faces)) * p.mu * values.real(self.r_eff)
-    }
-}
 
 /// An EWB model served as an FMI 2.0 slave (Co-Simulation and Model Exchange).
 pub struct BrakeSlave<M: Model> {
@@ -291,9 +142,6 @@ impl<M: Model> BrakeSlave<M> {
         self.times_states(ss.c.row(TRAVEL).iter().copied(), values)
     }
 }
-
-/// How many numbers the ECU's state takes in a saved state.
-const ECU_SAVED: usize = 4;
 
 /// How far beyond the supply limit (relative) V_m must be for the warning.
 const SATURATION_NOTICE: f64 = 1e-9;
@@ -536,10 +384,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
     /// The mode (contact 0, lifted 1) for Model Exchange, the ECU's state (four zeros in
     /// voltage mode), then the stepper's exact state and mode.
     fn save(&self) -> Vec<f64> {
-        let mut saved = vec![f64::from(u8::from(self.pads == Pads::Lifted))];
-        saved.extend(self.ecu.as_ref().map_or([0.0; ECU_SAVED], Ecu::save));
-        saved.extend(self.stepper.save());
-        saved
+        self.saved()
     }
 
     fn restore(
@@ -549,40 +394,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         interface: Interface,
         time: f64,
     ) -> ModelResult<Self> {
-        let mut slave = Self::new(info, values)?;
-        let (&code, rest) = saved
-            .split_first()
-            .ok_or("a saved state holds at least its mode")?;
-        slave.pads = if code == 0.0 {
-            Pads::Contact
-        } else if code == 1.0 && slave.law == ContactLaw::Unilateral {
-            Pads::Lifted
-        } else {
-            return Err(format!(
-                "the saved Model Exchange mode {code} is neither 0 (pads in contact) nor, under \
-                 the unilateral law, 1 (lifted)"
-            )
-            .into());
-        };
-        if rest.len() < ECU_SAVED {
-            return Err("a saved state holds the controller's state after its mode".into());
-        }
-        let (ecu, rest) = rest.split_at(ECU_SAVED);
-        match &mut slave.ecu {
-            // Co-Simulation runs every instant before the step's end; a Model Exchange
-            // integrator may have passed instants it has not handled yet.
-            Some(saved) => saved.restore(ecu, time, interface == Interface::CoSimulation)?,
-            None if ecu.iter().any(|&x| x != 0.0) => {
-                return Err(format!(
-                    "the saved controller state {ecu:?} is not allowed in voltage mode \
-                     (control = voltage has no controller: it must be zeros)"
-                )
-                .into());
-            }
-            None => {}
-        }
-        slave.stepper.restore(rest)?;
-        Ok(slave)
+        Self::restored(info, values, saved, interface, time)
     }
 
     fn start(&mut self, values: &Values, time: f64) -> ModelResult<()> {
@@ -669,50 +481,6 @@ impl<M: Model> BrakeSlave<M> {
             Pads::Contact
         };
     }
-}
-
-/// The FMU's info for a model chosen at run time.
-pub fn info(id: ModelId) -> FmuInfo {
-    use ewb_models::brake::*;
-    match id {
-        ModelId::Benchmark => BrakeSlave::<Benchmark>::info(),
-        ModelId::Rom1 => BrakeSlave::<Rom1>::info(),
-        ModelId::Rom2 => BrakeSlave::<Rom2>::info(),
-        ModelId::Rom3 => BrakeSlave::<Rom3>::info(),
-        ModelId::Rom4 => BrakeSlave::<Rom4>::info(),
-        ModelId::Rom5 => BrakeSlave::<Rom5>::info(),
-        ModelId::Rom6 => BrakeSlave::<Rom6>::info(),
-    }
-}
-
-/// The FMU's info with its ModelStructure (outputs', derivatives' and initial unknowns'
-/// dependencies), for the modelDescription.
-pub fn described_info(id: ModelId) -> FmuInfo {
-    let sensitivity = structure::Sensitivity::of(id);
-    let mut info = info(id);
-    let (outputs, derivatives) = structure::continuous(&info, &sensitivity);
-    info.output_dependencies = outputs;
-    info.derivative_dependencies = derivatives;
-    info.initial_dependencies = structure::initial(&info, &sensitivity)
-        .into_iter()
-        .map(|(vr, deps)| (vr, Some(deps)))
-        .collect();
-    info
-}
-
-/// The modelDescription.xml of a model's FMU.
-pub fn model_description(id: ModelId) -> String {
-    fmi_export::fmi2::description::model_description(&described_info(id))
-}
-
-/// The number of variables all seven FMUs share (the state derivatives of Model Exchange
-/// follow them, one per state of the model).
-pub fn common_variables() -> usize {
-    info(ModelId::Benchmark)
-        .variables
-        .iter()
-        .filter(|v| v.causality != Causality::Local)
-        .count()
 }
 
 #[cfg(test)]

@@ -16,239 +16,14 @@ use ewb::brake_fmu::info;
 use ewb::fmi::sys::*;
 use ewb_test_support::ffi::*;
 use proptest::prelude::*;
+
+mod ops;
+mod oracle;
+
+use ops::*;
+use oracle::allowed;
 use proptest::test_runner::{Config, TestRunner};
 use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// The states of the standard's tables that a sequence can reach.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum St {
-    None,
-    Instantiated,
-    Init,
-    /// Co-Simulation.
-    StepComplete,
-    /// Model Exchange.
-    EventMode,
-    /// Model Exchange.
-    ContinuousTime,
-    Terminated,
-    Error,
-}
-
-/// Which FMU state a state call is given.
-#[derive(Clone, Copy, Debug)]
-enum Which {
-    /// One of the instance's own live states (the k-th, modulo how many there are).
-    Own(usize),
-    /// One the instance made and freed.
-    Freed,
-    /// A live state of another instance of the same model and interface.
-    Sibling,
-    /// A live state of an instance of the same model and the other interface.
-    OtherInterface,
-    /// A live state of another model's library.
-    OtherLibrary,
-    Null,
-}
-
-/// Which bytes fmi2DeSerializeFMUstate is given.
-#[derive(Clone, Copy, Debug)]
-enum Bytes {
-    /// A blob this instance serialised (the k-th, modulo how many there are).
-    Own(usize),
-    Sibling,
-    OtherInterface,
-    OtherLibrary,
-    Corrupt,
-}
-
-#[derive(Clone, Debug)]
-enum Op {
-    Instantiate {
-        good_guid: bool,
-        good_name: bool,
-    },
-    Setup {
-        start: f64,
-        stop: Option<f64>,
-    },
-    Enter,
-    Exit,
-    Terminate,
-    Reset,
-    SetReal {
-        vrs: Vec<u32>,
-        values: Vec<f64>,
-        null: bool,
-    },
-    SetInteger {
-        vrs: Vec<u32>,
-        values: Vec<i32>,
-    },
-    GetReal {
-        vrs: Vec<u32>,
-        null: bool,
-    },
-    DoStep {
-        t_offset: f64,
-        h: f64,
-    },
-    DebugLogging {
-        on: bool,
-        categories: Vec<&'static str>,
-    },
-    LastSuccessfulTime,
-    // Model Exchange
-    EnterEventMode,
-    NewDiscreteStates,
-    EnterContinuousTime,
-    CompletedIntegratorStep,
-    SetTime {
-        t_offset: f64,
-    },
-    SetStates {
-        value: f64,
-    },
-    GetDerivatives,
-    // FMU states
-    GetState {
-        reuse: bool,
-    },
-    SetState(Which),
-    FreeState(Which),
-    Serialize(Which),
-    Deserialize {
-        bytes: Bytes,
-        garbage_out: bool,
-    },
-    Free,
-}
-
-fn value() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        Just(0.0),
-        Just(-1.0),
-        Just(12.0),
-        Just(0.3),
-        Just(5e8),
-        Just(1e-300),
-        Just(1e300),
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        Just(f64::NEG_INFINITY),
-        -1e3..1e3f64,
-    ]
-}
-
-fn step_size() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        Just(1e-3),
-        Just(0.0),
-        Just(-1e-3),
-        Just(1e-12),
-        Just(1e3),
-        Just(1e305),
-        Just(f64::MAX),
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        1e-6..1e-1f64,
-    ]
-}
-
-fn which() -> impl Strategy<Value = Which> {
-    prop_oneof![
-        4 => (0usize..4).prop_map(Which::Own),
-        1 => Just(Which::Freed),
-        1 => Just(Which::Sibling),
-        1 => Just(Which::OtherInterface),
-        1 => Just(Which::OtherLibrary),
-        1 => Just(Which::Null),
-    ]
-}
-
-fn bytes() -> impl Strategy<Value = Bytes> {
-    prop_oneof![
-        4 => (0usize..4).prop_map(Bytes::Own),
-        1 => Just(Bytes::Sibling),
-        1 => Just(Bytes::OtherInterface),
-        1 => Just(Bytes::OtherLibrary),
-        1 => Just(Bytes::Corrupt),
-    ]
-}
-
-fn op() -> impl Strategy<Value = Op> {
-    let vrs = prop::collection::vec(0u32..34, 0..4);
-    prop_oneof![
-        1 => (any::<bool>(), any::<bool>()).prop_map(|(g, n)| Op::Instantiate { good_guid: g, good_name: n }),
-        2 => (prop_oneof![Just(0.0), Just(f64::NAN), -1.0..1.0f64],
-              prop_oneof![Just(None), Just(Some(0.05)), Just(Some(5.0)), Just(Some(-3.0))])
-            .prop_map(|(start, stop)| Op::Setup { start, stop }),
-        2 => Just(Op::Enter),
-        2 => Just(Op::Exit),
-        1 => Just(Op::Terminate),
-        1 => Just(Op::Reset),
-        4 => (vrs.clone(), prop::collection::vec(value(), 4), any::<bool>())
-            .prop_map(|(vrs, values, null)| Op::SetReal { null: null && values[0] > 100.0, vrs, values }),
-        2 => (vrs.clone(), prop::collection::vec(-2i32..20, 4)).prop_map(|(vrs, values)| Op::SetInteger { vrs, values }),
-        3 => (vrs, any::<bool>()).prop_map(|(vrs, null)| Op::GetReal { vrs, null }),
-        5 => (prop_oneof![Just(0.0), Just(0.0), Just(1e-3), Just(f64::NAN), Just(1e-15)], step_size())
-            .prop_map(|(t_offset, h)| Op::DoStep { t_offset, h }),
-        1 => (any::<bool>(), prop::sample::subsequence(vec!["logAll", "logStatusError", "bogus%s"], 0..3))
-            .prop_map(|(on, categories)| Op::DebugLogging { on, categories }),
-        1 => Just(Op::LastSuccessfulTime),
-        1 => Just(Op::EnterEventMode),
-        1 => Just(Op::NewDiscreteStates),
-        2 => Just(Op::EnterContinuousTime),
-        1 => Just(Op::CompletedIntegratorStep),
-        2 => prop_oneof![Just(0.0), Just(1e-3), Just(10.0), Just(f64::NAN)].prop_map(|t_offset| Op::SetTime { t_offset }),
-        2 => value().prop_map(|value| Op::SetStates { value }),
-        2 => Just(Op::GetDerivatives),
-        3 => any::<bool>().prop_map(|reuse| Op::GetState { reuse }),
-        3 => which().prop_map(Op::SetState),
-        2 => which().prop_map(Op::FreeState),
-        2 => which().prop_map(Op::Serialize),
-        2 => (bytes(), any::<bool>()).prop_map(|(bytes, garbage_out)| Op::Deserialize { bytes, garbage_out }),
-        1 => Just(Op::Free),
-    ]
-}
-
-/// Which calls the standard allows in each state (FMI 2.0, sections 3.2.3 and 4.2.4, as the
-/// Reference FMUs mask them); a function of the other interface never.
-fn allowed(st: St, op: &Op, me: bool) -> bool {
-    use St::*;
-    match op {
-        Op::Instantiate { .. } => st == None,
-        Op::Setup { .. } | Op::Enter => st == Instantiated,
-        Op::Exit => st == Init,
-        Op::Terminate => matches!(st, StepComplete | EventMode | ContinuousTime),
-        Op::Reset | Op::DebugLogging { .. } => st != None,
-        Op::GetState { .. }
-        | Op::SetState(_)
-        | Op::FreeState(_)
-        | Op::Serialize(_)
-        | Op::Deserialize { .. } => st != None,
-        // FMI 2.0 section 3.2.3: in Continuous-Time Mode fmi2SetReal (of continuous inputs)
-        // alone; fmi2SetInteger, fmi2SetBoolean and fmi2SetString only at events.
-        Op::SetReal { .. } => {
-            matches!(
-                st,
-                Instantiated | Init | StepComplete | EventMode | ContinuousTime
-            )
-        }
-        Op::SetInteger { .. } => matches!(st, Instantiated | Init | StepComplete | EventMode),
-        Op::GetReal { .. } => matches!(
-            st,
-            Init | StepComplete | EventMode | ContinuousTime | Terminated | Error
-        ),
-        Op::DoStep { .. } => !me && st == StepComplete,
-        Op::LastSuccessfulTime => !me && matches!(st, StepComplete | Terminated),
-        Op::EnterEventMode | Op::SetTime { .. } => me && matches!(st, EventMode | ContinuousTime),
-        Op::NewDiscreteStates | Op::EnterContinuousTime => me && st == EventMode,
-        Op::CompletedIntegratorStep | Op::SetStates { .. } => me && st == ContinuousTime,
-        Op::GetDerivatives => me && matches!(st, EventMode | ContinuousTime | Terminated | Error),
-        Op::Free => true,
-    }
-}
 
 /// What the test knows of an FMU state: where it is, and the instance it describes.
 #[derive(Clone, Copy, Debug)]
@@ -664,54 +439,87 @@ fn run_sequence(fmu: &Fmu, other_model: &Fmu, me: bool, ops: &[Op]) -> Result<()
                 continue;
             }
         };
-        prop_assert!(status <= 4, "invalid status {}", status);
-        prop_assert!(status != fmi2Status_fmi2Fatal, "{:?} was fatal", op);
-        if !legal {
-            prop_assert_eq!(status, ERROR, "{:?} in {:?} must fail", op, st);
-            prop_assert!(
-                messages(&name)
-                    .iter()
-                    .skip(logged_before)
-                    .any(|m| m.contains("illegal call in state")),
-                "{:?}",
-                op
-            );
-        } else if let Some(e) = expected {
-            prop_assert_eq!(
-                status,
-                e,
-                "{:?} in {:?}: {:?}",
-                op,
-                st,
-                messages(&name).last()
-            );
-        }
-        if status == fmi2Status_fmi2Discard {
-            prop_assert!(me, "{:?}: Discard in Co-Simulation", op);
-            prop_assert!(
-                message_count(&name) > logged_before,
-                "{:?}: a discard without a message",
-                op
-            );
-            continue; // the instance is unchanged
-        }
-        if status == ERROR {
-            prop_assert!(
-                message_count(&name) > logged_before,
-                "{:?}: an error without a message",
-                op
-            );
-            st = St::Error;
-            continue;
-        }
-        st = after;
+        st = match check_answer(&name, op, st, me, legal, expected, status, logged_before)? {
+            Some(error_or_same) => error_or_same,
+            None => after,
+        };
     }
+    finish(fmu, other_model, me, c, &name, &others)
+}
+
+/// Checks a call's answer against the oracle: an illegal call fails with a message, a legal
+/// one answers what is known of it, a Discard (Model Exchange only) or an error is logged.
+/// Returns the state the instance is then in if the answer decides it (unchanged after a
+/// Discard, Error after an error); `None`: the call's own next state.
+#[allow(clippy::too_many_arguments)]
+fn check_answer(
+    name: &str,
+    op: &Op,
+    st: St,
+    me: bool,
+    legal: bool,
+    expected: Option<fmi2Status>,
+    status: fmi2Status,
+    logged_before: usize,
+) -> Result<Option<St>, TestCaseError> {
+    prop_assert!(status <= 4, "invalid status {}", status);
+    prop_assert!(status != fmi2Status_fmi2Fatal, "{:?} was fatal", op);
+    if !legal {
+        prop_assert_eq!(status, ERROR, "{:?} in {:?} must fail", op, st);
+        prop_assert!(
+            messages(name)
+                .iter()
+                .skip(logged_before)
+                .any(|m| m.contains("illegal call in state")),
+            "{:?}",
+            op
+        );
+    } else if let Some(e) = expected {
+        prop_assert_eq!(
+            status,
+            e,
+            "{:?} in {:?}: {:?}",
+            op,
+            st,
+            messages(name).last()
+        );
+    }
+    if status == fmi2Status_fmi2Discard {
+        prop_assert!(me, "{:?}: Discard in Co-Simulation", op);
+        prop_assert!(
+            message_count(name) > logged_before,
+            "{:?}: a discard without a message",
+            op
+        );
+        return Ok(Some(st)); // the instance is unchanged
+    }
+    if status == ERROR {
+        prop_assert!(
+            message_count(name) > logged_before,
+            "{:?}: an error without a message",
+            op
+        );
+        return Ok(Some(St::Error));
+    }
+    Ok(None)
+}
+
+/// The end of a sequence: after fmi2Reset (or in a new instance, if the sequence freed its
+/// own) a clean run equals a fresh instance's, bit for bit; then everything is freed.
+fn finish(
+    fmu: &Fmu,
+    other_model: &Fmu,
+    me: bool,
+    mut c: fmi2Component,
+    name: &str,
+    others: &Others,
+) -> Result<(), TestCaseError> {
     // After fmi2Reset, a clean run equals a fresh instance's, bit for bit.
     if c.is_null() {
         c = if me {
-            fmu.instantiate_me(&name)
+            fmu.instantiate_me(name)
         } else {
-            fmu.instantiate(&name)
+            fmu.instantiate(name)
         };
     } else {
         prop_assert_eq!(fmu.one("fmi2Reset", c), OK);
@@ -726,14 +534,14 @@ fn run_sequence(fmu: &Fmu, other_model: &Fmu, me: bool, ops: &[Op]) -> Result<()
     fmu.free(fresh);
     fmu.free(c);
     for (donor_fmu, (dc, _, _)) in [
-        (fmu, others.sibling),
-        (fmu, others.other_interface),
-        (other_model, others.other_library),
+        (fmu, &others.sibling),
+        (fmu, &others.other_interface),
+        (other_model, &others.other_library),
     ] {
-        donor_fmu.free(dc);
+        donor_fmu.free(*dc);
     }
     for n in [
-        name.clone(),
+        name.to_string(),
         fresh_name,
         format!("{name}-sibling"),
         format!("{name}-interface"),

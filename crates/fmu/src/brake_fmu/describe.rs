@@ -1,0 +1,47 @@
+//! The seven brakes chosen at run time: their infos and modelDescriptions.
+
+use super::*;
+
+/// The FMU's info for a model chosen at run time.
+pub fn info(id: ModelId) -> FmuInfo {
+    use ewb_models::brake::*;
+    match id {
+        ModelId::Benchmark => BrakeSlave::<Benchmark>::info(),
+        ModelId::Rom1 => BrakeSlave::<Rom1>::info(),
+        ModelId::Rom2 => BrakeSlave::<Rom2>::info(),
+        ModelId::Rom3 => BrakeSlave::<Rom3>::info(),
+        ModelId::Rom4 => BrakeSlave::<Rom4>::info(),
+        ModelId::Rom5 => BrakeSlave::<Rom5>::info(),
+        ModelId::Rom6 => BrakeSlave::<Rom6>::info(),
+    }
+}
+
+/// The FMU's info with its ModelStructure (outputs', derivatives' and initial unknowns'
+/// dependencies), for the modelDescription.
+pub fn described_info(id: ModelId) -> FmuInfo {
+    let sensitivity = structure::Sensitivity::of(id);
+    let mut info = info(id);
+    let (outputs, derivatives) = structure::continuous(&info, &sensitivity);
+    info.output_dependencies = outputs;
+    info.derivative_dependencies = derivatives;
+    info.initial_dependencies = structure::initial(&info, &sensitivity)
+        .into_iter()
+        .map(|(vr, deps)| (vr, Some(deps)))
+        .collect();
+    info
+}
+
+/// The modelDescription.xml of a model's FMU.
+pub fn model_description(id: ModelId) -> String {
+    fmi_export::fmi2::description::model_description(&described_info(id))
+}
+
+/// The number of variables all seven FMUs share (the state derivatives of Model Exchange
+/// follow them, one per state of the model).
+pub fn common_variables() -> usize {
+    info(ModelId::Benchmark)
+        .variables
+        .iter()
+        .filter(|v| v.causality != Causality::Local)
+        .count()
+}
