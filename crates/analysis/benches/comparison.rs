@@ -67,7 +67,7 @@ fn main() {
         1e3 * curves
     );
 
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
     let mut maps = String::new();
     for (x, y) in [
         ("L_m=1e-4:5e-2:log:50", "M_w=0.05:3:log:50"),

@@ -59,7 +59,7 @@ impl DesignFile for Design {
                 self.n_faces = value
                     .as_i64()
                     .and_then(|n| i32::try_from(n).ok())
-                    .ok_or_else(|| format!("{name} = {value} is not an integer"))?
+                    .ok_or_else(|| format!("{name} = {value} is not an integer"))?;
             }
             "actuation" => self.parameters.actuation = parse_item(name, &ACTUATIONS, value)?,
             "contact" => self.contact = parse_item(name, &CONTACTS, value)?,

@@ -274,12 +274,14 @@ impl Sweep {
                     }
                     points
                         .lock()
-                        .unwrap_or_else(|e| e.into_inner())
+                        .unwrap_or_else(std::sync::PoisonError::into_inner)
                         .extend(mine);
                 });
             }
         });
-        let mut points = points.into_inner().unwrap_or_else(|e| e.into_inner());
+        let mut points = points
+            .into_inner()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         points.sort_by_key(|p| p.index);
         points
     }

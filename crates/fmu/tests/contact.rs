@@ -53,7 +53,7 @@ fn a_state_saved_while_lifted_restores_lifted_bit_for_bit() {
             (0..1000)
                 .flat_map(|k| {
                     assert_eq!(fmu.set(c, &[vr("V_m")], &[12.0]), OK);
-                    assert_eq!(fmu.step(c, t + k as f64 * 1e-3, 1e-3), OK);
+                    assert_eq!(fmu.step(c, t + f64::from(k) * 1e-3, 1e-3), OK);
                     fmu.get(c, &vrs(&["F_c", "X_w", "V_drive"])).1
                 })
                 .collect()

@@ -188,11 +188,11 @@ fn an_input_ramp_is_an_exact_first_order_hold() {
             let mut worst = 0f64;
             let mut peak = 0f64;
             for k in 0..2000 {
-                let u = slope * k as f64 * 1e-3;
+                let u = slope * f64::from(k) * 1e-3;
                 assert_eq!(fmu.set(c, &[vr("V_m")], &[u]), OK);
                 // SAFETY: one-element arrays.
                 unsafe { assert_eq!(derivs(c, &vr("V_m"), 1, &1, &slope), OK) };
-                assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
+                assert_eq!(fmu.step(c, f64::from(k) * 1e-3, 1e-3), OK);
                 x = r.advance(&x, u, slope);
                 let f_c = big_output(&ss, 0, &x);
                 let got = fmu.get(c, &[vr("F_c"), vr("V_m")]).1;
@@ -234,7 +234,7 @@ fn output_derivatives_are_exact() {
                     dy.as_mut_ptr()
                 ),
                 OK
-            )
+            );
         };
         // The library's matrices at the model's own state: dy/dt = C (A x + B u).
         let ss = id.state_space(&p);
@@ -312,7 +312,7 @@ fn directional_derivatives_are_the_feed_through() {
             assert_eq!(
                 dir(c, unknowns.as_ptr(), 7, &vr("V_m"), 1, &2.0, d.as_mut_ptr()),
                 OK
-            )
+            );
         };
         let dm = id.state_space(&p).d;
         let expected = [dm[0], 0.0, dm[1], dm[2], dm[3], dm[4], dm[5]].map(|v| 2.0 * v);
@@ -370,7 +370,7 @@ fn pad_friction_can_change_between_steps() {
                 }
                 let (r, s) = if k < 500 { (&r1, &s1) } else { (&r2, &s2) };
                 assert_eq!(fmu.set(c, &[vr("V_m")], &[12.0]), OK);
-                assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
+                assert_eq!(fmu.step(c, f64::from(k) * 1e-3, 1e-3), OK);
                 x = r.advance(&x, 12.0, 0.0);
                 let f_c = big_output(s, 0, &x);
                 let got = fmu.get(c, &[vr("F_c"), vr("T_b")]).1;

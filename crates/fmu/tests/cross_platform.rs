@@ -101,7 +101,7 @@ fn brake_trace(id: ModelId, lines: &mut Vec<String>) {
     assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", me), OK);
     assert_eq!(fmu.set(me, &[vr("V_m")], &[7.0]), OK);
     for k in 0..20 {
-        let s = 1e-3 * (k as f64 - 10.0);
+        let s = 1e-3 * (f64::from(k) - 10.0);
         let x: Vec<f64> = (0..id.order())
             .map(|j| s * (j as f64 + 1.0) / 3.0)
             .collect();
@@ -146,7 +146,7 @@ fn vehicle_trace(lines: &mut Vec<String>) {
     for k in 0..4000 {
         let torque = if k < 2000 { 1500.0 } else { 3000.0 };
         assert_eq!(fmu.set(c, &[vr("T_b")], &[torque]), OK);
-        assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
+        assert_eq!(fmu.step(c, f64::from(k) * 1e-3, 1e-3), OK);
         lines.push(format!(
             "QuarterVehicle {k}: {}",
             bits(&fmu.get(c, &outputs).1)

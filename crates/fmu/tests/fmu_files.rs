@@ -40,7 +40,7 @@ fn all_seven_share_one_interface() {
             let is_state = id.states().contains(&a.name);
             match a.causality {
                 ewb::fmi::variables::Causality::Output => {
-                    assert_eq!(a.start, is_state.then_some(Value::Real(0.0)))
+                    assert_eq!(a.start, is_state.then_some(Value::Real(0.0)));
                 }
                 _ => assert_eq!(a.start, b.start, "{id} {}", a.name),
             }

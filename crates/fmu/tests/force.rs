@@ -244,7 +244,7 @@ fn a_huge_request_keeps_the_integrator_finite() {
     for k in 0..2000 {
         assert_eq!(fmu.set(c, &[vr("F_req")], &[1.7e308]), OK);
         assert_eq!(
-            fmu.step(c, k as f64 * 1e-3, 1e-3),
+            fmu.step(c, f64::from(k) * 1e-3, 1e-3),
             OK,
             "step {k}: {:?}",
             messages("huge-request")

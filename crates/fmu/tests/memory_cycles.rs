@@ -108,7 +108,7 @@ fn vehicle_cycles(cycles: usize) {
         fmu.initialize(c);
         assert_eq!(fmu.set(c, &[vr("T_b")], &[5e3]), OK);
         for k in 0..400 {
-            assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
+            assert_eq!(fmu.step(c, f64::from(k) * 1e-3, 1e-3), OK);
         }
         let state = fmu.new_state(c);
         let blob = fmu.serialize(c, state).unwrap();

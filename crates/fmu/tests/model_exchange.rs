@@ -139,7 +139,7 @@ fn the_initial_state_can_be_set_in_co_simulation_too() {
         assert_eq!(fmu.get(c, &[vr("F_c")]).1[0], reference.outputs(0.0)[0]);
         for k in 0..100 {
             assert_eq!(fmu.set(c, &[vr("V_m")], &[3.0]), OK);
-            assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
+            assert_eq!(fmu.step(c, f64::from(k) * 1e-3, 1e-3), OK);
             reference.step(3.0, 0.0, 1e-3).unwrap();
             assert_eq!(
                 fmu.get(c, &[vr("F_c")]).1[0],

@@ -39,7 +39,7 @@ fn outputs_change_with_an_input_only_where_listed() {
             fmu.initialize(c);
             for k in 0..20 {
                 assert_eq!(fmu.set(c, &vrs(&["V_m", "F_req"]), &[6.0, 2000.0]), OK);
-                assert_eq!(fmu.step(c, k as f64 * 1e-3, 1e-3), OK);
+                assert_eq!(fmu.step(c, f64::from(k) * 1e-3, 1e-3), OK);
             }
             let before = fmu.get(c, &outputs).1;
             for (input, value) in [("V_m", 3.0), ("F_req", 500.0)] {

@@ -15,7 +15,7 @@ fn states_left_unfreed_are_freed_with_their_instance() {
         fmu.initialize(c);
         for step in 0..20 {
             assert_eq!(fmu.set(c, &[vr("V_m")], &[12.0]), OK);
-            assert_eq!(fmu.step(c, step as f64 * 1e-3, 1e-3), OK);
+            assert_eq!(fmu.step(c, f64::from(step) * 1e-3, 1e-3), OK);
             let _left_unfreed = fmu.new_state(c);
         }
         fmu.free(c);

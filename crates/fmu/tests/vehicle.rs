@@ -149,7 +149,7 @@ fn the_lowest_standstill_speed_is_reached_at_millisecond_steps() {
     let mut k = 0;
     while fmu.get(c, &[vr("v")]).1[0] > 0.0 {
         assert_eq!(
-            fmu.step(c, k as f64 * 1e-3, 1e-3),
+            fmu.step(c, f64::from(k) * 1e-3, 1e-3),
             OK,
             "{:?}",
             messages("vehicle-slow-stop")

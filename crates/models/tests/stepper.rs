@@ -119,7 +119,7 @@ fn stepping_coordinates_are_always_invertible() {
         test_designs().into_iter().map(|(_, p)| p).collect();
     let base = ewb_models::Parameters::default();
     for k in 0..200u32 {
-        let scale = |j: u32| 10f64.powf(((k * 7 + j * 13) % 41) as f64 / 10.0 - 2.0);
+        let scale = |j: u32| 10f64.powf(f64::from((k * 7 + j * 13) % 41) / 10.0 - 2.0);
         let mut p = base;
         p.k_a *= scale(1);
         p.d_a *= scale(2);

@@ -1,5 +1,8 @@
 //! Loading an FMU library through libloading, with its log captured (fmi-sys's C logger
 //! formats the message, then calls the `log` crate, which this module records).
+// The helpers pass the components and states the FMU made back to its functions: the tests'
+// subject is what the FMU does with them, NULL and foreign pointers included.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 use ewb::ModelId;
 use ewb::brake_fmu::info;

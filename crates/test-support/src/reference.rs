@@ -91,8 +91,8 @@ pub fn expm(m: &BigMatrix) -> BigMatrix {
     let mut term = BigMatrix::identity(m.n);
     for j in 1..=80 {
         term = term.mul(&t);
-        let inv = big(1.0) / big(j as f64);
-        for x in term.v.iter_mut() {
+        let inv = big(1.0) / big(f64::from(j));
+        for x in &mut term.v {
             *x = &*x * &inv;
         }
         for (a, b) in e.v.iter_mut().zip(&term.v) {

@@ -119,7 +119,7 @@ fn run(args: &[String]) -> Result<String, Failure> {
 
 fn models(args: &[String]) -> Result<String, Failure> {
     match args {
-        [] => Ok(ModelId::ALL.map(|m| m.name()).join("\n")),
+        [] => Ok(ModelId::ALL.map(ewb_models::ModelId::name).join("\n")),
         [flag] if flag == "--json" => {
             let catalog =
                 ewb_analysis::catalog::catalog(&Parameters::default()).map_err(Failure::Input)?;
@@ -248,7 +248,7 @@ fn options(args: &[String], extra: &[&str]) -> Result<Options, Failure> {
                         "--seed = {value:?} is not allowed: it must be an integer from 0 to {}",
                         u64::MAX
                     ))
-                })?
+                })?;
             }
             "--frequencies" => {
                 experiment.frequencies = value.parse().map_err(|_| {
@@ -257,7 +257,7 @@ fn options(args: &[String], extra: &[&str]) -> Result<Options, Failure> {
                          2 to {}",
                         comparison::MAX_FREQUENCIES
                     ))
-                })?
+                })?;
             }
             "--models" => {
                 let chosen = value
@@ -366,7 +366,7 @@ fn sweep(args: &[String]) -> Result<String, Failure> {
                                  from 1 to {MAX_THREADS}"
                             ))
                         })?,
-                )
+                );
             }
         }
     }

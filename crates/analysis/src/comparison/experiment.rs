@@ -228,10 +228,10 @@ fn interpolate(table: &[(f64, f64)], time: f64) -> f64 {
 
 /// SplitMix64 (Steele, Lea and Flood 2014): the random input's generator, small enough to be
 /// the same in Rust and Python (compare_roms.py).
-struct SplitMix64(u64);
+pub(super) struct SplitMix64(pub(super) u64);
 
 impl SplitMix64 {
-    fn next(&mut self) -> u64 {
+    pub(super) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);

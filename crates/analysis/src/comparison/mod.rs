@@ -126,7 +126,7 @@ fn compare_valid(
     // The benchmark's F_c is kept; each ROM's error is summed as it is stepped.
     let mut bench = Vec::with_capacity(schedule.len() + 1);
     run(experiment.models[0], design, &schedule, |_, f| {
-        bench.push(f)
+        bench.push(f);
     })?;
     let errors = experiment
         .models
@@ -304,6 +304,7 @@ impl Comparison {
 
 #[cfg(test)]
 mod tests {
+    use super::experiment::SplitMix64;
     use super::*;
 
     #[test]

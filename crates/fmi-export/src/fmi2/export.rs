@@ -89,7 +89,7 @@ fn send(
                 category.as_ptr(),
                 c"%s".as_ptr(),
                 message.as_ptr(),
-            )
+            );
         };
     }
 }
@@ -136,7 +136,7 @@ unsafe fn with_parts<S: Slave>(
         Err(panic) => {
             let what = panic
                 .downcast_ref::<&str>()
-                .map(|s| s.to_string())
+                .map(std::string::ToString::to_string)
                 .or_else(|| panic.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "panic".to_string());
             component.instance.fatal(call, &what);
@@ -151,7 +151,7 @@ unsafe fn with_parts<S: Slave>(
             component.environment,
             &component.name,
             records,
-        )
+        );
     }));
     to_c(status)
 }
@@ -377,7 +377,13 @@ pub unsafe fn free_instance<S: Slave>(c: fmi2Component) {
         return;
     }
     // SAFETY: by this function's contract; the marker check refuses foreign pointers.
-    let status = unsafe { checked::<S>(c, Call::FreeInstance, |i| i.free()) };
+    let status = unsafe {
+        checked::<S>(
+            c,
+            Call::FreeInstance,
+            super::super::instance::Instance::free,
+        )
+    };
     if status == fmi2Status_fmi2Error {
         return;
     }

@@ -211,7 +211,7 @@ fn held_step_ns(api: &Api, contact: i32) -> f64 {
     let c = api.start_with(&[("contact", contact)]);
     let h = 1e-3;
     for k in 0..2000 {
-        api.step(c, k as f64 * h, h, 12.0);
+        api.step(c, f64::from(k) * h, h, 12.0);
     }
     let steps = 1_000_000;
     let mut k0 = 2000;
@@ -340,7 +340,7 @@ fn main() {
         })
         .unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism()
-        .map(|n| n.get())
+        .map(std::num::NonZero::get)
         .unwrap_or(1);
     println!("machine: {machine}, {cores} cores");
 

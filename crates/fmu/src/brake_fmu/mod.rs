@@ -199,7 +199,10 @@ impl<M: Model> Slave for BrakeSlave<M> {
     fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>> {
         let layout = Layout::of::<M>(info)?;
         let warnings = layout.design(values).validate(M::ID)?;
-        Ok(warnings.iter().map(|w| w.to_string()).collect())
+        Ok(warnings
+            .iter()
+            .map(std::string::ToString::to_string)
+            .collect())
     }
 
     fn check_start(info: &FmuInfo, values: &Values) -> ModelResult<()> {

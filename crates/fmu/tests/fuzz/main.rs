@@ -17,42 +17,16 @@ use ewb::fmi::sys::*;
 use ewb_test_support::ffi::*;
 use proptest::prelude::*;
 
+mod donors;
 mod ops;
 mod oracle;
+
+use donors::{Others, Saved, donor};
 
 use ops::*;
 use oracle::allowed;
 use proptest::test_runner::{Config, TestRunner};
 use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// What the test knows of an FMU state: where it is, and the instance it describes.
-#[derive(Clone, Copy, Debug)]
-struct Saved {
-    st: St,
-    time: f64,
-    /// stopTime and the startTime it was set with.
-    stop: Option<(f64, f64)>,
-}
-
-/// States and blobs from other instances, made once per sequence.
-struct Others {
-    sibling: (fmi2Component, fmi2FMUstate, Vec<u8>),
-    other_interface: (fmi2Component, fmi2FMUstate, Vec<u8>),
-    other_library: (fmi2Component, fmi2FMUstate, Vec<u8>),
-}
-
-/// An initialised instance of `fmu` of the given interface, with one state and its blob.
-fn donor(fmu: &Fmu, name: &str, me: bool) -> (fmi2Component, fmi2FMUstate, Vec<u8>) {
-    let c = if me {
-        fmu.instantiate_me(name)
-    } else {
-        fmu.instantiate(name)
-    };
-    fmu.initialize(c);
-    let s = fmu.new_state(c);
-    let blob = fmu.serialize(c, s).unwrap();
-    (c, s, blob)
-}
 
 static CALLS: AtomicUsize = AtomicUsize::new(0);
 static NAMES: AtomicUsize = AtomicUsize::new(0);

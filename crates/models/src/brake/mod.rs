@@ -257,7 +257,7 @@ impl ModelId {
     /// The model of a modelIdentifier, or an error that names the seven.
     pub fn parse(name: &str) -> Result<ModelId, String> {
         ModelId::from_name(name).ok_or_else(|| {
-            let ids = ModelId::ALL.map(|m| m.name()).join(", ");
+            let ids = ModelId::ALL.map(ModelId::name).join(", ");
             format!("unknown model {name:?}: the models are {ids}")
         })
     }

@@ -70,7 +70,7 @@ pub(super) fn scan(
         if !Modal::clear(modal.travel(&start[..n]) + bias, reach, pads) {
             let mut inner = start;
             for j in 1..8 {
-                let tj = t + dt * (j - 1) as f64 / 8.0;
+                let tj = t + dt * f64::from(j - 1) / 8.0;
                 modal.propagate(&mut inner, &sub, u + du * tj, du);
                 let end = tj + dt / 8.0;
                 if beyond(end, with_bias(modal.travel_and_noise(&inner[..n]))) {

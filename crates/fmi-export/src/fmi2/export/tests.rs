@@ -554,7 +554,10 @@ fn typed_calls_refuse_other_types_and_null_strings() {
 #[test]
 fn handles_name_the_variable_and_its_type() {
     let info = Panicky::info();
-    assert_eq!(info.real("u").map(|v| v.vr()), Ok(ValueReference(0)));
+    assert_eq!(
+        info.real("u").map(crate::values::RealVariable::vr),
+        Ok(ValueReference(0))
+    );
     assert_eq!(
         info.boolean("label"),
         Err("Panicky variable label is of type String, not Boolean".into())
