@@ -12,16 +12,16 @@ use serde_json::{Value, json};
 /// The item of a design file's value: its name or its item value.
 fn parse_item<T: Copy>(name: &str, items: &Items<T>, value: &Value) -> Result<T, String> {
     let found = match value {
-        Value::String(s) => items.iter().find(|(_, _, n, _)| n == s),
+        Value::String(s) => items.iter().find(|item| item.name == s),
         Value::Number(n) => n
             .as_i64()
-            .and_then(|k| items.iter().find(|(_, v, ..)| i64::from(*v) == k)),
+            .and_then(|k| items.iter().find(|item| i64::from(item.code) == k)),
         _ => None,
     };
-    found.map(|&(x, ..)| x).ok_or_else(|| {
+    found.map(|item| item.value).ok_or_else(|| {
         let allowed: Vec<String> = items
             .iter()
-            .map(|(_, v, n, _)| format!("{n} ({v})"))
+            .map(|item| format!("{} ({})", item.name, item.code))
             .collect();
         format!(
             "{name} = {value} is not allowed: it must be {}",

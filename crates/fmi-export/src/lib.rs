@@ -18,6 +18,7 @@
 //! The FMI 2.0 front end, [`fmi2`]: its state machine, modelDescription.xml, C functions and
 //! stubs.
 
+pub mod builder;
 pub mod fault;
 pub mod fmi2;
 pub mod instance;

@@ -28,23 +28,54 @@ impl fmt::Display for ValueReference {
     }
 }
 
-/// FMI 2.0 causality.
+/// A variable's causality: what it is to the importer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Causality {
+    /// Set by the importer before initialization (or, if tunable, between steps).
     Parameter,
+    /// Computed from the parameters, once, by the model (`Slave::initial_values`), and never
+    /// set by the importer.
+    CalculatedParameter,
+    /// Set by the importer at every communication point or event.
     Input,
+    /// Computed by the model on request.
     Output,
-    /// A state derivative (Model Exchange).
+    /// Computed by the model on request, not for connections: a state derivative (its
+    /// `derivative` names the state) or an internal variable.
     Local,
 }
 
 impl Causality {
+    /// The causality's name in a modelDescription.
     pub fn name(self) -> &'static str {
         match self {
             Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
             Causality::Input => "input",
             Causality::Output => "output",
             Causality::Local => "local",
+        }
+    }
+}
+
+/// How a variable's value is given at initialization, declared, never inferred.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    /// The start value is the value (a parameter; a state the importer may start elsewhere).
+    Exact,
+    /// The start value is a guess the model may change.
+    Approx,
+    /// The model computes the value; there is no start value.
+    Calculated,
+}
+
+impl Initial {
+    /// The attribute's value in a modelDescription.
+    pub fn name(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Approx => "approx",
+            Initial::Calculated => "calculated",
         }
     }
 }
@@ -164,14 +195,95 @@ pub struct Variable {
     pub causality: Causality,
     pub variability: Variability,
     pub kind: Kind,
-    /// The start value, of the variable's base type. An output with a start value is a
-    /// continuous state whose initial value may be set (initial="exact").
+    /// The start value, of the variable's base type.
     pub start: Option<Value>,
+    /// How the value is given at initialization; `None` writes no attribute (the
+    /// standard's default for the causality and variability: inputs, calculated outputs,
+    /// derivatives).
+    pub initial: Option<Initial>,
     /// For a state derivative: the value reference of its state.
     pub derivative: Option<ValueReference>,
 }
 
 impl Variable {
+    /// A variable of any causality with no start value, no initial attribute and no
+    /// description; the constructors below make the usual ones.
+    pub fn new(
+        name: &'static str,
+        causality: Causality,
+        variability: Variability,
+        kind: Kind,
+    ) -> Variable {
+        Variable {
+            name,
+            description: String::new(),
+            causality,
+            variability,
+            kind,
+            start: None,
+            initial: None,
+            derivative: None,
+        }
+    }
+
+    /// A fixed parameter with its exact start value.
+    pub fn parameter(name: &'static str, kind: Kind, start: Value) -> Variable {
+        Variable {
+            start: Some(start),
+            initial: Some(Initial::Exact),
+            ..Variable::new(name, Causality::Parameter, Variability::Fixed, kind)
+        }
+    }
+
+    /// An input with its start value: continuous if Real, else discrete.
+    pub fn input(name: &'static str, kind: Kind, start: Value) -> Variable {
+        let variability = match kind {
+            Kind::Real { .. } => Variability::Continuous,
+            _ => Variability::Discrete,
+        };
+        Variable {
+            start: Some(start),
+            ..Variable::new(name, Causality::Input, variability, kind)
+        }
+    }
+
+    /// A continuous output the model computes (initial calculated, the default).
+    pub fn output(name: &'static str, kind: Kind) -> Variable {
+        Variable::new(name, Causality::Output, Variability::Continuous, kind)
+    }
+
+    /// A continuous output that is a state: it starts from its exact start value, which the
+    /// importer may set.
+    pub fn state(name: &'static str, kind: Kind, start: f64) -> Variable {
+        Variable {
+            start: Some(Value::Real(start)),
+            initial: Some(Initial::Exact),
+            ..Variable::output(name, kind)
+        }
+    }
+
+    /// The derivative of the state `of` (Model Exchange).
+    pub fn derivative_of(name: &'static str, kind: Kind, of: ValueReference) -> Variable {
+        Variable {
+            derivative: Some(of),
+            ..Variable::new(name, Causality::Local, Variability::Continuous, kind)
+        }
+    }
+
+    /// The variable with its description.
+    #[must_use]
+    pub fn described(mut self, description: impl Into<String>) -> Variable {
+        self.description = description.into();
+        self
+    }
+
+    /// The variable with another variability (a tunable parameter, a discrete output).
+    #[must_use]
+    pub fn with_variability(mut self, variability: Variability) -> Variable {
+        self.variability = variability;
+        self
+    }
+
     /// Whether `value`, of the variable's base type, lies within its declared range (a
     /// finite Real within min and max, an Integer within them, an Enumeration's item).
     pub fn allows(&self, value: &Value, enumerations: &[EnumerationType]) -> bool {
@@ -186,7 +298,7 @@ impl Variable {
                 .iter()
                 .filter(|e| e.name == declared_type)
                 .flat_map(|e| &e.items)
-                .any(|&(_, item, _)| item == i),
+                .any(|item| item.value == i),
             (Kind::Boolean, Value::Boolean(_)) | (Kind::String, Value::String(_)) => true,
             _ => false,
         }
@@ -210,7 +322,7 @@ impl Variable {
                 let items: Vec<String> = enumerations
                     .iter()
                     .filter(|e| e.name == declared_type)
-                    .flat_map(|e| e.items.iter().map(|(n, i, _)| format!("{i} ({n})")))
+                    .flat_map(|e| e.items.iter().map(|i| format!("{} ({})", i.value, i.name)))
                     .collect();
                 format!("it must be one of {}", items.join(", "))
             }
@@ -220,12 +332,28 @@ impl Variable {
     }
 }
 
+/// The default experiment: start and stop time and step size [s].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Experiment {
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+}
+
 /// A declared enumeration type.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnumerationType {
     pub name: &'static str,
-    /// (name, value, description) of each item.
-    pub items: Vec<(&'static str, i32, &'static str)>,
+    pub items: Vec<EnumerationItem>,
+}
+
+/// One item of a declared enumeration type.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnumerationItem {
+    pub name: &'static str,
+    /// The item's Integer value.
+    pub value: i32,
+    pub description: &'static str,
 }
 
 /// A unit in SI base units: exponents of kg, m, s, A, K, mol, cd, rad, and display units.
@@ -243,7 +371,7 @@ pub struct Unit {
 /// undeclared one is refused as not supported). The flags that are facts of the layer itself
 /// (no execution tool, no memory callbacks, any number of instances, no asynchronous steps,
 /// no need of fmi2CompletedIntegratorStep) are written by `description` as they are.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Capabilities {
     pub can_get_and_set_fmu_state: bool,
     pub can_serialize_fmu_state: bool,
@@ -274,8 +402,7 @@ pub struct FmuInfo {
     pub enumerations: Vec<EnumerationType>,
     /// (name, description) of the log categories.
     pub log_categories: Vec<(&'static str, &'static str)>,
-    /// (start, stop, step) of the default experiment.
-    pub default_experiment: (f64, f64, f64),
+    pub default_experiment: Experiment,
     /// For each output: the inputs it depends on directly.
     pub output_dependencies: Vec<(ValueReference, Vec<ValueReference>)>,
     /// For each initial unknown: the knowns (inputs, parameters) its initial value depends

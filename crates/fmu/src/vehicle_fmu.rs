@@ -4,112 +4,14 @@
 //! T_b to its T_b) it is the braking manoeuvre of scripts/braking.py, for co-simulation
 //! engines and system descriptions (scripts/systems/).
 
-use ewb_models::brake::parameters::Range;
-use ewb_models::vehicle::MIN_V_STOP;
-use ewb_models::vehicle::{QuarterVehicle, VehicleParameters};
+use ewb_models::vehicle::{MANOEUVRE, Manoeuvre, QuarterVehicle};
 use fmi_export::slave::{ModelError, ModelResult, Slave};
 use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, RealVariable, Values};
 use fmi_export::variables::{
-    Capabilities, Causality, FmuInfo, Kind, Unit, Value, ValueReference, Variability, Variable,
-    stable_guid,
+    Capabilities, Causality, FmuInfo, Initial, Kind, Unit, Value, ValueReference, Variability,
+    Variable, stable_guid,
 };
-
-/// A Real parameter of the table: name, unit, description, default, and its physical range
-/// (a passenger car's or a truck's wheel on any of Burckhardt's roads, with room to spare;
-/// beyond it the manoeuvre overflows or a step's work has no bound).
-type Parameter = (&'static str, &'static str, &'static str, f64, Range);
-
-/// The parameters, with braking.py's defaults.
-fn parameters() -> Vec<Parameter> {
-    let p = VehicleParameters::default();
-    vec![
-        (
-            "m",
-            "kg",
-            "Quarter-vehicle mass (the load on this wheel)",
-            p.mass,
-            Range::Within(1.0, 1e5),
-        ),
-        (
-            "J_w",
-            "kg.m2",
-            "Wheel inertia (with the brake disc)",
-            p.inertia,
-            Range::Within(1e-3, 1e3),
-        ),
-        (
-            "R_w",
-            "m",
-            "Rolling radius of the wheel",
-            p.radius,
-            Range::Within(0.05, 2.0),
-        ),
-        (
-            "c1",
-            "1",
-            "Burckhardt tyre curve mu(s) = c1 (1 - exp(-c2 s)) - c3 s: c1 (dry asphalt; wet 0.857)",
-            p.tyre.c1,
-            Range::Within(1e-2, 2.0),
-        ),
-        (
-            "c2",
-            "1",
-            "Burckhardt tyre curve: c2 (dry asphalt; wet 33.822)",
-            p.tyre.c2,
-            Range::Within(1.0, 1e3),
-        ),
-        (
-            "c3",
-            "1",
-            "Burckhardt tyre curve: c3 (dry asphalt; wet 0.347)",
-            p.tyre.c3,
-            Range::Within(0.0, 1.0),
-        ),
-        (
-            "v0",
-            "m/s",
-            "Initial speed (the wheel rolls freely)",
-            100.0 / 3.6,
-            Range::Within(0.0, 100.0),
-        ),
-        (
-            "v_stop",
-            "m/s",
-            "Speed taken as standstill: the stop is located where v reaches it",
-            p.v_stop,
-            Range::Within(MIN_V_STOP, 1.0),
-        ),
-        (
-            "dt_max",
-            "s",
-            "Longest integration sub-step (RK4; shorter at low speed, where the slip is fast)",
-            p.dt_max,
-            Range::Within(1e-7, 1e-2),
-        ),
-        (
-            "F_peak",
-            "N",
-            "The driver's brake request after the ramp (output F_req)",
-            8e3,
-            Range::Within(0.0, 1e6),
-        ),
-        (
-            "t_brake",
-            "s",
-            "When the driver starts braking",
-            0.0,
-            Range::Within(0.0, 1e6),
-        ),
-        (
-            "t_rise",
-            "s",
-            "Ramp time of the request (0: a step)",
-            0.3,
-            Range::Within(0.0, 1e3),
-        ),
-    ]
-}
 
 /// The outputs: name, unit, description.
 const OUTPUTS: [(&str, &str, &str); 7] = [
@@ -140,46 +42,29 @@ fn real(unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
 }
 
 fn table() -> Vec<Variable> {
-    let mut v = vec![Variable {
-        name: "T_b",
-        description: "Brake torque (a magnitude >= 0, against the wheel's rotation)".into(),
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        kind: real("N.m", Some(0.0), None),
-        start: Some(Value::Real(0.0)),
-        derivative: None,
-    }];
+    let mut v = vec![
+        Variable::input("T_b", real("N.m", Some(0.0), None), Value::Real(0.0))
+            .described("Brake torque (a magnitude >= 0, against the wheel's rotation)"),
+    ];
     for (name, unit, description) in OUTPUTS {
-        v.push(Variable {
-            name,
-            description: description.into(),
-            causality: Causality::Output,
-            variability: Variability::Continuous,
-            kind: real(unit, None, None),
-            start: None,
-            derivative: None,
-        });
+        v.push(Variable::output(name, real(unit, None, None)).described(description));
     }
-    v.push(Variable {
-        name: "stopped",
-        description: "Whether the vehicle has come to a stop (v reached v_stop)".into(),
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        kind: Kind::Boolean,
-        start: None,
-        derivative: None,
-    });
-    for (name, unit, description, default, range) in parameters() {
-        let (min, max) = range.bounds();
-        v.push(Variable {
-            name,
-            description: description.into(),
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            kind: real(unit, Some(min), max),
-            start: Some(Value::Real(default)),
-            derivative: None,
-        });
+    v.push(
+        Variable::output("stopped", Kind::Boolean)
+            .with_variability(Variability::Discrete)
+            .described("Whether the vehicle has come to a stop (v reached v_stop)"),
+    );
+    let defaults = Manoeuvre::default();
+    for setting in &MANOEUVRE {
+        let (min, max) = setting.range.bounds();
+        v.push(
+            Variable::parameter(
+                setting.name,
+                real(setting.unit, Some(min), max),
+                Value::Real((setting.get)(&defaults)),
+            )
+            .described(setting.description),
+        );
     }
     v
 }
@@ -198,9 +83,9 @@ impl Layout {
         Ok(Layout {
             torque: info.real("T_b")?,
             stopped: info.boolean("stopped")?,
-            parameters: parameters()
+            parameters: MANOEUVRE
                 .iter()
-                .map(|p| info.real(p.0))
+                .map(|s| info.real(s.name))
                 .collect::<Result<_, _>>()?,
             outputs: OUTPUTS
                 .iter()
@@ -209,34 +94,13 @@ impl Layout {
         })
     }
 
-    /// A parameter's value by name.
-    fn parameter(&self, values: &Values, name: &str) -> f64 {
-        parameters()
-            .iter()
-            .zip(&self.parameters)
-            .find(|(p, _)| p.0 == name)
-            .map_or(f64::NAN, |(_, &v)| values.real(v))
-    }
-}
-
-/// The driver's brake request: a ramp and hold.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Request {
-    peak: f64,
-    start: f64,
-    rise: f64,
-}
-
-impl Request {
-    fn at(&self, t: f64) -> f64 {
-        let since = t - self.start;
-        if since < 0.0 {
-            0.0
-        } else if self.rise > 0.0 {
-            self.peak * (since / self.rise).min(1.0)
-        } else {
-            self.peak
+    /// The manoeuvre the parameters in `values` set.
+    fn manoeuvre(&self, values: &Values) -> Manoeuvre {
+        let mut m = Manoeuvre::default();
+        for (setting, &vr) in MANOEUVRE.iter().zip(&self.parameters) {
+            (setting.set)(&mut m, values.real(vr));
         }
+        m
     }
 }
 
@@ -244,7 +108,7 @@ impl Request {
 #[derive(Clone, Debug)]
 pub struct VehicleSlave {
     vehicle: QuarterVehicle,
-    request: Request,
+    manoeuvre: Manoeuvre,
     /// The start time (the vehicle counts time from it).
     start: f64,
     layout: std::sync::Arc<Layout>,
@@ -260,36 +124,25 @@ impl Slave for VehicleSlave {
     fn info() -> FmuInfo {
         let version = env!("CARGO_PKG_VERSION");
         let variables = table();
-        let mut info = FmuInfo {
-            model_identifier: "QuarterVehicle",
-            model_name: "QuarterVehicle".into(),
-            description: "A quarter vehicle braking on one wheel: Burckhardt tyre, wheel \
-                          lock and standstill, and the driver's brake request"
-                .into(),
-            version,
-            guid: stable_guid(&format!("ewb:QuarterVehicle:{version}")),
-            capabilities: Capabilities {
+        let mut info = FmuInfo::builder("QuarterVehicle", version, *b"EWBQVEH\0")
+            .description(
+                "A quarter vehicle braking on one wheel: Burckhardt tyre, wheel lock and \
+                 standstill, and the driver's brake request",
+            )
+            .guid(stable_guid(&format!("ewb:QuarterVehicle:{version}")))
+            .capabilities(Capabilities {
                 can_get_and_set_fmu_state: true,
                 can_serialize_fmu_state: true,
-                provides_directional_derivative: false,
-                can_interpolate_inputs: false,
-                max_output_derivative_order: 0,
                 can_handle_variable_communication_step_size: true,
-            },
-            generation_tool: format!("ewb {version}"),
-            state_magic: *b"EWBQVEH\0",
-            variables,
-            units: units(),
-            enumerations: vec![],
-            log_categories: fmi_export::instance::LOG_CATEGORIES.to_vec(),
-            default_experiment: (0.0, 10.0, 1e-3),
-            output_dependencies: vec![],
-            initial_dependencies: vec![],
-            states: vec![],
-            derivative_dependencies: vec![],
-            event_indicators: 0,
-            model_exchange: false,
-        };
+                ..Capabilities::default()
+            })
+            .generation_tool(format!("ewb {version}"))
+            .variables(variables)
+            .units(units())
+            .log_categories(&fmi_export::instance::LOG_CATEGORIES)
+            .default_experiment(0.0, 10.0, 1e-3)
+            .co_simulation_only()
+            .build();
         // No output depends on T_b directly (it acts through the step); all are computed,
         // at initialization from the parameters alone: the vehicle rolls freely at v0 (or
         // stands, at or below v_stop), the request is its ramp at the start time.
@@ -309,7 +162,7 @@ impl Slave for VehicleSlave {
         };
         info.initial_dependencies = outputs
             .iter()
-            .filter(|vr| info.variables[vr.index()].start.is_none())
+            .filter(|vr| info.variables[vr.index()].initial != Some(Initial::Exact))
             .map(|&vr| {
                 let mut deps: Vec<ValueReference> = initial(info.variables[vr.index()].name)
                     .into_iter()
@@ -325,7 +178,8 @@ impl Slave for VehicleSlave {
     fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>> {
         let layout = Layout::of(info)?;
         // The layer has checked each against min and max; the same rule, named.
-        for ((name, unit, _, _, range), &v) in parameters().iter().zip(&layout.parameters) {
+        for (setting, &v) in MANOEUVRE.iter().zip(&layout.parameters) {
+            let (name, unit, range) = (setting.name, setting.unit, setting.range);
             let value = values.real(v);
             if !range.contains(value) {
                 return Err(format!(
@@ -336,8 +190,8 @@ impl Slave for VehicleSlave {
         }
         // Burckhardt's curve brakes at every slip: mu(s) >= 0 on [0, 1] holds where it
         // does at lock-up (mu is concave), else a locked wheel would push the car.
-        let get = |name| layout.parameter(values, name);
-        let (c1, c2, c3) = (get("c1"), get("c2"), get("c3"));
+        let tyre = layout.manoeuvre(values).vehicle.tyre;
+        let (c1, c2, c3) = (tyre.c1, tyre.c2, tyre.c3);
         let locked = ewb_models::vehicle::Tyre { c1, c2, c3: 0.0 }.friction(1.0);
         if c3 > locked {
             return Err(format!(
@@ -352,26 +206,10 @@ impl Slave for VehicleSlave {
 
     fn new(info: &FmuInfo, values: &Values) -> ModelResult<Self> {
         let layout = Layout::of(info)?;
-        let get = |name| layout.parameter(values, name);
-        let p = VehicleParameters {
-            mass: get("m"),
-            inertia: get("J_w"),
-            radius: get("R_w"),
-            tyre: ewb_models::vehicle::Tyre {
-                c1: get("c1"),
-                c2: get("c2"),
-                c3: get("c3"),
-            },
-            v_stop: get("v_stop"),
-            dt_max: get("dt_max"),
-        };
+        let manoeuvre = layout.manoeuvre(values);
         Ok(VehicleSlave {
-            vehicle: QuarterVehicle::new(p, get("v0")),
-            request: Request {
-                peak: get("F_peak"),
-                start: get("t_brake"),
-                rise: get("t_rise"),
-            },
+            vehicle: QuarterVehicle::new(manoeuvre.vehicle, manoeuvre.v0),
+            manoeuvre,
             start: 0.0,
             layout: std::sync::Arc::new(layout),
         })
@@ -396,7 +234,7 @@ impl Slave for VehicleSlave {
             Some(2) => car.slip(),
             Some(3) => car.distance(),
             Some(4) => car.tyre_force(),
-            Some(5) => self.request.at(self.time()),
+            Some(5) => self.manoeuvre.request(self.time()),
             Some(6) => car.stopped_after().unwrap_or(0.0),
             // The layer asks only for the Real outputs above.
             _ => f64::NAN,

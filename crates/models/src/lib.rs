@@ -14,13 +14,15 @@
 //!   exactly across every switch;
 //! - [`ecu`]: the brake ECU's sampled force controller (force-request mode), around the
 //!   hybrid plant;
-//! - [`vehicle`]: the quarter vehicle the brake is tried in (QuarterVehicle FMU).
+//! - [`vehicle`]: the quarter vehicle the brake is tried in (QuarterVehicle FMU);
+//! - [`settings`]: a setting declared once (name, unit, meaning, range), for every table.
 #![forbid(unsafe_code)]
 
 pub mod brake;
 pub mod ecu;
 pub mod hybrid;
 pub mod numerics;
+pub mod settings;
 pub mod vehicle;
 
 pub use brake::parameters::{Actuation, Pads, Parameters};

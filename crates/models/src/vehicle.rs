@@ -16,6 +16,8 @@
 //! stops when v reaches `v_stop`; the stop is located within the sub-step, and the vehicle
 //! then stands (v = ω = 0) with its distance frozen.
 
+use crate::settings::{Range, Setting};
+
 /// The gravitational acceleration [m/s²].
 pub const G: f64 = 9.81;
 
@@ -86,6 +88,150 @@ impl Default for VehicleParameters {
         }
     }
 }
+
+/// The braking manoeuvre of the QuarterVehicle FMU: the vehicle, its initial speed and the
+/// driver's request, a ramp to `f_peak` from `t_brake` over `t_rise` (0: a step).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Manoeuvre {
+    pub vehicle: VehicleParameters,
+    /// The initial speed [m/s]; the wheel rolls freely.
+    pub v0: f64,
+    /// The request after the ramp [N].
+    pub f_peak: f64,
+    /// When the driver starts braking [s].
+    pub t_brake: f64,
+    /// The ramp time of the request [s].
+    pub t_rise: f64,
+}
+
+impl Default for Manoeuvre {
+    /// braking.py's manoeuvre: from 100 km/h, 8 kN requested over 0.3 s from the start.
+    fn default() -> Self {
+        Manoeuvre {
+            vehicle: VehicleParameters::default(),
+            v0: 100.0 / 3.6,
+            f_peak: 8e3,
+            t_brake: 0.0,
+            t_rise: 0.3,
+        }
+    }
+}
+
+impl Manoeuvre {
+    /// The driver's request at time t [N]: a ramp and hold.
+    pub fn request(&self, t: f64) -> f64 {
+        let since = t - self.t_brake;
+        if since < 0.0 {
+            0.0
+        } else if self.t_rise > 0.0 {
+            self.f_peak * (since / self.t_rise).min(1.0)
+        } else {
+            self.f_peak
+        }
+    }
+}
+
+/// The manoeuvre's settings, with their physical ranges: a passenger car's or a truck's
+/// wheel on any of Burckhardt's roads, with room to spare; beyond them the manoeuvre
+/// overflows or a step's work has no bound.
+pub const MANOEUVRE: [Setting<Manoeuvre>; 12] = [
+    Setting {
+        name: "m",
+        unit: "kg",
+        description: "Quarter-vehicle mass (the load on this wheel)",
+        range: Range::Within(1.0, 1e5),
+        get: |m| m.vehicle.mass,
+        set: |m, v| m.vehicle.mass = v,
+    },
+    Setting {
+        name: "J_w",
+        unit: "kg.m2",
+        description: "Wheel inertia (with the brake disc)",
+        range: Range::Within(1e-3, 1e3),
+        get: |m| m.vehicle.inertia,
+        set: |m, v| m.vehicle.inertia = v,
+    },
+    Setting {
+        name: "R_w",
+        unit: "m",
+        description: "Rolling radius of the wheel",
+        range: Range::Within(0.05, 2.0),
+        get: |m| m.vehicle.radius,
+        set: |m, v| m.vehicle.radius = v,
+    },
+    Setting {
+        name: "c1",
+        unit: "1",
+        description: "Burckhardt tyre curve mu(s) = c1 (1 - exp(-c2 s)) - c3 s: c1 (dry asphalt; wet 0.857)",
+        range: Range::Within(1e-2, 2.0),
+        get: |m| m.vehicle.tyre.c1,
+        set: |m, v| m.vehicle.tyre.c1 = v,
+    },
+    Setting {
+        name: "c2",
+        unit: "1",
+        description: "Burckhardt tyre curve: c2 (dry asphalt; wet 33.822)",
+        range: Range::Within(1.0, 1e3),
+        get: |m| m.vehicle.tyre.c2,
+        set: |m, v| m.vehicle.tyre.c2 = v,
+    },
+    Setting {
+        name: "c3",
+        unit: "1",
+        description: "Burckhardt tyre curve: c3 (dry asphalt; wet 0.347)",
+        range: Range::Within(0.0, 1.0),
+        get: |m| m.vehicle.tyre.c3,
+        set: |m, v| m.vehicle.tyre.c3 = v,
+    },
+    Setting {
+        name: "v0",
+        unit: "m/s",
+        description: "Initial speed (the wheel rolls freely)",
+        range: Range::Within(0.0, 100.0),
+        get: |m| m.v0,
+        set: |m, v| m.v0 = v,
+    },
+    Setting {
+        name: "v_stop",
+        unit: "m/s",
+        description: "Speed taken as standstill: the stop is located where v reaches it",
+        range: Range::Within(MIN_V_STOP, 1.0),
+        get: |m| m.vehicle.v_stop,
+        set: |m, v| m.vehicle.v_stop = v,
+    },
+    Setting {
+        name: "dt_max",
+        unit: "s",
+        description: "Longest integration sub-step (RK4; shorter at low speed, where the slip is fast)",
+        range: Range::Within(1e-7, 1e-2),
+        get: |m| m.vehicle.dt_max,
+        set: |m, v| m.vehicle.dt_max = v,
+    },
+    Setting {
+        name: "F_peak",
+        unit: "N",
+        description: "The driver's brake request after the ramp (output F_req)",
+        range: Range::Within(0.0, 1e6),
+        get: |m| m.f_peak,
+        set: |m, v| m.f_peak = v,
+    },
+    Setting {
+        name: "t_brake",
+        unit: "s",
+        description: "When the driver starts braking",
+        range: Range::Within(0.0, 1e6),
+        get: |m| m.t_brake,
+        set: |m, v| m.t_brake = v,
+    },
+    Setting {
+        name: "t_rise",
+        unit: "s",
+        description: "Ramp time of the request (0: a step)",
+        range: Range::Within(0.0, 1e3),
+        get: |m| m.t_rise,
+        set: |m, v| m.t_rise = v,
+    },
+];
 
 /// The most sub-steps one step may take: a bound on the work of one call.
 pub const MAX_SUBSTEPS: u64 = 10_000_000;

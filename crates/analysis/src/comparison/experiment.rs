@@ -62,6 +62,17 @@ impl Default for Experiment {
     }
 }
 
+/// One communication step of a schedule.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CommunicationStep {
+    /// Its start time [s].
+    pub start: f64,
+    /// Its length [s].
+    pub length: f64,
+    /// The input value held over it.
+    pub input: f64,
+}
+
 impl Experiment {
     /// Checks the options; an error names the offending value (compare_roms.py's messages).
     pub fn check(&self) -> Result<(), String> {
@@ -157,11 +168,11 @@ impl Experiment {
         }
     }
 
-    /// The communication steps (start, length, input value held) as fmpy's `simulate_fmu`
+    /// The communication steps as fmpy's `simulate_fmu`
     /// makes them for an FMU that handles variable steps: the regular points k h, cut at
     /// the input's jumps and at the stop time, with the value its `Input.interpolate` gives
     /// after an event.
-    pub fn schedule(&self) -> Vec<(f64, f64, f64)> {
+    pub fn schedule(&self) -> Vec<CommunicationStep> {
         let table = self.table();
         let times: Vec<f64> = table.iter().map(|&(t, _)| t).collect();
         let events: Vec<f64> = times
@@ -188,7 +199,11 @@ impl Experiment {
             if next > t_end && !isclose(next, t_end) {
                 next = t_end;
             }
-            steps.push((time, next - time, interpolate(&table, time)));
+            steps.push(CommunicationStep {
+                start: time,
+                length: next - time,
+                input: interpolate(&table, time),
+            });
             time = next;
             if isclose(time, next_regular) {
                 n_steps += 1;

@@ -21,7 +21,7 @@ mod experiment;
 mod python_format;
 mod recommendation;
 
-pub use experiment::{Experiment, InputKind};
+pub use experiment::{CommunicationStep, Experiment, InputKind};
 pub use python_format::{g, python_repr};
 use recommendation::recommend;
 
@@ -220,7 +220,7 @@ pub fn responses(design: &Design, experiment: &Experiment) -> Responses {
 fn run(
     id: ModelId,
     design: &Design,
-    schedule: &[(f64, f64, f64)],
+    schedule: &[CommunicationStep],
     mut sample: impl FnMut(usize, f64),
 ) -> Result<(), String> {
     let fail = |e: String| format!("{id}: {e}");
@@ -229,9 +229,10 @@ fn run(
     if design.x_gap > 0.0 {
         stepper.set_state(&design.rest_state(id));
     }
-    let first = schedule.first().map_or(0.0, |s| s.2);
+    let first = schedule.first().map_or(0.0, |s| s.input);
     sample(0, stepper.output(F_C, first));
-    for (k, &(t, h, v)) in schedule.iter().enumerate() {
+    for (k, step) in schedule.iter().enumerate() {
+        let (t, h, v) = (step.start, step.length, step.input);
         stepper
             .step(v, 0.0, h)
             .map_err(|e| fail(format!("the step at t = {t} s: {e}")))?;
@@ -344,7 +345,7 @@ mod tests {
         };
         let s = e.schedule();
         // Regular points 0.03 k, cut at the jumps 0.1, 0.2, 0.3 and at 0.35.
-        let ends: Vec<f64> = s.iter().map(|&(t, h, _)| t + h).collect();
+        let ends: Vec<f64> = s.iter().map(|c| c.start + c.length).collect();
         for jump in [0.1, 0.2, 0.3, 0.35] {
             assert!(
                 ends.iter().any(|&t| (t - jump).abs() < 1e-12),
@@ -352,12 +353,8 @@ mod tests {
             );
         }
         // The value after a jump is the new level.
-        let levels: Vec<f64> = s.iter().map(|&(_, _, v)| v).collect();
-        let at = |t: f64| {
-            s.iter()
-                .position(|&(t0, ..)| (t0 - t).abs() < 1e-12)
-                .unwrap()
-        };
+        let levels: Vec<f64> = s.iter().map(|c| c.input).collect();
+        let at = |t: f64| s.iter().position(|c| (c.start - t).abs() < 1e-12).unwrap();
         assert_ne!(levels[at(0.1) - 1], levels[at(0.1)]);
         assert!(levels.iter().all(|v| v.abs() <= 12.0));
     }

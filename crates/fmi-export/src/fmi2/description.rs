@@ -1,6 +1,6 @@
 //! modelDescription.xml, written from the same table the FMU's get and set use.
 
-use crate::variables::{Causality, FmuInfo, Kind, Value, ValueReference, Variability};
+use crate::variables::{FmuInfo, Initial, Kind, Value, ValueReference};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -332,13 +332,7 @@ pub fn model_description(info: &FmuInfo) -> String {
             description: &v.description,
             causality: v.causality.name(),
             variability: v.variability.name(),
-            // Parameters and states are exact start values; other outputs are calculated
-            // (the default); inputs and derivatives need no initial attribute.
-            initial: match v.causality {
-                Causality::Parameter if v.variability != Variability::Continuous => Some("exact"),
-                Causality::Output if v.start.is_some() => Some("exact"),
-                _ => None,
-            },
+            initial: v.initial.map(Initial::name),
             kind: match (v.kind, &v.start) {
                 (
                     Kind::Real {
@@ -450,10 +444,10 @@ pub fn model_description(info: &FmuInfo) -> String {
                         items: e
                             .items
                             .iter()
-                            .map(|&(name, value, description)| Item {
-                                name,
-                                value,
-                                description,
+                            .map(|item| Item {
+                                name: item.name,
+                                value: item.value,
+                                description: item.description,
                             })
                             .collect(),
                     },
@@ -468,9 +462,9 @@ pub fn model_description(info: &FmuInfo) -> String {
                 .collect(),
         },
         default_experiment: DefaultExperiment {
-            start: info.default_experiment.0,
-            stop: info.default_experiment.1,
-            step: info.default_experiment.2,
+            start: info.default_experiment.start,
+            stop: info.default_experiment.stop,
+            step: info.default_experiment.step,
         },
         variables: ModelVariables { variables },
         structure: ModelStructure {

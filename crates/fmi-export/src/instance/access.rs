@@ -6,7 +6,7 @@ use crate::fault::{Fault, Outcome};
 use crate::snapshot::value_error;
 use crate::state::{Call, Interface, State, Status};
 use crate::values::Values;
-use crate::variables::{BaseType, Causality, Value, ValueReference, Variability};
+use crate::variables::{BaseType, Causality, Initial, Value, ValueReference, Variability};
 use std::ffi::CStr;
 
 impl<S: Slave> Instance<S> {
@@ -75,7 +75,7 @@ impl<S: Slave> Instance<S> {
                 // In Co-Simulation a state derivative is the rate of its state output.
                 (Some(slave), Causality::Local) => match variable.derivative {
                     Some(state) => slave.output_derivative(state, &self.values, &self.rates),
-                    None => own,
+                    None => slave.output(vr, &self.values),
                 },
                 _ => own,
             };
@@ -137,9 +137,11 @@ impl<S: Slave> Instance<S> {
             let v = &self.info.variables[vr.index()];
             let settable = match (v.causality, v.variability) {
                 // A state's start value, until initialization ends.
-                (Causality::Output, _) if v.start.is_some() && before_end => Ok(()),
+                (Causality::Output, _) if v.initial == Some(Initial::Exact) && before_end => Ok(()),
                 (Causality::Output, _) => Err("it is an output"),
-                (Causality::Local, _) => Err("it is a state derivative"),
+                (Causality::CalculatedParameter, _) => Err("it is a calculated parameter"),
+                (Causality::Local, _) if v.derivative.is_some() => Err("it is a state derivative"),
+                (Causality::Local, _) => Err("it is a local variable"),
                 (Causality::Input, Variability::Continuous) => Ok(()),
                 (Causality::Input, _) if continuous_time => Err(
                     "it is a discrete input, which changes only at events, not in Continuous-Time Mode",

@@ -1,19 +1,18 @@
 //! The seven brakes chosen at run time: their infos and modelDescriptions.
 
 use super::*;
+use ewb_models::brake::ModelVisitor;
 
 /// The FMU's info for a model chosen at run time.
 pub fn info(id: ModelId) -> FmuInfo {
-    use ewb_models::brake::*;
-    match id {
-        ModelId::Benchmark => BrakeSlave::<Benchmark>::info(),
-        ModelId::Rom1 => BrakeSlave::<Rom1>::info(),
-        ModelId::Rom2 => BrakeSlave::<Rom2>::info(),
-        ModelId::Rom3 => BrakeSlave::<Rom3>::info(),
-        ModelId::Rom4 => BrakeSlave::<Rom4>::info(),
-        ModelId::Rom5 => BrakeSlave::<Rom5>::info(),
-        ModelId::Rom6 => BrakeSlave::<Rom6>::info(),
+    struct InfoOf;
+    impl ModelVisitor for InfoOf {
+        type Output = FmuInfo;
+        fn visit<M: Model>(self) -> FmuInfo {
+            BrakeSlave::<M>::info()
+        }
     }
+    id.visit(InfoOf)
 }
 
 /// The FMU's info with its ModelStructure (outputs', derivatives' and initial unknowns'

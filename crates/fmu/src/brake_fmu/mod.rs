@@ -154,39 +154,30 @@ impl<M: Model> Slave for BrakeSlave<M> {
         let id = M::ID;
         let version = env!("CARGO_PKG_VERSION");
         let variables = table::variables::<M>();
-        let mut info = FmuInfo {
-            model_identifier: id.name(),
-            model_name: id.name().to_string(),
-            description: id.description(),
-            version,
-            guid: stable_guid(&format!("ewb:{}:{version}", id.name())),
-            capabilities: Capabilities {
+        let mut info = FmuInfo::builder(id.name(), version, *b"EWBFMUS\0")
+            .description(id.description())
+            .guid(stable_guid(&format!("ewb:{}:{version}", id.name())))
+            .capabilities(Capabilities {
                 can_get_and_set_fmu_state: true,
                 can_serialize_fmu_state: true,
                 provides_directional_derivative: true,
                 can_interpolate_inputs: true,
                 max_output_derivative_order: 1,
                 can_handle_variable_communication_step_size: true,
-            },
-            generation_tool: format!("ewb {version}"),
-            state_magic: *b"EWBFMUS\0",
-            variables,
-            units: table::units(),
-            enumerations: vec![
+            })
+            .generation_tool(format!("ewb {version}"))
+            .variables(variables)
+            .units(table::units())
+            .enumerations(vec![
                 table::actuation_type(),
                 table::contact_type(),
                 table::control_type(),
-            ],
-            log_categories: fmi_export::instance::LOG_CATEGORIES.to_vec(),
-            default_experiment: (0.0, 2.0, 1e-3),
-            output_dependencies: vec![],
-            initial_dependencies: vec![],
-            states: vec![],
-            derivative_dependencies: vec![],
+            ])
+            .log_categories(&fmi_export::instance::LOG_CATEGORIES)
+            .default_experiment(0.0, 2.0, 1e-3)
             // X_w (theta_m in ROMs 5, 6): where the pads touch the disc.
-            event_indicators: 1,
-            model_exchange: true,
-        };
+            .event_indicators(1)
+            .build();
         info.states = M::STATES
             .iter()
             .filter_map(|s| info.value_reference(s))
@@ -496,16 +487,14 @@ mod tests {
     fn every_model_finds_its_layout() {
         for id in ModelId::ALL {
             let info = info(id);
-            let layout = match id {
-                ModelId::Benchmark => Layout::of::<ewb_models::brake::Benchmark>(&info),
-                ModelId::Rom1 => Layout::of::<ewb_models::brake::Rom1>(&info),
-                ModelId::Rom2 => Layout::of::<ewb_models::brake::Rom2>(&info),
-                ModelId::Rom3 => Layout::of::<ewb_models::brake::Rom3>(&info),
-                ModelId::Rom4 => Layout::of::<ewb_models::brake::Rom4>(&info),
-                ModelId::Rom5 => Layout::of::<ewb_models::brake::Rom5>(&info),
-                ModelId::Rom6 => Layout::of::<ewb_models::brake::Rom6>(&info),
+            struct LayoutOf<'a>(&'a FmuInfo);
+            impl ewb_models::brake::ModelVisitor for LayoutOf<'_> {
+                type Output = Result<Layout, String>;
+                fn visit<M: Model>(self) -> Result<Layout, String> {
+                    Layout::of::<M>(self.0)
+                }
             }
-            .unwrap();
+            let layout = id.visit(LayoutOf(&info)).unwrap();
             assert_eq!(layout.states.len(), id.order(), "{id}");
             for (v, role) in info.variables.iter().zip(&layout.roles) {
                 let expected = match (v.causality, *role) {

@@ -18,7 +18,7 @@ use ewb_models::brake::design::rest_state;
 use ewb_models::brake::parameters::{Actuation, Pads, Parameters, REAL_PARAMETERS};
 use ewb_models::brake::{F_C, ModelId, OMEGA_M, StateSpace, THETA_M};
 use ewb_models::ecu::GAINS;
-use fmi_export::variables::{Causality, FmuInfo, ValueReference};
+use fmi_export::variables::{Causality, FmuInfo, Initial, ValueReference};
 
 /// For each of some variables, the variables it depends on.
 pub type Dependencies = Vec<(ValueReference, Vec<ValueReference>)>;
@@ -204,7 +204,7 @@ pub fn initial(info: &FmuInfo, sensitivity: &Sensitivity) -> Dependencies {
     };
     info.with_causality(Causality::Output)
         .into_iter()
-        .filter(|vr| info.variables[vr.index()].start.is_none())
+        .filter(|vr| info.variables[vr.index()].initial != Some(Initial::Exact))
         .chain(derivatives.iter().copied())
         .map(|vr| (vr, depends(vr)))
         .collect()

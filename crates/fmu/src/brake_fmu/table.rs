@@ -1,16 +1,16 @@
 //! The one table of variables all seven brake FMUs share, with its units and enumeration.
 
-use ewb_models::brake::parameters::{Actuation, Parameters, REAL_PARAMETERS};
+use ewb_models::brake::design::{Choice, Design, INSTALLATION, Installed};
+use ewb_models::brake::parameters::{Actuation, Parameters, REAL_PARAMETERS, Setting};
 use ewb_models::brake::{Model, OUTPUT_UNITS, OUTPUTS};
-use ewb_models::ecu::{GAINS, Gains};
+use ewb_models::ecu::GAINS;
 use ewb_models::hybrid::ContactLaw;
 use fmi_export::variables::{
-    Causality, EnumerationType, Kind, Unit, Value, ValueReference, Variability, Variable,
+    EnumerationItem, EnumerationType, Kind, Unit, Value, ValueReference, Variability, Variable,
 };
 
 pub use ewb_models::brake::design::{
-    ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_N_FACES, DEFAULT_R_EFF, DEFAULT_V_MAX,
-    MAX_N_FACES,
+    ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_R_EFF, DEFAULT_V_MAX, MAX_N_FACES,
 };
 use ewb_models::brake::design::{Items, item_value, model_value};
 
@@ -20,7 +20,11 @@ fn enumeration_type<T>(name: &'static str, items: &Items<T>) -> EnumerationType 
         name,
         items: items
             .iter()
-            .map(|&(_, value, item, meaning)| (item, value, meaning))
+            .map(|item| EnumerationItem {
+                name: item.name,
+                value: item.code,
+                description: item.meaning,
+            })
             .collect(),
     }
 }
@@ -132,27 +136,25 @@ fn real(unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
 }
 
 /// The table of variables, identical in all seven FMUs except for the descriptions of the
-/// parameters a model neglects, and the state derivatives (Model Exchange) after it.
+/// parameters a model neglects, and the state derivatives (Model Exchange) after it. Every
+/// setting's name, unit, range and description comes from its one declaration in
+/// ewb-models (the paper's parameters, the installation, the ECU's gains).
 pub fn variables<M: Model>() -> Vec<Variable> {
     let p = Parameters::default();
-    let mut v = vec![Variable {
-        name: "V_m",
-        description: "Motor voltage, held over each communication step".into(),
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        kind: real("V", None, None),
-        start: Some(Value::Real(0.0)),
-        derivative: None,
-    }];
-    let output = |name, unit, description: &str| Variable {
-        name,
-        description: description.to_string(),
-        causality: Causality::Output,
-        variability: Variability::Continuous,
-        kind: real(unit, None, None),
-        // A state starts from its start value (0: the brake released and at rest).
-        start: M::STATES.contains(&name).then_some(Value::Real(0.0)),
-        derivative: None,
+    let design = Design::default();
+    let mut v = vec![
+        Variable::input("V_m", real("V", None, None), Value::Real(0.0))
+            .described("Motor voltage, held over each communication step"),
+    ];
+    // A state starts from its start value (0: the brake released and at rest).
+    let output = |name, unit, description: &str| {
+        let kind = real(unit, None, None);
+        if M::STATES.contains(&name) {
+            Variable::state(name, kind, 0.0)
+        } else {
+            Variable::output(name, kind)
+        }
+        .described(description)
     };
     v.push(output("F_c", "N", "Clamping force, eq. (7)"));
     v.push(output(
@@ -185,167 +187,99 @@ pub fn variables<M: Model>() -> Vec<Variable> {
             ),
             None => rp.description.to_string(),
         };
-        let (min, max) = rp.range.bounds();
-        // Pad friction changes during a braking manoeuvre: mu may change between steps.
-        let variability = if rp.name == "mu" {
-            Variability::Tunable
-        } else {
-            Variability::Fixed
-        };
-        let mut kind = real(rp.unit, Some(min), max);
+        let mut kind = setting_kind(rp);
         if let Kind::Real { display_unit, .. } = &mut kind {
             *display_unit = (rp.name == "alpha").then_some("deg");
         }
-        v.push(Variable {
-            name: rp.name,
-            description,
-            causality: Causality::Parameter,
-            variability,
-            kind,
-            start: Some(Value::Real((rp.get)(&p))),
-            derivative: None,
+        let mut variable =
+            Variable::parameter(rp.name, kind, Value::Real((rp.get)(&p))).described(description);
+        // Pad friction changes during a braking manoeuvre: mu may change between steps.
+        if rp.name == "mu" {
+            variable = variable.with_variability(Variability::Tunable);
+        }
+        v.push(variable);
+    }
+    for setting in INSTALLATION {
+        // Force-request mode, after the variables of earlier versions (whose value
+        // references stay as they were): its input before its parameters.
+        if setting.name() == "control" {
+            v.push(
+                Variable::input("F_req", real("N", None, None), Value::Real(0.0)).described(
+                    "Requested clamping force (control = force): sampled by the ECU at its \
+                     instants; <= 0 releases the brake",
+                ),
+            );
+        }
+        v.push(match setting {
+            Installed::Real(s) => {
+                let default = (s.get)(&design);
+                Variable::parameter(s.name, setting_kind(s), Value::Real(default))
+                    .described(s.describe(default))
+            }
+            Installed::Choice(c) => choice(c, &design).described(c.description),
         });
     }
-    v.push(Variable {
-        name: "r_eff",
-        description: format!(
-            "Effective friction radius of the disc, for T_b. The paper gives none: the default \
-             {DEFAULT_R_EFF} m assumes a typical passenger-car disc of 300 mm diameter"
-        ),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        kind: real("m", Some(0.0), None),
-        start: Some(Value::Real(DEFAULT_R_EFF)),
-        derivative: None,
-    });
-    v.push(Variable {
-        name: "n_faces",
-        description: "Number of friction faces (pads) acting on the disc, for T_b".into(),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        kind: Kind::Integer {
-            min: Some(1),
-            max: Some(MAX_N_FACES),
-        },
-        start: Some(Value::Integer(DEFAULT_N_FACES)),
-        derivative: None,
-    });
-    v.push(Variable {
-        name: "actuation",
-        description: "Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)"
-            .into(),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        kind: Kind::Enumeration {
-            declared_type: ACTUATION_TYPE,
-        },
-        start: Some(Value::Integer(item_value(&ACTUATIONS, p.actuation))),
-        derivative: None,
-    });
-    v.push(Variable {
-        name: "contact",
-        description: "How the pads meet the disc: linear (the paper's equations for every \
-                      X_w) or unilateral (no force while lifted, X_w < 0)"
-            .into(),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        kind: Kind::Enumeration {
-            declared_type: CONTACT_TYPE,
-        },
-        start: Some(Value::Integer(item_value(
-            &CONTACTS,
-            ContactLaw::Unilateral,
-        ))),
-        derivative: None,
-    });
-    v.push(Variable {
-        name: "x_gap",
-        description: "Clearance: at rest the pads stand x_gap off the disc (the start state \
-                      is then X_w = -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)"
-            .into(),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        kind: real("m", Some(0.0), Some(ewb_models::brake::design::MAX_X_GAP)),
-        start: Some(Value::Real(0.0)),
-        derivative: None,
-    });
-    v.push(Variable {
-        name: "V_max",
-        description: format!(
-            "Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver \
-             saturates; default {DEFAULT_V_MAX} V)"
-        ),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        kind: real("V", Some(0.0), None),
-        start: Some(Value::Real(DEFAULT_V_MAX)),
-        derivative: None,
-    });
-    // Force-request mode, after the variables of earlier versions (whose value references
-    // stay as they were).
-    v.push(Variable {
-        name: "F_req",
-        description: "Requested clamping force (control = force): sampled by the ECU at its \
-                      instants; <= 0 releases the brake"
-            .into(),
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        kind: real("N", None, None),
-        start: Some(Value::Real(0.0)),
-        derivative: None,
-    });
-    v.push(Variable {
-        name: "control",
-        description: "How the motor is commanded: voltage (the input V_m) or force (the \
-                      brake ECU's sampled controller tracks the input F_req)"
-            .into(),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        kind: Kind::Enumeration {
-            declared_type: CONTROL_TYPE,
-        },
-        start: Some(Value::Integer(item_value(&CONTROLS, Control::Voltage))),
-        derivative: None,
-    });
-    v.push(Variable {
-        name: "force_control",
-        description: "true selects force-request mode, as control = force does: for \
-                      importers that cannot set Enumerations (libcosim ignores them)"
-            .into(),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        kind: Kind::Boolean,
-        start: Some(Value::Boolean(false)),
-        derivative: None,
-    });
-    let gains = Gains::default();
     for gain in &GAINS {
-        let (min, max) = gain.range.bounds();
-        v.push(Variable {
-            name: gain.name,
-            description: gain.description.into(),
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            kind: real(gain.unit, Some(min), max),
-            start: Some(Value::Real((gain.get)(&gains))),
-            derivative: None,
-        });
+        let default = (gain.get)(&design.gains);
+        v.push(
+            Variable::parameter(gain.name, setting_kind(gain), Value::Real(default))
+                .described(gain.description),
+        );
     }
     // Model Exchange: the derivative of each state of this model, after the common table.
     for &state in M::STATES {
-        let (k, of) = (output_index(state), v.iter().position(|x| x.name == state));
-        let (name, unit, _) = DERIVATIVES[k];
-        v.push(Variable {
-            name,
-            description: format!("Time derivative of {state} (Model Exchange)"),
-            causality: Causality::Local,
-            variability: Variability::Continuous,
-            kind: real(unit, None, None),
-            start: None,
-            derivative: of.map(ValueReference::at),
-        });
+        // Every state is an output of the table above.
+        let Some(of) = v.iter().position(|x| x.name == state) else {
+            continue;
+        };
+        let (name, unit, _) = DERIVATIVES[output_index(state)];
+        v.push(
+            Variable::derivative_of(name, real(unit, None, None), ValueReference::at(of))
+                .described(format!("Time derivative of {state} (Model Exchange)")),
+        );
     }
     v
+}
+
+/// The Real kind of a setting: its unit and its range's bounds.
+fn setting_kind<T>(s: &Setting<T>) -> Kind {
+    let (min, max) = s.range.bounds();
+    real(s.unit, Some(min), max)
+}
+
+/// A choice as a parameter with the design's value as its start value.
+fn choice(c: &Choice, design: &Design) -> Variable {
+    let enumeration = |declared_type| Kind::Enumeration { declared_type };
+    match c.name {
+        "n_faces" => Variable::parameter(
+            c.name,
+            Kind::Integer {
+                min: Some(1),
+                max: Some(MAX_N_FACES),
+            },
+            Value::Integer(design.n_faces),
+        ),
+        "actuation" => Variable::parameter(
+            c.name,
+            enumeration(ACTUATION_TYPE),
+            Value::Integer(item_value(&ACTUATIONS, design.parameters.actuation)),
+        ),
+        "contact" => Variable::parameter(
+            c.name,
+            enumeration(CONTACT_TYPE),
+            Value::Integer(item_value(&CONTACTS, design.contact)),
+        ),
+        "control" => Variable::parameter(
+            c.name,
+            enumeration(CONTROL_TYPE),
+            Value::Integer(item_value(&CONTROLS, design.control)),
+        ),
+        _ => Variable::parameter(
+            c.name,
+            Kind::Boolean,
+            Value::Boolean(design.control == Control::Force),
+        ),
+    }
 }
 
 /// The position of a model output in `OUTPUTS` (0, F_c, for a name that is none).

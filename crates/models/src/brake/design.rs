@@ -36,81 +36,93 @@ pub enum Control {
     Force,
 }
 
-/// The items of an enumeration setting: the value, its item value (the FMUs' and design
-/// files'), its name and its meaning.
-pub type Items<T> = [(T, i32, &'static str, &'static str)];
+/// One item of an enumeration setting.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Item<T> {
+    /// What the item means to the models.
+    pub value: T,
+    /// Its item value, in the FMUs and design files.
+    pub code: i32,
+    /// Its name, in the FMUs and design files.
+    pub name: &'static str,
+    /// What it means, in words.
+    pub meaning: &'static str,
+}
+
+/// The items of an enumeration setting.
+pub type Items<T> = [Item<T>];
 
 /// The items of `actuation`.
-pub const ACTUATIONS: [(Actuation, i32, &str, &str); 2] = [
-    (
-        Actuation::Tangential,
-        1,
-        Actuation::Tangential.name(),
-        "beta = 0: the screw acts parallel to the disc",
-    ),
-    (
-        Actuation::Optimised,
-        2,
-        Actuation::Optimised.name(),
-        "beta = alpha: the screw acts along the wedge",
-    ),
+pub const ACTUATIONS: [Item<Actuation>; 2] = [
+    Item {
+        value: Actuation::Tangential,
+        code: 1,
+        name: Actuation::Tangential.name(),
+        meaning: "beta = 0: the screw acts parallel to the disc",
+    },
+    Item {
+        value: Actuation::Optimised,
+        code: 2,
+        name: Actuation::Optimised.name(),
+        meaning: "beta = alpha: the screw acts along the wedge",
+    },
 ];
 
 /// The items of `contact`.
-pub const CONTACTS: [(ContactLaw, i32, &str, &str); 2] = [
-    (
-        ContactLaw::Linear,
-        1,
-        "linear",
-        "the paper's equations for every X_w: the brake can pull (F_c < 0)",
-    ),
-    (
-        ContactLaw::Unilateral,
-        2,
-        "unilateral",
-        "no force while the pads are lifted off the disc (X_w < 0)",
-    ),
+pub const CONTACTS: [Item<ContactLaw>; 2] = [
+    Item {
+        value: ContactLaw::Linear,
+        code: 1,
+        name: "linear",
+        meaning: "the paper's equations for every X_w: the brake can pull (F_c < 0)",
+    },
+    Item {
+        value: ContactLaw::Unilateral,
+        code: 2,
+        name: "unilateral",
+        meaning: "no force while the pads are lifted off the disc (X_w < 0)",
+    },
 ];
 
 /// The items of `control`.
-pub const CONTROLS: [(Control, i32, &str, &str); 2] = [
-    (
-        Control::Voltage,
-        1,
-        "voltage",
-        "the input V_m drives the motor (clamped to the supply limit)",
-    ),
-    (
-        Control::Force,
-        2,
-        "force",
-        "the brake ECU's sampled controller drives the motor to track the input F_req",
-    ),
+pub const CONTROLS: [Item<Control>; 2] = [
+    Item {
+        value: Control::Voltage,
+        code: 1,
+        name: "voltage",
+        meaning: "the input V_m drives the motor (clamped to the supply limit)",
+    },
+    Item {
+        value: Control::Force,
+        code: 2,
+        name: "force",
+        meaning: "the brake ECU's sampled controller drives the motor to track the input F_req",
+    },
 ];
 
 /// The value of an item value (`default` for a value that is no item: checks refuse those
 /// before a model sees them).
-pub fn model_value<T: Copy>(items: &Items<T>, item: i32, default: T) -> T {
+pub fn model_value<T: Copy>(items: &Items<T>, code: i32, default: T) -> T {
     items
         .iter()
-        .find(|&&(_, value, ..)| value == item)
-        .map_or(default, |&(x, ..)| x)
+        .find(|item| item.code == code)
+        .map_or(default, |item| item.value)
 }
 
 /// The item value of `x`.
 pub fn item_value<T: PartialEq>(items: &Items<T>, x: T) -> i32 {
     items
         .iter()
-        .find(|(y, ..)| *y == x)
-        .map_or(0, |&(_, value, ..)| value)
+        .find(|item| item.value == x)
+        .map_or(0, |item| item.code)
 }
 
 /// The name of `x` among `items`.
 pub fn item_name<T: PartialEq>(items: &Items<T>, x: T) -> &'static str {
     items
         .iter()
-        .find(|(y, ..)| *y == x)
-        .map_or("?", |&(_, _, name, _)| name)
+        .find(|item| item.value == x)
+        .map_or("?", |item| item.name)
 }
 
 /// A whole brake, by its FMU parameters.
@@ -150,26 +162,15 @@ impl Default for Design {
 /// disc; 10 mm is beyond any brake, and the wedge travel to close it stays far from overflow.
 pub const MAX_X_GAP: f64 = 1e-2;
 
-/// The settings that are neither a real parameter of the paper nor an ECU gain, in the FMUs'
-/// order (after the paper's 15).
-const INSTALLATION: [&str; 8] = [
-    "r_eff",
-    "n_faces",
-    "actuation",
-    "contact",
-    "x_gap",
-    "V_max",
-    "control",
-    "force_control",
-];
-
 /// The real settings of the installation (the others are the paper's parameters and the
-/// ECU's gains).
-const INSTALLATION_REALS: [Setting<Design>; 3] = [
+/// ECU's gains). `{default}` in a description stands for the default value.
+pub const INSTALLATION_REALS: [Setting<Design>; 3] = [
     Setting {
         name: "r_eff",
         unit: "m",
-        description: "Effective friction radius of the disc, for T_b",
+        description: "Effective friction radius of the disc, for T_b. The paper gives none: \
+                      the default {default} m assumes a typical passenger-car disc of 300 mm \
+                      diameter",
         range: Range::Positive,
         get: |d| d.r_eff,
         set: |d, v| d.r_eff = v,
@@ -177,7 +178,8 @@ const INSTALLATION_REALS: [Setting<Design>; 3] = [
     Setting {
         name: "x_gap",
         unit: "m",
-        description: "Clearance: at rest the pads stand x_gap off the disc",
+        description: "Clearance: at rest the pads stand x_gap off the disc (the start state \
+                      is then X_w = -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)",
         range: Range::Within(0.0, MAX_X_GAP),
         get: |d| d.x_gap,
         set: |d, v| d.x_gap = v,
@@ -185,11 +187,76 @@ const INSTALLATION_REALS: [Setting<Design>; 3] = [
     Setting {
         name: "V_max",
         unit: "V",
-        description: "Supply limit of the motor driver",
+        description: "Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver \
+                      saturates; default {default} V)",
         range: Range::Positive,
         get: |d| d.v_max,
         set: |d, v| d.v_max = v,
     },
+];
+
+/// A setting that is not a real number: its name and meaning. Its values are an item table
+/// ([`ACTUATIONS`], [`CONTACTS`], [`CONTROLS`]), n_faces's range or a boolean.
+pub struct Choice {
+    pub name: &'static str,
+    pub description: &'static str,
+}
+
+/// The settings that are not real numbers.
+pub const CHOICES: [Choice; 5] = [
+    Choice {
+        name: "n_faces",
+        description: "Number of friction faces (pads) acting on the disc, for T_b",
+    },
+    Choice {
+        name: "actuation",
+        description: "Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)",
+    },
+    Choice {
+        name: "contact",
+        description: "How the pads meet the disc: linear (the paper's equations for every \
+                      X_w) or unilateral (no force while lifted, X_w < 0)",
+    },
+    Choice {
+        name: "control",
+        description: "How the motor is commanded: voltage (the input V_m) or force (the \
+                      brake ECU's sampled controller tracks the input F_req)",
+    },
+    Choice {
+        name: "force_control",
+        description: "true selects force-request mode, as control = force does: for \
+                      importers that cannot set Enumerations (libcosim ignores them)",
+    },
+];
+
+/// A setting of the installation or the command: a real one or a choice.
+#[derive(Clone, Copy)]
+pub enum Installed {
+    Real(&'static Setting<Design>),
+    Choice(&'static Choice),
+}
+
+impl Installed {
+    /// The setting's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Installed::Real(s) => s.name,
+            Installed::Choice(c) => c.name,
+        }
+    }
+}
+
+/// The settings that are neither a real parameter of the paper nor an ECU gain, in the FMUs'
+/// order (after the paper's 15).
+pub const INSTALLATION: [Installed; 8] = [
+    Installed::Real(&INSTALLATION_REALS[0]),
+    Installed::Choice(&CHOICES[0]),
+    Installed::Choice(&CHOICES[1]),
+    Installed::Choice(&CHOICES[2]),
+    Installed::Real(&INSTALLATION_REALS[1]),
+    Installed::Real(&INSTALLATION_REALS[2]),
+    Installed::Choice(&CHOICES[3]),
+    Installed::Choice(&CHOICES[4]),
 ];
 
 /// A real setting of a design, wherever it lives: a paper parameter, an ECU gain or an
@@ -246,7 +313,7 @@ impl Design {
         REAL_PARAMETERS
             .iter()
             .map(|p| p.name)
-            .chain(INSTALLATION)
+            .chain(INSTALLATION.map(Installed::name))
             .chain(GAINS.iter().map(|g| g.name))
             .collect()
     }

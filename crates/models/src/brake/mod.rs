@@ -214,42 +214,58 @@ pub(crate) fn finite_matrices(r: &Realization, p: &Parameters) -> Result<(), Par
     })
 }
 
-/// Identifies a model at run time (command line, FMU export).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ModelId {
-    Benchmark,
-    Rom1,
-    Rom2,
-    Rom3,
-    Rom4,
-    Rom5,
-    Rom6,
+/// The seven models, listed once: each one's `ModelId` variant, type and modelIdentifier.
+/// `ModelId`, `ModelId::ALL`, `ModelId::name` and `ModelId::visit` (the one match from a
+/// run-time model to its type) are made from this list.
+macro_rules! models {
+    ($($id:ident: $ty:ident, $name:literal;)*) => {
+        /// Identifies a model at run time (command line, FMU export).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum ModelId {
+            $($id,)*
+        }
+
+        impl ModelId {
+            /// Every model, the benchmark first.
+            pub const ALL: [ModelId; [$($name),*].len()] = [$(ModelId::$id),*];
+
+            /// The modelIdentifier: EwbBenchmark, EwbRom1 ... EwbRom6.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(ModelId::$id => $name,)*
+                }
+            }
+
+            /// What `visitor` does with this model's type.
+            pub fn visit<V: ModelVisitor>(self, visitor: V) -> V::Output {
+                match self {
+                    $(ModelId::$id => visitor.visit::<$ty>(),)*
+                }
+            }
+        }
+    };
+}
+
+models! {
+    Benchmark: Benchmark, "EwbBenchmark";
+    Rom1: Rom1, "EwbRom1";
+    Rom2: Rom2, "EwbRom2";
+    Rom3: Rom3, "EwbRom3";
+    Rom4: Rom4, "EwbRom4";
+    Rom5: Rom5, "EwbRom5";
+    Rom6: Rom6, "EwbRom6";
+}
+
+/// Something done with a model's type, chosen at run time by [`ModelId::visit`]: how code
+/// generic over [`Model`] (an FMU's table, its info) is reached from a `ModelId`.
+pub trait ModelVisitor {
+    /// What the visit gives.
+    type Output;
+    /// Does it with model `M`.
+    fn visit<M: Model>(self) -> Self::Output;
 }
 
 impl ModelId {
-    pub const ALL: [ModelId; 7] = [
-        ModelId::Benchmark,
-        ModelId::Rom1,
-        ModelId::Rom2,
-        ModelId::Rom3,
-        ModelId::Rom4,
-        ModelId::Rom5,
-        ModelId::Rom6,
-    ];
-
-    /// The modelIdentifier: EwbBenchmark, EwbRom1 ... EwbRom6.
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelId::Benchmark => "EwbBenchmark",
-            ModelId::Rom1 => "EwbRom1",
-            ModelId::Rom2 => "EwbRom2",
-            ModelId::Rom3 => "EwbRom3",
-            ModelId::Rom4 => "EwbRom4",
-            ModelId::Rom5 => "EwbRom5",
-            ModelId::Rom6 => "EwbRom6",
-        }
-    }
-
     pub fn from_name(name: &str) -> Option<ModelId> {
         ModelId::ALL.into_iter().find(|m| m.name() == name)
     }
@@ -324,15 +340,7 @@ impl ModelId {
     }
 
     fn dispatch(self) -> Dispatch {
-        match self {
-            ModelId::Benchmark => Dispatch::of::<Benchmark>(),
-            ModelId::Rom1 => Dispatch::of::<Rom1>(),
-            ModelId::Rom2 => Dispatch::of::<Rom2>(),
-            ModelId::Rom3 => Dispatch::of::<Rom3>(),
-            ModelId::Rom4 => Dispatch::of::<Rom4>(),
-            ModelId::Rom5 => Dispatch::of::<Rom5>(),
-            ModelId::Rom6 => Dispatch::of::<Rom6>(),
-        }
+        self.visit(DispatchOf)
     }
 }
 
@@ -350,6 +358,16 @@ struct Dispatch {
     state_space: fn(&Parameters, Pads) -> StateSpace,
     realization: fn(&Parameters, Pads) -> Realization,
     validate: fn(&Parameters) -> Result<Vec<Warning>, ParameterError>,
+}
+
+/// The visitor that collects a [`Dispatch`].
+struct DispatchOf;
+
+impl ModelVisitor for DispatchOf {
+    type Output = Dispatch;
+    fn visit<M: Model>(self) -> Dispatch {
+        Dispatch::of::<M>()
+    }
 }
 
 impl Dispatch {

@@ -5,9 +5,7 @@
 use super::*;
 use crate::slave::{ModelError, ModelResult};
 use crate::values::{BooleanVariable, InputRates, RealVariable, StringVariable, Values};
-use crate::variables::{
-    BaseType, Capabilities, Causality, FmuInfo, Kind, Value, Variability, Variable,
-};
+use crate::variables::{BaseType, Capabilities, FmuInfo, Kind, Value, Variable};
 
 /// A slave that panics when asked to step with the input 13. Its output is the input while
 /// `enabled`, else 0; its `label` must not be empty.
@@ -23,68 +21,27 @@ fn label(info: &FmuInfo) -> Result<StringVariable, String> {
 
 impl Slave for Panicky {
     fn info() -> FmuInfo {
-        let var = |name, causality, kind, start| Variable {
-            name,
-            description: String::new(),
-            causality,
-            variability: Variability::Fixed,
-            kind,
-            start,
-            derivative: None,
-        };
         let real = Kind::Real {
             unit: "1",
             display_unit: None,
             min: None,
             max: None,
         };
-        let continuous = |v: Variable| Variable {
-            variability: Variability::Continuous,
-            ..v
-        };
-        FmuInfo {
-            model_identifier: "Panicky",
-            model_name: "Panicky".into(),
-            description: String::new(),
-            version: "0",
-            guid: "{panicky}".into(),
-            capabilities: Capabilities {
-                can_get_and_set_fmu_state: false,
-                can_serialize_fmu_state: false,
-                provides_directional_derivative: false,
-                can_interpolate_inputs: false,
-                max_output_derivative_order: 0,
+        FmuInfo::builder("Panicky", "0", *b"PANICKY\0")
+            .guid("{panicky}")
+            .capabilities(Capabilities {
                 can_handle_variable_communication_step_size: true,
-            },
-            generation_tool: "test".into(),
-            state_magic: *b"PANICKY\0",
-            variables: vec![
-                continuous(var("u", Causality::Input, real, Some(Value::Real(0.0)))),
-                continuous(var("y", Causality::Output, real, None)),
-                var(
-                    "enabled",
-                    Causality::Parameter,
-                    Kind::Boolean,
-                    Some(Value::Boolean(true)),
-                ),
-                var(
-                    "label",
-                    Causality::Parameter,
-                    Kind::String,
-                    Some(Value::String("brake".into())),
-                ),
-            ],
-            units: vec![],
-            enumerations: vec![],
-            log_categories: vec![],
-            default_experiment: (0.0, 1.0, 0.1),
-            output_dependencies: vec![],
-            initial_dependencies: vec![],
-            states: vec![],
-            derivative_dependencies: vec![],
-            event_indicators: 0,
-            model_exchange: true,
-        }
+                ..Capabilities::default()
+            })
+            .generation_tool("test")
+            .variables(vec![
+                Variable::input("u", real, Value::Real(0.0)),
+                Variable::output("y", real),
+                Variable::parameter("enabled", Kind::Boolean, Value::Boolean(true)),
+                Variable::parameter("label", Kind::String, Value::String("brake".into())),
+            ])
+            .default_experiment(0.0, 1.0, 0.1)
+            .build()
     }
     fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>> {
         match values.string(label(info)?) {
