@@ -13,6 +13,7 @@ pub enum Fault {
 }
 
 impl Fault {
+    /// A call that failed, with its message.
     pub fn error(message: impl Into<String>) -> Fault {
         Fault::Error(message.into())
     }

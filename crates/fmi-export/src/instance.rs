@@ -22,8 +22,11 @@ use crate::variables::{Capabilities, FmuInfo, ValueReference};
 /// A message for the importer's logger.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LogRecord {
+    /// Its status: a warning, an error and so on.
     pub status: Status,
+    /// Its log category (one of the description's).
     pub category: &'static str,
+    /// The message, the call's name in front.
     pub message: String,
 }
 
@@ -71,7 +74,9 @@ pub fn value_references(vrs: &[u32]) -> Vec<ValueReference> {
     vrs.iter().map(|&v| ValueReference(v)).collect()
 }
 
+/// One instance of a model: its values, state, model and log, in safe Rust.
 pub struct Instance<S: Slave> {
+    /// The instance name the importer gave.
     pub name: String,
     interface: Interface,
     /// The FMI version's function names and state machine.
@@ -97,6 +102,7 @@ pub struct Instance<S: Slave> {
 }
 
 impl<S: Slave> Instance<S> {
+    /// An instance of `S` in state Instantiated, with the start values, for the version's `standard`.
     pub fn new(name: &str, interface: Interface, logging_on: bool, standard: Standard) -> Self {
         let info = S::info();
         let values = Values::start(&info);
@@ -125,18 +131,22 @@ impl<S: Slave> Instance<S> {
         instance
     }
 
+    /// The FMU's facts.
     pub fn info(&self) -> &FmuInfo {
         &self.info
     }
 
+    /// The state of the state machine.
     pub fn state(&self) -> State {
         self.state
     }
 
+    /// The interface the instance serves.
     pub fn interface(&self) -> Interface {
         self.interface
     }
 
+    /// The instance's time [s].
     pub fn time(&self) -> f64 {
         self.time
     }

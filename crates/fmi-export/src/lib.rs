@@ -18,6 +18,8 @@
 //! The FMI 2.0 front end, [`fmi2`]: its state machine, modelDescription.xml, C functions and
 //! stubs.
 
+#![warn(missing_docs)]
+
 pub mod builder;
 pub mod fault;
 pub mod fmi2;

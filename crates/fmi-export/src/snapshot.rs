@@ -33,6 +33,7 @@ fn fnv64(bytes: &[u8]) -> u64 {
 }
 
 impl<S: Slave> Snapshot<S> {
+    /// The snapshot in its serialised form (see the module's layout).
     pub fn serialize(&self, info: &FmuInfo) -> Vec<u8> {
         let mut out = Vec::new();
         let text = |out: &mut Vec<u8>, s: &str| {

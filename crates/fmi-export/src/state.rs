@@ -5,39 +5,54 @@
 /// A call's status, as the FMI standards number it (fmi2Status).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
+    /// fmi2OK.
     Ok = 0,
+    /// fmi2Warning: done, with a message.
     Warning = 1,
+    /// fmi2Discard: not done; the importer may retry otherwise.
     Discard = 2,
+    /// fmi2Error: the call failed; the instance is in the Error state.
     Error = 3,
+    /// fmi2Fatal: the instance is unusable.
     Fatal = 4,
 }
 
 /// Which interface an instance serves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interface {
+    /// Model Exchange: the importer integrates.
     ModelExchange,
+    /// Co-Simulation: the FMU steps itself.
     CoSimulation,
 }
 
 /// The states of an instance after instantiation (FMI 2.0's, sections 3.2.3 and 4.2.4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum State {
+    /// After instantiation: parameters and start values may be set.
     Instantiated,
+    /// Initialization Mode.
     InitializationMode,
     /// Model Exchange only.
     EventMode,
     /// Model Exchange only.
     ContinuousTimeMode,
+    /// Co-Simulation: between steps.
     StepComplete,
+    /// Co-Simulation: after a discarded step.
     StepFailed,
+    /// After fmi2Terminate.
     Terminated,
+    /// After an error: only getters, reset and free.
     Error,
+    /// After a fatal error: only free.
     Fatal,
 }
 
 use crate::variables::BaseType;
 
 impl State {
+    /// The state's name, for messages.
     pub fn name(self) -> &'static str {
         match self {
             State::Instantiated => "Instantiated",
@@ -56,44 +71,76 @@ impl State {
 /// Which FMU state function a call is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StateCall {
+    /// Get an FMU state.
     Get,
+    /// Set an FMU state.
     Set,
+    /// Free an FMU state.
     Free,
+    /// The size of a serialised FMU state.
     SerializedSize,
+    /// Serialise an FMU state.
     Serialize,
+    /// Deserialise an FMU state.
     Deserialize,
 }
 
 /// The calls of an instance, by what they do (a front end names their C functions).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Call {
+    /// Instantiate an instance.
     Instantiate,
+    /// Switch logging and its categories.
     SetDebugLogging,
+    /// Free the instance.
     FreeInstance,
+    /// Set the start time, tolerance and stop time.
     SetupExperiment,
+    /// Enter Initialization Mode.
     EnterInitializationMode,
+    /// Leave Initialization Mode.
     ExitInitializationMode,
+    /// Terminate the simulation.
     Terminate,
+    /// Reset to the start values.
     Reset,
+    /// Get values of one base type.
     GetValues(BaseType),
+    /// Set values of one base type.
     SetValues(BaseType),
+    /// An FMU state function.
     FmuState(StateCall),
+    /// Partial derivatives times a seed.
     GetDirectionalDerivative,
+    /// Co-Simulation: set the inputs' rates over the next step.
     SetRealInputDerivatives,
+    /// Co-Simulation: the outputs' time derivatives.
     GetRealOutputDerivatives,
+    /// Co-Simulation: one communication step.
     DoStep,
+    /// Co-Simulation: cancel an asynchronous step.
     CancelStep,
     /// fmi2GetStatus (`None`) or the status of one base type.
     GetStatus(Option<BaseType>),
+    /// Model Exchange: enter Event Mode.
     EnterEventMode,
+    /// Model Exchange: update the discrete states at an event.
     NewDiscreteStates,
+    /// Model Exchange: enter Continuous-Time Mode.
     EnterContinuousTimeMode,
+    /// Model Exchange: an integrator step is completed.
     CompletedIntegratorStep,
+    /// Model Exchange: set the time.
     SetTime,
+    /// Model Exchange: set the continuous states.
     SetContinuousStates,
+    /// Model Exchange: the event indicators.
     GetEventIndicators,
+    /// Model Exchange: the continuous states.
     GetContinuousStates,
+    /// Model Exchange: the state derivatives.
     GetDerivatives,
+    /// Model Exchange: the states' nominal values.
     GetNominalsOfContinuousStates,
 }
 
@@ -185,6 +232,7 @@ pub(crate) enum ModelPresence {
 }
 
 impl Interface {
+    /// The interface's name, for messages.
     pub fn name(self) -> &'static str {
         match self {
             Interface::ModelExchange => "Model Exchange",

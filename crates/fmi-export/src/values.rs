@@ -143,18 +143,22 @@ impl Values {
         }
     }
 
+    /// A Real variable's value.
     pub fn real(&self, v: RealVariable) -> f64 {
         self.reals[v.slot]
     }
 
+    /// An Integer (or Enumeration) variable's value.
     pub fn integer(&self, v: IntegerVariable) -> i32 {
         self.integers[v.slot]
     }
 
+    /// A Boolean variable's value.
     pub fn boolean(&self, v: BooleanVariable) -> bool {
         self.booleans[v.slot]
     }
 
+    /// A String variable's value.
     pub fn string(&self, v: StringVariable) -> &str {
         self.strings[v.slot].to_str().unwrap_or("")
     }
@@ -164,6 +168,7 @@ impl Values {
         self.slots.len()
     }
 
+    /// Whether there are no variables.
     pub fn is_empty(&self) -> bool {
         self.slots.is_empty()
     }
@@ -293,6 +298,7 @@ impl InputRates {
         }
     }
 
+    /// The rate of a Real input over the next step (0 if it holds).
     pub fn rate(&self, v: RealVariable) -> f64 {
         self.rates[v.slot]
     }

@@ -83,15 +83,19 @@ impl Initial {
 /// FMI 2.0 variability.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variability {
+    /// Set before initialization only.
     Fixed,
+    /// May change between steps (in Event Mode in Model Exchange).
     Tunable,
     /// Changes only at events (in Co-Simulation: at communication points); Booleans and
     /// Integers that are not parameters.
     Discrete,
+    /// Changes continuously in time.
     Continuous,
 }
 
 impl Variability {
+    /// The variability's name in a modelDescription.
     pub fn name(self) -> &'static str {
         match self {
             Variability::Fixed => "fixed",
@@ -105,21 +109,32 @@ impl Variability {
 /// The type of a variable, with its type-specific attributes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Kind {
+    /// A Real: its unit and declared range.
     Real {
+        /// The unit (one of the FMU's units).
         unit: &'static str,
+        /// The unit tools show it in, if not `unit`.
         display_unit: Option<&'static str>,
+        /// The smallest value allowed.
         min: Option<f64>,
+        /// The largest value allowed.
         max: Option<f64>,
     },
+    /// An Integer and its declared range.
     Integer {
+        /// The smallest value allowed.
         min: Option<i32>,
+        /// The largest value allowed.
         max: Option<i32>,
     },
     /// An enumeration of the given declared type; values are accessed as Integer.
     Enumeration {
+        /// The declared enumeration type.
         declared_type: &'static str,
     },
+    /// A Boolean.
     Boolean,
+    /// A String.
     String,
 }
 
@@ -138,13 +153,18 @@ impl Kind {
 /// The FMI base types this layer serves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BaseType {
+    /// Real (fmi2Real).
     Real,
+    /// Integer (fmi2Integer), Enumerations too.
     Integer,
+    /// Boolean (fmi2Boolean).
     Boolean,
+    /// String (fmi2String).
     String,
 }
 
 impl BaseType {
+    /// The base type's name, as in fmi2GetReal.
     pub fn name(self) -> &'static str {
         match self {
             BaseType::Real => "Real",
@@ -158,13 +178,18 @@ impl BaseType {
 /// A value of one of the FMI base types (an Enumeration's is its item's Integer value).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
+    /// A Real value.
     Real(f64),
+    /// An Integer or Enumeration item value.
     Integer(i32),
+    /// A Boolean value.
     Boolean(bool),
+    /// A String value.
     String(String),
 }
 
 impl Value {
+    /// The value's base type.
     pub fn base_type(&self) -> BaseType {
         match self {
             Value::Real(_) => BaseType::Real,
@@ -190,10 +215,15 @@ impl Value {
 /// One scalar variable. Its value reference is its index in the table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Variable {
+    /// The variable's name, unique in the table.
     pub name: &'static str,
+    /// What it is, in a sentence.
     pub description: String,
+    /// What it is to the importer.
     pub causality: Causality,
+    /// When it may change.
     pub variability: Variability,
+    /// Its type and type-specific attributes.
     pub kind: Kind,
     /// The start value, of the variable's base type.
     pub start: Option<Value>,
@@ -335,30 +365,38 @@ impl Variable {
 /// The default experiment: start and stop time and step size [s].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Experiment {
+    /// The start time [s].
     pub start: f64,
+    /// The stop time [s].
     pub stop: f64,
+    /// The communication step size [s].
     pub step: f64,
 }
 
 /// A declared enumeration type.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnumerationType {
+    /// The type's name (a variable's `declared_type`).
     pub name: &'static str,
+    /// Its items.
     pub items: Vec<EnumerationItem>,
 }
 
 /// One item of a declared enumeration type.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EnumerationItem {
+    /// The item's name.
     pub name: &'static str,
     /// The item's Integer value.
     pub value: i32,
+    /// What the item means.
     pub description: &'static str,
 }
 
 /// A unit in SI base units: exponents of kg, m, s, A, K, mol, cd, rad, and display units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Unit {
+    /// The unit's name, e.g. "N.m".
     pub name: &'static str,
     /// Exponents of kg, m, s, A, K, mol, cd, rad.
     pub base: [i8; 8],
@@ -373,35 +411,49 @@ pub struct Unit {
 /// no need of fmi2CompletedIntegratorStep) are written by `description` as they are.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Capabilities {
+    /// fmi2GetFMUstate, fmi2SetFMUstate and fmi2FreeFMUstate.
     pub can_get_and_set_fmu_state: bool,
+    /// The serialisation of FMU states.
     pub can_serialize_fmu_state: bool,
+    /// fmi2GetDirectionalDerivative.
     pub provides_directional_derivative: bool,
     /// Co-Simulation: fmi2SetRealInputDerivatives (first order).
     pub can_interpolate_inputs: bool,
     /// Co-Simulation: fmi2GetRealOutputDerivatives up to this order (the layer serves 1).
     pub max_output_derivative_order: u32,
+    /// Co-Simulation: steps of any size.
     pub can_handle_variable_communication_step_size: bool,
 }
 
 /// The fixed facts of an FMU: identity, capabilities and the table of variables.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FmuInfo {
+    /// The modelIdentifier: the library's and the functions' name.
     pub model_identifier: &'static str,
+    /// The model's name (modelName).
     pub model_name: String,
+    /// What the model is, in a sentence.
     pub description: String,
+    /// The model's version.
     pub version: &'static str,
+    /// The GUID, which instantiation must be given.
     pub guid: String,
+    /// What the model can do.
     pub capabilities: Capabilities,
     /// The tool that generated the FMU, for the modelDescription's generationTool.
     pub generation_tool: String,
     /// The first 8 bytes of this FMU's serialised FMU states: they tell its blobs from other
     /// data (the model identifier and GUID inside tell them from other FMUs').
     pub state_magic: [u8; 8],
+    /// The table of variables: value reference k is the k-th.
     pub variables: Vec<Variable>,
+    /// The units the variables use.
     pub units: Vec<Unit>,
+    /// The declared enumeration types.
     pub enumerations: Vec<EnumerationType>,
     /// (name, description) of the log categories.
     pub log_categories: Vec<(&'static str, &'static str)>,
+    /// The default experiment.
     pub default_experiment: Experiment,
     /// For each output: the inputs it depends on directly.
     pub output_dependencies: Vec<(ValueReference, Vec<ValueReference>)>,

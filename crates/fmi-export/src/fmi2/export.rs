@@ -468,6 +468,7 @@ pub fn types_platform() -> *const c_char {
     fmi2TypesPlatform.as_ptr() as *const c_char
 }
 
+/// fmi2GetVersion: "2.0".
 pub fn version() -> *const c_char {
     fmi2Version.as_ptr() as *const c_char
 }
