@@ -7,7 +7,7 @@
 
 use ewb_analysis::comparison::{Experiment, compare, responses};
 use ewb_analysis::sweep::{Axis, Sweep};
-use ewb_models::brake::design::Design;
+use ewb_models::design::Design;
 use std::fmt::Write as _;
 use std::time::Instant;
 

@@ -3,10 +3,8 @@
 //! values (the `design` of a report). The FMUs never read a file, so this lives here, not in
 //! ewb-models.
 
-use ewb_models::brake::design::{
-    ACTUATIONS, CONTACTS, CONTROLS, Control, Design, Items, item_value,
-};
 use ewb_models::brake::parameters::Parameters;
+use ewb_models::design::{ACTUATIONS, CONTACTS, CONTROLS, Control, Design, Items, item_value};
 use serde_json::{Value, json};
 
 /// The item of a design file's value: its name or its item value.

@@ -6,8 +6,8 @@
 use crate::comparison::{CompareError, Comparison, Experiment, compare};
 use crate::design_file::DesignFile;
 use ewb_models::brake::ModelId;
-use ewb_models::brake::design::Design;
 use ewb_models::brake::parameters::Warning;
+use ewb_models::design::Design;
 use serde_json::{Value, json};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};

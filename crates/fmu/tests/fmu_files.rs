@@ -112,20 +112,60 @@ fn every_state_has_its_derivative_variable() {
     }
 }
 
-/// The README's facts that the code defines: the blob's format and where the derivative
-/// variables start (it said format 2 and 26 after both had changed).
+/// The documentation's facts that the code defines: the blob's format and where the
+/// derivative variables start (the README said format 2 and 26 after both had changed).
 #[test]
-fn the_readme_states_the_blob_format_and_derivative_references_of_the_code() {
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+fn the_docs_state_the_blob_format_and_derivative_references_of_the_code() {
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/fmi-behaviour.md"
+    ))
+    .unwrap();
     let format = format!(
         "a versioned blob (format {})",
         ewb::fmi::snapshot::STATE_VERSION
     );
-    assert!(readme.contains(&format), "the README lacks {format:?}");
+    assert!(
+        doc.contains(&format),
+        "docs/fmi-behaviour.md lacks {format:?}"
+    );
     let first = format!(
         "(value references from {})",
         ewb::brake_fmu::common_variables()
     );
-    assert!(readme.contains(&first), "the README lacks {first:?}");
+    assert!(
+        doc.contains(&first),
+        "docs/fmi-behaviour.md lacks {first:?}"
+    );
+}
+
+/// The README stays a page a newcomer reads top to bottom (at most 250 lines), and every
+/// relative link of the README and of docs/ names a file that exists.
+#[test]
+fn the_readme_is_short_and_every_link_of_the_docs_resolves() {
+    let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    assert!(
+        readme.lines().count() <= 250,
+        "the README has {} lines",
+        readme.lines().count()
+    );
+    let mut pages = vec![(root.to_path_buf(), readme)];
+    for entry in std::fs::read_dir(root.join("docs")).unwrap() {
+        let path = entry.unwrap().path();
+        pages.push((root.join("docs"), std::fs::read_to_string(&path).unwrap()));
+    }
+    for (dir, text) in &pages {
+        for link in text.split("](").skip(1) {
+            let target = link.split([')', '#']).next().unwrap();
+            if target.is_empty() || target.contains("://") {
+                continue;
+            }
+            assert!(
+                dir.join(target).exists(),
+                "{}: a link to {target}",
+                dir.display()
+            );
+        }
+    }
 }

@@ -4,9 +4,8 @@
 //! reduced-order models, stepped exactly. What the FMUs run, and nothing else: the analysis
 //! (ROM comparison, sweeps, the `ewb` command line) is the `ewb-analysis` crate.
 //!
-//! - [`brake`]: the design ([`brake::parameters`]; the whole brake by its FMU parameters,
-//!   [`brake::design`]) and the seven models' continuous matrices, derived from the paper's
-//!   equations;
+//! - [`brake`]: the paper's parameters ([`brake::parameters`]) and the seven models'
+//!   continuous matrices, derived from the paper's equations;
 //! - [`numerics`]: double-double arithmetic, balancing, the exact step matrices, stepping
 //!   with cached discretisations, the modal form that bounds where a switch may lie, and
 //!   frequency responses accurate where double precision cancels;
@@ -14,11 +13,14 @@
 //!   exactly across every switch;
 //! - [`ecu`]: the brake ECU's sampled force controller (force-request mode), around the
 //!   hybrid plant;
+//! - [`design`]: the whole brake by its FMU parameters: the paper's, the installation's
+//!   (contact law, clearance, supply limit) and the command's (the ECU's gains);
 //! - [`vehicle`]: the quarter vehicle the brake is tried in (QuarterVehicle FMU);
 //! - [`settings`]: a setting declared once (name, unit, meaning, range), for every table.
 #![forbid(unsafe_code)]
 
 pub mod brake;
+pub mod design;
 pub mod ecu;
 pub mod hybrid;
 pub mod numerics;

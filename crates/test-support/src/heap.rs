@@ -1,5 +1,5 @@
 //! The heap in use, from glibc's mallinfo2: it counts every allocation of the process,
-//! the FMU libraries' included. Shared by tests/long_run.rs and the step-cost benchmark.
+//! the FMU libraries' included. Shared by crates/fmu/tests/long_run.rs and the step-cost benchmark.
 
 #[repr(C)]
 struct MallInfo2 {

@@ -3,8 +3,8 @@
 use ewb_analysis::comparison::{self, Experiment, InputKind};
 use ewb_analysis::design_file::DesignFile;
 use ewb_analysis::sweep::{Axis, Sweep};
-use ewb_models::brake::design::Design;
 use ewb_models::brake::parameters::Actuation;
+use ewb_models::design::Design;
 use ewb_models::{ModelId, OUTPUTS, Parameters, brake::INPUT};
 use serde_json::json;
 use std::process::ExitCode;

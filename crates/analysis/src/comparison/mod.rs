@@ -9,9 +9,9 @@
 //! [`frequency`](ewb_models::numerics::frequency), which agree with the report's 30-digit mpmath solves.
 
 use crate::design_file::DesignFile;
-use ewb_models::brake::design::{Control, Design};
 use ewb_models::brake::parameters::Warning;
 use ewb_models::brake::{F_C, ModelId};
+use ewb_models::design::{Control, Design};
 use ewb_models::hybrid::HybridStepper;
 use ewb_models::numerics::frequency::{frequency_response, logspace};
 use nalgebra::Complex;

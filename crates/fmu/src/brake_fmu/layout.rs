@@ -118,13 +118,13 @@ impl Layout {
     }
 
     /// The start state: the lifted rest state x_gap off the disc
-    /// ([`rest_state`](ewb_models::brake::design::rest_state)), or the states' start values.
+    /// ([`rest_state`](ewb_models::design::rest_state)), or the states' start values.
     pub(super) fn start_state(&self, names: &[&str], values: &Values, p: &Parameters) -> Vec<f64> {
         let x_gap = values.real(self.x_gap);
         if x_gap == 0.0 {
             return self.states.iter().map(|&s| values.real(s)).collect();
         }
-        ewb_models::brake::design::rest_state(p, x_gap, names)
+        ewb_models::design::rest_state(p, x_gap, names)
     }
 
     /// The whole design from the values of the parameter variables.

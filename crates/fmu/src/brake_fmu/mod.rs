@@ -14,9 +14,9 @@ use layout::{Layout, Role};
 
 pub use table::{ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_R_EFF, DEFAULT_V_MAX};
 
-use ewb_models::brake::design::Design;
 use ewb_models::brake::parameters::{Pads, Parameters, REAL_PARAMETERS};
 use ewb_models::brake::{Model, ModelId, StateSpace};
+use ewb_models::design::Design;
 use ewb_models::ecu::{Ecu, EcuError, GAINS, Gains, Reading};
 use ewb_models::hybrid::{ContactLaw, HybridStepper, drive};
 use fmi_export::slave::{ModelError, ModelResult, Slave};

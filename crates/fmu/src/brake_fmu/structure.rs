@@ -14,9 +14,9 @@
 //!   and what F_c, theta_m and omega_m depend on.
 
 use super::table;
-use ewb_models::brake::design::rest_state;
 use ewb_models::brake::parameters::{Actuation, Pads, Parameters, REAL_PARAMETERS};
 use ewb_models::brake::{F_C, ModelId, OMEGA_M, StateSpace, THETA_M};
+use ewb_models::design::rest_state;
 use ewb_models::ecu::GAINS;
 use fmi_export::variables::{Causality, FmuInfo, Initial, ValueReference};
 

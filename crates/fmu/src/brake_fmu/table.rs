@@ -1,18 +1,18 @@
 //! The one table of variables all seven brake FMUs share, with its units and enumeration.
 
-use ewb_models::brake::design::{Choice, Design, INSTALLATION, Installed};
 use ewb_models::brake::parameters::{Actuation, Parameters, REAL_PARAMETERS, Setting};
 use ewb_models::brake::{Model, OUTPUT_UNITS, OUTPUTS};
+use ewb_models::design::{Choice, Design, INSTALLATION, Installed};
 use ewb_models::ecu::GAINS;
 use ewb_models::hybrid::ContactLaw;
 use fmi_export::variables::{
     EnumerationItem, EnumerationType, Kind, Unit, Value, ValueReference, Variability, Variable,
 };
 
-pub use ewb_models::brake::design::{
+pub use ewb_models::design::{
     ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_R_EFF, DEFAULT_V_MAX, MAX_N_FACES,
 };
-use ewb_models::brake::design::{Items, item_value, model_value};
+use ewb_models::design::{Items, item_value, model_value};
 
 /// An enumeration as the modelDescription declares it.
 fn enumeration_type<T>(name: &'static str, items: &Items<T>) -> EnumerationType {

@@ -1,7 +1,7 @@
 //! Defects that independent FMI tools and attacks on the C ABI found (each reproduced before
 //! it was mended): huge step sizes, FMU states in Model Exchange and across interfaces,
 //! stopTime, edited state blobs, output-only pointers, states of other libraries, instance
-//! names, non-finite results. Memory of FMU states left unfreed: tests/state_memory.rs.
+//! names, non-finite results. Memory of FMU states left unfreed: crates/fmu/tests/state_memory.rs.
 
 use ewb::brake::OUTPUTS;
 use ewb::brake_fmu::info;

@@ -1,6 +1,6 @@
 //! Call-sequence fuzzing of the raw C ABI: random sequences of FMI calls with random arguments,
 //! on Co-Simulation and Model Exchange instances, checked against the FMI 2.0 state machines
-//! as the standard tabulates them (coded here independently of `crates/fmi-export/src/state.rs`).
+//! as the standard tabulates them (coded here independently of `crates/fmi-export/src/fmi2/state_machine.rs`).
 //!
 //! Every FMU-state call (get, set, free, size and serialise, deserialise) is tried in every
 //! state, with the instance's own live and freed states, states of another instance of the

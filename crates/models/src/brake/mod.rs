@@ -6,7 +6,6 @@
 //! The matrices are derived from the paper's equations (1)-(12); the printed matrices of
 //! eqs. (15), (18), (21), (23), (27), (29) contain typos and are not used.
 
-pub mod design;
 pub mod parameters;
 
 mod benchmark;

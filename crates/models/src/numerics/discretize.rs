@@ -24,7 +24,7 @@
 //!    the stiffness leaves about 18, more than the 16 that the f64 result can hold.
 //! 3. The result is rounded once to f64.
 //!
-//! The tests compare against an independent 320-bit computation (`tests/accuracy.rs`).
+//! The tests compare against an independent 320-bit computation (`crates/models/tests/accuracy.rs`).
 
 use crate::numerics::double_double::{DdMatrix, quotient};
 use nalgebra::{DMatrix, DVector};
