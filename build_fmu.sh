@@ -123,7 +123,7 @@ for id in $FMUS; do
             cp "$f" "$stage/binaries/$platform/"
         done
     done
-    # The committed modelDescription must be what the code generates (tests/fmu_files.rs
+    # The committed modelDescription must be what the code generates (crates/fmu/tests/fmu_files.rs
     # checks the same): the GUID in it is the one the binary accepts.
     target/release/ewb-fmu model-description --model "$id" > "$stage/modelDescription.xml"
     if ! cmp -s "$stage/modelDescription.xml" "modelDescription/$id.xml"; then

@@ -24,7 +24,7 @@ import numpy as np
 
 from cli_checks import names, writable_folder
 from ewb_catalog import MODELS, NEGLECTS, ORDER, ROOT
-# The FMUs' F_c is exact to within 5e-15 of its peak (tests/accuracy.rs, test_fmus.py); the
+# The FMUs' F_c is exact to within 5e-15 of its peak (crates/models/tests/accuracy.rs, test_fmus.py); the
 # difference of two models is resolved to twice that. A smaller RMSE cannot be told from 0.
 RESOLUTION = 1e-14
 # The frequency grid's ends [rad/s], as in ewb compare.

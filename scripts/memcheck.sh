@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs tests/memory_cycles.rs (1,000 FMU life cycles per model through the C ABI) under
+# Runs crates/fmu/tests/memory_cycles.rs (1,000 FMU life cycles per model through the C ABI) under
 # valgrind memcheck. Fails on any definitely or indirectly lost byte and on any invalid read
 # or write. Installs valgrind with apt-get when it is missing.
 set -euo pipefail

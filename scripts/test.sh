@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 source scripts/venv.sh
 
 # The Windows DLLs the FMUs carry, under Wine: the C-ABI tests built for Windows, and the
-# trace of tests/cross_platform.rs that the Linux run compares bit for bit.
+# trace of crates/fmu/tests/cross_platform.rs that the Linux run compares bit for bit.
 if [ -d target/binaries/win64 ]; then
     source scripts/windows/toolchain.sh
     echo "test.sh: Rust C-ABI tests for Windows, under Wine, on the DLLs in target/binaries/win64"
@@ -29,7 +29,7 @@ else
     echo "test.sh: WARNING: the FMUs carry no win64 binaries: the Windows tests do not run" >&2
 fi
 
-# The C-ABI tests load the libraries the FMUs carry; tests/portable_build.rs compares them
+# The C-ABI tests load the libraries the FMUs carry; crates/fmu/tests/portable_build.rs compares them
 # with the native build, bit for bit.
 export EWB_FMU_LIBRARIES="$PWD/target/binaries/linux64"
 echo "test.sh: Rust tests (on the shipped libraries in $EWB_FMU_LIBRARIES)"

@@ -104,7 +104,7 @@ def test_the_request_is_a_ramp_and_hold():
 
 
 def test_the_description_offers_co_simulation_only():
-    """The library's refusal of a Model Exchange instance is tested in tests/vehicle.rs."""
+    """The library's refusal of a Model Exchange instance is tested in crates/fmu/tests/vehicle.rs."""
     from fmpy import read_model_description
     with pytest.raises(Exception, match="not supported by the FMU"):
         simulate_fmu(fmu("QuarterVehicle"), fmi_type="ModelExchange", stop_time=0.1)
