@@ -36,16 +36,10 @@ impl fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
-/// A message is a refusal.
-impl From<String> for ModelError {
-    fn from(message: String) -> ModelError {
-        ModelError::Refused(message)
-    }
-}
-
-impl From<&str> for ModelError {
-    fn from(message: &str) -> ModelError {
-        ModelError::Refused(message.to_string())
+/// A message (a `String`, or the `&str` of a fixed one) is a refusal.
+impl<T: Into<String>> From<T> for ModelError {
+    fn from(message: T) -> ModelError {
+        ModelError::Refused(message.into())
     }
 }
 

@@ -164,35 +164,16 @@ pub const MAX_X_GAP: f64 = 1e-2;
 
 /// The real settings of the installation (the others are the paper's parameters and the
 /// ECU's gains). `{default}` in a description stands for the default value.
-pub const INSTALLATION_REALS: [Setting<Design>; 3] = [
-    Setting {
-        name: "r_eff",
-        unit: "m",
-        description: "Effective friction radius of the disc, for T_b. The paper gives none: \
-                      the default {default} m assumes a typical passenger-car disc of 300 mm \
-                      diameter",
-        range: Range::Positive,
-        get: |d| d.r_eff,
-        set: |d, v| d.r_eff = v,
-    },
-    Setting {
-        name: "x_gap",
-        unit: "m",
-        description: "Clearance: at rest the pads stand x_gap off the disc (the start state \
-                      is then X_w = -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)",
-        range: Range::Within(0.0, MAX_X_GAP),
-        get: |d| d.x_gap,
-        set: |d, v| d.x_gap = v,
-    },
-    Setting {
-        name: "V_max",
-        unit: "V",
-        description: "Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver \
-                      saturates; default {default} V)",
-        range: Range::Positive,
-        get: |d| d.v_max,
-        set: |d, v| d.v_max = v,
-    },
+pub const INSTALLATION_REALS: [Setting<Design>; 3] = crate::settings::settings![
+    r_eff: "r_eff", "m", Range::Positive,
+        "Effective friction radius of the disc, for T_b. The paper gives none: the default \
+         {default} m assumes a typical passenger-car disc of 300 mm diameter";
+    x_gap: "x_gap", "m", Range::Within(0.0, MAX_X_GAP),
+        "Clearance: at rest the pads stand x_gap off the disc (the start state is then X_w = \
+         -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)";
+    v_max: "V_max", "V", Range::Positive,
+        "Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver saturates; \
+         default {default} V)";
 ];
 
 /// A setting that is not a real number: its name and meaning. Its values are an item table

@@ -53,48 +53,16 @@ impl Default for Gains {
 pub type Gain = Setting<Gains>;
 
 /// The controller's settings.
-pub const GAINS: [Gain; 5] = [
-    Gain {
-        name: "Kp",
-        unit: "V/N",
-        description: "Force-request mode: proportional gain on the force error",
-        range: Range::NonNegative,
-        get: |g| g.kp,
-        set: |g, v| g.kp = v,
-    },
-    Gain {
-        name: "Ki",
-        unit: "V/(N.s)",
-        description: "Force-request mode: integral gain on the force error (with anti-windup)",
-        range: Range::NonNegative,
-        get: |g| g.ki,
-        set: |g, v| g.ki = v,
-    },
-    Gain {
-        name: "Kw",
-        unit: "V.s/rad",
-        description: "Force-request mode: motor-speed damping",
-        range: Range::NonNegative,
-        get: |g| g.kw,
-        set: |g, v| g.kw = v,
-    },
-    Gain {
-        name: "K_theta",
-        unit: "V/rad",
-        description: "Force-request mode: gain holding the motor at its rest angle on release \
-                      (F_req <= 0)",
-        range: Range::NonNegative,
-        get: |g| g.k_theta,
-        set: |g, v| g.k_theta = v,
-    },
-    Gain {
-        name: "T_ctrl",
-        unit: "s",
-        description: "Force-request mode: the controller's sample period",
-        range: Range::AtLeast(MIN_PERIOD),
-        get: |g| g.period,
-        set: |g, v| g.period = v,
-    },
+pub const GAINS: [Gain; 5] = crate::settings::settings![
+    kp: "Kp", "V/N", Range::NonNegative,
+        "Force-request mode: proportional gain on the force error";
+    ki: "Ki", "V/(N.s)", Range::NonNegative,
+        "Force-request mode: integral gain on the force error (with anti-windup)";
+    kw: "Kw", "V.s/rad", Range::NonNegative, "Force-request mode: motor-speed damping";
+    k_theta: "K_theta", "V/rad", Range::NonNegative,
+        "Force-request mode: gain holding the motor at its rest angle on release (F_req <= 0)";
+    period: "T_ctrl", "s", Range::AtLeast(MIN_PERIOD),
+        "Force-request mode: the controller's sample period";
 ];
 
 /// Instants closer than this fraction of T_ctrl to a step's end belong to the next step

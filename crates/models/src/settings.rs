@@ -77,3 +77,19 @@ impl<T> Setting<T> {
         self.description.replace("{default}", &default.to_string())
     }
 }
+
+/// An array of the settings of a record, one line each: `field.path: "name", "unit",
+/// range, "description";` (the field path may reach into nested records).
+macro_rules! settings {
+    ($($($field:ident).+ : $name:literal, $unit:literal, $range:expr, $description:expr;)*) => {
+        [$($crate::settings::Setting {
+            name: $name,
+            unit: $unit,
+            description: $description,
+            range: $range,
+            get: |r| r.$($field).+,
+            set: |r, v| r.$($field).+ = v,
+        }),*]
+    };
+}
+pub(crate) use settings;

@@ -134,103 +134,27 @@ impl Manoeuvre {
 /// The manoeuvre's settings, with their physical ranges: a passenger car's or a truck's
 /// wheel on any of Burckhardt's roads, with room to spare; beyond them the manoeuvre
 /// overflows or a step's work has no bound.
-pub const MANOEUVRE: [Setting<Manoeuvre>; 12] = [
-    Setting {
-        name: "m",
-        unit: "kg",
-        description: "Quarter-vehicle mass (the load on this wheel)",
-        range: Range::Within(1.0, 1e5),
-        get: |m| m.vehicle.mass,
-        set: |m, v| m.vehicle.mass = v,
-    },
-    Setting {
-        name: "J_w",
-        unit: "kg.m2",
-        description: "Wheel inertia (with the brake disc)",
-        range: Range::Within(1e-3, 1e3),
-        get: |m| m.vehicle.inertia,
-        set: |m, v| m.vehicle.inertia = v,
-    },
-    Setting {
-        name: "R_w",
-        unit: "m",
-        description: "Rolling radius of the wheel",
-        range: Range::Within(0.05, 2.0),
-        get: |m| m.vehicle.radius,
-        set: |m, v| m.vehicle.radius = v,
-    },
-    Setting {
-        name: "c1",
-        unit: "1",
-        description: "Burckhardt tyre curve mu(s) = c1 (1 - exp(-c2 s)) - c3 s: c1 (dry asphalt; wet 0.857)",
-        range: Range::Within(1e-2, 2.0),
-        get: |m| m.vehicle.tyre.c1,
-        set: |m, v| m.vehicle.tyre.c1 = v,
-    },
-    Setting {
-        name: "c2",
-        unit: "1",
-        description: "Burckhardt tyre curve: c2 (dry asphalt; wet 33.822)",
-        range: Range::Within(1.0, 1e3),
-        get: |m| m.vehicle.tyre.c2,
-        set: |m, v| m.vehicle.tyre.c2 = v,
-    },
-    Setting {
-        name: "c3",
-        unit: "1",
-        description: "Burckhardt tyre curve: c3 (dry asphalt; wet 0.347)",
-        range: Range::Within(0.0, 1.0),
-        get: |m| m.vehicle.tyre.c3,
-        set: |m, v| m.vehicle.tyre.c3 = v,
-    },
-    Setting {
-        name: "v0",
-        unit: "m/s",
-        description: "Initial speed (the wheel rolls freely)",
-        range: Range::Within(0.0, 100.0),
-        get: |m| m.v0,
-        set: |m, v| m.v0 = v,
-    },
-    Setting {
-        name: "v_stop",
-        unit: "m/s",
-        description: "Speed taken as standstill: the stop is located where v reaches it",
-        range: Range::Within(MIN_V_STOP, 1.0),
-        get: |m| m.vehicle.v_stop,
-        set: |m, v| m.vehicle.v_stop = v,
-    },
-    Setting {
-        name: "dt_max",
-        unit: "s",
-        description: "Longest integration sub-step (RK4; shorter at low speed, where the slip is fast)",
-        range: Range::Within(1e-7, 1e-2),
-        get: |m| m.vehicle.dt_max,
-        set: |m, v| m.vehicle.dt_max = v,
-    },
-    Setting {
-        name: "F_peak",
-        unit: "N",
-        description: "The driver's brake request after the ramp (output F_req)",
-        range: Range::Within(0.0, 1e6),
-        get: |m| m.f_peak,
-        set: |m, v| m.f_peak = v,
-    },
-    Setting {
-        name: "t_brake",
-        unit: "s",
-        description: "When the driver starts braking",
-        range: Range::Within(0.0, 1e6),
-        get: |m| m.t_brake,
-        set: |m, v| m.t_brake = v,
-    },
-    Setting {
-        name: "t_rise",
-        unit: "s",
-        description: "Ramp time of the request (0: a step)",
-        range: Range::Within(0.0, 1e3),
-        get: |m| m.t_rise,
-        set: |m, v| m.t_rise = v,
-    },
+pub const MANOEUVRE: [Setting<Manoeuvre>; 12] = crate::settings::settings![
+    vehicle.mass: "m", "kg", Range::Within(1.0, 1e5),
+        "Quarter-vehicle mass (the load on this wheel)";
+    vehicle.inertia: "J_w", "kg.m2", Range::Within(1e-3, 1e3),
+        "Wheel inertia (with the brake disc)";
+    vehicle.radius: "R_w", "m", Range::Within(0.05, 2.0), "Rolling radius of the wheel";
+    vehicle.tyre.c1: "c1", "1", Range::Within(1e-2, 2.0),
+        "Burckhardt tyre curve mu(s) = c1 (1 - exp(-c2 s)) - c3 s: c1 (dry asphalt; wet 0.857)";
+    vehicle.tyre.c2: "c2", "1", Range::Within(1.0, 1e3),
+        "Burckhardt tyre curve: c2 (dry asphalt; wet 33.822)";
+    vehicle.tyre.c3: "c3", "1", Range::Within(0.0, 1.0),
+        "Burckhardt tyre curve: c3 (dry asphalt; wet 0.347)";
+    v0: "v0", "m/s", Range::Within(0.0, 100.0), "Initial speed (the wheel rolls freely)";
+    vehicle.v_stop: "v_stop", "m/s", Range::Within(MIN_V_STOP, 1.0),
+        "Speed taken as standstill: the stop is located where v reaches it";
+    vehicle.dt_max: "dt_max", "s", Range::Within(1e-7, 1e-2),
+        "Longest integration sub-step (RK4; shorter at low speed, where the slip is fast)";
+    f_peak: "F_peak", "N", Range::Within(0.0, 1e6),
+        "The driver's brake request after the ramp (output F_req)";
+    t_brake: "t_brake", "s", Range::Within(0.0, 1e6), "When the driver starts braking";
+    t_rise: "t_rise", "s", Range::Within(0.0, 1e3), "Ramp time of the request (0: a step)";
 ];
 
 /// The most sub-steps one step may take: a bound on the work of one call.

@@ -113,6 +113,18 @@ pub type Deserialize =
 pub type Vector = unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> fmi2Status;
 pub type SetVector = unsafe extern "C" fn(fmi2Component, *const f64, usize) -> fmi2Status;
 pub type SetTime = unsafe extern "C" fn(fmi2Component, f64) -> fmi2Status;
+pub type Instantiate = unsafe extern "C" fn(
+    fmi2String,
+    fmi2Type,
+    fmi2String,
+    fmi2String,
+    *const fmi2CallbackFunctions,
+    i32,
+    i32,
+) -> fmi2Component;
+pub type Setup = unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status;
+pub type DoStep = unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status;
+pub type Free = unsafe extern "C" fn(fmi2Component);
 
 impl Fmu {
     /// The FMU's library: the shipped one from the directory `EWB_FMU_LIBRARIES` names (as
@@ -151,15 +163,7 @@ impl Fmu {
         guid: &str,
         cb: Option<&fmi2CallbackFunctions>,
     ) -> fmi2Component {
-        let f: unsafe extern "C" fn(
-            fmi2String,
-            fmi2Type,
-            fmi2String,
-            fmi2String,
-            *const fmi2CallbackFunctions,
-            i32,
-            i32,
-        ) -> fmi2Component = self.sym("fmi2Instantiate");
+        let f: Instantiate = self.sym("fmi2Instantiate");
         let name = name.map(|n| CString::new(n).unwrap());
         let guid = CString::new(guid).unwrap();
         // SAFETY: valid strings or NULL, callbacks valid or NULL.
@@ -206,8 +210,7 @@ impl Fmu {
 
     /// fmi2SetupExperiment from `start`, with a stop time if given.
     pub fn setup_with(&self, c: fmi2Component, start: f64, stop: Option<f64>) -> fmi2Status {
-        let f: unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status =
-            self.sym("fmi2SetupExperiment");
+        let f: Setup = self.sym("fmi2SetupExperiment");
         // SAFETY: a live component, or one the test means to be refused.
         unsafe {
             f(
@@ -222,8 +225,7 @@ impl Fmu {
     }
 
     pub fn setup(&self, c: fmi2Component) -> fmi2Status {
-        let f: unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status =
-            self.sym("fmi2SetupExperiment");
+        let f: Setup = self.sym("fmi2SetupExperiment");
         // SAFETY: a live component.
         unsafe { f(c, 0, 0.0, 0.0, 0, 0.0) }
     }
@@ -271,8 +273,7 @@ impl Fmu {
     }
 
     pub fn step(&self, c: fmi2Component, t: f64, h: f64) -> fmi2Status {
-        let f: unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status =
-            self.sym("fmi2DoStep");
+        let f: DoStep = self.sym("fmi2DoStep");
         // SAFETY: a live component.
         unsafe { f(c, t, h, 1) }
     }
@@ -366,7 +367,7 @@ impl Fmu {
     }
 
     pub fn free(&self, c: fmi2Component) {
-        let f: unsafe extern "C" fn(fmi2Component) = self.sym("fmi2FreeInstance");
+        let f: Free = self.sym("fmi2FreeInstance");
         // SAFETY: a component from fmi2Instantiate, or NULL.
         unsafe { f(c) }
     }

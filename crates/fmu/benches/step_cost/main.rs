@@ -12,7 +12,7 @@
 use ewb::fmi::sys::*;
 use ewb::hybrid::{ContactLaw, HybridStepper};
 use ewb::{ModelId, Parameters, Stepper, discretize};
-use ewb_test_support::ffi::Fmu;
+use ewb_test_support::ffi::{DoStep, Fmu, Free, Get, Instantiate, One, Set, SetI, Setup};
 use std::ffi::CString;
 use std::fmt::Write as _;
 use std::hint::black_box;
@@ -21,35 +21,18 @@ use std::time::Instant;
 mod rk4;
 use rk4::rk4_at_equal_accuracy;
 
-type SetupFn = unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status;
-type OneFn = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-type RealFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
-type GetFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;
-type StepFn = unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status;
-type IntFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status;
-type InstFn = unsafe extern "C" fn(
-    fmi2String,
-    fmi2Type,
-    fmi2String,
-    fmi2String,
-    *const fmi2CallbackFunctions,
-    i32,
-    i32,
-) -> fmi2Component;
-type FreeFn = unsafe extern "C" fn(fmi2Component);
-
 /// One FMU library's functions.
 struct Api {
     _fmu: Fmu,
-    instantiate: InstFn,
-    setup: SetupFn,
-    enter: OneFn,
-    exit: OneFn,
-    set_real: RealFn,
-    set_integer: IntFn,
-    get_real: GetFn,
-    do_step: StepFn,
-    free: FreeFn,
+    instantiate: Instantiate,
+    setup: Setup,
+    enter: One,
+    exit: One,
+    set_real: Set,
+    set_integer: SetI,
+    get_real: Get,
+    do_step: DoStep,
+    free: Free,
     guid: CString,
     callbacks: fmi2CallbackFunctions,
 }

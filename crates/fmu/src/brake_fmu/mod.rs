@@ -388,7 +388,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         interface: Interface,
         time: f64,
     ) -> ModelResult<Self> {
-        Self::restored(info, values, saved, interface, time)
+        Self::new(info, values)?.restored(saved, interface, time)
     }
 
     fn start(&mut self, values: &Values, time: f64) -> ModelResult<()> {

@@ -15,15 +15,15 @@ impl<M: Model> BrakeSlave<M> {
         saved
     }
 
-    /// The model in a state from [`BrakeSlave::saved`], as `Slave::restore`.
+    /// The freshly built model put into a state from [`BrakeSlave::saved`], for an
+    /// instance of `interface` at `time` (as `Slave::restore`).
     pub(super) fn restored(
-        info: &FmuInfo,
-        values: &Values,
+        mut self,
         saved: &[f64],
         interface: Interface,
         time: f64,
     ) -> ModelResult<Self> {
-        let mut slave = Self::new(info, values)?;
+        let slave = &mut self;
         let (&code, rest) = saved
             .split_first()
             .ok_or("a saved state holds at least its mode")?;
@@ -56,6 +56,6 @@ impl<M: Model> BrakeSlave<M> {
             None => {}
         }
         slave.stepper.restore(rest)?;
-        Ok(slave)
+        Ok(self)
     }
 }

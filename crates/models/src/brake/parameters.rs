@@ -118,37 +118,24 @@ pub use crate::settings::{Range, Setting};
 /// One real parameter of the design.
 pub type RealParameter = Setting<Parameters>;
 
-macro_rules! real_parameters {
-    ($($field:ident: $name:literal, $unit:literal, $range:ident, $desc:literal;)*) => {
-        /// The 15 real parameters, in the paper's order (section 2.1).
-        pub const REAL_PARAMETERS: [RealParameter; 15] = [$(RealParameter {
-            name: $name,
-            unit: $unit,
-            description: $desc,
-            range: Range::$range,
-            get: |p| p.$field,
-            set: |p, v| p.$field = v,
-        }),*];
-    };
-}
-
-real_parameters! {
-    r_m: "R_m", "Ohm", Positive, "Motor resistance";
-    l_m: "L_m", "H", Positive, "Motor inductance";
-    k_e: "K_e", "V.s/rad", Positive, "Motor back-EMF constant";
-    k_t: "K_t", "N.m/A", Positive, "Motor torque constant";
-    j_m: "J_m", "kg.m2", Positive, "Motor (and reflected) inertia";
-    d_m: "D_m", "N.m.s/rad", NonNegative, "Motor viscous friction";
-    n_a: "N_a", "1", Positive, "Reduction gear ratio";
-    k_a: "K_a", "N/m", Positive, "Lead-screw axial stiffness";
-    d_a: "D_a", "N.s/m", NonNegative, "Lead-screw axial damping";
-    l_a: "L_a", "m", Positive, "Lead-screw lead (per revolution)";
-    eta: "eta", "1", Fraction, "Lead-screw efficiency";
-    m_w: "M_w", "kg", Positive, "Wedge mass";
-    alpha: "alpha", "rad", AcuteAngle, "Wedge angle";
-    k_cal: "K_cal", "N/m", Positive, "Caliper stiffness";
-    mu: "mu", "1", NonNegative, "Pad friction coefficient";
-}
+/// The 15 real parameters, in the paper's order (section 2.1).
+pub const REAL_PARAMETERS: [RealParameter; 15] = crate::settings::settings![
+    r_m: "R_m", "Ohm", Range::Positive, "Motor resistance";
+    l_m: "L_m", "H", Range::Positive, "Motor inductance";
+    k_e: "K_e", "V.s/rad", Range::Positive, "Motor back-EMF constant";
+    k_t: "K_t", "N.m/A", Range::Positive, "Motor torque constant";
+    j_m: "J_m", "kg.m2", Range::Positive, "Motor (and reflected) inertia";
+    d_m: "D_m", "N.m.s/rad", Range::NonNegative, "Motor viscous friction";
+    n_a: "N_a", "1", Range::Positive, "Reduction gear ratio";
+    k_a: "K_a", "N/m", Range::Positive, "Lead-screw axial stiffness";
+    d_a: "D_a", "N.s/m", Range::NonNegative, "Lead-screw axial damping";
+    l_a: "L_a", "m", Range::Positive, "Lead-screw lead (per revolution)";
+    eta: "eta", "1", Range::Fraction, "Lead-screw efficiency";
+    m_w: "M_w", "kg", Range::Positive, "Wedge mass";
+    alpha: "alpha", "rad", Range::AcuteAngle, "Wedge angle";
+    k_cal: "K_cal", "N/m", Range::Positive, "Caliper stiffness";
+    mu: "mu", "1", Range::NonNegative, "Pad friction coefficient";
+];
 
 /// A parameter value the models cannot use.
 #[derive(Clone, Debug, PartialEq)]
