@@ -169,3 +169,45 @@ fn the_readme_is_short_and_every_link_of_the_docs_resolves() {
         }
     }
 }
+
+/// The variable table of docs/interface.md is the FMUs' table: each row of one value
+/// reference names the variable there, with its causality, unit and (but for a state) its
+/// start value; each row of
+/// a range names the variables of that range in order.
+#[test]
+fn the_docs_variable_table_is_the_fmus_table() {
+    use ewb::fmi::variables::Kind;
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/interface.md"
+    ))
+    .unwrap();
+    let info = info(ModelId::Benchmark);
+    let mut rows = 0;
+    for line in doc.lines().filter(|l| l.starts_with("| ")) {
+        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        let Some((first, last)) = cells[0]
+            .split_once('-')
+            .map_or(Some((cells[0], cells[0])), Some)
+            .and_then(|(a, b)| Some((a.parse::<usize>().ok()?, b.parse::<usize>().ok()?)))
+        else {
+            continue;
+        };
+        rows += 1;
+        let names: Vec<&str> = (first..=last).map(|k| info.variables[k].name).collect();
+        assert_eq!(cells[1].split(' ').collect::<Vec<_>>(), names, "{line}");
+        let v = &info.variables[first];
+        assert!(cells[2].starts_with(v.causality.name()), "{line}");
+        if first == last {
+            if let Kind::Real { unit, .. } = v.kind {
+                assert_eq!(cells[3], unit, "{line}");
+            }
+            // An output's start is a state's, which differs by model (the text says so).
+            if v.causality != ewb::fmi::variables::Causality::Output {
+                let start = v.start.as_ref().map(Value::shown).unwrap_or_default();
+                assert_eq!(cells[4], start, "{line}");
+            }
+        }
+    }
+    assert!(rows >= 20, "only {rows} rows of the table were read");
+}
