@@ -2,6 +2,7 @@
 extended-precision reference (reference.py)."""
 import os
 
+import conftest
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
@@ -38,6 +39,8 @@ def worst_relative_error(result, expected, names=ALL_OUTPUTS):
         want = np.asarray(expected[name])
         peak = np.max(np.abs(want))
         errors[name] = np.max(np.abs(got - want)) / peak if peak > 0 else np.max(np.abs(got))
+    # The figure of the run, for target/measured/accuracy.md (conftest.py).
+    conftest.record(max(errors.values()))
     return errors
 
 
