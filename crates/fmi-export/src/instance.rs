@@ -126,8 +126,7 @@ impl<S: Slave> Instance<S> {
             log: Vec::new(),
             derivative_vrs,
         };
-        let name = instance.function(Call::Instantiate);
-        instance.debug(|| format!("{name}: instantiated"));
+        instance.debug(Call::Instantiate, || ": instantiated".to_string());
         instance
     }
 
@@ -175,12 +174,15 @@ impl<S: Slave> Instance<S> {
         }
     }
 
-    fn debug(&mut self, message: impl FnOnce() -> String) {
+    /// Logs `call`'s C name followed by `detail` at logAll; neither is formed unless that
+    /// category is on.
+    fn debug(&mut self, call: Call, detail: impl FnOnce() -> String) {
         if self.logging_on && self.category_enabled("logAll") {
+            let message = format!("{}{}", self.function(call), detail());
             self.log.push(LogRecord {
                 status: Status::Ok,
                 category: "logAll",
-                message: message(),
+                message,
             });
         }
     }
@@ -266,13 +268,12 @@ impl<S: Slave> Instance<S> {
 
     /// Logs the model's notes on its inputs as warnings (the call's status is its own).
     fn take_notes(&mut self, call: Call) {
-        let call = self.function(call);
         let notes = match &mut self.slave {
             Some(slave) => slave.notes(&self.values),
             None => return,
         };
         for note in notes {
-            self.warn(format!("{call}: {note}"));
+            self.warn(format!("{}: {note}", self.function(call)));
         }
     }
 
@@ -313,8 +314,9 @@ impl<S: Slave> Instance<S> {
         }
         self.logging_on = on;
         self.categories = enabled;
-        let name = self.function(Call::SetDebugLogging);
-        self.debug(|| format!("{name}: logging {}", if on { "on" } else { "off" }));
+        self.debug(Call::SetDebugLogging, || {
+            format!(": logging {}", if on { "on" } else { "off" })
+        });
         Ok(Status::Ok)
     }
 
@@ -330,16 +332,16 @@ impl<S: Slave> Instance<S> {
         }
         self.time = start;
         self.stop_time = stop.map(|stop| StopTime { stop, start });
-        let name = self.function(Call::SetupExperiment);
-        self.debug(|| format!("{name}: startTime = {start}, stopTime = {stop:?}"));
+        self.debug(Call::SetupExperiment, || {
+            format!(": startTime = {start}, stopTime = {stop:?}")
+        });
         Ok(Status::Ok)
     }
 
     /// A call without arguments that only moves the state machine.
     pub fn transition(&mut self, call: Call, to: State) -> Outcome {
         self.state = to;
-        let name = self.function(call);
-        self.debug(|| name.to_string());
+        self.debug(call, String::new);
         Ok(Status::Ok)
     }
 
@@ -361,15 +363,13 @@ impl<S: Slave> Instance<S> {
             Interface::CoSimulation => State::StepComplete,
             Interface::ModelExchange => State::EventMode,
         };
-        let name = self.function(Call::ExitInitializationMode);
-        self.debug(|| name.to_string());
+        self.debug(Call::ExitInitializationMode, String::new);
         Ok(Status::Ok)
     }
 
     /// fmi2FreeInstance: allowed in every state.
     pub fn free(&mut self) -> Outcome {
-        let name = self.function(Call::FreeInstance);
-        self.debug(|| name.to_string());
+        self.debug(Call::FreeInstance, String::new);
         Ok(Status::Ok)
     }
 
@@ -382,8 +382,7 @@ impl<S: Slave> Instance<S> {
         self.time = 0.0;
         self.stop_time = None;
         self.state = State::Instantiated;
-        let name = self.function(Call::Reset);
-        self.debug(|| format!("{name}: start values restored"));
+        self.debug(Call::Reset, || ": start values restored".to_string());
         Ok(Status::Ok)
     }
 
@@ -424,8 +423,9 @@ impl<S: Slave> Instance<S> {
         self.ramping = self.rates.any();
         self.slave.clone_from(&snapshot.slave);
         let (state, time) = (self.state.name(), self.time);
-        let name = self.function(Call::FmuState(crate::state::StateCall::Set));
-        self.debug(|| format!("{name}: restored to {state} at t = {time}"));
+        self.debug(Call::FmuState(crate::state::StateCall::Set), || {
+            format!(": restored to {state} at t = {time}")
+        });
         Ok(Status::Ok)
     }
 

@@ -385,6 +385,17 @@ fn pad_friction_can_change_between_steps() {
                 "{:?}",
                 messages(&name)
             );
+            // logAll names the C function first, as every message does.
+            for text in [
+                "fmi2SetReal: mu changed from 0.35 to 0.25 at t = 0.5",
+                "fmi2DoStep: 0.5 + 0.001 s",
+            ] {
+                assert!(
+                    messages(&name).iter().any(|m| m.ends_with(text)),
+                    "{text}: {:?}",
+                    messages(&name)
+                );
+            }
             fmu.free(c);
         }
     }

@@ -126,7 +126,6 @@ impl<S: Slave> Instance<S> {
         value: impl Fn(usize) -> Value,
         call: Call,
     ) -> Outcome {
-        let name = self.function(call);
         self.lookup(vrs, base)?;
         let new = || vrs.iter().enumerate().map(|(k, &vr)| (vr, value(k)));
         // First every value on its own; nothing is taken yet.
@@ -175,7 +174,7 @@ impl<S: Slave> Instance<S> {
                 self.values.set(vr, value);
             }
             self.take_notes(call);
-            self.debug(|| format!("{name}: {} value(s) set", vrs.len()));
+            self.debug(call, || format!(": {} value(s) set", vrs.len()));
             return Ok(Status::Ok);
         }
         // Then the design as a whole, on a copy.
@@ -196,9 +195,9 @@ impl<S: Slave> Instance<S> {
                 for (vr, value) in new() {
                     let variable = self.info.variables[vr.index()].name;
                     let old = self.values.get(vr).map(|v| v.shown()).unwrap_or_default();
-                    self.debug(|| {
+                    self.debug(call, || {
                         format!(
-                            "{name}: {variable} changed from {old} to {} at t = {t}",
+                            ": {variable} changed from {old} to {} at t = {t}",
                             value.shown()
                         )
                     });
@@ -207,12 +206,12 @@ impl<S: Slave> Instance<S> {
             _ => self.slave = None,
         }
         self.values = tentative;
-        self.debug(|| format!("{name}: {} value(s) set", vrs.len()));
+        self.debug(call, || format!(": {} value(s) set", vrs.len()));
         if warnings.is_empty() {
             return Ok(Status::Ok);
         }
         for w in warnings {
-            self.warn(format!("{name}: {w}"));
+            self.warn(format!("{}: {w}", self.function(call)));
         }
         Ok(Status::Warning)
     }

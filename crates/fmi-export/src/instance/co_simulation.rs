@@ -79,8 +79,7 @@ impl<S: Slave> Instance<S> {
         self.take_notes(Call::DoStep);
         // The master's clock is the reference: the new time is its point plus the step.
         self.time = t + h;
-        let name = self.function(Call::DoStep);
-        self.debug(|| format!("{name}: {t} + {h} s"));
+        self.debug(Call::DoStep, || format!(": {t} + {h} s"));
         Ok(Status::Ok)
     }
 
@@ -135,8 +134,9 @@ impl<S: Slave> Instance<S> {
             }
             self.ramping |= v != 0.0;
         }
-        let name = self.function(Call::SetRealInputDerivatives);
-        self.debug(|| format!("{name}: {} input(s) ramp over the next step", vrs.len()));
+        self.debug(Call::SetRealInputDerivatives, || {
+            format!(": {} input(s) ramp over the next step", vrs.len())
+        });
         Ok(Status::Ok)
     }
 

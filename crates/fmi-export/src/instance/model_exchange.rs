@@ -120,8 +120,9 @@ impl<S: Slave> Instance<S> {
             .as_mut()
             .and_then(|slave| slave.update_discrete(&self.values, time));
         self.state = State::EventMode;
-        let name = self.function(Call::NewDiscreteStates);
-        self.debug(|| format!("{name} at t = {time}: next time event {next:?}"));
+        self.debug(Call::NewDiscreteStates, || {
+            format!(" at t = {time}: next time event {next:?}")
+        });
         Ok((Status::Ok, next))
     }
 
