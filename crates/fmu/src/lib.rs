@@ -7,6 +7,7 @@
 //! model as an FMI slave. Each FMU's shared library is one line, `src/fmus/<ID>.rs`.
 
 pub mod brake_fmu;
+mod setting_variables;
 pub mod vehicle_fmu;
 
 pub use ewb_models::*;

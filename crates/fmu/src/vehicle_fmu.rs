@@ -4,6 +4,7 @@
 //! T_b to its T_b) it is the braking manoeuvre of scripts/braking.py, for co-simulation
 //! engines and system descriptions (scripts/systems/).
 
+use crate::setting_variables::{parameter, real};
 use ewb_models::vehicle::{MANOEUVRE, Manoeuvre, QuarterVehicle};
 use fmi_export::slave::{ModelError, ModelResult, Slave};
 use fmi_export::state::Interface;
@@ -32,15 +33,6 @@ const OUTPUTS: [(&str, &str, &str); 7] = [
     ),
 ];
 
-fn real(unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
-    Kind::Real {
-        unit,
-        display_unit: None,
-        min,
-        max,
-    }
-}
-
 fn table() -> Vec<Variable> {
     let mut v = vec![
         Variable::input("T_b", real("N.m", Some(0.0), None), Value::Real(0.0))
@@ -56,15 +48,7 @@ fn table() -> Vec<Variable> {
     );
     let defaults = Manoeuvre::default();
     for setting in &MANOEUVRE {
-        let (min, max) = setting.range.bounds();
-        v.push(
-            Variable::parameter(
-                setting.name,
-                real(setting.unit, Some(min), max),
-                Value::Real((setting.get)(&defaults)),
-            )
-            .described(setting.description),
-        );
+        v.push(parameter(setting, &defaults));
     }
     v
 }
@@ -179,14 +163,7 @@ impl Slave for VehicleSlave {
         let layout = Layout::of(info)?;
         // The layer has checked each against min and max; the same rule, named.
         for (setting, &v) in MANOEUVRE.iter().zip(&layout.parameters) {
-            let (name, unit, range) = (setting.name, setting.unit, setting.range);
-            let value = values.real(v);
-            if !range.contains(value) {
-                return Err(format!(
-                    "parameter {name} = {value:?} is not allowed: it must be {range} ({unit})"
-                )
-                .into());
-            }
+            setting.check(values.real(v))?;
         }
         // Burckhardt's curve brakes at every slip: mu(s) >= 0 on [0, 1] holds where it
         // does at lock-up (mu is concave), else a locked wheel would push the car.

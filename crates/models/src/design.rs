@@ -176,11 +176,26 @@ pub const INSTALLATION_REALS: [Setting<Design>; 3] = crate::settings::settings![
          default {default} V)";
 ];
 
-/// A setting that is not a real number: its name and meaning. Its values are an item table
-/// ([`ACTUATIONS`], [`CONTACTS`], [`CONTROLS`]), n_faces's range or a boolean.
+/// A setting that is not a real number: its name, its meaning and which values it takes.
 pub struct Choice {
     pub name: &'static str,
     pub description: &'static str,
+    pub values: ChoiceValues,
+}
+
+/// The values of a [`Choice`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ChoiceValues {
+    /// An integer from 1 to [`MAX_N_FACES`] (`Design::n_faces`).
+    Faces,
+    /// An item of [`ACTUATIONS`] (`Parameters::actuation`).
+    Actuation,
+    /// An item of [`CONTACTS`] (`Design::contact`).
+    Contact,
+    /// An item of [`CONTROLS`] (`Design::control`).
+    Control,
+    /// A boolean that selects [`Control::Force`] when true.
+    ForceFlag,
 }
 
 /// The settings that are not real numbers.
@@ -188,25 +203,30 @@ pub const CHOICES: [Choice; 5] = [
     Choice {
         name: "n_faces",
         description: "Number of friction faces (pads) acting on the disc, for T_b",
+        values: ChoiceValues::Faces,
     },
     Choice {
         name: "actuation",
         description: "Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)",
+        values: ChoiceValues::Actuation,
     },
     Choice {
         name: "contact",
         description: "How the pads meet the disc: linear (the paper's equations for every \
                       X_w) or unilateral (no force while lifted, X_w < 0)",
+        values: ChoiceValues::Contact,
     },
     Choice {
         name: "control",
         description: "How the motor is commanded: voltage (the input V_m) or force (the \
                       brake ECU's sampled controller tracks the input F_req)",
+        values: ChoiceValues::Control,
     },
     Choice {
         name: "force_control",
         description: "true selects force-request mode, as control = force does: for \
                       importers that cannot set Enumerations (libcosim ignores them)",
+        values: ChoiceValues::ForceFlag,
     },
 ];
 
@@ -277,15 +297,6 @@ impl RealSetting {
             RealSetting::Installation(s) => (s.set)(d, x),
         }
     }
-
-    /// Name, unit and allowed range.
-    fn describe(self) -> (&'static str, &'static str, Range) {
-        match self {
-            RealSetting::Paper(p) => (p.name, p.unit, p.range),
-            RealSetting::Gain(g) => (g.name, g.unit, g.range),
-            RealSetting::Installation(s) => (s.name, s.unit, s.range),
-        }
-    }
 }
 
 impl Design {
@@ -335,18 +346,11 @@ impl Design {
     pub fn validate(&self, id: ModelId) -> Result<Vec<Warning>, String> {
         let warnings = id.validate(&self.parameters).map_err(|e| e.to_string())?;
         // The paper's parameters passed id.validate; the installation's and the ECU's now.
-        let others = INSTALLATION_REALS
-            .iter()
-            .map(RealSetting::Installation)
-            .chain(GAINS.iter().map(RealSetting::Gain));
-        for real in others {
-            let (name, unit, range) = real.describe();
-            let value = real.get(self);
-            if !range.contains(value) {
-                return Err(format!(
-                    "parameter {name} = {value:?} is not allowed: it must be {range} ({unit})"
-                ));
-            }
+        for s in &INSTALLATION_REALS {
+            s.check((s.get)(self))?;
+        }
+        for g in &GAINS {
+            g.check((g.get)(&self.gains))?;
         }
         if !(1..=MAX_N_FACES).contains(&self.n_faces) {
             return Err(format!(

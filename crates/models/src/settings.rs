@@ -76,6 +76,19 @@ impl<T> Setting<T> {
     pub fn describe(&self, default: f64) -> String {
         self.description.replace("{default}", &default.to_string())
     }
+
+    /// Whether `value` lies in the setting's range; the refusal names the value, the rule
+    /// and the unit.
+    pub fn check(&self, value: f64) -> Result<(), String> {
+        if self.range.contains(value) {
+            Ok(())
+        } else {
+            Err(format!(
+                "parameter {} = {value:?} is not allowed: it must be {} ({})",
+                self.name, self.range, self.unit
+            ))
+        }
+    }
 }
 
 /// An array of the settings of a record, one line each: `field.path: "name", "unit",

@@ -1,8 +1,9 @@
 //! The one table of variables all seven brake FMUs share, with its units and enumeration.
 
-use ewb_models::brake::parameters::{Actuation, Parameters, REAL_PARAMETERS, Setting};
+use crate::setting_variables::{parameter, real, setting_kind};
+use ewb_models::brake::parameters::{Actuation, REAL_PARAMETERS};
 use ewb_models::brake::{Model, OUTPUT_UNITS, OUTPUTS};
-use ewb_models::design::{Choice, Design, INSTALLATION, Installed};
+use ewb_models::design::{Choice, ChoiceValues, Design, INSTALLATION, Installed};
 use ewb_models::ecu::GAINS;
 use ewb_models::hybrid::ContactLaw;
 use fmi_export::variables::{
@@ -126,22 +127,13 @@ pub fn units() -> Vec<Unit> {
     ]
 }
 
-fn real(unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
-    Kind::Real {
-        unit,
-        display_unit: None,
-        min,
-        max,
-    }
-}
-
 /// The table of variables, identical in all seven FMUs except for the descriptions of the
 /// parameters a model neglects, and the state derivatives (Model Exchange) after it. Every
 /// setting's name, unit, range and description comes from its one declaration in
 /// ewb-models (the paper's parameters, the installation, the ECU's gains).
 pub fn variables<M: Model>() -> Vec<Variable> {
-    let p = Parameters::default();
     let design = Design::default();
+    let p = &design.parameters;
     let mut v = vec![
         Variable::input("V_m", real("V", None, None), Value::Real(0.0))
             .described("Motor voltage, held over each communication step"),
@@ -192,7 +184,7 @@ pub fn variables<M: Model>() -> Vec<Variable> {
             *display_unit = (rp.name == "alpha").then_some("deg");
         }
         let mut variable =
-            Variable::parameter(rp.name, kind, Value::Real((rp.get)(&p))).described(description);
+            Variable::parameter(rp.name, kind, Value::Real((rp.get)(p))).described(description);
         // Pad friction changes during a braking manoeuvre: mu may change between steps.
         if rp.name == "mu" {
             variable = variable.with_variability(Variability::Tunable);
@@ -211,20 +203,12 @@ pub fn variables<M: Model>() -> Vec<Variable> {
             );
         }
         v.push(match setting {
-            Installed::Real(s) => {
-                let default = (s.get)(&design);
-                Variable::parameter(s.name, setting_kind(s), Value::Real(default))
-                    .described(s.describe(default))
-            }
+            Installed::Real(s) => parameter(s, &design),
             Installed::Choice(c) => choice(c, &design).described(c.description),
         });
     }
     for gain in &GAINS {
-        let default = (gain.get)(&design.gains);
-        v.push(
-            Variable::parameter(gain.name, setting_kind(gain), Value::Real(default))
-                .described(gain.description),
-        );
+        v.push(parameter(gain, &design.gains));
     }
     // Model Exchange: the derivative of each state of this model, after the common table.
     for &state in M::STATES {
@@ -241,45 +225,30 @@ pub fn variables<M: Model>() -> Vec<Variable> {
     v
 }
 
-/// The Real kind of a setting: its unit and its range's bounds.
-fn setting_kind<T>(s: &Setting<T>) -> Kind {
-    let (min, max) = s.range.bounds();
-    real(s.unit, Some(min), max)
-}
-
 /// A choice as a parameter with the design's value as its start value.
 fn choice(c: &Choice, design: &Design) -> Variable {
-    let enumeration = |declared_type| Kind::Enumeration { declared_type };
-    match c.name {
-        "n_faces" => Variable::parameter(
-            c.name,
+    let enumeration =
+        |declared_type, item| (Kind::Enumeration { declared_type }, Value::Integer(item));
+    let (kind, start) = match c.values {
+        ChoiceValues::Faces => (
             Kind::Integer {
                 min: Some(1),
                 max: Some(MAX_N_FACES),
             },
             Value::Integer(design.n_faces),
         ),
-        "actuation" => Variable::parameter(
-            c.name,
-            enumeration(ACTUATION_TYPE),
-            Value::Integer(item_value(&ACTUATIONS, design.parameters.actuation)),
+        ChoiceValues::Actuation => enumeration(
+            ACTUATION_TYPE,
+            item_value(&ACTUATIONS, design.parameters.actuation),
         ),
-        "contact" => Variable::parameter(
-            c.name,
-            enumeration(CONTACT_TYPE),
-            Value::Integer(item_value(&CONTACTS, design.contact)),
-        ),
-        "control" => Variable::parameter(
-            c.name,
-            enumeration(CONTROL_TYPE),
-            Value::Integer(item_value(&CONTROLS, design.control)),
-        ),
-        _ => Variable::parameter(
-            c.name,
+        ChoiceValues::Contact => enumeration(CONTACT_TYPE, item_value(&CONTACTS, design.contact)),
+        ChoiceValues::Control => enumeration(CONTROL_TYPE, item_value(&CONTROLS, design.control)),
+        ChoiceValues::ForceFlag => (
             Kind::Boolean,
             Value::Boolean(design.control == Control::Force),
         ),
-    }
+    };
+    Variable::parameter(c.name, kind, start)
 }
 
 /// The position of a model output in `OUTPUTS` (0, F_c, for a name that is none).
