@@ -22,6 +22,7 @@
 
 pub mod builder;
 pub mod fault;
+pub mod ffi;
 pub mod fmi2;
 pub mod instance;
 pub mod slave;

@@ -6,278 +6,26 @@
 //! themselves are defined by [`export_fmu!`] in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
-use crate::instance::{Call, Fault, Instance, Interface, LogRecord, Outcome, Slave, State, Status};
-use crate::variables::{Capabilities, ValueReference};
+use crate::instance::{Call, Fault, Instance, Interface, Outcome, Slave, State};
 use fmi_sys::fmi2::*;
-use std::ffi::{CStr, CString, c_char};
+use std::ffi::c_char;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-/// Marks a live component, so that a pointer that is not one is refused.
-const MAGIC: u64 = 0x4649_5832_434f_4d50; // "FIX2COMP"
+pub use crate::ffi::Component;
+use crate::ffi::{self, Logger, to_c};
+pub(crate) use crate::ffi::{array, array_mut, text, value_refs};
 
-/// What an fmi2Component or fmi2FMUstate of this layer starts with, in any FMU library built
-/// from it: the marker, and which library (and so which model type) made it. It is read before
-/// the pointer is taken for the model's type, so that another model's pointer is refused
-/// rather than misread.
-#[repr(C)]
-#[derive(Clone, Copy, PartialEq)]
-struct Header {
-    magic: u64,
-    library: usize,
-}
-
-/// One byte per loaded library: each FMU library links its own copy of this layer, and a
-/// static has an address of its own (unlike a function, whose copies may differ or merge).
-static LIBRARY: u8 = 0;
-
-/// Identifies this library, and so the one model type it serves ([`export_fmu!`] is used
-/// once per library): the address of [`LIBRARY`].
-fn library_tag() -> usize {
-    &LIBRARY as *const u8 as usize
-}
-
-/// The header of a live object of this library, with the given marker.
-fn header(magic: u64) -> Header {
-    Header {
-        magic,
-        library: library_tag(),
-    }
-}
-
-/// What an fmi2Component points to.
-#[repr(C)]
-pub struct Component<S: Slave> {
-    header: Header,
-    /// Every FMU state this instance made, live or freed: a freed one stays allocated,
-    /// marked freed, until it is reused or the instance is freed, so that a stale pointer
-    /// to it is refused without reading freed memory. fmi2FreeInstance frees them all.
-    states: Vec<Box<StateBox<S>>>,
-    logger: fmi2CallbackLogger,
-    environment: fmi2ComponentEnvironment,
-    name: CString,
-    instance: Instance<S>,
-}
-
-fn to_c(status: Status) -> fmi2Status {
-    status as fmi2Status
-}
-
-fn c_text(text: &str) -> CString {
-    // With every NUL replaced the conversion cannot fail; the default is only a formality.
-    CString::new(text.replace('\0', "\\0")).unwrap_or_default()
-}
-
-/// Sends log records to the importer's logger. The message is passed as the argument of a
-/// "%s" format, so a '%' in it is never read as a directive.
-fn send(
-    logger: fmi2CallbackLogger,
-    environment: fmi2ComponentEnvironment,
-    name: &CStr,
-    records: Vec<LogRecord>,
-) {
-    let Some(logger) = logger else { return };
-    for r in records {
-        let category = c_text(r.category);
-        let message = c_text(&r.message);
-        // SAFETY: the logger is the importer's function of the fmi2CallbackLogger type; all
-        // strings are NUL-terminated and live until it returns.
-        unsafe {
-            logger(
-                environment,
-                name.as_ptr(),
-                to_c(r.status),
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            );
-        };
-    }
-}
-
-/// Runs `f` on the component behind `c`: refuses NULL and foreign pointers, turns a panic
-/// into fmi2Fatal and flushes the log.
+/// Runs one call on the component behind `c` ([`ffi::checked`]), answered as an fmi2Status.
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by [`instantiate`] for the same `S` and not yet
-/// freed (a freed or foreign pointer is detected by its marker on a best-effort basis).
-unsafe fn with<S: Slave>(
-    c: fmi2Component,
-    call: &'static str,
-    f: impl FnOnce(&mut Instance<S>) -> Status,
-) -> fmi2Status {
-    // SAFETY: by this function's contract.
-    unsafe { with_parts::<S>(c, call, |i, _| f(i)) }
-}
-
-/// Like [`with`], with the instance's FMU states beside the instance.
-///
-/// # Safety
-/// As for [`with`].
-unsafe fn with_parts<S: Slave>(
-    c: fmi2Component,
-    call: &'static str,
-    f: impl FnOnce(&mut Instance<S>, &mut Vec<Box<StateBox<S>>>) -> Status,
-) -> fmi2Status {
-    if c.is_null() {
-        return fmi2Status_fmi2Error;
-    }
-    // SAFETY: c is non-NULL and, by the contract above, points to a component of some FMU
-    // library of this layer; each starts with a Header, read before anything else.
-    if unsafe { *(c as *const Header) } != header(MAGIC) {
-        return fmi2Status_fmi2Error;
-    }
-    // SAFETY: the header says that this library made it for S.
-    let component = unsafe { &mut *(c as *mut Component<S>) };
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        f(&mut component.instance, &mut component.states)
-    }));
-    let status = match result {
-        Ok(s) => s,
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(std::string::ToString::to_string)
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "panic".to_string());
-            component.instance.fatal(call, &what);
-            Status::Fatal
-        }
-    };
-    let records = component.instance.take_log();
-    // The flush, too, must not unwind into the caller.
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        send(
-            component.logger,
-            component.environment,
-            &component.name,
-            records,
-        );
-    }));
-    to_c(status)
-}
-
-/// Runs one call on the component behind `c`, through [`Instance::run`]: the state check
-/// once, then `body`; its fault is answered and logged there.
-///
-/// # Safety
-/// As for [`with`].
+/// As for [`ffi::with_parts`].
 unsafe fn checked<S: Slave>(
     c: fmi2Component,
     call: Call,
     body: impl FnOnce(&mut Instance<S>) -> Outcome,
 ) -> fmi2Status {
     // SAFETY: by this function's contract.
-    unsafe {
-        with::<S>(c, super::state_machine::function(call), |i| {
-            i.run(call, body)
-        })
-    }
-}
-
-/// A capability a call needs: its flag's name, and where the description declares it.
-type Needs = (&'static str, fn(&Capabilities) -> bool);
-
-/// Like [`checked`], with the capability the call `needs` checked too, and the instance's FMU
-/// states beside the instance.
-///
-/// # Safety
-/// As for [`with`].
-unsafe fn with_states<S: Slave>(
-    c: fmi2Component,
-    call: Call,
-    (flag, declared): Needs,
-    body: impl FnOnce(&mut Instance<S>, &mut Vec<Box<StateBox<S>>>) -> Outcome,
-) -> fmi2Status {
-    // SAFETY: by this function's contract.
-    unsafe {
-        with_parts::<S>(c, super::state_machine::function(call), |i, states| {
-            i.run(call, |i| {
-                i.require(flag, declared)?;
-                body(i, states)
-            })
-        })
-    }
-}
-
-/// Reads a C string that may be NULL.
-///
-/// # Safety
-/// `s` must be NULL or point to a NUL-terminated string.
-unsafe fn text<'a>(s: fmi2String) -> Option<&'a str> {
-    if s.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL and NUL-terminated by the contract above.
-        Some(
-            unsafe { CStr::from_ptr(s) }
-                .to_str()
-                .unwrap_or("<invalid UTF-8>"),
-        )
-    }
-}
-
-/// Makes a slice from a C array; `None` when the pointer is NULL and n > 0.
-///
-/// # Safety
-/// `p` must be NULL or point to at least `n` valid elements.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL with n elements by the contract above.
-        Some(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-/// Like [`slice`], for an output array.
-///
-/// # Safety
-/// `p` must be NULL or point to at least `n` writable elements.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL with n writable elements by the contract above.
-        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-/// A C array argument as a slice, or the fault that names it as NULL.
-///
-/// # Safety
-/// As for [`slice`].
-unsafe fn array<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fault> {
-    // SAFETY: by this function's contract.
-    unsafe { slice(p, n) }.ok_or_else(|| Fault::null(what))
-}
-
-/// Like [`array`], for an output array.
-///
-/// # Safety
-/// As for [`slice_mut`].
-unsafe fn array_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Fault> {
-    // SAFETY: by this function's contract.
-    unsafe { slice_mut(p, n) }.ok_or_else(|| Fault::null(what))
-}
-
-/// The value references of a call's `vr[]` argument, read in place (no copy: a call per
-/// step of a master allocates nothing here).
-///
-/// # Safety
-/// As for [`slice`].
-unsafe fn value_refs<'a>(
-    p: *const fmi2ValueReference,
-    n: usize,
-    what: &str,
-) -> Result<&'a [ValueReference], Fault> {
-    // SAFETY: by this function's contract, p is NULL or points to n fmi2ValueReference
-    // (u32); ValueReference is a repr(transparent) u32, so the same memory is n of them.
-    let vrs = unsafe { array(p as *const ValueReference, n, what) }?;
-    Ok(vrs)
+    to_c(unsafe { ffi::checked::<S>(c, call, body) })
 }
 
 /// fmi2Instantiate.
@@ -298,19 +46,11 @@ pub unsafe fn instantiate<S: Slave>(
         let (name, guid) = unsafe { (text(instance_name), text(guid)) };
         // SAFETY: non-NULL pointers to the importer's callbacks, copied at once.
         let callbacks = unsafe { functions.as_ref() }.copied();
-        let (logger, environment) = callbacks
-            .map(|f| (f.logger, f.componentEnvironment))
-            .unwrap_or((None, std::ptr::null_mut()));
+        let logger = callbacks.map_or(Logger::Fmi2(None, std::ptr::null_mut()), |f| {
+            Logger::Fmi2(f.logger, f.componentEnvironment)
+        });
         let info = S::info();
-        let refuse = |why: String| {
-            let records = vec![LogRecord {
-                status: Status::Error,
-                category: "logStatusError",
-                message: format!("fmi2Instantiate: {why}"),
-            }];
-            send(logger, environment, &c_text(name.unwrap_or("")), records);
-            std::ptr::null_mut()
-        };
+        let refuse = |why: String| ffi::refuse(logger, name.unwrap_or(""), "fmi2Instantiate", &why);
         if callbacks.is_none() {
             return refuse("functions is NULL".into());
         }
@@ -352,18 +92,8 @@ pub unsafe fn instantiate<S: Slave>(
                 ));
             }
         }
-        let mut instance = Instance::<S>::new(name, interface, logging_on != 0, super::FMI2);
-        let records = instance.take_log();
-        let component = Box::new(Component {
-            header: header(MAGIC),
-            states: Vec::new(),
-            logger,
-            environment,
-            name: c_text(name),
-            instance,
-        });
-        send(logger, environment, &component.name, records);
-        Box::into_raw(component) as fmi2Component
+        let instance = Instance::<S>::new(name, interface, logging_on != 0, super::FMI2);
+        Component::into_raw(instance, logger)
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -371,34 +101,10 @@ pub unsafe fn instantiate<S: Slave>(
 /// fmi2FreeInstance.
 ///
 /// # Safety
-/// As for [`with`].
+/// As for [`ffi::with_parts`].
 pub unsafe fn free_instance<S: Slave>(c: fmi2Component) {
-    if c.is_null() {
-        return;
-    }
-    // SAFETY: by this function's contract; the marker check refuses foreign pointers.
-    let status = unsafe {
-        checked::<S>(
-            c,
-            Call::FreeInstance,
-            super::super::instance::Instance::free,
-        )
-    };
-    if status == fmi2Status_fmi2Error {
-        return;
-    }
-    // SAFETY: a live component made by Box::into_raw in instantiate (with() has checked its
-    // header); the markers are cleared before it is dropped, with all its FMU states, so
-    // that a second free, or a state used after it, is refused where the memory is still
-    // readable.
-    unsafe {
-        let mut component = Box::from_raw(c as *mut Component<S>);
-        component.header.magic = 0;
-        for state in &mut component.states {
-            state.header.magic = 0;
-        }
-        drop(component);
-    }
+    // SAFETY: by this function's contract.
+    unsafe { ffi::free::<S>(c, Call::FreeInstance) }
 }
 
 macro_rules! forward {
@@ -417,7 +123,7 @@ macro_rules! forward {
 /// fmi2SetDebugLogging.
 ///
 /// # Safety
-/// As for [`with`]; `categories` NULL or `n` valid strings.
+/// As for [`ffi::with_parts`]; `categories` NULL or `n` valid strings.
 pub unsafe fn set_debug_logging<S: Slave>(
     c: fmi2Component,
     on: fmi2Boolean,
@@ -453,7 +159,7 @@ forward!(do_step, Call::DoStep, (t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Bo
 /// An optional function that this FMU does not provide.
 ///
 /// # Safety
-/// As for [`with`].
+/// As for [`ffi::with_parts`].
 pub unsafe fn unsupported<S: Slave>(
     c: fmi2Component,
     call: Call,
@@ -488,9 +194,10 @@ pub use model_exchange::{
 };
 
 mod fmu_state;
+pub use crate::ffi::StateBox;
 pub use fmu_state::{
-    StateBox, deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
-    serialized_size, set_fmu_state,
+    deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state, serialized_size,
+    set_fmu_state,
 };
 
 #[cfg(test)]

@@ -5,7 +5,8 @@
 use super::*;
 use crate::slave::{ModelError, ModelResult};
 use crate::values::{BooleanVariable, InputRates, RealVariable, StringVariable, Values};
-use crate::variables::{BaseType, Capabilities, FmuInfo, Kind, Value, Variable};
+use crate::variables::{BaseType, Capabilities, FmuInfo, Kind, Value, ValueReference, Variable};
+use std::ffi::CStr;
 
 /// A slave that panics when asked to step with the input 13. Its output is the input while
 /// `enabled`, else 0; its `label` must not be empty.
