@@ -124,7 +124,7 @@ pub(crate) fn send(logger: Logger, name: &CStr, records: Vec<LogRecord>) {
                         to_c(r.status),
                         category.as_ptr(),
                         message.as_ptr(),
-                    )
+                    );
                 }
             }
             _ => return,

@@ -8,6 +8,7 @@
 
 mod access;
 mod co_simulation;
+pub use co_simulation::StepEnd;
 mod model_exchange;
 
 pub use crate::fault::{Fault, Outcome};
@@ -99,12 +100,34 @@ pub struct Instance<S: Slave> {
     /// The state derivatives, in the order of the states (from the table once:
     /// fmi2GetDerivatives runs at every right-hand-side evaluation of a solver).
     derivative_vrs: Vec<ValueReference>,
+    /// FMI 3.0 Co-Simulation: what the importer asked for at instantiation.
+    events: EventUse,
+}
+
+/// FMI 3.0 Co-Simulation: whether the importer uses Event Mode, and lets a step return early
+/// at an event (both false in FMI 2.0, and in Model Exchange, whose events are the importer's).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EventUse {
+    /// eventModeUsed: the importer handles the FMU's events in Event Mode.
+    pub event_mode_used: bool,
+    /// earlyReturnAllowed: a step may end before its end time.
+    pub early_return_allowed: bool,
+}
+
+impl EventUse {
+    /// Whether a step stops at its first event for the importer's Event Mode: only with both.
+    pub fn returns_at_events(self) -> bool {
+        self.event_mode_used && self.early_return_allowed
+    }
 }
 
 impl<S: Slave> Instance<S> {
     /// An instance of `S` in state Instantiated, with the start values, for the version's `standard`.
     pub fn new(name: &str, interface: Interface, logging_on: bool, standard: Standard) -> Self {
-        let info = S::info();
+        let mut info = S::info();
+        if standard.version < 3 {
+            info.variables.retain(|v| !v.fmi3_only);
+        }
         let values = Values::start(&info);
         let rates = InputRates::hold(&info);
         let categories = vec![true; info.log_categories.len()];
@@ -125,9 +148,30 @@ impl<S: Slave> Instance<S> {
             categories,
             log: Vec::new(),
             derivative_vrs,
+            events: EventUse::default(),
         };
         instance.debug(Call::Instantiate, || ": instantiated".to_string());
         instance
+    }
+
+    /// FMI 3.0 Co-Simulation: takes the importer's eventModeUsed and earlyReturnAllowed.
+    pub fn use_events(&mut self, events: EventUse) {
+        self.events = events;
+    }
+
+    /// What the importer asked for at instantiation (FMI 3.0 Co-Simulation).
+    pub fn events(&self) -> EventUse {
+        self.events
+    }
+
+    /// The FMI version's function names and state machine.
+    pub fn standard(&self) -> &Standard {
+        &self.standard
+    }
+
+    /// The version's name of the current state, for messages.
+    pub fn state_name(&self) -> &'static str {
+        (self.standard.state_name)(self.state)
     }
 
     /// The FMU's facts.
@@ -241,8 +285,8 @@ impl<S: Slave> Instance<S> {
             });
             Err(Status::Error)
         } else {
-            let state = self.state.name();
-            let why = match call.interface() {
+            let state = self.state_name();
+            let why = match (self.standard.interface_of)(call) {
                 Some(other) if other != self.interface => format!(
                     " of a {} instance (a {} function)",
                     self.interface.name(),
@@ -360,6 +404,7 @@ impl<S: Slave> Instance<S> {
         }
         self.take_notes(Call::ExitInitializationMode);
         self.state = match self.interface {
+            Interface::CoSimulation if self.events.event_mode_used => State::EventMode,
             Interface::CoSimulation => State::StepComplete,
             Interface::ModelExchange => State::EventMode,
         };
@@ -415,6 +460,15 @@ impl<S: Slave> Instance<S> {
                 "the FMU state is of a {theirs} instance; this instance is {ours}"
             )));
         }
+        if self.interface == Interface::CoSimulation
+            && snapshot.state == State::EventMode
+            && !self.events.event_mode_used
+        {
+            return Err(Fault::error(
+                "the FMU state is in Event Mode, which this instance does not use \
+                 (eventModeUsed = false at instantiation)",
+            ));
+        }
         self.state = snapshot.state;
         self.time = snapshot.time;
         self.stop_time = snapshot.stop_time;
@@ -422,7 +476,7 @@ impl<S: Slave> Instance<S> {
         self.rates.clone_from(&snapshot.rates);
         self.ramping = self.rates.any();
         self.slave.clone_from(&snapshot.slave);
-        let (state, time) = (self.state.name(), self.time);
+        let (state, time) = (self.state_name(), self.time);
         self.debug(Call::FmuState(crate::state::StateCall::Set), || {
             format!(": restored to {state} at t = {time}")
         });

@@ -15,8 +15,8 @@
 //! - [`snapshot`]: FMU states and their serialised form, with the checks a blob must pass;
 //! - [`time`]: the instance's clock and stopTime.
 //!
-//! The FMI 2.0 front end, [`fmi2`]: its state machine, modelDescription.xml, C functions and
-//! stubs.
+//! The front ends, [`fmi2`] and [`fmi3`]: each its state machine, description files, C
+//! functions and stubs, over the shared C boundary [`ffi`].
 
 #![warn(missing_docs)]
 
@@ -24,6 +24,7 @@ pub mod builder;
 pub mod fault;
 pub mod ffi;
 pub mod fmi2;
+pub mod fmi3;
 pub mod instance;
 pub mod slave;
 pub mod snapshot;
@@ -34,3 +35,5 @@ pub mod variables;
 
 /// The FMI 2.0 C types (from the standard's headers, by fmi-sys).
 pub use fmi_sys::fmi2 as sys;
+/// The FMI 3.0 C types (from the standard's headers, by fmi-sys).
+pub use fmi_sys::fmi3 as sys3;

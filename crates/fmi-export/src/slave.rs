@@ -77,6 +77,27 @@ pub trait Slave: Sized + Clone {
     /// Advances the model over the communication step [t, t + h] with the inputs in `values`,
     /// each changing at its rate in `rates`. On error nothing changes.
     fn do_step(&mut self, values: &Values, rates: &InputRates, t: f64, h: f64) -> ModelResult<()>;
+    /// Co-Simulation with early return (FMI 3.0, Event Mode used): advances over at most
+    /// [t, t + h] as `do_step` does, but stops at the first event strictly inside it (a
+    /// contact switch, a sampling instant), so that the importer handles it in Event Mode.
+    /// Returns the length stepped: h when no event came. On error nothing changes. By
+    /// default the whole step.
+    fn step_to_event(
+        &mut self,
+        values: &Values,
+        rates: &InputRates,
+        t: f64,
+        h: f64,
+    ) -> ModelResult<f64> {
+        self.do_step(values, rates, t, h)?;
+        Ok(h)
+    }
+    /// Co-Simulation in Event Mode at `time` (FMI 3.0): runs what is due at `time` (a sampled
+    /// controller's instant) with the inputs in `values`, and returns the time of the next
+    /// time event, if any; by default nothing is due.
+    fn update_at_event(&mut self, _values: &Values, _time: f64) -> ModelResult<Option<f64>> {
+        Ok(None)
+    }
     /// The Real output `vr` for the current state and the inputs in `values` (computed on
     /// request, so that a master pays only for what it reads).
     fn output(&self, vr: ValueReference, values: &Values) -> f64;

@@ -92,6 +92,7 @@ impl<S: Slave> Snapshot<S> {
         bytes: &[u8],
         info: &FmuInfo,
         interface: Interface,
+        standard: &crate::state::Standard,
     ) -> Result<Snapshot<S>, String> {
         if bytes.len() < info.state_magic.len() + 12 {
             return Err(format!(
@@ -141,10 +142,10 @@ impl<S: Slave> Snapshot<S> {
         let code = r.byte()?;
         let state = State::from_code(code)
             .ok_or_else(|| format!("the FMU state's state code {code} names no FMI state"))?;
-        let presence = state.reachable(interface).ok_or_else(|| {
+        let presence = state.reachable(interface, standard).ok_or_else(|| {
             format!(
                 "the FMU state is in state {}, which a {} instance with an FMU state cannot be in",
-                state.name(),
+                (standard.state_name)(state),
                 interface.name()
             )
         })?;

@@ -142,6 +142,26 @@ pub enum Call {
     GetDerivatives,
     /// Model Exchange: the states' nominal values.
     GetNominalsOfContinuousStates,
+    /// FMI 3.0: the number of event indicators.
+    GetNumberOfEventIndicators,
+    /// FMI 3.0: the number of continuous states.
+    GetNumberOfContinuousStates,
+    /// FMI 3.0: enter Configuration Mode (structural parameters).
+    EnterConfigurationMode,
+    /// FMI 3.0: leave Configuration Mode.
+    ExitConfigurationMode,
+    /// FMI 3.0 Co-Simulation: leave Event Mode (or Initialization Mode) for Step Mode.
+    EnterStepMode,
+    /// FMI 3.0: the transposed partial derivatives times a seed.
+    GetAdjointDerivative,
+    /// FMI 3.0: get values through a function of a type beyond the core's four (its C
+    /// name): Int64 for enumerations, and the types no variable of this layer has.
+    GetOther(&'static str),
+    /// FMI 3.0: set values likewise.
+    SetOther(&'static str),
+    /// FMI 3.0: a function of a feature this layer does not serve (clocks, scheduled
+    /// execution, per-element dependencies): always refused.
+    Unserved(&'static str),
 }
 
 impl Call {
@@ -169,13 +189,25 @@ impl Call {
 }
 
 /// What an FMI version's front end gives the version-neutral instance: the names of its C
-/// functions (for messages) and its state machine.
+/// functions and states (for messages), its state machine, and what its version adds.
 #[derive(Clone, Copy)]
 pub struct Standard {
+    /// The major version (2 or 3): variables declared only for a later one are not in this
+    /// one's table.
+    pub version: u32,
     /// The C function that makes a call, e.g. "fmi2DoStep".
     pub function: fn(Call) -> &'static str,
     /// Whether the version's state machine allows a call in a state of an interface.
     pub allows: fn(Call, State, Interface) -> bool,
+    /// The interface a call belongs to in this version; `None` for the common ones.
+    pub interface_of: fn(Call) -> Option<Interface>,
+    /// The version's name of a state, for messages (FMI 3.0's Step Mode is StepComplete).
+    pub state_name: fn(State) -> &'static str,
+    /// Whether Co-Simulation has an Event Mode (FMI 3.0, when the importer asks for it).
+    pub co_simulation_events: bool,
+    /// Whether the description declares the continuous states' nominals, which
+    /// GetNominalsOfContinuousStates then answers (FMI 2.0's FMUs answer 1).
+    pub nominals: bool,
 }
 
 impl State {
@@ -210,15 +242,22 @@ impl State {
         .find(|s| s.code() == code)
     }
 
-    /// Whether an instance of `interface` can be in this state with an FMU state taken
-    /// (fmi2GetFMUstate is refused in Fatal), and whether it then has a model.
-    pub(crate) fn reachable(self, interface: Interface) -> Option<ModelPresence> {
+    /// Whether an instance of `interface` of `standard` can be in this state with an FMU
+    /// state taken (getting one is refused in Fatal), and whether it then has a model.
+    pub(crate) fn reachable(
+        self,
+        interface: Interface,
+        standard: &Standard,
+    ) -> Option<ModelPresence> {
         use ModelPresence::*;
         match (self, interface) {
             (State::Instantiated | State::InitializationMode | State::Error, _) => Some(Either),
             (State::Terminated, _) => Some(Built),
             (State::StepComplete | State::StepFailed, Interface::CoSimulation) => Some(Built),
             (State::EventMode | State::ContinuousTimeMode, Interface::ModelExchange) => Some(Built),
+            (State::EventMode, Interface::CoSimulation) if standard.co_simulation_events => {
+                Some(Built)
+            }
             _ => None,
         }
     }

@@ -43,6 +43,9 @@ pub enum Causality {
     /// Computed by the model on request, not for connections: a state derivative (its
     /// `derivative` names the state) or an internal variable.
     Local,
+    /// The independent variable, time (FMI 3.0 declares it; its value is the instance's
+    /// time).
+    Independent,
 }
 
 impl Causality {
@@ -54,6 +57,7 @@ impl Causality {
             Causality::Input => "input",
             Causality::Output => "output",
             Causality::Local => "local",
+            Causality::Independent => "independent",
         }
     }
 }
@@ -233,6 +237,12 @@ pub struct Variable {
     pub initial: Option<Initial>,
     /// For a state derivative: the value reference of its state.
     pub derivative: Option<ValueReference>,
+    /// For a continuous state: its magnitude in a typical run, so that a solver's error
+    /// control weighs the states alike (FMI 3.0's descriptions declare it; FMI 2.0's do not).
+    pub nominal: Option<f64>,
+    /// Declared only in FMI 3.0 FMUs (time, the event indicators): such variables stand at
+    /// the end of the table, so that FMI 2.0's value references are those of the table.
+    pub fmi3_only: bool,
 }
 
 impl Variable {
@@ -253,6 +263,8 @@ impl Variable {
             start: None,
             initial: None,
             derivative: None,
+            nominal: None,
+            fmi3_only: false,
         }
     }
 
@@ -304,6 +316,39 @@ impl Variable {
     #[must_use]
     pub fn described(mut self, description: impl Into<String>) -> Variable {
         self.description = description.into();
+        self
+    }
+
+    /// The independent variable time [s] (FMI 3.0 only).
+    pub fn time(unit: &'static str) -> Variable {
+        Variable {
+            fmi3_only: true,
+            ..Variable::new(
+                "time",
+                Causality::Independent,
+                Variability::Continuous,
+                Kind::Real {
+                    unit,
+                    display_unit: None,
+                    min: None,
+                    max: None,
+                },
+            )
+        }
+        .described("Simulation time")
+    }
+
+    /// A variable declared only in FMI 3.0 FMUs (an event indicator).
+    #[must_use]
+    pub fn fmi3_only(mut self) -> Variable {
+        self.fmi3_only = true;
+        self
+    }
+
+    /// The variable with its nominal value (a continuous state).
+    #[must_use]
+    pub fn with_nominal(mut self, nominal: f64) -> Variable {
+        self.nominal = Some(nominal);
         self
     }
 

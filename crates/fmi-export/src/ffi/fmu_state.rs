@@ -254,7 +254,8 @@ pub(crate) unsafe fn deserialize_fmu_state<S: Slave>(
                 return Err(Fault::null("FMUstate"));
             }
             let bytes = array(buffer, size, "serializedState")?;
-            let snapshot = Snapshot::<S>::deserialize(bytes, i.info(), i.interface())?;
+            let snapshot =
+                Snapshot::<S>::deserialize(bytes, i.info(), i.interface(), i.standard())?;
             out.write(store(states, snapshot));
             Ok(Status::Ok)
         })

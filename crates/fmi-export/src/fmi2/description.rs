@@ -326,6 +326,8 @@ pub fn model_description(info: &FmuInfo) -> String {
         .variables
         .iter()
         .enumerate()
+        // FMI 3.0's own variables stand at the end of the table.
+        .filter(|(_, v)| !v.fmi3_only)
         .map(|(vr, v)| ScalarVariable {
             name: v.name,
             value_reference: vr,

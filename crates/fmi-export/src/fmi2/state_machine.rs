@@ -5,7 +5,15 @@ use crate::state::{Call, Interface, Standard, State, StateCall};
 use crate::variables::BaseType;
 
 /// What the FMI 2.0 front end tells an instance.
-pub const FMI2: Standard = Standard { function, allows };
+pub const FMI2: Standard = Standard {
+    version: 2,
+    function,
+    allows,
+    interface_of: Call::interface,
+    state_name: State::name,
+    co_simulation_events: false,
+    nominals: false,
+};
 
 /// The FMI 2.0 C function that makes `call`.
 pub fn function(call: Call) -> &'static str {
@@ -60,6 +68,16 @@ pub fn function(call: Call) -> &'static str {
         Call::GetContinuousStates => "fmi2GetContinuousStates",
         Call::GetDerivatives => "fmi2GetDerivatives",
         Call::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
+        // FMI 3.0's own calls: never allowed here, and so only named in a refusal.
+        Call::GetNumberOfEventIndicators
+        | Call::GetNumberOfContinuousStates
+        | Call::EnterConfigurationMode
+        | Call::ExitConfigurationMode
+        | Call::EnterStepMode
+        | Call::GetAdjointDerivative
+        | Call::GetOther(_)
+        | Call::SetOther(_)
+        | Call::Unserved(_) => "(an FMI 3.0 function)",
     }
 }
 
@@ -126,5 +144,14 @@ pub fn allows(call: Call, state: State, interface: Interface) -> bool {
                 Instantiated | EventMode | ContinuousTimeMode | Terminated | Error
             )
         }
+        Call::GetNumberOfEventIndicators
+        | Call::GetNumberOfContinuousStates
+        | Call::EnterConfigurationMode
+        | Call::ExitConfigurationMode
+        | Call::EnterStepMode
+        | Call::GetAdjointDerivative
+        | Call::GetOther(_)
+        | Call::SetOther(_)
+        | Call::Unserved(_) => false,
     }
 }

@@ -68,6 +68,7 @@ impl<S: Slave> Instance<S> {
             let variable = &self.info.variables[vr.index()];
             let own = self.values.real_at(vr).unwrap_or(f64::NAN);
             *o = match (&self.slave, variable.causality) {
+                (_, Causality::Independent) => self.time,
                 (Some(slave), Causality::Output | Causality::Local) if me => {
                     slave.continuous(vr, &self.values)
                 }
@@ -139,6 +140,7 @@ impl<S: Slave> Instance<S> {
                 (Causality::Output, _) if v.initial == Some(Initial::Exact) && before_end => Ok(()),
                 (Causality::Output, _) => Err("it is an output"),
                 (Causality::CalculatedParameter, _) => Err("it is a calculated parameter"),
+                (Causality::Independent, _) => Err("it is the independent variable, time"),
                 (Causality::Local, _) if v.derivative.is_some() => Err("it is a state derivative"),
                 (Causality::Local, _) => Err("it is a local variable"),
                 (Causality::Input, Variability::Continuous) => Ok(()),

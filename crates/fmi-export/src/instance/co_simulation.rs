@@ -9,6 +9,15 @@ use crate::time::{StopTime, time_tolerance};
 use crate::values::Values;
 use crate::variables::{Causality, ValueReference};
 
+/// Where a step ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepEnd {
+    /// Whether it ended before its end time, at an event (FMI 3.0's earlyReturn).
+    pub early: bool,
+    /// The instance's time now (FMI 3.0's lastSuccessfulTime).
+    pub time: f64,
+}
+
 impl<S: Slave> Instance<S> {
     /// The latest time the instance may reach with a step of h; infinite without stopTime.
     pub(super) fn stop_limit(&self, h: f64) -> f64 {
@@ -16,8 +25,48 @@ impl<S: Slave> Instance<S> {
             .map_or(f64::INFINITY, |s| s.limit(self.interface, h))
     }
 
-    /// fmi2DoStep.
+    /// fmi2DoStep: the whole step, exact across the model's events.
     pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
+        self.step(t, h, false).map(|_| Status::Ok)
+    }
+
+    /// fmi3DoStep: with Event Mode used and early return allowed, the step ends at its first
+    /// event, which the importer then handles in Event Mode; otherwise as `do_step`.
+    pub fn do_step_to_event(&mut self, t: f64, h: f64) -> Result<StepEnd, Fault> {
+        self.step(t, h, self.events.returns_at_events())
+    }
+
+    /// Co-Simulation's Event Mode (FMI 3.0): what is due at the instance's time is run, and
+    /// the next time event is returned.
+    pub fn update_at_event(&mut self) -> Result<Option<f64>, Fault> {
+        self.slave()?;
+        let time = self.time;
+        let Instance { slave, values, .. } = self;
+        let mut next = None;
+        if let Some(slave) = slave {
+            next = slave.update_at_event(values, time)?;
+            for (vr, value) in slave.discrete_outputs(values) {
+                values.set(vr, value);
+            }
+        }
+        self.debug(Call::NewDiscreteStates, || {
+            format!(" at t = {time}: next time event {next:?}")
+        });
+        Ok(next)
+    }
+
+    /// Enters Co-Simulation's Event Mode (FMI 3.0), which the importer must have asked for.
+    pub fn enter_co_simulation_event_mode(&mut self) -> Outcome {
+        if !self.events.event_mode_used {
+            return Err(Fault::error(
+                "this instance does not use Event Mode (eventModeUsed = false at instantiation)",
+            ));
+        }
+        self.transition(Call::EnterEventMode, State::EventMode)
+    }
+
+    /// A step: all of it, or (`until_event`) up to its first event.
+    fn step(&mut self, t: f64, h: f64, until_event: bool) -> Result<StepEnd, Fault> {
         if !(h.is_finite() && h > 0.0) {
             return Err(Fault::Error(format!(
                 "communicationStepSize = {h} is not allowed: it must be finite and > 0"
@@ -58,14 +107,25 @@ impl<S: Slave> Instance<S> {
             rates,
             ..
         } = self;
+        // A ramped input (FMI 2.0 only) is held to the step's end: its step is whole.
+        let until_event = until_event && !self.ramping;
+        let mut length = h;
         if let Some(slave) = slave {
-            if let Err(e) = slave.do_step(values, rates, t, h) {
-                // fmi2Discard: the step could not be completed; only the status, the outputs
-                // at the communication point and termination remain (StepFailed).
-                if matches!(e, ModelError::Discard(_)) {
-                    self.state = State::StepFailed;
+            let stepped = if until_event {
+                slave.step_to_event(values, rates, t, h)
+            } else {
+                slave.do_step(values, rates, t, h).map(|()| h)
+            };
+            match stepped {
+                Ok(l) => length = l,
+                Err(e) => {
+                    // fmi2Discard: the step could not be completed; only the status, the
+                    // outputs at the communication point and termination remain (StepFailed).
+                    if matches!(e, ModelError::Discard(_)) {
+                        self.state = State::StepFailed;
+                    }
+                    return Err(e.into());
                 }
-                return Err(e.into());
             }
             for (vr, value) in slave.discrete_outputs(values) {
                 values.set(vr, value);
@@ -78,9 +138,22 @@ impl<S: Slave> Instance<S> {
         }
         self.take_notes(Call::DoStep);
         // The master's clock is the reference: the new time is its point plus the step.
-        self.time = t + h;
-        self.debug(Call::DoStep, || format!(": {t} + {h} s"));
-        Ok(Status::Ok)
+        let early = length < h;
+        self.time = if early { t + length } else { t + h };
+        self.debug(Call::DoStep, || {
+            if early {
+                format!(
+                    ": {t} + {h} s returned early at {} s (an event)",
+                    t + length
+                )
+            } else {
+                format!(": {t} + {h} s")
+            }
+        });
+        Ok(StepEnd {
+            early,
+            time: self.time,
+        })
     }
 
     /// Checks that every value reference names a Real variable of the given causality.
@@ -196,5 +269,30 @@ impl<S: Slave> Instance<S> {
             });
         }
         self.all_finite(unknowns, out, "the directional derivative of ")
+    }
+}
+
+impl<S: Slave> Instance<S> {
+    /// fmi3GetAdjointDerivative: out_j = sum_i seed_i d(unknowns_i)/d(knowns_j), the
+    /// transposed partials times the seed, from the same partials as the directional
+    /// derivative (one column per known).
+    pub fn adjoint_derivative(
+        &mut self,
+        unknowns: &[ValueReference],
+        knowns: &[ValueReference],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Outcome {
+        let mut unit = vec![0.0; knowns.len()];
+        let mut column = vec![0.0; unknowns.len()];
+        let mut result = vec![0.0; knowns.len()];
+        for (j, r) in result.iter_mut().enumerate() {
+            unit.fill(0.0);
+            unit[j] = 1.0;
+            self.directional_derivative(unknowns, knowns, &unit, &mut column)?;
+            *r = column.iter().zip(seed).map(|(c, s)| c * s).sum();
+        }
+        out.copy_from_slice(&result);
+        self.all_finite(knowns, out, "the adjoint derivative for ")
     }
 }

@@ -75,10 +75,15 @@ impl<S: Slave> Instance<S> {
         self.all_finite(&self.derivative_vrs, out, "")
     }
 
-    /// fmi2GetNominalsOfContinuousStates.
+    /// fmi2GetNominalsOfContinuousStates: the states' declared nominals where the version's
+    /// description declares them (FMI 3.0), 1 otherwise.
     pub fn get_nominals(&mut self, out: &mut [f64]) -> Outcome {
         self.expect_states(out.len())?;
-        out.iter_mut().for_each(|o| *o = 1.0);
+        let declared = self.standard.nominals;
+        for (o, &vr) in out.iter_mut().zip(&self.info.states) {
+            let nominal = self.info.variables[vr.index()].nominal;
+            *o = nominal.filter(|_| declared).unwrap_or(1.0);
+        }
         Ok(Status::Ok)
     }
 
