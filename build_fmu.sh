@@ -169,6 +169,85 @@ EOF
 done
 echo "build_fmu.sh: $(echo $FMUS | wc -w) FMUs in $out/"
 
+# FMI 3.0: the same eight models from the same tables, with the FMI 3.0 libraries
+# (src/fmus3/) for x86_64-linux, x86_64-windows (when built above) and aarch64-linux (below),
+# terminalsAndIcons/ (the brake-vehicle terminal and the icon) and the same documentation page.
+source scripts/aarch64/toolchain.sh
+rm -rf target/binaries3
+mkdir -p target/binaries3/x86_64-linux
+aarch64=""
+if [ "${EWB_NO_AARCH64:-0}" = 1 ]; then
+    echo "build_fmu.sh: WARNING: EWB_NO_AARCH64=1: the FMI 3.0 FMUs carry NO aarch64-linux binaries" >&2
+elif aarch64_toolchain; then
+    echo "build_fmu.sh: building the FMI 3.0 libraries for aarch64-linux (glibc >= $GLIBC_BASELINE; Debian's Rust with -Zbuild-std, linked by Zig)"
+    aarch64_build
+    aarch64=aarch64-linux
+    mkdir -p target/binaries3/aarch64-linux
+fi
+[ -n "$windows" ] && mkdir -p target/binaries3/x86_64-windows
+for id in $FMUS; do
+    cp "$libraries/libfmi3_$id.so" "target/binaries3/x86_64-linux/$id.so"
+    if [ -n "$windows" ]; then
+        x86_64-w64-mingw32-strip -o "target/binaries3/x86_64-windows/$id.dll" \
+            "$WINDOWS_DIR/$WINDOWS_TARGET/release/examples/fmi3_$id.dll"
+    fi
+    if [ -n "$aarch64" ]; then
+        cp "$AARCH64_DIR/$AARCH64_TARGET/release/examples/libfmi3_$id.so" "target/binaries3/aarch64-linux/$id.so"
+    fi
+done
+out3=target/fmu3
+rm -rf "$out3"
+mkdir -p "$out3"
+for id in $FMUS; do
+    stage="$out3/$id"
+    mkdir -p "$stage/documentation" "$stage/terminalsAndIcons"
+    for platform_dir in target/binaries3/*/; do
+        platform=$(basename "$platform_dir")
+        for f in "$platform_dir$id".*; do
+            [ -f "$f" ] || continue
+            mkdir -p "$stage/binaries/$platform"
+            cp "$f" "$stage/binaries/$platform/"
+        done
+    done
+    target/release/ewb-fmu model-description --fmi-version 3 --model "$id" > "$stage/modelDescription.xml"
+    if ! cmp -s "$stage/modelDescription.xml" "modelDescription/fmi3/$id.xml"; then
+        echo "build_fmu.sh: modelDescription/fmi3/$id.xml is out of date; regenerate it with" >&2
+        echo "  cargo run --release --bin ewb-fmu -- model-description --fmi-version 3 --out modelDescription/fmi3" >&2
+        exit 1
+    fi
+    target/release/ewb-fmu terminals --model "$id" > "$stage/terminalsAndIcons/terminalsAndIcons.xml"
+    # The page is written from the FMI 2.0 description: the same variables, units and texts.
+    if [ "$id" = QuarterVehicle ]; then
+        python3 scripts/fmu_documentation.py --vehicle "modelDescription/$id.xml" > "$stage/documentation/index.html"
+    else
+        python3 scripts/fmu_documentation.py "modelDescription/$id.xml" target/models.json > "$stage/documentation/index.html"
+    fi
+    python3 scripts/fmu_icon.py "$stage/terminalsAndIcons/icon.png"
+    (cd "$stage" && python3 -m zipfile -c "../$id.fmu" modelDescription.xml binaries documentation terminalsAndIcons)
+    platforms=$(cd "$stage/binaries" && echo *)
+    rm -rf "$stage"
+    lib="target/binaries3/x86_64-linux/$id.so"
+    extra=$(nm -D --defined-only "$lib" | awk '{print $3}' | grep -v '^fmi3' || true)
+    if [ -n "$extra" ]; then
+        echo "build_fmu.sh: $lib exports symbols other than fmi3*: $extra" >&2
+        exit 1
+    fi
+    for other in target/binaries3/*/"$id".*; do
+        case "$other" in
+            *.dll) exports=$(x86_64-w64-mingw32-objdump -p "$other" |
+                sed -n '/\[Ordinal\/Name Pointer\] Table/,/^$/p' | awk 'NR > 1 && NF {print $NF}' | sort) ;;
+            *) exports=$(nm -D --defined-only "$other" | awk '{print $3}' | sort) ;;
+        esac
+        if [ "$exports" != "$(nm -D --defined-only "$lib" | awk '{print $3}' | sort)" ]; then
+            echo "build_fmu.sh: $other does not export exactly the fmi3 functions of $lib" >&2
+            exit 1
+        fi
+    done
+    count=$(nm -D --defined-only "$lib" | grep -c ' T fmi3')
+    echo "  $out3/$id.fmu (FMI 3.0; $count fmi3 functions exported; binaries: $platforms)"
+done
+echo "build_fmu.sh: $(echo $FMUS | wc -w) FMI 3.0 FMUs in $out3/"
+
 # The braking system descriptions (scripts/systems/) with these FMUs: an OSP folder for
 # libcosim and an SSP package.
 echo "build_fmu.sh: system descriptions"

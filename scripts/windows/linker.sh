@@ -2,7 +2,7 @@
 # The linker of the x86_64-pc-windows-gnu FMU libraries: MinGW's gcc, with two changes.
 # - rustc hands the linker a .def file exporting every #[no_mangle] function of every linked
 #   crate, fmi-sys's callback_log included (--exclude-symbols does not remove it): the DLL
-#   is to export the fmi2 functions alone, so the .def file is cut to those.
+#   is to export the FMI functions alone (fmi2* or fmi3*), so the .def file is cut to those.
 # - No PE timestamp (--no-insert-timestamp): the same sources give the same DLL.
 # build_fmu.sh sets it as CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER (scripts/windows/build.sh).
 set -euo pipefail
@@ -10,8 +10,8 @@ args=()
 for a in "$@"; do
     if [[ "$a" == -Wl,*.def && -f "${a#-Wl,}" ]]; then
         def="${a#-Wl,}"
-        cut="${def%.def}.fmi2.def"
-        { echo "EXPORTS"; grep -E '^[[:space:]]*"?fmi2[A-Za-z]+"?[[:space:]]*$' "$def" || true; } > "$cut"
+        cut="${def%.def}.fmi.def"
+        { echo "EXPORTS"; grep -E '^[[:space:]]*"?fmi[23][A-Za-z0-9]+"?[[:space:]]*$' "$def" || true; } > "$cut"
         args+=("-Wl,$cut")
     else
         args+=("$a")

@@ -50,6 +50,8 @@ fn table() -> Vec<Variable> {
     for setting in &MANOEUVRE {
         v.push(parameter(setting, &defaults));
     }
+    // FMI 3.0 only, after everything FMI 2.0 has.
+    v.push(Variable::time("s"));
     v
 }
 
@@ -273,4 +275,21 @@ fn units() -> Vec<Unit> {
 /// The modelDescription.xml of the QuarterVehicle FMU.
 pub fn model_description() -> String {
     fmi_export::fmi2::description::model_description(&VehicleSlave::info())
+}
+
+/// The FMI 3.0 modelDescription.xml of the QuarterVehicle FMU.
+pub fn model_description3() -> String {
+    fmi_export::fmi3::description::model_description(&VehicleSlave::info())
+}
+
+/// terminalsAndIcons.xml of the QuarterVehicle FMI 3.0 FMU: the terminal that matches the
+/// brakes' (the request out, the torque in).
+pub fn terminals_and_icons() -> Result<String, String> {
+    let terminal = fmi_export::fmi3::description::Terminal {
+        name: "brake",
+        kind: crate::brake_fmu::BRAKE_VEHICLE_TERMINAL,
+        description: "To the brake: the driver's request F_req out, the brake torque T_b in",
+        members: vec![("F_req", "F_req"), ("T_b", "T_b")],
+    };
+    fmi_export::fmi3::description::terminals_and_icons(&VehicleSlave::info(), &[terminal])
 }

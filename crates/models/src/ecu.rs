@@ -308,6 +308,34 @@ impl Ecu {
         Ok(())
     }
 
+    /// Like [`step`](Self::step), but stops at the first event strictly inside the step: the
+    /// next instant (left to [`sample_due`](Self::sample_due) in the importer's Event Mode)
+    /// or a switch of the pads, whichever comes first. An instant at the step's start runs
+    /// first, as in `step`. Returns the length stepped, h if no event came. On error
+    /// nothing changes.
+    pub fn step_to_event(
+        &mut self,
+        plant: &mut HybridStepper,
+        t: f64,
+        h: f64,
+        f_req: f64,
+        df_req: f64,
+    ) -> Result<f64, EcuError> {
+        let tol = self.tolerance();
+        let mut ecu = self.clone();
+        let offset = ecu.next_instant() - t;
+        if offset <= tol {
+            let reading = Reading::of(plant, ecu.held, f_req + df_req * offset.max(0.0));
+            ecu.sample(reading);
+        }
+        let next = ecu.next_instant() - t;
+        let horizon = if next < h - tol { next } else { h };
+        // The plant changes nothing on error, and the ECU is committed after it.
+        let reached = plant.step_to_switch(ecu.held, 0.0, horizon)?;
+        *self = ecu;
+        Ok(reached)
+    }
+
     /// Model Exchange, at a time event at `time`: runs the instant if it is due, and makes
     /// the next instant the first one after `time`. Returns whether it ran.
     pub fn sample_due(&mut self, time: f64, reading: Reading) -> bool {

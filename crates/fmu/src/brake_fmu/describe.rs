@@ -2,6 +2,7 @@
 
 use super::*;
 use ewb_models::brake::ModelVisitor;
+use fmi_export::fmi3::description::Terminal;
 
 /// The FMU's info for a model chosen at run time.
 pub fn info(id: ModelId) -> FmuInfo {
@@ -35,12 +36,37 @@ pub fn model_description(id: ModelId) -> String {
     fmi_export::fmi2::description::model_description(&described_info(id))
 }
 
+/// The FMI 3.0 modelDescription.xml of a model's FMU.
+pub fn model_description3(id: ModelId) -> String {
+    fmi_export::fmi3::description::model_description(&described_info(id))
+}
+
+/// The brake's terminal for the vehicle (the vehicle FMU has the matching one): the request
+/// in, the torque out.
+pub fn vehicle_terminal() -> Terminal {
+    Terminal {
+        name: "vehicle",
+        kind: BRAKE_VEHICLE_TERMINAL,
+        description: "To the vehicle: the requested clamping force F_req in (control = force), \
+                      the brake torque T_b out",
+        members: vec![("F_req", "F_req"), ("T_b", "T_b")],
+    }
+}
+
+/// The terminalKind that a brake's and a vehicle's terminals share.
+pub const BRAKE_VEHICLE_TERMINAL: &str = "ewb.BrakeVehicle";
+
+/// terminalsAndIcons.xml of a model's FMI 3.0 FMU.
+pub fn terminals_and_icons(id: ModelId) -> Result<String, String> {
+    fmi_export::fmi3::description::terminals_and_icons(&info(id), &[vehicle_terminal()])
+}
+
 /// The number of variables all seven FMUs share (the state derivatives of Model Exchange
 /// follow them, one per state of the model).
 pub fn common_variables() -> usize {
     info(ModelId::Benchmark)
         .variables
         .iter()
-        .filter(|v| v.causality != Causality::Local)
+        .filter(|v| v.causality != Causality::Local && !v.fmi3_only)
         .count()
 }

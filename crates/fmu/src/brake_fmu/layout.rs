@@ -13,6 +13,8 @@ pub(super) enum Role {
     Drive,
     /// The requested clamping force (force-request mode).
     Request,
+    /// FMI 3.0's event indicator of the contact switch.
+    Indicator,
     /// A parameter or the input: a value, not a model quantity.
     Value,
 }
@@ -55,6 +57,7 @@ impl Layout {
                     row: table::output_index(v.name),
                     torque: v.name == "T_b",
                 },
+                (Causality::Local, None) if v.name == table::CONTACT_INDICATOR => Role::Indicator,
                 (Causality::Local, Some(of)) => states
                     .iter()
                     .position(|s| s.vr() == of)

@@ -9,7 +9,10 @@ mod saved;
 mod structure;
 mod table;
 
-pub use describe::{common_variables, described_info, info, model_description};
+pub use describe::{
+    BRAKE_VEHICLE_TERMINAL, common_variables, described_info, info, model_description,
+    model_description3, terminals_and_icons, vehicle_terminal,
+};
 use layout::{Layout, Role};
 
 pub use table::{ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_R_EFF, DEFAULT_V_MAX};
@@ -268,9 +271,55 @@ impl<M: Model> Slave for BrakeSlave<M> {
         result.map_err(|e| ModelError::Refused(e.to_string()))
     }
 
+    fn step_to_event(
+        &mut self,
+        values: &Values,
+        rates: &InputRates,
+        t: f64,
+        h: f64,
+    ) -> ModelResult<f64> {
+        let result = match &mut self.ecu {
+            Some(ecu) => {
+                let f_req = self.layout.f_req;
+                ecu.step_to_event(
+                    &mut self.stepper,
+                    t,
+                    h,
+                    values.real(f_req),
+                    rates.rate(f_req),
+                )
+            }
+            None => {
+                let v_m = self.layout.v_m;
+                self.stepper
+                    .step_to_switch(values.real(v_m), rates.rate(v_m), h)
+                    .map_err(EcuError::from)
+            }
+        };
+        result.map_err(|e| ModelError::Refused(e.to_string()))
+    }
+
+    /// The ECU's instant, if one is due at `time` (a step returned early at it); the pads
+    /// have switched within the step that met the switch.
+    fn update_at_event(&mut self, values: &Values, time: f64) -> ModelResult<Option<f64>> {
+        let Some(ecu) = &mut self.ecu else {
+            return Ok(None);
+        };
+        let reading = Reading::of(&self.stepper, ecu.held(), values.real(self.layout.f_req));
+        ecu.sample_due(time, reading);
+        Ok(Some(ecu.next_instant()))
+    }
+
     fn output(&self, vr: ValueReference, values: &Values) -> f64 {
-        if self.layout.roles.get(vr.index()) == Some(&Role::Drive) {
-            return self.drive(values).0;
+        match self.layout.roles.get(vr.index()) {
+            Some(Role::Drive) => return self.drive(values).0,
+            Some(Role::Indicator) => {
+                return match self.law {
+                    ContactLaw::Linear => -1.0,
+                    ContactLaw::Unilateral => -self.stepper.output(TRAVEL, 0.0),
+                };
+            }
+            _ => {}
         }
         let (row, factor) = self.output_row(vr);
         factor * self.stepper.output(row, self.stepper_input(values))
@@ -328,6 +377,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         let (u, _) = self.drive(values);
         let ss = self.me_model();
         match self.layout.roles.get(vr.index()) {
+            Some(&Role::Indicator) => self.indicator(values),
             // der(state k) = A_k x + B_k u
             Some(&Role::Derivative(k)) => {
                 self.times_states(ss.a.row(k).iter().copied(), values) + ss.b[k] * u
@@ -356,6 +406,11 @@ impl<M: Model> Slave for BrakeSlave<M> {
         let ss = self.me_model();
         let slope = self.drive(values).1;
         match self.layout.roles.get(unknown.index()) {
+            // -X_w's row (a constant under the linear law); X_w does not feed through.
+            Some(&Role::Indicator) => match (self.law, column) {
+                (ContactLaw::Unilateral, Some(j)) => -ss.c[(TRAVEL, j)],
+                _ => 0.0,
+            },
             Some(&Role::Derivative(k)) => match column {
                 Some(j) => ss.a[(k, j)],
                 None => ss.b[k] * slope,
@@ -434,10 +489,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
     /// into the disc changes no domain. Under the linear law there is no switch: -1, always.
     fn event_indicators(&self, values: &Values, out: &mut [f64]) {
         if let Some(z) = out.first_mut() {
-            *z = match self.law {
-                ContactLaw::Linear => -1.0,
-                ContactLaw::Unilateral => -self.me_travel(values),
-            };
+            *z = self.indicator(values);
         }
     }
 
@@ -453,6 +505,14 @@ impl<M: Model> Slave for BrakeSlave<M> {
 }
 
 impl<M: Model> BrakeSlave<M> {
+    /// Model Exchange: the event indicator for the continuous states in `values`.
+    fn indicator(&self, values: &Values) -> f64 {
+        match self.law {
+            ContactLaw::Linear => -1.0,
+            ContactLaw::Unilateral => -self.me_travel(values),
+        }
+    }
+
     /// Model Exchange: the pads' mode for the continuous states in `values`.
     fn update_pads(&mut self, values: &Values) {
         let travel = self.me_travel(values);

@@ -7,7 +7,8 @@ use ewb_models::design::{Choice, ChoiceValues, Design, INSTALLATION, Installed};
 use ewb_models::ecu::GAINS;
 use ewb_models::hybrid::ContactLaw;
 use fmi_export::variables::{
-    EnumerationItem, EnumerationType, Kind, Unit, Value, ValueReference, Variability, Variable,
+    Causality, EnumerationItem, EnumerationType, Kind, Unit, Value, ValueReference, Variability,
+    Variable,
 };
 
 pub use ewb_models::design::{
@@ -142,7 +143,7 @@ pub fn variables<M: Model>() -> Vec<Variable> {
     let output = |name, unit, description: &str| {
         let kind = real(unit, None, None);
         if M::STATES.contains(&name) {
-            Variable::state(name, kind, 0.0)
+            Variable::state(name, kind, 0.0).with_nominal(nominal(name))
         } else {
             Variable::output(name, kind)
         }
@@ -222,7 +223,36 @@ pub fn variables<M: Model>() -> Vec<Variable> {
                 .described(format!("Time derivative of {state} (Model Exchange)")),
         );
     }
+    // FMI 3.0 only, after everything FMI 2.0 has: time, and the event indicator FMI 3.0
+    // declares as a variable.
+    v.push(Variable::time("s"));
+    v.push(
+        Variable::new(
+            CONTACT_INDICATOR,
+            Causality::Local,
+            Variability::Continuous,
+            real("m", None, None),
+        )
+        .fmi3_only()
+        .described(
+            "Event indicator of the contact switch (Model Exchange): -X_w (-g theta_m in ROMs \
+             5 and 6), > 0 exactly while the pads are lifted; -1 under the linear contact law",
+        ),
+    );
     v
+}
+
+/// The name of the FMI 3.0 event indicator variable.
+pub const CONTACT_INDICATOR: &str = "contact_indicator";
+
+/// A state's magnitude in the paper's 12 V step (peaks, to a power of ten: X_w 1.7 mm,
+/// V_w 1.6 mm/s, theta_m 96 rad, omega_m 91 rad/s, I_m 25 A), FMI 3.0's nominal.
+fn nominal(state: &str) -> f64 {
+    match state {
+        "X_w" | "V_w" => 1e-3,
+        "theta_m" | "omega_m" => 100.0,
+        _ => 10.0,
+    }
 }
 
 /// A choice as a parameter with the design's value as its start value.

@@ -348,6 +348,24 @@ impl HybridStepper {
     /// Advances over h with V_m + dv_m t, the motor seeing it clamped to the supply limit.
     /// On error nothing changes.
     pub fn step(&mut self, v_m: f64, dv_m: f64, h: f64) -> Result<(), HybridError> {
+        self.advance(v_m, dv_m, h, false).map(|_| ())
+    }
+
+    /// Like [`step`](Self::step), but stops just past the first switch of the pads (where
+    /// the state has crossed to the other side and the mode has switched): returns the
+    /// length stepped, h if the pads did not switch. On error nothing changes.
+    pub fn step_to_switch(&mut self, v_m: f64, dv_m: f64, h: f64) -> Result<f64, HybridError> {
+        self.advance(v_m, dv_m, h, true)
+    }
+
+    /// A step over h, or (`to_switch`) up to the first switch; returns the length stepped.
+    fn advance(
+        &mut self,
+        v_m: f64,
+        dv_m: f64,
+        h: f64,
+        to_switch: bool,
+    ) -> Result<f64, HybridError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(DiscretizeError::BadStep(h).into());
         }
@@ -360,15 +378,24 @@ impl HybridStepper {
         // The fast path: one piece the modal bound clears, stepped in place (the stepper
         // changes nothing on error).
         if one_piece && !self.may_cross(u, du, h) {
-            return Ok(self.active_mut().stepper.step(u, du, h)?);
+            self.active_mut().stepper.step(u, du, h)?;
+            return Ok(h);
         }
         let mut next = self.clone();
         let mut events = Events::default();
+        let mut done = 0.0;
         for (length, u, du) in self.pieces(v_m, dv_m, h) {
-            next.step_piece(u, du, length, h, &mut events)?;
+            match next.step_piece(u, du, length, h, &mut events, to_switch)? {
+                Some(at) => {
+                    done += at;
+                    *self = next;
+                    return Ok(done);
+                }
+                None => done += length,
+            }
         }
         *self = next;
-        Ok(())
+        Ok(h)
     }
 
     /// Whether the modal bound leaves a crossing possible within h.
@@ -397,7 +424,8 @@ impl HybridStepper {
         length: f64,
         h: f64,
         events: &mut Events,
-    ) -> Result<(), HybridError> {
+        to_switch: bool,
+    ) -> Result<Option<f64>, HybridError> {
         let mut done = 0.0;
         loop {
             let rest = length - done;
@@ -414,7 +442,7 @@ impl HybridStepper {
             let Some(t) = crossing else {
                 // The rest of a step after a switch or a cut: by the halvings of h.
                 self.active_mut().stepper.step_within(u_now, du, rest, h)?;
-                return Ok(());
+                return Ok(None);
             };
             events.found += 1;
             if events.found > MAX_EVENTS_PER_STEP {
@@ -437,9 +465,12 @@ impl HybridStepper {
                 self.active_mut().stepper.carry_state_from(&from);
                 self.switches += 1;
                 events.switches += 1;
+                if to_switch && done < length {
+                    return Ok(Some(done));
+                }
             }
             if done >= length {
-                return Ok(());
+                return Ok(None);
             }
         }
     }

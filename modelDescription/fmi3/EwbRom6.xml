@@ -1,0 +1,176 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="EwbRom6" instantiationToken="{9712a7b2-0b9d-3889-1eb7-e64b4aec8260}" description="EWB reduced-order model, case 6 of Che Hasan et al. 2023 (order 2): neglects motor inductance (L_m) and lead-screw axial damping (D_a) and wedge mass (M_w)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat">
+  <ModelExchange modelIdentifier="EwbRom6" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
+  <CoSimulation modelIdentifier="EwbRom6" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
+  <UnitDefinitions>
+    <Unit name="V">
+      <BaseUnit kg="1" m="2" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+      <DisplayUnit name="kN" factor="0.001"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1000"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="rpm" factor="9.549296585513721"/>
+    </Unit>
+    <Unit name="A">
+      <BaseUnit A="1"/>
+    </Unit>
+    <Unit name="Ohm">
+      <BaseUnit kg="1" m="2" s="-3" A="-2"/>
+    </Unit>
+    <Unit name="H">
+      <BaseUnit kg="1" m="2" s="-2" A="-2"/>
+      <DisplayUnit name="mH" factor="1000"/>
+    </Unit>
+    <Unit name="V.s/rad">
+      <BaseUnit kg="1" m="2" s="-2" A="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N.m/A">
+      <BaseUnit kg="1" m="2" s="-2" A="-1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="A/s">
+      <BaseUnit s="-1" A="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1000"/>
+    </Unit>
+    <Unit name="V/N">
+      <BaseUnit m="1" s="-1" A="-1"/>
+    </Unit>
+    <Unit name="V/(N.s)">
+      <BaseUnit m="1" s="-2" A="-1"/>
+    </Unit>
+    <Unit name="V/rad">
+      <BaseUnit kg="1" m="2" s="-3" A="-1" rad="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="Actuation">
+      <Item name="tangential" value="1" description="beta = 0: the screw acts parallel to the disc"/>
+      <Item name="optimised" value="2" description="beta = alpha: the screw acts along the wedge"/>
+    </EnumerationType>
+    <EnumerationType name="Contact">
+      <Item name="linear" value="1" description="the paper's equations for every X_w: the brake can pull (F_c &lt; 0)"/>
+      <Item name="unilateral" value="2" description="no force while the pads are lifted off the disc (X_w &lt; 0)"/>
+    </EnumerationType>
+    <EnumerationType name="Control">
+      <Item name="voltage" value="1" description="the input V_m drives the motor (clamped to the supply limit)"/>
+      <Item name="force" value="2" description="the brake ECU's sampled controller drives the motor to track the input F_req"/>
+    </EnumerationType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings: the call succeeded, but the user should know why"/>
+    <Category name="logStatusDiscard" description="Discards: the call could not answer, the instance is unchanged"/>
+    <Category name="logStatusError" description="Errors: the call failed; the message says why"/>
+    <Category name="logStatusFatal" description="Fatal errors: the instance cannot be used any more"/>
+    <Category name="logAll" description="Every call and what it changed"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="2" stepSize="0.001"/>
+  <ModelVariables>
+    <Float64 name="V_m" valueReference="0" description="Motor voltage, held over each communication step" causality="input" variability="continuous" unit="V" start="0"/>
+    <Float64 name="F_c" valueReference="1" description="Clamping force, eq. (7)" causality="output" variability="continuous" unit="N"/>
+    <Float64 name="T_b" valueReference="2" description="Brake torque n_faces * mu * r_eff * F_c" causality="output" variability="continuous" unit="N.m"/>
+    <Float64 name="X_w" valueReference="3" description="Wedge displacement (computed from this model's states by the relations its reduction used)" causality="output" variability="continuous" unit="m"/>
+    <Float64 name="V_w" valueReference="4" description="Wedge speed (computed from this model's states by the relations its reduction used)" causality="output" variability="continuous" unit="m/s"/>
+    <Float64 name="theta_m" valueReference="5" description="Motor angle (a state of this model)" causality="output" variability="continuous" initial="exact" unit="rad" nominal="100" start="0"/>
+    <Float64 name="omega_m" valueReference="6" description="Motor speed (a state of this model)" causality="output" variability="continuous" initial="exact" unit="rad/s" nominal="100" start="0"/>
+    <Float64 name="I_m" valueReference="7" description="Motor current (computed from this model's states by the relations its reduction used)" causality="output" variability="continuous" unit="A"/>
+    <Float64 name="V_drive" valueReference="8" description="The voltage applied to the motor: V_m clamped to [-V_max, V_max], or the ECU's held voltage (control = force)" causality="output" variability="continuous" unit="V"/>
+    <Float64 name="R_m" valueReference="9" description="Motor resistance" causality="parameter" variability="fixed" initial="exact" unit="Ohm" min="0" start="0.4781"/>
+    <Float64 name="L_m" valueReference="10" description="Motor inductance (ignored by this model, which neglects the motor inductance)" causality="parameter" variability="fixed" initial="exact" unit="H" min="0" start="0.023"/>
+    <Float64 name="K_e" valueReference="11" description="Motor back-EMF constant" causality="parameter" variability="fixed" initial="exact" unit="V.s/rad" min="0" start="0.0158"/>
+    <Float64 name="K_t" valueReference="12" description="Motor torque constant" causality="parameter" variability="fixed" initial="exact" unit="N.m/A" min="0" start="0.0156"/>
+    <Float64 name="J_m" valueReference="13" description="Motor (and reflected) inertia" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="0" start="0.007094"/>
+    <Float64 name="D_m" valueReference="14" description="Motor viscous friction" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" min="0" start="0.000019175"/>
+    <Float64 name="N_a" valueReference="15" description="Reduction gear ratio" causality="parameter" variability="fixed" initial="exact" unit="1" min="0" start="0.041666666666666664"/>
+    <Float64 name="K_a" valueReference="16" description="Lead-screw axial stiffness" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="0" start="750000000"/>
+    <Float64 name="D_a" valueReference="17" description="Lead-screw axial damping (ignored by this model, which neglects the lead-screw axial damping)" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" min="0" start="0.000093279"/>
+    <Float64 name="L_a" valueReference="18" description="Lead-screw lead (per revolution)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.003"/>
+    <Float64 name="eta" valueReference="19" description="Lead-screw efficiency" causality="parameter" variability="fixed" initial="exact" unit="1" min="0" max="1" start="0.63"/>
+    <Float64 name="M_w" valueReference="20" description="Wedge mass (ignored by this model, which neglects the wedge mass)" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" start="0.3"/>
+    <Float64 name="alpha" valueReference="21" description="Wedge angle" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.4276056667386107"/>
+    <Float64 name="K_cal" valueReference="22" description="Caliper stiffness" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="0" start="44838500"/>
+    <Float64 name="mu" valueReference="23" description="Pad friction coefficient" causality="parameter" variability="tunable" initial="exact" unit="1" min="0" start="0.35"/>
+    <Float64 name="r_eff" valueReference="24" description="Effective friction radius of the disc, for T_b. The paper gives none: the default 0.12 m assumes a typical passenger-car disc of 300 mm diameter" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.12"/>
+    <Int32 name="n_faces" valueReference="25" description="Number of friction faces (pads) acting on the disc, for T_b" causality="parameter" variability="fixed" initial="exact" min="1" max="16" start="2"/>
+    <Enumeration name="actuation" valueReference="26" description="Actuation angle beta: tangential (beta = 0) or optimised (beta = alpha)" causality="parameter" variability="fixed" initial="exact" declaredType="Actuation" start="2"/>
+    <Enumeration name="contact" valueReference="27" description="How the pads meet the disc: linear (the paper's equations for every X_w) or unilateral (no force while lifted, X_w &lt; 0)" causality="parameter" variability="fixed" initial="exact" declaredType="Contact" start="2"/>
+    <Float64 name="x_gap" valueReference="28" description="Clearance: at rest the pads stand x_gap off the disc (the start state is then X_w = -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="0.01" start="0"/>
+    <Float64 name="V_max" valueReference="29" description="Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver saturates; default 12 V)" causality="parameter" variability="fixed" initial="exact" unit="V" min="0" start="12"/>
+    <Float64 name="F_req" valueReference="30" description="Requested clamping force (control = force): sampled by the ECU at its instants; &lt;= 0 releases the brake" causality="input" variability="continuous" unit="N" start="0"/>
+    <Enumeration name="control" valueReference="31" description="How the motor is commanded: voltage (the input V_m) or force (the brake ECU's sampled controller tracks the input F_req)" causality="parameter" variability="fixed" initial="exact" declaredType="Control" start="1"/>
+    <Boolean name="force_control" valueReference="32" description="true selects force-request mode, as control = force does: for importers that cannot set Enumerations (libcosim ignores them)" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Float64 name="Kp" valueReference="33" description="Force-request mode: proportional gain on the force error" causality="parameter" variability="fixed" initial="exact" unit="V/N" min="0" start="0.02"/>
+    <Float64 name="Ki" valueReference="34" description="Force-request mode: integral gain on the force error (with anti-windup)" causality="parameter" variability="fixed" initial="exact" unit="V/(N.s)" min="0" start="0.002"/>
+    <Float64 name="Kw" valueReference="35" description="Force-request mode: motor-speed damping" causality="parameter" variability="fixed" initial="exact" unit="V.s/rad" min="0" start="2"/>
+    <Float64 name="K_theta" valueReference="36" description="Force-request mode: gain holding the motor at its rest angle on release (F_req &lt;= 0)" causality="parameter" variability="fixed" initial="exact" unit="V/rad" min="0" start="7"/>
+    <Float64 name="T_ctrl" valueReference="37" description="Force-request mode: the controller's sample period" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.000001" start="0.001"/>
+    <Float64 name="der(theta_m)" valueReference="38" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous" unit="rad/s" derivative="5"/>
+    <Float64 name="der(omega_m)" valueReference="39" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous" unit="rad/s2" derivative="6"/>
+    <Float64 name="time" valueReference="40" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="contact_indicator" valueReference="41" description="Event indicator of the contact switch (Model Exchange): -X_w (-g theta_m in ROMs 5 and 6), &gt; 0 exactly while the pads are lifted; -1 under the linear contact law" causality="local" variability="continuous" unit="m"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="1" dependencies="5"/>
+    <Output valueReference="2" dependencies="5"/>
+    <Output valueReference="3" dependencies="5"/>
+    <Output valueReference="4" dependencies="6"/>
+    <Output valueReference="5" dependencies="5"/>
+    <Output valueReference="6" dependencies="6"/>
+    <Output valueReference="7" dependencies="0 6"/>
+    <Output valueReference="8" dependencies="0"/>
+    <ContinuousStateDerivative valueReference="38" dependencies="6"/>
+    <ContinuousStateDerivative valueReference="39" dependencies="0 5 6"/>
+    <InitialUnknown valueReference="1" dependencies="5 15 16 18 21 22 23 26 27 28"/>
+    <InitialUnknown valueReference="2" dependencies="5 15 16 18 21 22 23 24 25 26 27 28"/>
+    <InitialUnknown valueReference="3" dependencies="5 15 16 18 21 22 23 26 27 28"/>
+    <InitialUnknown valueReference="4" dependencies="6 15 16 18 21 22 23 26 27 28"/>
+    <InitialUnknown valueReference="7" dependencies="0 5 6 9 11 15 16 18 21 22 23 26 27 28 29 30 31 32 33 34 35 36 37"/>
+    <InitialUnknown valueReference="8" dependencies="0 5 6 15 16 18 21 22 23 26 27 28 29 30 31 32 33 34 35 36 37"/>
+    <InitialUnknown valueReference="38" dependencies="6 27 28"/>
+    <InitialUnknown valueReference="39" dependencies="0 5 6 9 11 12 13 14 15 16 18 19 21 22 23 26 27 28 29 30 31 32 33 34 35 36 37"/>
+    <EventIndicator valueReference="41"/>
+  </ModelStructure>
+</fmiModelDescription>
