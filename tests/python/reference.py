@@ -228,6 +228,9 @@ class Hybrid:
         self.unilateral = law == "unilateral"
         self.lifted = self.unilateral and self.modes[False].travel(self.modes[False].amplitudes(x)) < 0
         self.switches = 0
+        # The time since the start and when each switch happened (for early returns).
+        self.clock = mp.mpf(0)
+        self.switch_times = []
 
     def outputs(self, u):
         """OUTPUTS for the held voltage u, in mpmath."""
@@ -243,9 +246,12 @@ class Hybrid:
             root = _first_crossing(m, q, u, rest, self.lifted) if self.unilateral else None
             if root is None:
                 self.x = m.state(m.advance(q, u, rest))
+                self.clock += rest
                 return
             self.x = m.state(m.advance(q, u, root))
             rest -= root
+            self.clock += root
+            self.switch_times.append(self.clock)
             self.lifted = not self.lifted
             self.switches += 1
 
@@ -263,6 +269,7 @@ def _result(ys, design, plant):
     torque = float(design["n_faces"]) * design["mu"] * design["r_eff"]
     result["T_b"] = [torque * f for f in result["F_c"]]
     result["switches"] = plant.switches
+    result["switch_times"] = [float(t) for t in plant.switch_times]
     return result
 
 
