@@ -27,9 +27,21 @@ fn all_seven_share_one_interface() {
     for id in ModelId::ALL {
         let i = info(id);
         assert_eq!(i.model_identifier, id.name());
-        // The common table (vr 0 ... 25); after it, each model's state derivatives (ME).
+        // The common table (vr 0 ... 25); after it, each model's state derivatives (ME), then
+        // FMI 3.0's time and event indicator.
         let common = ewb::brake_fmu::common_variables();
-        assert_eq!(i.variables.len(), common + id.order());
+        assert_eq!(i.variables.len(), common + id.order() + 2);
+        let fmi3: Vec<_> = i
+            .variables
+            .iter()
+            .filter(|v| v.fmi3_only)
+            .map(|v| v.name)
+            .collect();
+        assert_eq!(fmi3, ["time", "contact_indicator"], "{id}");
+        assert!(
+            i.variables.iter().rev().take(2).all(|v| v.fmi3_only),
+            "{id}: at the end"
+        );
         for (a, b) in i.variables.iter().zip(&base.variables).take(common) {
             assert_eq!(
                 (a.name, a.causality, a.variability, a.kind),

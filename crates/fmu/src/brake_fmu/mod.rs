@@ -567,6 +567,8 @@ mod tests {
                         v.name == format!("der({})", id.states()[k])
                     }
                     (Causality::Input, Role::Request) => v.name == "F_req",
+                    (Causality::Local, Role::Indicator) => v.name == table::CONTACT_INDICATOR,
+                    (Causality::Independent, Role::Value) => v.name == "time",
                     (Causality::Input | Causality::Parameter, Role::Value) => true,
                     _ => false,
                 };
