@@ -121,7 +121,24 @@ impl HybridStepper {
         for _ in 0..8 {
             let trial = work.advanced_within(u, du, at, h)?;
             let travel = trial.output(TRAVEL, 0.0);
+            let rate = trial.output_derivative(TRAVEL, u + du * at, du);
             if on_other_side(travel) {
+                // Past the root (the scan's bracket ends beyond it): one Newton step back
+                // towards it, kept if the state is still on the other side, so that the switch
+                // lies within ulps of the root, not up to a scan cell's resolution past it.
+                let back = at - travel / rate + 4.0 * f64::EPSILON * at;
+                if back.is_finite() && back > 0.0 && back < at && at - back <= 0.1 * at {
+                    let refined = work.advanced_within(u, du, back, h)?;
+                    if on_other_side(refined.output(TRAVEL, 0.0)) {
+                        return Ok((
+                            Trial {
+                                stepper: refined,
+                                h: back,
+                            },
+                            true,
+                        ));
+                    }
+                }
                 return Ok((
                     Trial {
                         stepper: trial,
@@ -130,7 +147,6 @@ impl HybridStepper {
                     true,
                 ));
             }
-            let rate = trial.output_derivative(TRAVEL, u + du * at, du);
             let newton = -travel / rate;
             // Past the root by a few ulps of the step, so as to land on the other side.
             let next = at + newton + 4.0 * f64::EPSILON * at;
