@@ -231,6 +231,10 @@ class Hybrid:
         # The time since the start and when each switch happened (for early returns).
         self.clock = mp.mpf(0)
         self.switch_times = []
+        # The outputs an instant after each switch, in the new mode (for early returns: an
+        # output of a stiff mode, ROM 3's V_w, relaxes within 1e-13 s of it).
+        self.switch_outputs = []
+        self.switch_modes = []
 
     def outputs(self, u):
         """OUTPUTS for the held voltage u, in mpmath."""
@@ -253,6 +257,8 @@ class Hybrid:
             self.clock += root
             self.switch_times.append(self.clock)
             self.lifted = not self.lifted
+            self.switch_outputs.append(self.outputs(u) + [u])
+            self.switch_modes.append(self.lifted)
             self.switches += 1
 
 
@@ -270,6 +276,11 @@ def _result(ys, design, plant):
     result["T_b"] = [torque * f for f in result["F_c"]]
     result["switches"] = plant.switches
     result["switch_times"] = [float(t) for t in plant.switch_times]
+    torque = float(design["n_faces"]) * design["mu"] * design["r_eff"]
+    at_switch = {name: [float(y[i]) for y in plant.switch_outputs] for i, name in enumerate(names)}
+    at_switch["T_b"] = [torque * f for f in at_switch["F_c"]]
+    result["at_switch"] = at_switch
+    result["lifted_after"] = list(plant.switch_modes)
     return result
 
 

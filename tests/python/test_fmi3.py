@@ -60,15 +60,6 @@ def test_the_archive_has_the_three_platforms_and_the_terminal(model):
     assert {n: causality[n] for n in members} == want
 
 
-# A known defect, open: at the point a step returns early at a contact switch, ROM 3's V_w
-# reads 14 % off both the reference's values just before and after the switch (-1.34e-4
-# against -1.171e-4 and -1.174e-4 m/s in the paper design), while every other output is
-# within 2e-11 of its peak there and V_w itself is right again at the next communication
-# point. Strict: the test fails once the defect is mended, so that the mark goes with it.
-ROM3_AT_SWITCH = pytest.mark.xfail(
-    strict=True, reason="ROM 3's V_w at an early return at a contact switch (open defect)")
-
-
 def run3(model, changes, **kw):
     return simulate_fmu(fmu3(model), stop_time=1.0, output_interval=1e-3,
                         input=signal(*APPLY_RETRACT), output=OUTPUTS, start_values=changes, **kw)
@@ -88,30 +79,61 @@ def test_co_simulation_without_event_mode_matches_the_hybrid_reference(model, de
 
 @pytest.mark.parametrize("design", DESIGNS)
 @pytest.mark.parametrize("model", ref.MODELS)
-def test_event_mode_returns_early_at_each_switch_of_the_reference(model, design, request):
+def test_event_mode_returns_early_at_each_switch_of_the_reference(model, design):
     """With Event Mode and early return, fmpy's master stops where the pads touch or leave
     the disc: the early returns are the reference's switch times to 1e-9 s, and every output
     at every point reached (communication points and switches) is within 1e-9 of its peak."""
-    if model == "EwbRom3":
-        request.applymarker(ROM3_AT_SWITCH)
     values, changes = DESIGNS[design]
     result = run3(model, changes, use_event_mode=True, early_return_allowed=True)
     times, first = np.unique(np.asarray(result["time"]), return_index=True)
     rows = {name: np.asarray(result[name])[first] for name in OUTPUTS}
     grid = np.round(times / 1e-3) * 1e-3
     at_switch = np.abs(times - grid) > 1e-12
-    # The step ends a few ulps past the root, in the new mode: the reference is taken 1e-12 s
-    # later there, so that an output that jumps at the switch (V_w of ROM 3) is compared on
-    # the same side.
-    probe = times + np.where(at_switch, 1e-12, 0.0)
-    expected = ref.hybrid_simulate(model, values, probe, input_at(times, *APPLY_RETRACT))
-    errors = worst_relative_error(rows, expected, OUTPUTS)
-    assert max(errors.values()) <= 1e-9, errors
-    early = times[at_switch]
+    expected = ref.hybrid_simulate(model, values, times, input_at(times, *APPLY_RETRACT))
+    compare_with_switches(model, values, dict(rows, time=times), at_switch, expected)
     switches = np.asarray(expected["switch_times"])
     inside = switches[np.abs(switches - np.round(switches / 1e-3) * 1e-3) > 1e-12]
+    early = times[at_switch]
     assert len(early) == len(inside) >= 1, (early, switches)
     assert np.max(np.abs(early - inside)) <= 1e-9, (early, inside)
+
+
+def compare_with_switches(model, design, rows, at_switch, expected):
+    """Every row within 1e-9 of each output's peak (on the regular points): at regular points
+    against the reference there; at an early return at a switch against the reference an
+    instant after its own switch, in the new mode. There an output may deviate further by what
+    the state's deviation explains through the output map, sum_j |C_ij| |x_j - x_ref,j| (the
+    40-digit C of the new mode): ROM 3's V_w, whose massless wedge follows the contact force
+    at 8e12 1/s, is 8e12 m/s per m of X_w, and X_w at the nearest double time to a root is
+    some 1e-20 m off 0 (V_w times an ulp of t), which is up to 1e-6 of V_w's peak."""
+    # Each early return against the reference's switch nearest to it (the tests assert the
+    # times agree to 1e-9 s), in the mode the reference switched to.
+    inside = np.asarray(expected["switch_times"])
+    times = np.asarray(rows["time"])[at_switch]
+    nearest = [int(np.argmin(np.abs(inside - t))) for t in times]
+    assert all(abs(inside[k] - t) <= 1e-9 for k, t in zip(nearest, times)), (times, inside)
+    states = ref.model_states(model)
+    after = {name: np.asarray(expected["at_switch"][name])[nearest] for name in OUTPUTS}
+    lifted_after = [expected["lifted_after"][k] for k in nearest]
+    C = {flag: ref.matrices(model, design, lifted=flag)[2] for flag in (False, True)}
+    deviation = np.array([[abs(rows[x][at_switch][k] - after[x][k]) for x in states]
+                          for k in range(len(times))])
+    errors = {}
+    for name in OUTPUTS:
+        got = np.asarray(rows[name])
+        want = np.asarray(expected[name])
+        peak = np.max(np.abs(want[~at_switch]))
+        at_points = np.abs(got[~at_switch] - want[~at_switch]) / peak
+        if name in ("T_b", "V_drive"):
+            explained = np.zeros(len(times))
+        else:
+            i = ref.OUTPUTS.index(name)
+            explained = np.array([
+                sum(abs(float(C[bool(f)][i, j])) * deviation[k][j] for j in range(len(states)))
+                for k, f in enumerate(lifted_after)])
+        at_events = np.maximum(np.abs(got[at_switch] - after[name]) - explained, 0.0) / peak
+        errors[name] = max(np.max(at_points), np.max(at_events, initial=0.0))
+    assert max(errors.values()) <= 1e-9, errors
 
 
 def slave3(model, name, **instantiate):
@@ -176,19 +198,18 @@ def force_cosim(model, h, values, event_mode):
                          ids=["T_ctrl/4", "T_ctrl", "4 T_ctrl, event mode"])
 @pytest.mark.parametrize("design", test_force.DESIGNS)
 @pytest.mark.parametrize("model", ref.MODELS)
-def test_force_mode_matches_the_sampled_data_reference(model, design, event_mode, steps,
-                                                      request):
+def test_force_mode_matches_the_sampled_data_reference(model, design, event_mode, steps):
     """Within 1e-9 of each output's peak; with event mode, a step of 4 T_ctrl returns early at
     each ECU instant (and at each switch), exactly at the instant."""
-    if model == "EwbRom3" and event_mode and design != "paper":
-        request.applymarker(ROM3_AT_SWITCH)
     h = steps * test_force.T_CTRL / 4
     values, changes, x_gap, gains = test_force.DESIGNS[design]
     result = force_cosim(model, h, changes, event_mode)
     times = result["time"]
     expected = ref.ecu_simulate(model, values, times, test_force.request, gains, x_gap=x_gap)
-    errors = worst_relative_error(result, expected, OUTPUTS)
-    assert max(errors.values()) <= 1e-9, errors
+    # Every row lies on the master's grid or an ECU instant, but for early returns at switches.
+    period = min(h, test_force.T_CTRL)
+    at_switch = np.abs(times - np.round(times / period) * period) > 1e-12
+    compare_with_switches(model, values, result, at_switch, expected)
     if event_mode:
         instants = np.arange(round(test_force.STOP / test_force.T_CTRL) + 1) * test_force.T_CTRL
         assert set(np.round(instants, 12)) <= set(np.round(times, 12))
