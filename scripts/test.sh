@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test of the project: builds the FMUs (portable: glibc 2.17), then the Rust tests
+# Runs every test of the project: builds the FMUs (FMI 2.0 and 3.0; portable: glibc 2.17), the
+# FMI 3.0 C-ABI tests on the Windows and aarch64 libraries (Wine, QEMU), then the Rust tests
 # (library, CLI, the FMUs through the C ABI and the `fmi` crate, call-sequence fuzzing,
 # threads, long runs) on the shipped libraries, the Python tests (fmpy, the report, the
 # braking manoeuvre, the FMU documentation) and valgrind memcheck.
@@ -27,6 +28,35 @@ if [ -d target/binaries/win64 ]; then
     export EWB_TRACE_COMPARE="$trace"
 else
     echo "test.sh: WARNING: the FMUs carry no win64 binaries: the Windows tests do not run" >&2
+fi
+
+# The FMI 3.0 libraries of the other platforms: crates/fmu/tests/fmi3.rs on the Windows DLLs
+# under Wine and on the aarch64 libraries under QEMU, each writing its trace, which the
+# native run compares bit for bit.
+traces3=()
+if [ -d target/binaries3/x86_64-windows ]; then
+    source scripts/windows/toolchain.sh
+    echo "test.sh: Rust FMI 3.0 C-ABI tests for Windows, under Wine, on target/binaries3/x86_64-windows"
+    rm -f "$WINDOWS_DIR/trace3.txt"
+    EWB_FMU3_LIBRARIES="$PWD/target/binaries3/x86_64-windows" EWB_TRACE3_WRITE="$WINDOWS_DIR/trace3.txt" \
+        windows_test --quiet -p ewb-fmu --test fmi3
+    traces3+=("$WINDOWS_DIR/trace3.txt")
+else
+    echo "test.sh: WARNING: the FMI 3.0 FMUs carry no x86_64-windows binaries: their tests do not run" >&2
+fi
+if [ -d target/binaries3/aarch64-linux ]; then
+    source scripts/aarch64/toolchain.sh
+    echo "test.sh: Rust FMI 3.0 C-ABI tests for aarch64, under QEMU, on target/binaries3/aarch64-linux"
+    rm -f "$AARCH64_DIR/trace3.txt"
+    EWB_TRACE3_WRITE="$AARCH64_DIR/trace3.txt" aarch64_test --quiet -p ewb-fmu --test fmi3
+    traces3+=("$AARCH64_DIR/trace3.txt")
+else
+    echo "test.sh: WARNING: the FMI 3.0 FMUs carry no aarch64-linux binaries: their tests do not run" >&2
+fi
+export EWB_FMU3_LIBRARIES="$PWD/target/binaries3/x86_64-linux"
+if [ ${#traces3[@]} -gt 0 ]; then
+    EWB_TRACE3_COMPARE="$(IFS=:; echo "${traces3[*]}")"
+    export EWB_TRACE3_COMPARE
 fi
 
 # The C-ABI tests load the libraries the FMUs carry; crates/fmu/tests/portable_build.rs compares them

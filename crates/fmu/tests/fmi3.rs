@@ -1,0 +1,937 @@
+//! The FMI 3.0 libraries through their C ABI: misuse answered with fmi3Error and a message,
+//! the state machine against an independent table of the standard (random call sequences),
+//! early return at the exact lift-off, serialised states continuing bit for bit, and one
+//! trace of bits that every platform's library must give alike. The library is the one the
+//! directory `EWB_FMU3_LIBRARIES` names (the shipped builds: target/binaries3/<platform>), else
+//! the native build beside the test executable. scripts/test.sh runs this file natively, on
+//! the aarch64 libraries under QEMU and on the Windows DLLs under Wine: those write their trace
+//! to `EWB_TRACE3_WRITE`, and the native run compares its own with each file
+//! `EWB_TRACE3_COMPARE` lists (separated by the platform's path separator).
+
+// The helpers pass the instances the FMU made back to its functions.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
+use ewb::ModelId;
+use ewb::brake_fmu::info;
+use libloading::Library;
+use std::collections::BTreeMap;
+use std::ffi::{CStr, CString, c_char, c_void};
+use std::sync::Mutex;
+
+type Instance = *mut c_void;
+type Status = u32;
+const OK: Status = 0;
+const ERROR: Status = 3;
+
+// ---- the log ----
+
+/// The messages logged, by the instance environment's key (one per instance).
+static LOG: Mutex<BTreeMap<usize, Vec<String>>> = Mutex::new(BTreeMap::new());
+
+unsafe extern "C" fn log_message(
+    environment: *mut c_void,
+    status: Status,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    // SAFETY: the FMU passes NUL-terminated strings that live during the call.
+    let (category, message) = unsafe {
+        (
+            CStr::from_ptr(category).to_string_lossy().into_owned(),
+            CStr::from_ptr(message).to_string_lossy().into_owned(),
+        )
+    };
+    LOG.lock()
+        .unwrap()
+        .entry(environment as usize)
+        .or_default()
+        .push(format!("[{status} {category}] {message}"));
+}
+
+fn messages(key: usize) -> Vec<String> {
+    LOG.lock().unwrap().get(&key).cloned().unwrap_or_default()
+}
+
+// ---- the library ----
+
+struct Fmu3 {
+    lib: Library,
+    id: ModelId,
+}
+
+fn library(id: &str) -> std::path::PathBuf {
+    let suffix = std::env::consts::DLL_SUFFIX;
+    match std::env::var_os("EWB_FMU3_LIBRARIES") {
+        Some(dir) => std::path::Path::new(&dir).join(format!("{id}{suffix}")),
+        None => {
+            let exe = std::env::current_exe().unwrap();
+            let dir = exe.parent().unwrap().parent().unwrap().join("examples");
+            dir.join(format!("{}fmi3_{id}{suffix}", std::env::consts::DLL_PREFIX))
+        }
+    }
+}
+
+type InstantiateCs = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    u8,
+    u8,
+    u8,
+    u8,
+    *const u32,
+    usize,
+    *mut c_void,
+    Option<unsafe extern "C" fn(*mut c_void, Status, *const c_char, *const c_char)>,
+    *const c_void,
+) -> Instance;
+type InstantiateMe = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    u8,
+    u8,
+    *mut c_void,
+    Option<unsafe extern "C" fn(*mut c_void, Status, *const c_char, *const c_char)>,
+) -> Instance;
+type One = unsafe extern "C" fn(Instance) -> Status;
+type EnterInit = unsafe extern "C" fn(Instance, u8, f64, f64, u8, f64) -> Status;
+type GetF64 = unsafe extern "C" fn(Instance, *const u32, usize, *mut f64, usize) -> Status;
+type SetF64 = unsafe extern "C" fn(Instance, *const u32, usize, *const f64, usize) -> Status;
+type GetI32 = unsafe extern "C" fn(Instance, *const u32, usize, *mut i32, usize) -> Status;
+type SetI64 = unsafe extern "C" fn(Instance, *const u32, usize, *const i64, usize) -> Status;
+type GetI64 = unsafe extern "C" fn(Instance, *const u32, usize, *mut i64, usize) -> Status;
+type DoStep =
+    unsafe extern "C" fn(Instance, f64, f64, u8, *mut u8, *mut u8, *mut u8, *mut f64) -> Status;
+type Update =
+    unsafe extern "C" fn(Instance, *mut u8, *mut u8, *mut u8, *mut u8, *mut u8, *mut f64) -> Status;
+type Completed = unsafe extern "C" fn(Instance, u8, *mut u8, *mut u8) -> Status;
+type SetTime = unsafe extern "C" fn(Instance, f64) -> Status;
+type Vector = unsafe extern "C" fn(Instance, *mut f64, usize) -> Status;
+type GetState = unsafe extern "C" fn(Instance, *mut *mut c_void) -> Status;
+type SetState = unsafe extern "C" fn(Instance, *mut c_void) -> Status;
+type Size = unsafe extern "C" fn(Instance, *mut c_void, *mut usize) -> Status;
+type Serialize = unsafe extern "C" fn(Instance, *mut c_void, *mut u8, usize) -> Status;
+type Deserialize = unsafe extern "C" fn(Instance, *const u8, usize, *mut *mut c_void) -> Status;
+type Free = unsafe extern "C" fn(Instance);
+
+/// What `do_step` answered: status, eventHandlingNeeded, earlyReturn, lastSuccessfulTime.
+#[derive(Debug)]
+struct Stepped {
+    status: Status,
+    event: bool,
+    early: bool,
+    time: f64,
+}
+
+impl Fmu3 {
+    fn load(id: ModelId) -> Fmu3 {
+        let path = library(id.name());
+        // SAFETY: our own FMU library; its initialisers do nothing.
+        let lib =
+            unsafe { Library::new(&path) }.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        Fmu3 { lib, id }
+    }
+
+    fn sym<T: Copy>(&self, name: &str) -> T {
+        // SAFETY: the caller names the function with its FMI 3.0 type.
+        unsafe {
+            *self
+                .lib
+                .get::<T>(name.as_bytes())
+                .unwrap_or_else(|e| panic!("{name}: {e}"))
+        }
+    }
+
+    fn vr(&self, name: &str) -> u32 {
+        info(self.id).value_reference(name).unwrap().0
+    }
+
+    /// A Co-Simulation instance; `key` tells its messages apart.
+    fn cs(&self, key: usize, event_mode: bool, token: Option<&str>) -> Instance {
+        let f: InstantiateCs = self.sym("fmi3InstantiateCoSimulation");
+        let token = CString::new(token.map_or_else(|| info(self.id).guid, str::to_string)).unwrap();
+        let name = CString::new(format!("fmi3-{key}")).unwrap();
+        let (e, r) = (u8::from(event_mode), u8::from(event_mode));
+        // SAFETY: valid strings, a valid logger, no intermediate update.
+        unsafe {
+            f(
+                name.as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                0,
+                0,
+                e,
+                r,
+                std::ptr::null(),
+                0,
+                key as *mut c_void,
+                Some(log_message),
+                std::ptr::null(),
+            )
+        }
+    }
+
+    fn me(&self, key: usize) -> Instance {
+        let f: InstantiateMe = self.sym("fmi3InstantiateModelExchange");
+        let token = CString::new(info(self.id).guid).unwrap();
+        let name = CString::new(format!("fmi3-{key}")).unwrap();
+        // SAFETY: valid strings and logger.
+        unsafe {
+            f(
+                name.as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                0,
+                0,
+                key as *mut c_void,
+                Some(log_message),
+            )
+        }
+    }
+
+    fn one(&self, c: Instance, name: &str) -> Status {
+        // SAFETY: an instance of this library (or NULL, which it refuses).
+        unsafe { self.sym::<One>(name)(c) }
+    }
+
+    fn enter_init(&self, c: Instance, start: f64) -> Status {
+        // SAFETY: as for `one`.
+        unsafe { self.sym::<EnterInit>("fmi3EnterInitializationMode")(c, 0, 0.0, start, 0, 0.0) }
+    }
+
+    fn get(&self, c: Instance, names: &[&str]) -> (Status, Vec<f64>) {
+        let vrs: Vec<u32> = names.iter().map(|n| self.vr(n)).collect();
+        let mut out = vec![0.0; vrs.len()];
+        // SAFETY: arrays of the lengths passed.
+        let s = unsafe {
+            self.sym::<GetF64>("fmi3GetFloat64")(
+                c,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        };
+        (s, out)
+    }
+
+    fn set(&self, c: Instance, name: &str, value: f64) -> Status {
+        let vr = self.vr(name);
+        // SAFETY: arrays of one.
+        unsafe { self.sym::<SetF64>("fmi3SetFloat64")(c, &vr, 1, &value, 1) }
+    }
+
+    fn do_step(&self, c: Instance, t: f64, h: f64) -> Stepped {
+        let (mut event, mut terminate, mut early, mut time) = (7u8, 7u8, 7u8, f64::NAN);
+        // SAFETY: four valid output pointers.
+        let status = unsafe {
+            self.sym::<DoStep>("fmi3DoStep")(
+                c,
+                t,
+                h,
+                0,
+                &mut event,
+                &mut terminate,
+                &mut early,
+                &mut time,
+            )
+        };
+        assert!(
+            terminate == 0 || status != OK,
+            "{}: never terminates",
+            self.id
+        );
+        Stepped {
+            status,
+            event: event == 1,
+            early: early == 1,
+            time,
+        }
+    }
+
+    /// fmi3UpdateDiscreteStates: (status, nextEventTime if defined).
+    fn update(&self, c: Instance) -> (Status, Option<f64>) {
+        let (mut a, mut b, mut n, mut v, mut d, mut t) = (7u8, 7u8, 7u8, 7u8, 7u8, f64::NAN);
+        // SAFETY: six valid output pointers.
+        let s = unsafe {
+            self.sym::<Update>("fmi3UpdateDiscreteStates")(
+                c, &mut a, &mut b, &mut n, &mut v, &mut d, &mut t,
+            )
+        };
+        if s == OK {
+            assert_eq!(
+                (a, b, n, v),
+                (0, 0, 0, 0),
+                "{}: no iteration, no change",
+                self.id
+            );
+        }
+        (s, (d == 1).then_some(t))
+    }
+
+    /// Enters Event Mode, updates, returns to Step Mode.
+    fn handle_event(&self, c: Instance) {
+        assert_eq!(self.one(c, "fmi3EnterEventMode"), OK);
+        assert_eq!(self.update(c).0, OK);
+        assert_eq!(self.one(c, "fmi3EnterStepMode"), OK);
+    }
+
+    fn serialize(&self, c: Instance) -> Vec<u8> {
+        let mut state = std::ptr::null_mut();
+        // SAFETY: valid output pointers and buffers of the sizes passed.
+        unsafe {
+            assert_eq!(self.sym::<GetState>("fmi3GetFMUState")(c, &mut state), OK);
+            let mut size = 0;
+            assert_eq!(
+                self.sym::<Size>("fmi3SerializedFMUStateSize")(c, state, &mut size),
+                OK
+            );
+            let mut blob = vec![0u8; size];
+            assert_eq!(
+                self.sym::<Serialize>("fmi3SerializeFMUState")(c, state, blob.as_mut_ptr(), size),
+                OK
+            );
+            blob
+        }
+    }
+
+    fn restore(&self, c: Instance, blob: &[u8]) -> Status {
+        let mut state = std::ptr::null_mut();
+        // SAFETY: a valid buffer and output pointer.
+        unsafe {
+            let s = self.sym::<Deserialize>("fmi3DeserializeFMUState")(
+                c,
+                blob.as_ptr(),
+                blob.len(),
+                &mut state,
+            );
+            if s != OK {
+                return s;
+            }
+            self.sym::<SetState>("fmi3SetFMUState")(c, state)
+        }
+    }
+
+    fn free(&self, c: Instance) {
+        // SAFETY: an instance of this library, freed once.
+        unsafe { self.sym::<Free>("fmi3FreeInstance")(c) }
+    }
+}
+
+/// Every Real output of the brake table, the states included, and FMI 3.0's two.
+const OUTPUTS: [&str; 10] = [
+    "F_c",
+    "T_b",
+    "X_w",
+    "V_w",
+    "theta_m",
+    "omega_m",
+    "I_m",
+    "V_drive",
+    "time",
+    "contact_indicator",
+];
+
+fn bits(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|x| format!("{:016x}", x.to_bits()))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The voltage of the lift-off case: apply 12 V, retract from 0.1 s.
+fn lift_off_voltage(t: f64) -> f64 {
+    if t < 0.1 - 1e-12 { 12.0 } else { -12.0 }
+}
+
+// ---- misuse ----
+
+#[test]
+fn misuse_is_refused_with_a_message() {
+    let fmu = Fmu3::load(ModelId::Rom1);
+    // NULL and a wrong token.
+    assert_eq!(fmu.one(std::ptr::null_mut(), "fmi3Terminate"), ERROR);
+    let key = 1001;
+    assert!(fmu.cs(key, false, Some("{not-this-one}")).is_null());
+    assert!(
+        messages(key)
+            .iter()
+            .any(|m| m.contains("instantiationToken") && m.contains("does not match"))
+    );
+    let key = 1002;
+    let c = fmu.cs(key, false, None);
+    assert!(!c.is_null());
+    // Illegal in Instantiated: a step.
+    assert_eq!(fmu.do_step(c, 0.0, 1e-3).status, ERROR);
+    assert!(
+        messages(key)
+            .iter()
+            .any(|m| m.contains("fmi3DoStep: illegal call in state Instantiated"))
+    );
+    assert_eq!(fmu.one(c, "fmi3Reset"), OK);
+    // An enumeration read as Int32, a scalar count off, a type the FMU has none of.
+    assert_eq!(fmu.enter_init(c, 0.0), OK);
+    let contact = fmu.vr("contact");
+    let mut i = 0;
+    // SAFETY: arrays of one.
+    let s = unsafe { fmu.sym::<GetI32>("fmi3GetInt32")(c, &contact, 1, &mut i, 1) };
+    assert_eq!(s, ERROR);
+    assert!(
+        messages(key)
+            .iter()
+            .any(|m| m.contains("fmi3GetInt32") && m.contains("fmi3GetInt64"))
+    );
+    assert_eq!(fmu.one(c, "fmi3Reset"), OK);
+    assert_eq!(fmu.enter_init(c, 0.0), OK);
+    let mut e = 0i64;
+    // SAFETY: arrays of one.
+    let s = unsafe { fmu.sym::<GetI64>("fmi3GetInt64")(c, &contact, 1, &mut e, 1) };
+    assert_eq!((s, e), (OK, 2), "the unilateral law is item 2");
+    let too_big = i64::from(i32::MAX) + 1;
+    // SAFETY: arrays of one.
+    let s = unsafe { fmu.sym::<SetI64>("fmi3SetInt64")(c, &contact, 1, &too_big, 1) };
+    assert_eq!(s, ERROR);
+    assert!(
+        messages(key)
+            .iter()
+            .any(|m| m.contains("beyond every enumeration item"))
+    );
+    assert_eq!(fmu.one(c, "fmi3Reset"), OK);
+    assert_eq!(fmu.enter_init(c, 0.0), OK);
+    let vr = fmu.vr("V_m");
+    let mut two = [0.0; 2];
+    // SAFETY: the output array holds two.
+    let s = unsafe { fmu.sym::<GetF64>("fmi3GetFloat64")(c, &vr, 1, two.as_mut_ptr(), 2) };
+    assert_eq!(s, ERROR);
+    assert!(messages(key).iter().any(|m| m.contains("nValues = 2")));
+    assert_eq!(fmu.one(c, "fmi3Reset"), OK);
+    assert_eq!(fmu.enter_init(c, 0.0), OK);
+    // SAFETY: no value references.
+    let s = unsafe {
+        fmu.sym::<GetF64>("fmi3GetFloat32")(c, std::ptr::null(), 0, std::ptr::null_mut(), 0)
+    };
+    assert_eq!(s, OK, "no Float32 asked for, none refused");
+    // SAFETY: an array of one.
+    let s = unsafe { fmu.sym::<GetF64>("fmi3GetFloat32")(c, &vr, 1, two.as_mut_ptr(), 1) };
+    assert_eq!(s, ERROR);
+    // Event Mode without eventModeUsed; Configuration Mode; NULL flags of fmi3DoStep.
+    assert_eq!(fmu.one(c, "fmi3Reset"), OK);
+    assert_eq!(fmu.enter_init(c, 0.0), OK);
+    assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), OK);
+    assert_eq!(fmu.one(c, "fmi3EnterEventMode"), ERROR);
+    assert!(
+        messages(key)
+            .iter()
+            .any(|m| m.contains("eventModeUsed = false"))
+    );
+    assert_eq!(fmu.one(c, "fmi3Reset"), OK);
+    assert_eq!(fmu.one(c, "fmi3EnterConfigurationMode"), ERROR);
+    assert!(
+        messages(key)
+            .iter()
+            .any(|m| m.contains("no structural parameters"))
+    );
+    assert_eq!(fmu.one(c, "fmi3Reset"), OK);
+    assert_eq!(fmu.enter_init(c, 0.0), OK);
+    assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), OK);
+    let mut flag = 0u8;
+    let mut time = 0.0;
+    // SAFETY: one output pointer is NULL on purpose.
+    let s = unsafe {
+        fmu.sym::<DoStep>("fmi3DoStep")(
+            c,
+            0.0,
+            1e-3,
+            0,
+            &mut flag,
+            std::ptr::null_mut(),
+            &mut flag,
+            &mut time,
+        )
+    };
+    assert_eq!(s, ERROR);
+    fmu.free(c);
+    // Model Exchange of the vehicle: not offered.
+    let vehicle = Fmu3 {
+        lib: {
+            let path = library("QuarterVehicle");
+            // SAFETY: our own FMU library.
+            unsafe { Library::new(&path) }.unwrap()
+        },
+        id: ModelId::Rom1,
+    };
+    let f: InstantiateMe = vehicle.sym("fmi3InstantiateModelExchange");
+    let token = CString::new(
+        ewb::vehicle_fmu::model_description3()
+            .split("instantiationToken=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap(),
+    )
+    .unwrap();
+    let key = 1003;
+    // SAFETY: valid strings and logger.
+    let c = unsafe {
+        f(
+            c"v".as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            0,
+            0,
+            key as *mut c_void,
+            Some(log_message),
+        )
+    };
+    assert!(c.is_null());
+    assert!(
+        messages(key)
+            .iter()
+            .any(|m| m.contains("Co-Simulation only"))
+    );
+}
+
+// ---- the state machine against an independent table ----
+
+/// The calls of the random sequences.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Op {
+    EnterInit,
+    ExitInit,
+    EnterEvent,
+    Update,
+    EnterStep,
+    EnterContinuous,
+    Completed,
+    SetTime,
+    GetStates,
+    SetVm,
+    GetFc,
+    DoStep,
+    Terminate,
+    Reset,
+}
+
+const OPS: [Op; 14] = [
+    Op::EnterInit,
+    Op::ExitInit,
+    Op::EnterEvent,
+    Op::Update,
+    Op::EnterStep,
+    Op::EnterContinuous,
+    Op::Completed,
+    Op::SetTime,
+    Op::GetStates,
+    Op::SetVm,
+    Op::GetFc,
+    Op::DoStep,
+    Op::Terminate,
+    Op::Reset,
+];
+
+/// The oracle's states: the standard's names, written here from the FMI 3.0 text
+/// (sections 3.2 and 4.2), not from the layer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Mode {
+    Instantiated,
+    Initialization,
+    Event,
+    ContinuousTime,
+    Step,
+    Terminated,
+    Error,
+}
+
+/// The oracle: the state after `op` from `mode` (`Err` for a call the standard forbids there,
+/// which the FMU answers with fmi3Error and enters Error).
+fn oracle(mode: Mode, op: Op, me: bool, event_mode: bool) -> Result<Mode, ()> {
+    use Mode::*;
+    let ok = |next| Ok(next);
+    match (op, mode) {
+        (Op::Reset, _) => ok(Instantiated),
+        (Op::EnterInit, Instantiated) => ok(Initialization),
+        (Op::ExitInit, Initialization) => ok(if me || event_mode { Event } else { Step }),
+        (Op::EnterEvent, ContinuousTime) if me => ok(Event),
+        (Op::EnterEvent, Step) if !me && event_mode => ok(Event),
+        (Op::Update, Event) => ok(Event),
+        (Op::EnterStep, Event) if !me => ok(Step),
+        (Op::EnterContinuous, Event) if me => ok(ContinuousTime),
+        (Op::Completed, ContinuousTime) if me => ok(ContinuousTime),
+        (Op::SetTime, Event | ContinuousTime) if me => ok(mode),
+        (Op::GetStates, Initialization | Event | ContinuousTime | Terminated | Error) if me => {
+            ok(mode)
+        }
+        (Op::SetVm, Instantiated | Initialization | Event | ContinuousTime | Step) => ok(mode),
+        (Op::GetFc, Initialization | Event | ContinuousTime | Step | Terminated | Error) => {
+            ok(mode)
+        }
+        (Op::DoStep, Step) if !me => ok(Step),
+        (Op::Terminate, Event | ContinuousTime | Step) => ok(Terminated),
+        _ => Err(()),
+    }
+}
+
+/// Runs one call; returns its status and, for a step, the time reached.
+fn run(fmu: &Fmu3, c: Instance, op: Op, time: &mut f64) -> Status {
+    match op {
+        Op::EnterInit => fmu.enter_init(c, *time),
+        Op::ExitInit => fmu.one(c, "fmi3ExitInitializationMode"),
+        Op::EnterEvent => fmu.one(c, "fmi3EnterEventMode"),
+        Op::Update => fmu.update(c).0,
+        Op::EnterStep => fmu.one(c, "fmi3EnterStepMode"),
+        Op::EnterContinuous => fmu.one(c, "fmi3EnterContinuousTimeMode"),
+        Op::Completed => {
+            let (mut e, mut t) = (7u8, 7u8);
+            // SAFETY: two valid output pointers.
+            unsafe { fmu.sym::<Completed>("fmi3CompletedIntegratorStep")(c, 1, &mut e, &mut t) }
+        }
+        Op::SetTime => {
+            // SAFETY: as for `one`.
+            let s = unsafe { fmu.sym::<SetTime>("fmi3SetTime")(c, *time + 1e-4) };
+            if s == OK {
+                *time += 1e-4;
+            }
+            s
+        }
+        Op::GetStates => {
+            let mut x = vec![0.0; fmu.id.order()];
+            // SAFETY: an array of the model's order.
+            unsafe { fmu.sym::<Vector>("fmi3GetContinuousStates")(c, x.as_mut_ptr(), x.len()) }
+        }
+        Op::SetVm => fmu.set(c, "V_m", 6.0),
+        Op::GetFc => fmu.get(c, &["F_c"]).0,
+        Op::DoStep => {
+            let s = fmu.do_step(c, *time, 1e-3);
+            if s.status == OK {
+                *time = s.time;
+            }
+            s.status
+        }
+        Op::Terminate => fmu.one(c, "fmi3Terminate"),
+        Op::Reset => {
+            let s = fmu.one(c, "fmi3Reset");
+            *time = 0.0;
+            s
+        }
+    }
+}
+
+#[test]
+fn random_call_sequences_follow_the_standards_state_machine() {
+    // A small deterministic generator (xorshift), so that a failure repeats.
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let mut checked = 0;
+    for (id, me, event_mode) in [
+        (ModelId::Benchmark, false, false),
+        (ModelId::Rom3, false, true),
+        (ModelId::Rom5, true, false),
+    ] {
+        let fmu = Fmu3::load(id);
+        for sequence in 0..40 {
+            let key = 2000 + sequence;
+            let c = if me {
+                fmu.me(key)
+            } else {
+                fmu.cs(key, event_mode, None)
+            };
+            assert!(!c.is_null());
+            let (mut mode, mut time) = (Mode::Instantiated, 0.0);
+            for step in 0..60 {
+                let op = OPS[(next() % OPS.len() as u64) as usize];
+                let expected = oracle(mode, op, me, event_mode);
+                let status = run(&fmu, c, op, &mut time);
+                let context = || {
+                    format!(
+                        "{id} me={me} events={event_mode} #{sequence}.{step}: {op:?} in {mode:?}"
+                    )
+                };
+                match expected {
+                    Ok(next_mode) => {
+                        assert_eq!(status, OK, "{}: {:?}", context(), messages(key));
+                        mode = next_mode;
+                    }
+                    Err(()) => {
+                        assert_eq!(status, ERROR, "{}", context());
+                        mode = Mode::Error;
+                    }
+                }
+                checked += 1;
+            }
+            fmu.free(c);
+        }
+    }
+    assert_eq!(checked, 3 * 40 * 60);
+}
+
+// ---- early return ----
+
+#[test]
+fn a_step_returns_early_exactly_where_the_pads_leave_the_disc() {
+    for id in ModelId::ALL {
+        let fmu = Fmu3::load(id);
+        let c = fmu.cs(3000 + id.index(), true, None);
+        assert_eq!(fmu.enter_init(c, 0.0), OK);
+        assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), OK);
+        assert_eq!(fmu.update(c).0, OK);
+        assert_eq!(fmu.one(c, "fmi3EnterStepMode"), OK);
+        let (mut t, mut last_x) = (0.0, 0.0);
+        let mut early = None;
+        for _ in 0..1000 {
+            assert_eq!(fmu.set(c, "V_m", lift_off_voltage(t)), OK);
+            let end = (t * 1e3 + 1.0).round() * 1e-3;
+            let s = fmu.do_step(c, t, end - t);
+            assert_eq!(s.status, OK);
+            let x = fmu.get(c, &["X_w", "contact_indicator", "time"]).1;
+            assert_eq!(x[2], s.time, "{id}: time is the instance's");
+            if s.early {
+                assert!(s.event && s.time < end && s.time > t, "{id}: {s:?}");
+                early = Some((s.time, x[0], last_x));
+                break;
+            }
+            assert!(!s.event, "{id}: no event without an early return");
+            last_x = x[0];
+            t = s.time;
+        }
+        let (at, x_w, before) = early.unwrap_or_else(|| panic!("{id}: the pads never lifted"));
+        // Just past the root, on the lifted side: X_w < 0, by no more than the rate times a
+        // few ulps of time (|V_w| < 1 m/s); the communication point before was in contact.
+        assert!(x_w < 0.0 && x_w > -1e-15, "{id}: X_w = {x_w:e} at {at}");
+        assert!(before > 0.0, "{id}");
+        let f_c = fmu.get(c, &["F_c"]).1[0];
+        assert_eq!(f_c, 0.0, "{id}: lifted, no force");
+        fmu.handle_event(c);
+        // On from the event to the next communication point, as a master does.
+        let end = (at * 1e3).ceil() * 1e-3;
+        let s = fmu.do_step(c, at, end - at);
+        assert_eq!((s.status, s.early, s.time), (OK, false, end), "{id}");
+        fmu.free(c);
+    }
+}
+
+#[test]
+fn a_serialised_state_continues_bit_for_bit_in_event_mode() {
+    for id in [ModelId::Benchmark, ModelId::Rom3, ModelId::Rom6] {
+        let fmu = Fmu3::load(id);
+        let c = fmu.cs(4000 + id.index(), true, None);
+        assert_eq!(fmu.enter_init(c, 0.0), OK);
+        assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), OK);
+        assert_eq!(fmu.update(c).0, OK);
+        assert_eq!(fmu.one(c, "fmi3EnterStepMode"), OK);
+        let mut t = 0.0;
+        loop {
+            assert_eq!(fmu.set(c, "V_m", lift_off_voltage(t)), OK);
+            let s = fmu.do_step(c, t, 1e-3);
+            t = s.time;
+            if s.event {
+                break;
+            }
+        }
+        assert_eq!(fmu.one(c, "fmi3EnterEventMode"), OK);
+        let blob = fmu.serialize(c);
+        let go_on = |c: Instance| -> Vec<String> {
+            assert_eq!(fmu.update(c).0, OK);
+            assert_eq!(fmu.one(c, "fmi3EnterStepMode"), OK);
+            let mut now = t;
+            (0..200)
+                .map(|_| {
+                    assert_eq!(fmu.set(c, "V_m", if now < 0.35 { -12.0 } else { 12.0 }), OK);
+                    let s = fmu.do_step(c, now, 2e-3);
+                    now = s.time;
+                    if s.event {
+                        fmu.handle_event(c);
+                    }
+                    bits(&fmu.get(c, &OUTPUTS).1)
+                })
+                .collect()
+        };
+        let first = go_on(c);
+        // Into a fresh instance that uses Event Mode; one that does not refuses it.
+        let other = fmu.cs(4100 + id.index(), true, None);
+        assert_eq!(fmu.restore(other, &blob), OK);
+        assert_eq!(go_on(other), first, "{id}");
+        let plain = fmu.cs(4200 + id.index(), false, None);
+        assert_eq!(fmu.restore(plain, &blob), ERROR);
+        for i in [c, other, plain] {
+            fmu.free(i);
+        }
+    }
+}
+
+// ---- one trace for every platform ----
+
+/// Every output as bits after each step: voltage mode with and without Event Mode (lift-off
+/// and re-contact), force-request mode with Event Mode at steps of 4 T_ctrl, Model Exchange's
+/// derivatives, indicator and nominals, and a serialised state.
+fn trace(id: ModelId, lines: &mut Vec<String>) {
+    let fmu = Fmu3::load(id);
+    for event_mode in [false, true] {
+        let c = fmu.cs(5000 + id.index(), event_mode, None);
+        assert_eq!(fmu.enter_init(c, 0.0), OK);
+        assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), OK);
+        if event_mode {
+            fmu.handle_event_after_init(c);
+        }
+        let mut t = 0.0;
+        for k in 0..500 {
+            let v = if t < 0.1 {
+                12.0
+            } else if t < 0.35 {
+                -12.0
+            } else {
+                12.0
+            };
+            assert_eq!(fmu.set(c, "V_m", v), OK);
+            let end = f64::from(k + 1) * 1e-3;
+            loop {
+                let s = fmu.do_step(c, t, end - t);
+                assert_eq!(s.status, OK);
+                t = s.time;
+                lines.push(format!(
+                    "{id} voltage {event_mode} {k} {}: {}",
+                    bits(&[t]),
+                    bits(&fmu.get(c, &OUTPUTS).1)
+                ));
+                if s.event {
+                    fmu.handle_event(c);
+                }
+                if !s.early {
+                    break;
+                }
+            }
+        }
+        lines.push(format!("{id} blob {event_mode}: {:?}", fmu.serialize(c)));
+        fmu.free(c);
+    }
+    // Force-request mode, 4 ms steps, early returns at every instant.
+    let c = fmu.cs(5100 + id.index(), true, None);
+    let control = fmu.vr("control");
+    // SAFETY: arrays of one.
+    assert_eq!(
+        unsafe { fmu.sym::<SetI64>("fmi3SetInt64")(c, &control, 1, &2, 1) },
+        OK
+    );
+    assert_eq!(fmu.enter_init(c, 0.0), OK);
+    assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), OK);
+    fmu.handle_event_after_init(c);
+    let mut t = 0.0;
+    for k in 0..100 {
+        let end = f64::from(k + 1) * 4e-3;
+        loop {
+            assert_eq!(fmu.set(c, "F_req", if t < 0.2 { 4000.0 } else { 0.0 }), OK);
+            let s = fmu.do_step(c, t, end - t);
+            assert_eq!(s.status, OK);
+            t = s.time;
+            lines.push(format!(
+                "{id} force {k} {}: {}",
+                bits(&[t]),
+                bits(&fmu.get(c, &OUTPUTS).1)
+            ));
+            if s.event {
+                fmu.handle_event(c);
+            }
+            if !s.early {
+                break;
+            }
+        }
+    }
+    fmu.free(c);
+    // Model Exchange at two states: derivatives, indicator, nominals.
+    let c = fmu.me(5200 + id.index());
+    assert_eq!(fmu.set(c, "V_m", 12.0), OK);
+    assert_eq!(fmu.enter_init(c, 0.0), OK);
+    assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), OK);
+    assert_eq!(fmu.update(c).0, OK);
+    assert_eq!(fmu.one(c, "fmi3EnterContinuousTimeMode"), OK);
+    let n = id.order();
+    for scale in [1e-6, -1e-6] {
+        let x: Vec<f64> = (0..n).map(|k| scale * (k as f64 + 1.0)).collect();
+        let (mut dx, mut z, mut nominal) = (vec![0.0; n], vec![0.0; 1], vec![0.0; n]);
+        // SAFETY: arrays of the lengths passed.
+        unsafe {
+            assert_eq!(
+                fmu.sym::<Vector>("fmi3SetContinuousStates")(c, x.as_ptr() as *mut f64, n),
+                OK
+            );
+            assert_eq!(
+                fmu.sym::<Vector>("fmi3GetContinuousStateDerivatives")(c, dx.as_mut_ptr(), n),
+                OK
+            );
+            assert_eq!(
+                fmu.sym::<Vector>("fmi3GetEventIndicators")(c, z.as_mut_ptr(), 1),
+                OK
+            );
+            assert_eq!(
+                fmu.sym::<Vector>("fmi3GetNominalsOfContinuousStates")(c, nominal.as_mut_ptr(), n),
+                OK
+            );
+        }
+        lines.push(format!(
+            "{id} me {scale}: {} | {} | {}",
+            bits(&dx),
+            bits(&z),
+            bits(&nominal)
+        ));
+    }
+    fmu.free(c);
+}
+
+impl Fmu3 {
+    /// After fmi3ExitInitializationMode with Event Mode: the update, then Step Mode.
+    fn handle_event_after_init(&self, c: Instance) {
+        assert_eq!(self.update(c).0, OK);
+        assert_eq!(self.one(c, "fmi3EnterStepMode"), OK);
+    }
+}
+
+#[test]
+fn every_platform_gives_the_same_bits() {
+    let mut lines = Vec::new();
+    for id in ModelId::ALL {
+        trace(id, &mut lines);
+    }
+    assert!(lines.len() > 7 * 1100, "{}", lines.len());
+    if let Some(path) = std::env::var_os("EWB_TRACE3_WRITE") {
+        std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+        return;
+    }
+    match std::env::var_os("EWB_TRACE3_COMPARE") {
+        Some(paths) => {
+            for path in std::env::split_paths(&paths) {
+                let theirs = std::fs::read_to_string(&path)
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                let theirs: Vec<&str> = theirs.lines().collect();
+                assert_eq!(theirs.len(), lines.len(), "{}", path.display());
+                for (k, (a, b)) in lines.iter().zip(&theirs).enumerate() {
+                    assert_eq!(a, b, "line {k} differs from {}", path.display());
+                }
+            }
+        }
+        None => {
+            let mut again = Vec::new();
+            for id in ModelId::ALL {
+                trace(id, &mut again);
+            }
+            assert_eq!(again, lines, "one process, two traces");
+        }
+    }
+}
+
+/// A model's position among the seven, for instance keys.
+trait Index {
+    fn index(self) -> usize;
+}
+
+impl Index for ModelId {
+    fn index(self) -> usize {
+        ModelId::ALL.iter().position(|&m| m == self).unwrap()
+    }
+}
