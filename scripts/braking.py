@@ -81,14 +81,18 @@ def brake_parameters(args, design):
 
 
 def setter(fmu, variables):
-    """Sets start values by name with the call of each variable's type."""
+    """Sets start values by name with the call of each variable's type (FMI 2.0's or 3.0's)."""
     def set_values(values):
         for name, value in values.items():
             v = variables[name]
-            if v.type == "Real":
-                fmu.setReal([v.valueReference], [float(value)])
+            if v.type in ("Real", "Float64"):
+                (fmu.setFloat64 if v.type == "Float64" else fmu.setReal)([v.valueReference], [float(value)])
             elif v.type == "Boolean":
                 fmu.setBoolean([v.valueReference], [bool(value)])
+            elif v.type == "Enumeration" and hasattr(fmu, "setInt64"):
+                fmu.setInt64([v.valueReference], [int(value)])
+            elif hasattr(fmu, "setInt32"):
+                fmu.setInt32([v.valueReference], [int(value)])
             else:
                 fmu.setInteger([v.valueReference], [int(value)])
     return set_values
@@ -96,13 +100,19 @@ def setter(fmu, variables):
 
 def run_fmpy(brake_path, road, args, design):
     """This script's master: both FMUs stepped from the same point (Jacobi), then the
-    outputs exchanged, until the vehicle has stopped or --max-time."""
+    outputs exchanged, until the vehicle has stopped or --max-time. With --fmi-version 3 the
+    same master on fmpy's FMU3Slave (no Event Mode: the steps are the ECU's period)."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+    from fmpy.fmi3 import FMU3Slave
     from fmpy.logging import addLoggerProxy
     messages = []
+    fmi3 = args.fmi_version == 3
 
     def log(env, name, status, category, message):
+        messages.append((status, message.decode("utf-8", "replace")))
+
+    def log3(env, status, category, message):
         messages.append((status, message.decode("utf-8", "replace")))
 
     callbacks = fmi2CallbackFunctions()
@@ -110,25 +120,35 @@ def run_fmpy(brake_path, road, args, design):
     callbacks.allocateMemory = defaultCallbacks.allocateMemory
     callbacks.freeMemory = defaultCallbacks.freeMemory
     _LOGGERS.append(callbacks)
-    addLoggerProxy(byref(callbacks))
+    if not fmi3:
+        addLoggerProxy(byref(callbacks))
     units = []
     try:
         for path, name in ((brake_path, "brake"), (os.path.join(args.fmu_dir, "QuarterVehicle.fmu"), "vehicle")):
             md = read_model_description(path)
             unzipped = extract(path)
-            fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
-                            modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+            kind = FMU3Slave if fmi3 else FMU2Slave
+            fmu = kind(guid=md.guid, unzipDirectory=unzipped,
+                       modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
             units.append((fmu, {v.name: v for v in md.modelVariables}, unzipped))
         (brake, bv, _), (car, cv, _) = units
-        brake.instantiate(callbacks=callbacks)
-        car.instantiate(callbacks=callbacks)
+        for fmu in (brake, car):
+            if fmi3:
+                fmu.instantiate(logMessage=log3)
+            else:
+                fmu.instantiate(callbacks=callbacks)
+        get = (lambda fmu, vrs: fmu.getFloat64(vrs)) if fmi3 else (lambda fmu, vrs: fmu.getReal(vrs))
+        put = (lambda fmu, vrs, x: fmu.setFloat64(vrs, x)) if fmi3 else (lambda fmu, vrs, x: fmu.setReal(vrs, x))
         # control = force: the Enumeration, as fmpy can set it (the system files use the
         # Boolean force_control instead; the two are the same mode).
         setter(brake, bv)(dict(brake_parameters(args, design), control=2))
         setter(car, cv)(vehicle_parameters(args, road))
         for fmu in (brake, car):
-            fmu.setupExperiment(startTime=0.0)
-            fmu.enterInitializationMode()
+            if fmi3:
+                fmu.enterInitializationMode(startTime=0.0)
+            else:
+                fmu.setupExperiment(startTime=0.0)
+                fmu.enterInitializationMode()
             fmu.exitInitializationMode()
         vr = lambda table, names: [table[n].valueReference for n in names]
         brake_out, car_out = vr(bv, BRAKE_OUT), vr(cv, VEHICLE_OUT)
@@ -136,14 +156,14 @@ def run_fmpy(brake_path, road, args, design):
         trace = {k: [] for k in TRACE}
         t, h, k = 0.0, args.step, 0
         while True:
-            f_c, t_b, v_drive = brake.getReal(brake_out)
-            v, w, slip, f_req, distance, t_stop = car.getReal(car_out)
+            f_c, t_b, v_drive = get(brake, brake_out)
+            v, w, slip, f_req, distance, t_stop = get(car, car_out)
             for key, val in zip(TRACE, (t, v, w, slip, f_req, f_c, t_b, v_drive)):
                 trace[key].append(val)
             if car.getBoolean(stopped)[0] or t >= args.max_time - 0.5 * h:
                 break
-            brake.setReal(vr(bv, ["F_req"]), [f_req])
-            car.setReal(vr(cv, ["T_b"]), [t_b])
+            put(brake, vr(bv, ["F_req"]), [f_req])
+            put(car, vr(cv, ["T_b"]), [t_b])
             brake.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             car.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             k += 1
@@ -355,7 +375,9 @@ def parse_args(argv):
                     help="brake parameter (FMU name); repeatable; actuation=tangential|optimised "
                          "(not with libcosim, which cannot set Enumerations)")
     ap.add_argument("--design", help="TOML design file with brake parameters by FMU name")
-    ap.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"))
+    ap.add_argument("--fmi-version", type=int, choices=(2, 3), default=2,
+                    help="the FMUs' FMI version (2); 3 takes target/fmu3 and the fmpy engine only")
+    ap.add_argument("--fmu-dir", help="the FMUs' folder (target/fmu, target/fmu3 for --fmi-version 3)")
     ap.add_argument("--no-plot", action="store_true")
     a = ap.parse_args(argv)
     for name in ("speed", "force", "rise", "step", "stop_speed", "max_time", "kp", "slip_speed"):
@@ -367,6 +389,11 @@ def parse_args(argv):
     a.models = names(ap, "--models", a.models, MODELS, "model")
     a.roads = names(ap, "--roads", a.roads, list(ROAD_FILES), "road")
     a.engines = names(ap, "--engines", a.engines, ENGINES, "engine")
+    if a.fmi_version == 3 and a.engines != ["fmpy"]:
+        ap.error(f"--engines {','.join(a.engines)} is not allowed with --fmi-version 3: libcosim "
+                 "and the SSP tools import FMI 2.0 only; use --engines fmpy")
+    if a.fmu_dir is None:
+        a.fmu_dir = os.path.join(ROOT, "target", "fmu3" if a.fmi_version == 3 else "fmu")
     if a.max_time / a.step > 1e7:
         ap.error(f"--max-time / --step = {a.max_time / a.step:.3g} steps: at most 1e7")
     why = writable_folder(a.out)
@@ -384,9 +411,12 @@ def main(argv=None):
         if not os.path.exists(path):
             raise UsageError(f"{path} is missing: build the FMUs with ./build_fmu.sh")
     try:
-        # The same design files and --set as the ROM report, checked against the FMU.
-        variables = read_model_description(
-            os.path.join(args.fmu_dir, args.models[0] + ".fmu")).modelVariables
+        # The same design files and --set as the ROM report, checked against the FMU (the
+        # FMI 2.0 one: both versions have the same variables, typed as the report reads them).
+        described = os.path.join(ROOT, "target", "fmu", args.models[0] + ".fmu")
+        if not os.path.exists(described):
+            described = os.path.join(args.fmu_dir, args.models[0] + ".fmu")
+        variables = read_model_description(described).modelVariables
         values, full = read_design(args, variables)
     except DesignError as e:
         raise UsageError(str(e))

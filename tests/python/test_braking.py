@@ -93,3 +93,22 @@ def test_bad_options_get_clear_messages(tmp_path, args, message):
                        capture_output=True, text=True)
     assert p.returncode == 2, p.stdout + p.stderr
     assert message in p.stderr, p.stderr
+
+
+def test_the_fmi3_fmus_stop_where_the_fmi2_fmus_do(all_engines, tmp_path):
+    """scripts/braking.py --fmi-version 3: the FMI 3.0 FMUs on fmpy's FMU3Slave, the same
+    master; every stopping distance equals the FMI 2.0 one on fmpy to 1e-9 m."""
+    runs2, _ = all_engines
+    runs3 = braking.main(["--out", str(tmp_path), "--roads", "dry,wet", "--fmi-version", "3",
+                          "--no-plot"])
+    assert len(runs3) == 7 * 2 and all(r["stopped"] for r in runs3)
+    for r in runs3:
+        (two,) = [b for b in runs2 if b["engine"] == "fmpy" and b["model"] == r["model"]
+                  and b["road"] == r["road"]]
+        assert abs(r["stopping_distance_m"] - two["stopping_distance_m"]) <= 1e-9, (r, two)
+        assert abs(r["stopping_time_s"] - two["stopping_time_s"]) <= 1e-9
+
+
+def test_fmi3_runs_on_fmpy_only():
+    with pytest.raises(SystemExit):
+        braking.parse_args(["--fmi-version", "3", "--engines", "fmpy,libcosim"])
