@@ -66,6 +66,16 @@ echo "test.sh: Rust tests (on the shipped libraries in $EWB_FMU_LIBRARIES)"
 cargo build --release --quiet --examples
 cargo test --release
 
+# fmusim, the Reference-FMUs' simulator, from its sources (tests/python/test_fmusim.py runs
+# the FMI 3.0 FMUs with it; without the sources those tests are skipped and say why).
+status=0
+scripts/fmusim.sh || status=$?
+if [ "$status" = 2 ]; then
+    echo "test.sh: WARNING: no Reference-FMUs sources for fmusim (REFERENCE_FMUS_GIT): test_fmusim.py is skipped" >&2
+elif [ "$status" != 0 ]; then
+    exit "$status"
+fi
+
 echo "test.sh: Python tests"
 .venv/bin/python -m pytest -q tests/python
 
