@@ -104,7 +104,9 @@ impl HybridStepper {
     /// Steps exactly to a crossing the modal form found at t, corrected by Newton's method
     /// on the exact X_w until the state lies on the other side. Returns the stepper there
     /// and whether the crossing is real; an unconfirmed one (the modal form's rounding near
-    /// a graze) is stepped to and passed.
+    /// a graze) is stepped to and passed. With `close`, for a step that stops at the switch
+    /// (early return), a crossing already past the root is brought back to within ulps of it;
+    /// a step that goes on needs no more than the other side (and keeps its cost).
     pub(super) fn to_crossing(
         &self,
         u: f64,
@@ -112,6 +114,7 @@ impl HybridStepper {
         t: f64,
         rest: f64,
         h: f64,
+        close: bool,
     ) -> Result<(Trial, bool), HybridError> {
         let leaving = self.pads == Pads::Contact;
         let on_other_side = |x: f64| if leaving { x < 0.0 } else { x >= 0.0 };
@@ -121,12 +124,16 @@ impl HybridStepper {
         for _ in 0..8 {
             let trial = work.advanced_within(u, du, at, h)?;
             let travel = trial.output(TRAVEL, 0.0);
-            let rate = trial.output_derivative(TRAVEL, u + du * at, du);
+            let rate = || trial.output_derivative(TRAVEL, u + du * at, du);
             if on_other_side(travel) {
                 // Past the root (the scan's bracket ends beyond it): one Newton step back
                 // towards it, kept if the state is still on the other side, so that the switch
                 // lies within ulps of the root, not up to a scan cell's resolution past it.
-                let back = at - travel / rate + 4.0 * f64::EPSILON * at;
+                let back = if close {
+                    at - travel / rate() + 4.0 * f64::EPSILON * at
+                } else {
+                    f64::NAN
+                };
                 if back.is_finite() && back > 0.0 && back < at && at - back <= 0.1 * at {
                     let refined = work.advanced_within(u, du, back, h)?;
                     if on_other_side(refined.output(TRAVEL, 0.0)) {
@@ -147,7 +154,7 @@ impl HybridStepper {
                     true,
                 ));
             }
-            let newton = -travel / rate;
+            let newton = -travel / rate();
             // Past the root by a few ulps of the step, so as to land on the other side.
             let next = at + newton + 4.0 * f64::EPSILON * at;
             // Newton's method from the modal form's estimate: a correction of up to a tenth

@@ -451,7 +451,7 @@ impl HybridStepper {
                     switches: events.switches,
                 });
             }
-            let (trial, confirmed) = self.to_crossing(u_now, du, t, rest, h)?;
+            let (trial, confirmed) = self.to_crossing(u_now, du, t, rest, h, to_switch)?;
             let at = trial.h;
             self.active_mut().stepper = trial.stepper;
             done += at;
