@@ -293,3 +293,22 @@ def test_the_states_nominals_are_declared_and_answered(model):
     derivatives = [v for v in md.modelVariables if v.derivative is not None]
     want = [float(v.derivative.nominal) for v in derivatives]
     assert list(nominals) == want and 100.0 in want, (nominals, want)
+
+
+@pytest.mark.parametrize("model", ["EwbBenchmark", "EwbRom5"])
+def test_model_exchange_samples_at_time_events(model):
+    """As test_force.py's FMI 2.0 test: fmpy's CVODE stops at each ECU instant, which the FMU
+    gives as nextEventTime of fmi3UpdateDiscreteStates; in Event Mode the ECU samples.
+    Against the sampled-data reference to the solver's tolerance (1e-5 of peak). At 1e-9, not
+    FMI 2.0's 1e-10: fmpy's absolute tolerance is the nominal times the relative one, 1000
+    times tighter on X_w than with FMI 2.0's nominal 1, and at 1e-10 CVODE reaches its step
+    limit in the benchmark's bouncing re-contact (measured)."""
+    values, changes, x_gap, gains = test_force.DESIGNS["fast motor, clearance"]
+    me = simulate_fmu(fmu3(model), fmi_type="ModelExchange", stop_time=test_force.STOP,
+                      output_interval=1e-3, relative_tolerance=1e-9, input=test_force.ME_REQUEST,
+                      output=OUTPUTS, start_values=dict(changes, control=2), record_events=False)
+    expected = ref.ecu_simulate(model, values, me["time"], test_force.me_request, gains,
+                                x_gap=x_gap)
+    errors = worst_relative_error(me, expected, ["F_c", "X_w", "theta_m", "omega_m"])
+    assert max(errors.values()) <= 1e-5, errors
+    assert expected["switches"] >= 2 and np.min(me["F_c"]) >= 0.0

@@ -175,3 +175,57 @@ fn every_fmu_steps_like_the_library_with_and_without_event_mode() {
         }
     }
 }
+
+/// QuarterVehicle through the crate, FMI 3.0 against FMI 2.0: a held brake torque, the speed
+/// and distance equal bit for bit after every step.
+#[test]
+fn the_vehicle_steps_as_its_fmi2_fmu() {
+    use fmi::fmi2::import::Fmi2Import;
+    use fmi::fmi2::instance::{CoSimulation as Cs2, Common as Common2};
+    let import3 = import("QuarterVehicle");
+    let path2 = fmu_path("QuarterVehicle")
+        .to_string_lossy()
+        .replace("target/fmu3/", "target/fmu/");
+    let import2: Fmi2Import = fmi::import::from_path(path2).unwrap();
+    let md = ewb::vehicle_fmu::model_description();
+    let vr = |name: &str| -> u32 {
+        let at = md
+            .find(&format!("name=\"{name}\" valueReference=\""))
+            .unwrap();
+        let rest = &md[at + name.len() + 24..];
+        rest[..rest.find('"').unwrap()].parse().unwrap()
+    };
+    let (t_b, v, distance) = (vr("T_b"), vr("v"), vr("distance"));
+    let mut cs3 = import3
+        .instantiate_cs("vehicle3", false, true, false, false, &[])
+        .unwrap();
+    cs3.enter_initialization_mode(None, 0.0, None).unwrap();
+    cs3.exit_initialization_mode().unwrap();
+    let mut cs2 = import2.instantiate_cs("vehicle2", false, true).unwrap();
+    cs2.setup_experiment(None, 0.0, None).ok().unwrap();
+    cs2.enter_initialization_mode().ok().unwrap();
+    cs2.exit_initialization_mode().ok().unwrap();
+    let mut t = 0.0;
+    for k in 0..2000 {
+        let end = f64::from(k + 1) * 1e-3;
+        cs3.set_float64(&[t_b], &[600.0]).unwrap();
+        cs2.set_real(&[t_b], &[600.0]).ok().unwrap();
+        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+        cs3.do_step(
+            t,
+            end - t,
+            true,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        )
+        .unwrap();
+        cs2.do_step(t, end - t, true).ok().unwrap();
+        let (mut y3, mut y2) = ([0.0; 2], [0.0; 2]);
+        cs3.get_float64(&[v, distance], &mut y3).unwrap();
+        cs2.get_real(&[v, distance], &mut y2).ok().unwrap();
+        assert_eq!(y3, y2, "step {k}");
+        t = end;
+    }
+}
