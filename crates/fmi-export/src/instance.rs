@@ -102,6 +102,8 @@ pub struct Instance<S: Slave> {
     derivative_vrs: Vec<ValueReference>,
     /// FMI 3.0 Co-Simulation: what the importer asked for at instantiation.
     events: EventUse,
+    /// Each variable's base type, by value reference (what every get and set checks first).
+    base_types: Vec<crate::variables::BaseType>,
 }
 
 /// FMI 3.0 Co-Simulation: whether the importer uses Event Mode, and lets a step return early
@@ -132,6 +134,7 @@ impl<S: Slave> Instance<S> {
         let rates = InputRates::hold(&info);
         let categories = vec![true; info.log_categories.len()];
         let derivative_vrs = info.derivatives();
+        let base_types = info.variables.iter().map(|v| v.kind.base_type()).collect();
         let mut instance = Instance {
             name: name.to_string(),
             interface,
@@ -149,6 +152,7 @@ impl<S: Slave> Instance<S> {
             log: Vec::new(),
             derivative_vrs,
             events: EventUse::default(),
+            base_types,
         };
         instance.debug(Call::Instantiate, || ": instantiated".to_string());
         instance

@@ -154,14 +154,60 @@ pub enum Call {
     EnterStepMode,
     /// FMI 3.0: the transposed partial derivatives times a seed.
     GetAdjointDerivative,
-    /// FMI 3.0: get values through a function of a type beyond the core's four (its C
-    /// name): Int64 for enumerations, and the types no variable of this layer has.
-    GetOther(&'static str),
+    /// FMI 3.0: get values of a type beyond the core's four: Int64 for enumerations, and the
+    /// types no variable of this layer has.
+    GetOther(OtherType),
     /// FMI 3.0: set values likewise.
-    SetOther(&'static str),
-    /// FMI 3.0: a function of a feature this layer does not serve (clocks, scheduled
-    /// execution, per-element dependencies): always refused.
-    Unserved(&'static str),
+    SetOther(OtherType),
+    /// FMI 3.0: a function of a feature this layer does not serve: always refused.
+    Unserved(Unserved),
+}
+
+/// FMI 3.0's value types beyond the core's four, and the clocks' quantities, by the get and
+/// set functions that carry them (a byte, so that `Call` stays small on every call's path).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OtherType {
+    /// fmi3Get/SetFloat32.
+    Float32,
+    /// fmi3Get/SetInt8.
+    Int8,
+    /// fmi3Get/SetUInt8.
+    UInt8,
+    /// fmi3Get/SetInt16.
+    Int16,
+    /// fmi3Get/SetUInt16.
+    UInt16,
+    /// fmi3Get/SetUInt32.
+    UInt32,
+    /// fmi3Get/SetInt64 (enumerations).
+    Int64,
+    /// fmi3Get/SetUInt64.
+    UInt64,
+    /// fmi3Get/SetBinary.
+    Binary,
+    /// fmi3Get/SetClock.
+    Clock,
+    /// fmi3Get/SetIntervalDecimal.
+    IntervalDecimal,
+    /// fmi3Get/SetIntervalFraction.
+    IntervalFraction,
+    /// fmi3Get/SetShiftDecimal.
+    ShiftDecimal,
+    /// fmi3Get/SetShiftFraction.
+    ShiftFraction,
+}
+
+/// FMI 3.0's functions of features this layer does not serve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unserved {
+    /// fmi3GetNumberOfVariableDependencies.
+    NumberOfVariableDependencies,
+    /// fmi3GetVariableDependencies.
+    VariableDependencies,
+    /// fmi3EvaluateDiscreteStates (clocks).
+    EvaluateDiscreteStates,
+    /// fmi3ActivateModelPartition (Scheduled Execution).
+    ActivateModelPartition,
 }
 
 impl Call {

@@ -5,6 +5,7 @@
 
 use crate::ffi::{self, Logger, array, array_mut, fmu_state as shared, text, to_c, value_refs};
 use crate::instance::{Call, EventUse, Fault, Instance, Interface, Outcome, Slave, State, Status};
+use crate::state::{OtherType, Unserved};
 use crate::variables::{BaseType, Kind, Value, ValueReference};
 use fmi_sys::fmi3::*;
 use std::ffi::{c_char, c_void};
@@ -266,7 +267,7 @@ impl Scalar {
     fn get_call(self) -> Call {
         match self {
             Scalar::Int32 => Call::GetValues(BaseType::Integer),
-            Scalar::Int64 => Call::GetOther("fmi3GetInt64"),
+            Scalar::Int64 => Call::GetOther(OtherType::Int64),
             Scalar::Boolean => Call::GetValues(BaseType::Boolean),
         }
     }
@@ -274,7 +275,7 @@ impl Scalar {
     fn set_call(self) -> Call {
         match self {
             Scalar::Int32 => Call::SetValues(BaseType::Integer),
-            Scalar::Int64 => Call::SetOther("fmi3SetInt64"),
+            Scalar::Int64 => Call::SetOther(OtherType::Int64),
             Scalar::Boolean => Call::SetValues(BaseType::Boolean),
         }
     }
@@ -491,7 +492,7 @@ pub unsafe fn absent<S: Slave>(c: Handle, call: Call, vr: *const u32, n_vr: usiz
 ///
 /// # Safety
 /// As for [`ffi::with_parts`].
-pub unsafe fn unserved<S: Slave>(c: Handle, function: &'static str, why: &str) -> fmi3Status {
+pub unsafe fn unserved<S: Slave>(c: Handle, function: Unserved, why: &str) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, Call::Unserved(function), |_| {

@@ -7,7 +7,7 @@
 //! when the importer uses it). Configuration Mode is never entered: these FMUs have no
 //! structural parameters.
 
-use crate::state::{Call, Interface, Standard, State, StateCall};
+use crate::state::{Call, Interface, OtherType, Standard, State, StateCall, Unserved};
 use crate::variables::BaseType;
 
 /// What the FMI 3.0 front end tells an instance.
@@ -80,12 +80,41 @@ pub fn function(call: Call) -> &'static str {
         Call::EnterConfigurationMode => "fmi3EnterConfigurationMode",
         Call::ExitConfigurationMode => "fmi3ExitConfigurationMode",
         Call::EnterStepMode => "fmi3EnterStepMode",
-        Call::GetOther(name) | Call::SetOther(name) | Call::Unserved(name) => name,
+        Call::GetOther(t) => other(t, true),
+        Call::SetOther(t) => other(t, false),
+        Call::Unserved(u) => match u {
+            Unserved::NumberOfVariableDependencies => "fmi3GetNumberOfVariableDependencies",
+            Unserved::VariableDependencies => "fmi3GetVariableDependencies",
+            Unserved::EvaluateDiscreteStates => "fmi3EvaluateDiscreteStates",
+            Unserved::ActivateModelPartition => "fmi3ActivateModelPartition",
+        },
         // FMI 2.0's own calls: never allowed here, and so only named in a refusal.
         Call::SetRealInputDerivatives | Call::CancelStep | Call::GetStatus(_) => {
             "(an FMI 2.0 function)"
         }
     }
+}
+
+/// The get (`get`) or set function of a type beyond the core's four.
+fn other(t: OtherType, get: bool) -> &'static str {
+    use OtherType::*;
+    let (g, s) = match t {
+        Float32 => ("fmi3GetFloat32", "fmi3SetFloat32"),
+        Int8 => ("fmi3GetInt8", "fmi3SetInt8"),
+        UInt8 => ("fmi3GetUInt8", "fmi3SetUInt8"),
+        Int16 => ("fmi3GetInt16", "fmi3SetInt16"),
+        UInt16 => ("fmi3GetUInt16", "fmi3SetUInt16"),
+        UInt32 => ("fmi3GetUInt32", "fmi3SetUInt32"),
+        Int64 => ("fmi3GetInt64", "fmi3SetInt64"),
+        UInt64 => ("fmi3GetUInt64", "fmi3SetUInt64"),
+        Binary => ("fmi3GetBinary", "fmi3SetBinary"),
+        Clock => ("fmi3GetClock", "fmi3SetClock"),
+        IntervalDecimal => ("fmi3GetIntervalDecimal", "fmi3SetIntervalDecimal"),
+        IntervalFraction => ("fmi3GetIntervalFraction", "fmi3SetIntervalFraction"),
+        ShiftDecimal => ("fmi3GetShiftDecimal", "fmi3SetShiftDecimal"),
+        ShiftFraction => ("fmi3GetShiftFraction", "fmi3SetShiftFraction"),
+    };
+    if get { g } else { s }
 }
 
 /// The interface an FMI 3.0 call belongs to; `None` for the calls of both (Event Mode and

@@ -14,7 +14,7 @@ macro_rules! export_fmu3 {
             use $crate::fmi3::export as x;
             use $crate::fmi3::export::{Flag, Handle, Scalar};
             use $crate::instance::{EventUse, Interface};
-            use $crate::state::{Call, State};
+            use $crate::state::{Call, OtherType, State, Unserved};
             use $crate::variables::Value;
             type S = $slave;
             type Vr = u32;
@@ -104,73 +104,73 @@ macro_rules! export_fmu3 {
                     -> St => x::set_strings::<S>(c, vr, n, v, nv);
 
                 fmi3GetFloat32(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetFloat32"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::Float32), vr, n);
                 fmi3GetInt8(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetInt8"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::Int8), vr, n);
                 fmi3GetUInt8(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetUInt8"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::UInt8), vr, n);
                 fmi3GetInt16(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetInt16"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::Int16), vr, n);
                 fmi3GetUInt16(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetUInt16"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::UInt16), vr, n);
                 fmi3GetUInt32(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetUInt32"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::UInt32), vr, n);
                 fmi3GetUInt64(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetUInt64"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::UInt64), vr, n);
                 fmi3GetBinary(c: Handle, vr: *const Vr, n: usize, _sizes: Any, _v: Any,
                     _nv: usize) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetBinary"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::Binary), vr, n);
                 fmi3GetClock(c: Handle, vr: *const Vr, n: usize, _v: Any) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetClock"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::Clock), vr, n);
                 fmi3SetFloat32(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetFloat32"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::Float32), vr, n);
                 fmi3SetInt8(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetInt8"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::Int8), vr, n);
                 fmi3SetUInt8(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetUInt8"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::UInt8), vr, n);
                 fmi3SetInt16(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetInt16"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::Int16), vr, n);
                 fmi3SetUInt16(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetUInt16"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::UInt16), vr, n);
                 fmi3SetUInt32(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetUInt32"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::UInt32), vr, n);
                 fmi3SetUInt64(c: Handle, vr: *const Vr, n: usize, _v: Any, _nv: usize) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetUInt64"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::UInt64), vr, n);
                 fmi3SetBinary(c: Handle, vr: *const Vr, n: usize, _sizes: Any, _v: Any,
                     _nv: usize) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetBinary"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::Binary), vr, n);
                 fmi3SetClock(c: Handle, vr: *const Vr, n: usize, _v: Any) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetClock"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::Clock), vr, n);
                 fmi3GetIntervalDecimal(c: Handle, vr: *const Vr, n: usize, _v: Any, _q: Any)
-                    -> St => x::absent::<S>(c, Call::GetOther("fmi3GetIntervalDecimal"), vr, n);
+                    -> St => x::absent::<S>(c, Call::GetOther(OtherType::IntervalDecimal), vr, n);
                 fmi3GetIntervalFraction(c: Handle, vr: *const Vr, n: usize, _counters: Any, _resolutions: Any,
                     _q: Any) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetIntervalFraction"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::IntervalFraction), vr, n);
                 fmi3GetShiftDecimal(c: Handle, vr: *const Vr, n: usize, _v: Any) -> St
-                    => x::absent::<S>(c, Call::GetOther("fmi3GetShiftDecimal"), vr, n);
+                    => x::absent::<S>(c, Call::GetOther(OtherType::ShiftDecimal), vr, n);
                 fmi3GetShiftFraction(c: Handle, vr: *const Vr, n: usize, _counters: Any, _resolutions: Any)
-                    -> St => x::absent::<S>(c, Call::GetOther("fmi3GetShiftFraction"), vr, n);
+                    -> St => x::absent::<S>(c, Call::GetOther(OtherType::ShiftFraction), vr, n);
                 fmi3SetIntervalDecimal(c: Handle, vr: *const Vr, n: usize, _v: Any) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetIntervalDecimal"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::IntervalDecimal), vr, n);
                 fmi3SetIntervalFraction(c: Handle, vr: *const Vr, n: usize, _counters: Any, _resolutions: Any)
-                    -> St => x::absent::<S>(c, Call::SetOther("fmi3SetIntervalFraction"), vr, n);
+                    -> St => x::absent::<S>(c, Call::SetOther(OtherType::IntervalFraction), vr, n);
                 fmi3SetShiftDecimal(c: Handle, vr: *const Vr, n: usize, _v: Any) -> St
-                    => x::absent::<S>(c, Call::SetOther("fmi3SetShiftDecimal"), vr, n);
+                    => x::absent::<S>(c, Call::SetOther(OtherType::ShiftDecimal), vr, n);
                 fmi3SetShiftFraction(c: Handle, vr: *const Vr, n: usize, _counters: Any, _resolutions: Any)
-                    -> St => x::absent::<S>(c, Call::SetOther("fmi3SetShiftFraction"), vr, n);
+                    -> St => x::absent::<S>(c, Call::SetOther(OtherType::ShiftFraction), vr, n);
 
                 fmi3GetNumberOfVariableDependencies(c: Handle, _vr: Vr, _n: *mut usize) -> St
-                    => x::unserved::<S>(c, "fmi3GetNumberOfVariableDependencies",
+                    => x::unserved::<S>(c, Unserved::NumberOfVariableDependencies,
                         "the dependencies are those of modelDescription.xml's ModelStructure");
                 fmi3GetVariableDependencies(c: Handle, _vr: Vr, _a: Any, _b: Any, _d: Any,
                     _e: Any, _n: usize) -> St
-                    => x::unserved::<S>(c, "fmi3GetVariableDependencies",
+                    => x::unserved::<S>(c, Unserved::VariableDependencies,
                         "the dependencies are those of modelDescription.xml's ModelStructure");
                 fmi3EvaluateDiscreteStates(c: Handle) -> St
-                    => x::unserved::<S>(c, "fmi3EvaluateDiscreteStates",
+                    => x::unserved::<S>(c, Unserved::EvaluateDiscreteStates,
                         "this FMU has no clocks");
                 fmi3ActivateModelPartition(c: Handle, _clock: Vr, _time: f64) -> St
-                    => x::unserved::<S>(c, "fmi3ActivateModelPartition",
+                    => x::unserved::<S>(c, Unserved::ActivateModelPartition,
                         "Scheduled Execution is not offered");
                 fmi3EnterConfigurationMode(c: Handle) -> St
                     => x::enter_configuration_mode::<S>(c);

@@ -12,6 +12,14 @@ use std::ffi::CStr;
 impl<S: Slave> Instance<S> {
     /// Checks value references against the table and the base type of the call.
     pub(super) fn lookup(&self, vrs: &[ValueReference], base: BaseType) -> Outcome {
+        // The common case, checked on the instance's compact array of base types (one byte
+        // per variable, not the table's variables): every value reference known and of `base`.
+        if vrs
+            .iter()
+            .all(|vr| self.base_types.get(vr.index()) == Some(&base))
+        {
+            return Ok(Status::Ok);
+        }
         for &vr in vrs {
             match self.info.variable(vr) {
                 None => {

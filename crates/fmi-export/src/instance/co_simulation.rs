@@ -65,7 +65,8 @@ impl<S: Slave> Instance<S> {
         self.transition(Call::EnterEventMode, State::EventMode)
     }
 
-    /// A step: all of it, or (`until_event`) up to its first event.
+    /// A step: all of it, or (`until_event`) up to its first event (inlined into both).
+    #[inline]
     fn step(&mut self, t: f64, h: f64, until_event: bool) -> Result<StepEnd, Fault> {
         if !(h.is_finite() && h > 0.0) {
             return Err(Fault::Error(format!(

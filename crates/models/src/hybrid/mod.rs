@@ -359,6 +359,8 @@ impl HybridStepper {
     }
 
     /// A step over h, or (`to_switch`) up to the first switch; returns the length stepped.
+    /// Inlined, so that `step`'s fast path is the same code as before `to_switch` existed.
+    #[inline]
     fn advance(
         &mut self,
         v_m: f64,
