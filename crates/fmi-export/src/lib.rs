@@ -21,6 +21,7 @@
 #![warn(missing_docs)]
 
 pub mod builder;
+mod description_xml;
 pub mod fault;
 pub mod ffi;
 pub mod fmi2;

@@ -3,6 +3,10 @@
 //! Boolean and String variables, time as the independent variable, the event indicators and
 //! the continuous states' nominals, which FMI 2.0's description has not.
 
+use crate::description_xml::{
+    DefaultExperiment, Item, LogCategories, UnitDefinitions, default_experiment, items,
+    log_categories, serialize, unit_definitions,
+};
 use crate::variables::{Causality, FmuInfo, Initial, Kind, Value, ValueReference};
 use serde::Serialize;
 
@@ -92,54 +96,6 @@ struct CoSimulation<'a> {
 }
 
 #[derive(Serialize)]
-struct UnitDefinitions<'a> {
-    #[serde(rename = "Unit")]
-    units: Vec<UnitXml<'a>>,
-}
-
-#[derive(Serialize)]
-struct UnitXml<'a> {
-    #[serde(rename = "@name")]
-    name: &'a str,
-    #[serde(rename = "BaseUnit")]
-    base: BaseUnit,
-    #[serde(rename = "DisplayUnit")]
-    display: Vec<DisplayUnit<'a>>,
-}
-
-#[derive(Serialize, Default)]
-struct BaseUnit {
-    #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
-    kg: i8,
-    #[serde(rename = "@m", skip_serializing_if = "is_zero")]
-    m: i8,
-    #[serde(rename = "@s", skip_serializing_if = "is_zero")]
-    s: i8,
-    #[serde(rename = "@A", skip_serializing_if = "is_zero")]
-    a: i8,
-    #[serde(rename = "@K", skip_serializing_if = "is_zero")]
-    k: i8,
-    #[serde(rename = "@mol", skip_serializing_if = "is_zero")]
-    mol: i8,
-    #[serde(rename = "@cd", skip_serializing_if = "is_zero")]
-    cd: i8,
-    #[serde(rename = "@rad", skip_serializing_if = "is_zero")]
-    rad: i8,
-}
-
-fn is_zero(v: &i8) -> bool {
-    *v == 0
-}
-
-#[derive(Serialize)]
-struct DisplayUnit<'a> {
-    #[serde(rename = "@name")]
-    name: &'a str,
-    #[serde(rename = "@factor")]
-    factor: f64,
-}
-
-#[derive(Serialize)]
 struct TypeDefinitions<'a> {
     #[serde(rename = "EnumerationType")]
     types: Vec<EnumerationType<'a>>,
@@ -157,40 +113,6 @@ struct EnumerationType<'a> {
     name: &'a str,
     #[serde(rename = "Item")]
     items: Vec<Item<'a>>,
-}
-
-#[derive(Serialize)]
-struct Item<'a> {
-    #[serde(rename = "@name")]
-    name: &'a str,
-    #[serde(rename = "@value")]
-    value: i32,
-    #[serde(rename = "@description")]
-    description: &'a str,
-}
-
-#[derive(Serialize)]
-struct LogCategories<'a> {
-    #[serde(rename = "Category")]
-    categories: Vec<Category<'a>>,
-}
-
-#[derive(Serialize)]
-struct Category<'a> {
-    #[serde(rename = "@name")]
-    name: &'a str,
-    #[serde(rename = "@description")]
-    description: &'a str,
-}
-
-#[derive(Serialize)]
-struct DefaultExperiment {
-    #[serde(rename = "@startTime")]
-    start: f64,
-    #[serde(rename = "@stopTime")]
-    stop: f64,
-    #[serde(rename = "@stepSize")]
-    step: f64,
 }
 
 #[derive(Serialize)]
@@ -442,60 +364,19 @@ pub fn model_description(info: &FmuInfo) -> String {
             early_after_intermediate_update: false,
             intermediate_update: false,
         },
-        units: UnitDefinitions {
-            units: info
-                .units
-                .iter()
-                .map(|u| UnitXml {
-                    name: u.name,
-                    base: BaseUnit {
-                        kg: u.base[0],
-                        m: u.base[1],
-                        s: u.base[2],
-                        a: u.base[3],
-                        k: u.base[4],
-                        mol: u.base[5],
-                        cd: u.base[6],
-                        rad: u.base[7],
-                    },
-                    display: u
-                        .display
-                        .iter()
-                        .map(|&(name, factor)| DisplayUnit { name, factor })
-                        .collect(),
-                })
-                .collect(),
-        },
+        units: unit_definitions(info),
         types: TypeDefinitions {
             types: info
                 .enumerations
                 .iter()
                 .map(|e| EnumerationType {
                     name: e.name,
-                    items: e
-                        .items
-                        .iter()
-                        .map(|item| Item {
-                            name: item.name,
-                            value: item.value,
-                            description: item.description,
-                        })
-                        .collect(),
+                    items: items(e),
                 })
                 .collect(),
         },
-        log_categories: LogCategories {
-            categories: info
-                .log_categories
-                .iter()
-                .map(|&(name, description)| Category { name, description })
-                .collect(),
-        },
-        default_experiment: DefaultExperiment {
-            start: info.default_experiment.start,
-            stop: info.default_experiment.stop,
-            step: info.default_experiment.step,
-        },
+        log_categories: log_categories(info),
+        default_experiment: default_experiment(info),
         variables: ModelVariables { variables },
         structure: ModelStructure { unknowns },
     };
@@ -594,13 +475,4 @@ pub fn terminals_and_icons(info: &FmuInfo, terminals: &[Terminal]) -> Result<Str
         },
     };
     Ok(serialize(&doc))
-}
-
-fn serialize(doc: &impl Serialize) -> String {
-    let mut body = String::new();
-    let mut ser = quick_xml::se::Serializer::new(&mut body);
-    ser.indent(' ', 2);
-    doc.serialize(ser)
-        .expect("the description holds only strings and numbers");
-    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
 }
