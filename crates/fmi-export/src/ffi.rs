@@ -5,7 +5,7 @@
 //! `u32` value references, NUL-terminated strings); only their loggers differ ([`Logger`]).
 
 use crate::instance::{Call, Fault, Instance, LogRecord, Outcome, Slave, Status};
-use crate::variables::{Capabilities, ValueReference};
+use crate::variables::{Capabilities, FmuInfo, ValueReference};
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -141,6 +141,34 @@ pub(crate) fn refuse(logger: Logger, name: &str, function: &str, why: &str) -> *
     }];
     send(logger, &c_text(name), records);
     std::ptr::null_mut()
+}
+
+/// The instance name an instantiation was given: at least one character that is not white
+/// space.
+pub(crate) fn instance_name(name: Option<&str>) -> Result<&str, String> {
+    match name {
+        Some(n) if !n.trim().is_empty() => Ok(n),
+        Some(n) => Err(format!(
+            "instanceName {n:?} is not allowed: it must have at least one character that is not \
+             white space"
+        )),
+        None => Err("instanceName is NULL".into()),
+    }
+}
+
+/// Checks the GUID (FMI 2.0's `fmuGUID`, FMI 3.0's `instantiationToken`, named by `what`)
+/// an instantiation was given against the FMU's.
+pub(crate) fn check_token(info: &FmuInfo, what: &str, token: Option<&str>) -> Result<(), String> {
+    match token {
+        Some(g) if g == info.guid => Ok(()),
+        other => Err(format!(
+            "{what} {:?} does not match {} of {} {} (is the modelDescription from another build?)",
+            other.unwrap_or("NULL"),
+            info.guid,
+            info.model_identifier,
+            info.version
+        )),
+    }
 }
 
 /// Runs `f` on the component behind `c`, with the instance's FMU states beside the instance:

@@ -54,15 +54,9 @@ pub unsafe fn instantiate<S: Slave>(
         if callbacks.is_none() {
             return refuse("functions is NULL".into());
         }
-        let name = match name {
-            Some(n) if !n.trim().is_empty() => n,
-            Some(n) => {
-                return refuse(format!(
-                    "instanceName {n:?} is not allowed: it must have at least one character \
-                     that is not white space"
-                ));
-            }
-            None => return refuse("instanceName is NULL".into()),
+        let name = match ffi::instance_name(name) {
+            Ok(n) => n,
+            Err(why) => return refuse(why),
         };
         let interface = match fmu_type {
             t if t == fmi2Type_fmi2ModelExchange => Interface::ModelExchange,
@@ -80,17 +74,8 @@ pub unsafe fn instantiate<S: Slave>(
                 info.model_identifier
             ));
         }
-        match guid {
-            Some(g) if g == info.guid => {}
-            other => {
-                return refuse(format!(
-                    "fmuGUID {:?} does not match {} of {} {} (is the modelDescription from another build?)",
-                    other.unwrap_or("NULL"),
-                    info.guid,
-                    info.model_identifier,
-                    info.version
-                ));
-            }
+        if let Err(why) = ffi::check_token(&info, "fmuGUID", guid) {
+            return refuse(why);
         }
         let instance = Instance::<S>::new(name, interface, logging_on != 0, super::FMI2);
         Component::into_raw(instance, logger)

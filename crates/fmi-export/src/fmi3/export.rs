@@ -58,15 +58,9 @@ pub unsafe fn instantiate<S: Slave>(
         let logger = Logger::Fmi3(log, environment);
         let info = S::info();
         let refuse = |why: String| ffi::refuse(logger, name.unwrap_or(""), function, &why);
-        let name = match name {
-            Some(n) if !n.trim().is_empty() => n,
-            Some(n) => {
-                return refuse(format!(
-                    "instanceName {n:?} is not allowed: it must have at least one character \
-                     that is not white space"
-                ));
-            }
-            None => return refuse("instanceName is NULL".into()),
+        let name = match ffi::instance_name(name) {
+            Ok(n) => n,
+            Err(why) => return refuse(why),
         };
         if interface == Interface::ModelExchange && !info.model_exchange {
             return refuse(format!(
@@ -74,17 +68,8 @@ pub unsafe fn instantiate<S: Slave>(
                 info.model_identifier
             ));
         }
-        match token {
-            Some(g) if g == info.guid => {}
-            other => {
-                return refuse(format!(
-                    "instantiationToken {:?} does not match {} of {} {} (is the modelDescription from another build?)",
-                    other.unwrap_or("NULL"),
-                    info.guid,
-                    info.model_identifier,
-                    info.version
-                ));
-            }
+        if let Err(why) = ffi::check_token(&info, "instantiationToken", token) {
+            return refuse(why);
         }
         let mut instance = Instance::<S>::new(name, interface, logging_on != 0, super::FMI3);
         instance.use_events(events);
