@@ -250,25 +250,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
     }
 
     fn do_step(&mut self, values: &Values, rates: &InputRates, t: f64, h: f64) -> ModelResult<()> {
-        let result = match &mut self.ecu {
-            Some(ecu) => {
-                let f_req = self.layout.f_req;
-                ecu.step(
-                    &mut self.stepper,
-                    t,
-                    h,
-                    values.real(f_req),
-                    rates.rate(f_req),
-                )
-            }
-            None => {
-                let v_m = self.layout.v_m;
-                self.stepper
-                    .step(values.real(v_m), rates.rate(v_m), h)
-                    .map_err(EcuError::from)
-            }
-        };
-        result.map_err(|e| ModelError::Refused(e.to_string()))
+        self.advance(values, rates, t, h, false).map(|_| ())
     }
 
     fn step_to_event(
@@ -278,25 +260,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         t: f64,
         h: f64,
     ) -> ModelResult<f64> {
-        let result = match &mut self.ecu {
-            Some(ecu) => {
-                let f_req = self.layout.f_req;
-                ecu.step_to_event(
-                    &mut self.stepper,
-                    t,
-                    h,
-                    values.real(f_req),
-                    rates.rate(f_req),
-                )
-            }
-            None => {
-                let v_m = self.layout.v_m;
-                self.stepper
-                    .step_to_switch(values.real(v_m), rates.rate(v_m), h)
-                    .map_err(EcuError::from)
-            }
-        };
-        result.map_err(|e| ModelError::Refused(e.to_string()))
+        self.advance(values, rates, t, h, true)
     }
 
     /// The ECU's instant, if one is due at `time` (a step returned early at it); the pads
@@ -505,6 +469,41 @@ impl<M: Model> Slave for BrakeSlave<M> {
 }
 
 impl<M: Model> BrakeSlave<M> {
+    /// Co-Simulation: the step over [t, t + h], or (`to_event`) up to its first contact
+    /// switch or ECU instant; the length stepped. On error nothing changes.
+    #[inline]
+    fn advance(
+        &mut self,
+        values: &Values,
+        rates: &InputRates,
+        t: f64,
+        h: f64,
+        to_event: bool,
+    ) -> ModelResult<f64> {
+        let result = match &mut self.ecu {
+            Some(ecu) => {
+                let f_req = self.layout.f_req;
+                let (f, df) = (values.real(f_req), rates.rate(f_req));
+                if to_event {
+                    ecu.step_to_event(&mut self.stepper, t, h, f, df)
+                } else {
+                    ecu.step(&mut self.stepper, t, h, f, df).map(|()| h)
+                }
+            }
+            None => {
+                let v_m = self.layout.v_m;
+                let (v, dv) = (values.real(v_m), rates.rate(v_m));
+                if to_event {
+                    self.stepper.step_to_switch(v, dv, h)
+                } else {
+                    self.stepper.step(v, dv, h).map(|()| h)
+                }
+                .map_err(EcuError::from)
+            }
+        };
+        result.map_err(|e| ModelError::Refused(e.to_string()))
+    }
+
     /// Model Exchange: the event indicator for the continuous states in `values`.
     fn indicator(&self, values: &Values) -> f64 {
         match self.law {
