@@ -353,6 +353,26 @@ pub(crate) unsafe fn array_mut<'a, T>(
     unsafe { slice_mut(p, n) }.ok_or_else(|| Fault::null(what))
 }
 
+/// A C array of `n` strings, each read in place: a NULL array (n > 0) is refused as `what`, a
+/// NULL string as `element(k)`.
+///
+/// # Safety
+/// `p` must be NULL or point to `n` pointers, each NULL or to a NUL-terminated string.
+pub(crate) unsafe fn texts<'a>(
+    p: *const *const c_char,
+    n: usize,
+    what: &str,
+    element: impl Fn(usize) -> String,
+) -> Result<Vec<&'a str>, Fault> {
+    // SAFETY: by this function's contract.
+    let list = unsafe { array(p, n, what) }?;
+    list.iter()
+        .enumerate()
+        // SAFETY: each pointer NULL or to a NUL-terminated string, by the contract.
+        .map(|(k, &s)| unsafe { text(s) }.ok_or_else(|| Fault::null(&element(k))))
+        .collect()
+}
+
 /// The value references of a call's `vr[]` argument, read in place (no copy: a call per
 /// step of a master allocates nothing here).
 ///

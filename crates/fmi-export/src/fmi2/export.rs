@@ -6,7 +6,7 @@
 //! themselves are defined by [`export_fmu!`] in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
-use crate::instance::{Call, Fault, Instance, Interface, Outcome, Slave, State};
+use crate::instance::{Call, Instance, Interface, Outcome, Slave, State};
 use fmi_sys::fmi2::*;
 use std::ffi::c_char;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -118,11 +118,7 @@ pub unsafe fn set_debug_logging<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, Call::SetDebugLogging, |i| {
-            let list = array(categories, n, "categories")?;
-            let names = list
-                .iter()
-                .map(|&p| text(p).ok_or_else(|| Fault::null("a category")))
-                .collect::<Result<Vec<_>, _>>()?;
+            let names = ffi::texts(categories, n, "categories", |_| "a category".into())?;
             i.set_debug_logging(on != 0, &names)
         })
     }

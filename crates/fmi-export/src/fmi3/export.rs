@@ -122,11 +122,7 @@ pub unsafe fn set_debug_logging<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, Call::SetDebugLogging, |i| {
-            let list = array(categories, n, "categories")?;
-            let names = list
-                .iter()
-                .map(|&p| text(p).ok_or_else(|| Fault::null("a category")))
-                .collect::<Result<Vec<_>, _>>()?;
+            let names = ffi::texts(categories, n, "categories", |_| "a category".into())?;
             i.set_debug_logging(on != 0, &names)
         })
     }
@@ -425,19 +421,11 @@ pub unsafe fn set_strings<S: Slave>(
         checked::<S>(c, call, |i| {
             expect_values(n_vr, n_values)?;
             let vrs = value_refs(vr, n_vr, "valueReferences[]")?;
-            let strings = array(value, n_values, "values[]")?
-                .iter()
-                .enumerate()
-                .map(|(k, &p)| {
-                    text(p)
-                        .map(str::to_string)
-                        .ok_or_else(|| Fault::null(&format!("values[{k}]")))
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+            let strings = ffi::texts(value, n_values, "values[]", |k| format!("values[{k}]"))?;
             i.set(
                 BaseType::String,
                 vrs,
-                |k| Value::String(strings[k].clone()),
+                |k| Value::String(strings[k].to_string()),
                 call,
             )
         })

@@ -1,8 +1,8 @@
 //! The C functions that read and write variables: fmi2Get/Set of Real, Integer, Boolean and
 //! String.
 
-use super::{array, array_mut, checked, text, value_refs};
-use crate::instance::{Call, Fault, Slave};
+use super::{array, array_mut, checked, value_refs};
+use crate::instance::{Call, Slave};
 use crate::variables::{BaseType, Value};
 use fmi_sys::fmi2::*;
 
@@ -105,19 +105,11 @@ pub unsafe fn set_strings<S: Slave>(
     unsafe {
         checked::<S>(c, call, |i| {
             let vrs = value_refs(vr, n, "vr[]")?;
-            let strings = array(value, n, "value[]")?
-                .iter()
-                .enumerate()
-                .map(|(k, &p)| {
-                    text(p)
-                        .map(str::to_string)
-                        .ok_or_else(|| Fault::null(&format!("value[{k}]")))
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+            let strings = crate::ffi::texts(value, n, "value[]", |k| format!("value[{k}]"))?;
             i.set(
                 BaseType::String,
                 vrs,
-                |k| Value::String(strings[k].clone()),
+                |k| Value::String(strings[k].to_string()),
                 call,
             )
         })
