@@ -9,7 +9,7 @@ use fmi_sys::fmi2::*;
 /// fmi2GetReal.
 ///
 /// # Safety
-/// As for [`with`](super::with); `vr` and `value` NULL or valid for `n` elements.
+/// As for [`with_parts`](crate::ffi::with_parts); `vr` and `value` NULL or valid for `n` elements.
 pub unsafe fn get_reals<S: Slave>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
