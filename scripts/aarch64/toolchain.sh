@@ -12,10 +12,11 @@ AARCH64_PACKAGES="rustc-web cargo-web rust-web-src qemu-user libc6-arm64-cross"
 AARCH64_DIR="$PWD/target/aarch64"
 AARCH64_SYSROOT=/usr/aarch64-linux-gnu
 
-# Whether the toolchain is here: Debian's Rust with the std source, Zig, QEMU and the libc.
+source scripts/debian_rust.sh
+
+# Whether the toolchain is here: Debian's Rust (scripts/debian_rust.sh), Zig, QEMU and the libc.
 aarch64_toolchain_present() {
-    [ -x /usr/bin/cargo ] && [ -x /usr/bin/rustc ] &&
-        [ -d "$(/usr/bin/rustc --print sysroot 2>/dev/null)/lib/rustlib/src/rust/library/std" ] &&
+    debian_rust_present &&
         "$PWD/target/toolchain/bin/python" -m ziglang version >/dev/null 2>&1 &&
         command -v qemu-aarch64 >/dev/null && [ -f "$AARCH64_SYSROOT/lib/ld-linux-aarch64.so.1" ]
 }
@@ -24,14 +25,10 @@ aarch64_toolchain_present() {
 # where it cannot.
 aarch64_toolchain() {
     aarch64_toolchain_present && return 0
-    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
-        echo "build_fmu.sh: installing the aarch64 toolchain from Debian ($AARCH64_PACKAGES; once)"
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $AARCH64_PACKAGES >/dev/null 2>&1 || {
-            apt-get update -qq >/dev/null 2>&1
-            DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $AARCH64_PACKAGES >/dev/null 2>&1
-        }
-    fi
+    echo "build_fmu.sh: installing the aarch64 toolchain from Debian ($AARCH64_PACKAGES; once)"
+    debian_install $AARCH64_PACKAGES
     aarch64_toolchain_present && return 0
+    debian_rust_explain
     echo "build_fmu.sh: WARNING: the aarch64 toolchain ($AARCH64_PACKAGES, and Zig) is missing:" >&2
     echo "  the FMI 3.0 FMUs carry NO aarch64-linux binaries" >&2
     return 1

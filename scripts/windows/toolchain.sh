@@ -2,7 +2,7 @@
 # its test runs under Wine, on the stock Debian image.
 #
 # rustup brings the host's standard library alone. Debian's rustc-web and cargo-web (Rust
-# 1.96) with rust-web-src (the standard library's source beside its sysroot) build the
+# 1.96, at least 1.89: scripts/debian_rust.sh) with rust-web-src (the standard library's source beside its sysroot) build the
 # target's standard library (-Zbuild-std, allowed by RUSTC_BOOTSTRAP=1); MinGW's gcc links;
 # Wine runs the Windows test executables. Each is installed here once with apt-get (as root),
 # as build_fmu.sh installs libclang. The build has its own target folder (target/windows):
@@ -14,26 +14,22 @@ WINDOWS_DIR="$PWD/target/windows"
 WINDOWS_CARGO=/usr/bin/cargo
 WINE=/usr/lib/wine/wine64
 
-# Whether the toolchain is here: Debian's cargo and rustc 1.96 with the std source, MinGW's
-# gcc and Wine.
+source scripts/debian_rust.sh
+
+# Whether the toolchain is here: Debian's Rust (scripts/debian_rust.sh), MinGW's gcc and Wine.
 windows_toolchain_present() {
-    [ -x "$WINDOWS_CARGO" ] && [ -x /usr/bin/rustc ] &&
-        [ -d "$(/usr/bin/rustc --print sysroot 2>/dev/null)/lib/rustlib/src/rust/library/std" ] &&
+    debian_rust_present && [ -x "$WINDOWS_CARGO" ] &&
         command -v x86_64-w64-mingw32-gcc >/dev/null && [ -x "$WINE" ]
 }
 
-# Installs the toolchain if it is missing and this script may (root with apt-get); says
-# loudly and returns 1 where it cannot.
+# Installs (or upgrades) the toolchain if it is missing and this script may (root with
+# apt-get); says loudly and returns 1 where it cannot.
 windows_toolchain() {
     windows_toolchain_present && return 0
-    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
-        echo "build_fmu.sh: installing the Windows toolchain from Debian ($WINDOWS_PACKAGES; once)"
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $WINDOWS_PACKAGES >/dev/null 2>&1 || {
-            apt-get update -qq >/dev/null 2>&1
-            DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $WINDOWS_PACKAGES >/dev/null 2>&1
-        }
-    fi
+    echo "build_fmu.sh: installing the Windows toolchain from Debian ($WINDOWS_PACKAGES; once)"
+    debian_install $WINDOWS_PACKAGES
     windows_toolchain_present && return 0
+    debian_rust_explain
     echo "build_fmu.sh: WARNING: the Windows toolchain ($WINDOWS_PACKAGES) could not be installed:" >&2
     echo "  the FMUs carry NO win64 binaries and will not load on Windows" >&2
     return 1
