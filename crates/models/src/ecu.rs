@@ -283,28 +283,47 @@ impl Ecu {
                 period: self.gains.period,
             });
         }
-        let (mut ecu, mut next) = (self.clone(), plant.clone());
+        // The plant is stepped in place and undone on error (a copy would copy its caches to
+        // the heap); the ECU is a few numbers.
+        let (mut ecu, before) = (self.clone(), plant.checkpoint());
+        let stepped = ecu.step_instants(plant, t, h, count as u64, f_req, df_req);
+        match stepped {
+            Ok(()) => *self = ecu,
+            Err(_) => plant.undo(before),
+        }
+        stepped
+    }
+
+    /// The instants inside a step (at most `count` + 1, for rounding: bounded), with the
+    /// plant stepped exactly between them. On error the plant is half-way: `step` undoes it.
+    fn step_instants(
+        &mut self,
+        plant: &mut HybridStepper,
+        t: f64,
+        h: f64,
+        count: u64,
+        f_req: f64,
+        df_req: f64,
+    ) -> Result<(), EcuError> {
+        let (end, tol) = (t + h, self.tolerance());
         // Times within the step as offsets from t, so that a step whose instant is at its
         // start is stepped over exactly h (not (t + h) - t), as in voltage mode.
         let mut done = 0.0;
-        // At most `count` + 1 instants (rounding): bounded.
-        for _ in 0..=count as u64 {
-            if !due(&ecu) {
+        for _ in 0..=count {
+            if self.next_instant() >= end - tol {
                 break;
             }
-            let offset = ecu.next_instant() - t;
+            let offset = self.next_instant() - t;
             if offset - done > tol {
-                next.step(ecu.held, 0.0, offset - done)?;
+                plant.step(self.held, 0.0, offset - done)?;
                 done = offset;
             }
-            let reading = Reading::of(&next, ecu.held, f_req + df_req * offset.max(0.0));
-            ecu.sample(reading);
+            let reading = Reading::of(plant, self.held, f_req + df_req * offset.max(0.0));
+            self.sample(reading);
         }
         if h - done > 0.0 {
-            next.step(ecu.held, 0.0, h - done)?;
+            plant.step(self.held, 0.0, h - done)?;
         }
-        *self = ecu;
-        *plant = next;
         Ok(())
     }
 

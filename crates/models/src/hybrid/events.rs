@@ -4,7 +4,7 @@
 use super::{HybridError, HybridStepper, TRAVEL};
 use crate::brake::parameters::Pads;
 use crate::numerics::modal::Modal;
-use crate::numerics::stepper::Stepper;
+use crate::numerics::stepper::DdState;
 
 /// The contact events of one step: crossings the scan found, and those confirmed.
 #[derive(Default)]
@@ -13,9 +13,9 @@ pub(super) struct Events {
     pub(super) switches: usize,
 }
 
-/// A stepper advanced by h.
+/// The active mode's state advanced by h.
 pub(super) struct Trial {
-    pub(super) stepper: Stepper,
+    pub(super) state: DdState,
     pub(super) h: f64,
 }
 
@@ -106,9 +106,10 @@ impl HybridStepper {
     /// and whether the crossing is real; an unconfirmed one (the modal form's rounding near
     /// a graze) is stepped to and passed. With `close`, for a step that stops at the switch
     /// (early return), a crossing already past the root is brought back to within ulps of it;
-    /// a step that goes on needs no more than the other side (and keeps its cost).
-    pub(super) fn to_crossing(
-        &self,
+    /// a step that goes on needs no more than the other side (and keeps its cost). The
+    /// stepper's state is unchanged; the step matrices it makes on the way stay.
+    pub(super) fn step_to_crossing(
+        &mut self,
         u: f64,
         du: f64,
         t: f64,
@@ -118,28 +119,27 @@ impl HybridStepper {
     ) -> Result<(Trial, bool), HybridError> {
         let leaving = self.pads == Pads::Contact;
         let on_other_side = |x: f64| if leaving { x < 0.0 } else { x >= 0.0 };
-        // The work copy keeps the discretisations made on the way.
-        let mut work = self.active().stepper.clone();
+        let work = &mut self.active_mut().stepper;
         let mut at = t;
         for _ in 0..8 {
-            let trial = work.advanced_within(u, du, at, h)?;
-            let travel = trial.output(TRAVEL, 0.0);
-            let rate = || trial.output_derivative(TRAVEL, u + du * at, du);
+            let trial = work.state_within(u, du, at, h)?;
+            let travel = work.output_of(&trial, TRAVEL, 0.0);
+            let rate = work.output_derivative_of(&trial, TRAVEL, u + du * at, du);
             if on_other_side(travel) {
                 // Past the root (the scan's bracket ends beyond it): one Newton step back
                 // towards it, kept if the state is still on the other side, so that the switch
                 // lies within ulps of the root, not up to a scan cell's resolution past it.
                 let back = if close {
-                    at - travel / rate() + 4.0 * f64::EPSILON * at
+                    at - travel / rate + 4.0 * f64::EPSILON * at
                 } else {
                     f64::NAN
                 };
                 if back.is_finite() && back > 0.0 && back < at && at - back <= 0.1 * at {
-                    let refined = work.advanced_within(u, du, back, h)?;
-                    if on_other_side(refined.output(TRAVEL, 0.0)) {
+                    let refined = work.state_within(u, du, back, h)?;
+                    if on_other_side(work.output_of(&refined, TRAVEL, 0.0)) {
                         return Ok((
                             Trial {
-                                stepper: refined,
+                                state: refined,
                                 h: back,
                             },
                             true,
@@ -148,13 +148,13 @@ impl HybridStepper {
                 }
                 return Ok((
                     Trial {
-                        stepper: trial,
+                        state: trial,
                         h: at,
                     },
                     true,
                 ));
             }
-            let newton = -travel / rate();
+            let newton = -travel / rate;
             // Past the root by a few ulps of the step, so as to land on the other side.
             let next = at + newton + 4.0 * f64::EPSILON * at;
             // Newton's method from the modal form's estimate: a correction of up to a tenth
@@ -163,7 +163,7 @@ impl HybridStepper {
                 // Not a crossing that Newton's method reaches: a graze.
                 return Ok((
                     Trial {
-                        stepper: trial,
+                        state: trial,
                         h: at,
                     },
                     false,
@@ -171,10 +171,10 @@ impl HybridStepper {
             }
             at = next;
         }
-        let trial = work.advanced_within(u, du, at, h)?;
+        let trial = work.state_within(u, du, at, h)?;
         Ok((
             Trial {
-                stepper: trial,
+                state: trial,
                 h: at,
             },
             false,

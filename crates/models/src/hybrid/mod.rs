@@ -22,7 +22,7 @@ use crate::brake::ModelId;
 use crate::brake::parameters::{Pads, Parameters};
 use crate::numerics::discretize::DiscretizeError;
 use crate::numerics::modal::{Modal, PROPAGATOR_TOLERANCE, Propagator};
-use crate::numerics::stepper::Stepper;
+use crate::numerics::stepper::{DdState, Stepper};
 use std::fmt;
 
 /// The output that decides contact: X_w (in ROMs 5 and 6 X_w = g theta_m with g > 0 in both
@@ -118,7 +118,7 @@ impl PartialEq for Mode {
 
 /// A brake model stepped exactly across lift-off and re-contact, with the motor voltage
 /// clamped to the supply limit.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct HybridStepper {
     contact: Mode,
     lifted: Mode,
@@ -128,7 +128,34 @@ pub struct HybridStepper {
     switches: u64,
     /// How many pieces of steps the modal bound could not clear and were scanned.
     scans: u64,
+    /// The step size both modes were last prepared for (unilateral law): a step of another
+    /// size first makes both modes' step matrices and halvings (see [`Self::prepare`]).
+    prepared: f64,
 }
+
+impl PartialEq for HybridStepper {
+    fn eq(&self, other: &Self) -> bool {
+        // `prepared` is a cache.
+        (self.contact == other.contact && self.lifted == other.lifted)
+            && (self.pads, self.law, self.switches, self.scans)
+                == (other.pads, other.law, other.switches, other.scans)
+            && self.v_max == other.v_max
+    }
+}
+
+/// What a step changes, kept to undo a failed one (instead of a copy of the steppers, whose
+/// caches would be copied to the heap).
+#[derive(Clone, Copy)]
+pub struct Checkpoint {
+    contact: DdState,
+    lifted: DdState,
+    pads: Pads,
+    switches: u64,
+    scans: u64,
+}
+
+/// At most three pieces: the clamped ramp meets each of the two limits at most once.
+type Pieces = ([(f64, f64, f64); 3], usize);
 
 /// The voltage the motor sees: V_m clamped to [-v_max, v_max].
 pub fn drive(v_m: f64, v_max: f64) -> f64 {
@@ -151,21 +178,67 @@ impl HybridStepper {
                     Modal::new(&r.ss, TRAVEL).ok_or(HybridError::NotDiagonalisable(pads))?,
                 )),
             };
+            let stepper = match law {
+                ContactLaw::Linear => Stepper::new(r),
+                ContactLaw::Unilateral => Stepper::new(r).with_halvings_up_front(),
+            };
             Ok(Mode {
-                stepper: Stepper::new(r),
+                stepper,
                 modal,
                 bound: None,
             })
         };
+        let (mut contact, mut lifted) = (mode(Pads::Contact)?, mode(Pads::Lifted)?);
+        contact.stepper.expect_states_from(&lifted.stepper);
+        lifted.stepper.expect_states_from(&contact.stepper);
         Ok(HybridStepper {
-            contact: mode(Pads::Contact)?,
-            lifted: mode(Pads::Lifted)?,
+            contact,
+            lifted,
             pads: Pads::Contact,
             law,
             v_max,
             switches: 0,
             scans: 0,
+            prepared: f64::NAN,
         })
+    }
+
+    /// What a step changes (to undo it with [`Self::undo`]).
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            contact: self.contact.stepper.dd_state(),
+            lifted: self.lifted.stepper.dd_state(),
+            pads: self.pads,
+            switches: self.switches,
+            scans: self.scans,
+        }
+    }
+
+    /// Returns to a checkpoint (the step matrices made since stay: they are a cache).
+    pub fn undo(&mut self, c: Checkpoint) {
+        self.contact.stepper.set_dd_state(c.contact);
+        self.lifted.stepper.set_dd_state(c.lifted);
+        self.pads = c.pads;
+        self.switches = c.switches;
+        self.scans = c.scans;
+    }
+
+    /// Under the unilateral law, the first step of a step size h makes what any later step
+    /// of h may need, so that none of them allocates or discretises: the step matrices of h
+    /// in both modes with their halvings (a switch steps to its time and on from it by them)
+    /// and both modes' bounds. A no-op for h prepared last.
+    fn prepare(&mut self, h: f64) -> Result<(), HybridError> {
+        if self.law == ContactLaw::Linear || h.to_bits() == self.prepared.to_bits() {
+            return Ok(());
+        }
+        for mode in [&mut self.contact, &mut self.lifted] {
+            mode.stepper.prepare_step(h)?;
+            if let Some(modal) = &mode.modal {
+                mode.bound = Some(modal.propagator(h));
+            }
+        }
+        self.prepared = h;
+        Ok(())
     }
 
     pub fn pads(&self) -> Pads {
@@ -319,30 +392,31 @@ impl HybridStepper {
 
     /// The pieces of a step over which the clamped input is one line: (length, start
     /// value, rate), cut where V_m + dv_m t meets +-v_max.
-    fn pieces(&self, v_m: f64, dv_m: f64, h: f64) -> Vec<(f64, f64, f64)> {
-        let mut cuts = vec![0.0];
+    fn pieces(&self, v_m: f64, dv_m: f64, h: f64) -> Pieces {
+        let (mut cuts, mut n) = ([0.0; 4], 1);
         if dv_m != 0.0 {
             for limit in [-self.v_max, self.v_max] {
                 let t = (limit - v_m) / dv_m;
                 if t > 0.0 && t < h {
-                    cuts.push(t);
+                    cuts[n] = t;
+                    n += 1;
                 }
             }
         }
-        cuts.sort_by(f64::total_cmp);
-        cuts.push(h);
-        cuts.windows(2)
-            .filter(|w| w[1] > w[0])
-            .map(|w| {
-                let mid = v_m + dv_m * 0.5 * (w[0] + w[1]);
-                let start = v_m + dv_m * w[0];
-                if mid.abs() >= self.v_max {
-                    (w[1] - w[0], drive(mid, self.v_max), 0.0)
-                } else {
-                    (w[1] - w[0], start, dv_m)
-                }
-            })
-            .collect()
+        cuts[..n].sort_by(f64::total_cmp);
+        cuts[n] = h;
+        let mut pieces = ([(0.0, 0.0, 0.0); 3], 0);
+        for w in cuts[..=n].windows(2).filter(|w| w[1] > w[0]) {
+            let mid = v_m + dv_m * 0.5 * (w[0] + w[1]);
+            let start = v_m + dv_m * w[0];
+            pieces.0[pieces.1] = if mid.abs() >= self.v_max {
+                (w[1] - w[0], drive(mid, self.v_max), 0.0)
+            } else {
+                (w[1] - w[0], start, dv_m)
+            };
+            pieces.1 += 1;
+        }
+        pieces
     }
 
     /// Advances over h with V_m + dv_m t, the motor seeing it clamped to the supply limit.
@@ -371,6 +445,7 @@ impl HybridStepper {
         if !(h.is_finite() && h > 0.0) {
             return Err(DiscretizeError::BadStep(h).into());
         }
+        self.prepare(h)?;
         let (u, du) = self.drive_and_rate(v_m, dv_m);
         let (end, limit) = (v_m + dv_m * h, self.v_max);
         let one_piece = dv_m == 0.0
@@ -383,20 +458,32 @@ impl HybridStepper {
             self.active_mut().stepper.step(u, du, h)?;
             return Ok(h);
         }
-        let mut next = self.clone();
+        let before = self.checkpoint();
+        let stepped = self.step_pieces(v_m, dv_m, h, to_switch);
+        if stepped.is_err() {
+            self.undo(before);
+        }
+        stepped
+    }
+
+    /// The slow path of `advance`: the pieces of the clamped input, each across its
+    /// switches. On error the state is half-way: `advance` undoes it.
+    fn step_pieces(
+        &mut self,
+        v_m: f64,
+        dv_m: f64,
+        h: f64,
+        to_switch: bool,
+    ) -> Result<f64, HybridError> {
         let mut events = Events::default();
         let mut done = 0.0;
-        for (length, u, du) in self.pieces(v_m, dv_m, h) {
-            match next.step_piece(u, du, length, h, &mut events, to_switch)? {
-                Some(at) => {
-                    done += at;
-                    *self = next;
-                    return Ok(done);
-                }
+        let (pieces, count) = self.pieces(v_m, dv_m, h);
+        for &(length, u, du) in &pieces[..count] {
+            match self.step_piece(u, du, length, h, &mut events, to_switch)? {
+                Some(at) => return Ok(done + at),
                 None => done += length,
             }
         }
-        *self = next;
         Ok(h)
     }
 
@@ -453,18 +540,17 @@ impl HybridStepper {
                     switches: events.switches,
                 });
             }
-            let (trial, confirmed) = self.to_crossing(u_now, du, t, rest, h, to_switch)?;
+            let (trial, confirmed) = self.step_to_crossing(u_now, du, t, rest, h, to_switch)?;
             let at = trial.h;
-            self.active_mut().stepper = trial.stepper;
+            self.active_mut().stepper.set_dd_state(trial.state);
             done += at;
             if confirmed {
-                let other = match self.pads {
-                    Pads::Contact => Pads::Lifted,
-                    Pads::Lifted => Pads::Contact,
+                let (from, to, other) = match self.pads {
+                    Pads::Contact => (&self.contact, &mut self.lifted, Pads::Lifted),
+                    Pads::Lifted => (&self.lifted, &mut self.contact, Pads::Contact),
                 };
-                let from = self.active().stepper.clone();
+                to.stepper.switch_from(&from.stepper);
                 self.pads = other;
-                self.active_mut().stepper.carry_state_from(&from);
                 self.switches += 1;
                 events.switches += 1;
                 if to_switch && done < length {
@@ -496,12 +582,15 @@ mod tests {
         )
         .unwrap();
         // 10 V rising at 4000 V/s meets 12 V at 0.5 ms.
-        let pieces = s.pieces(10.0, 4000.0, 1e-3);
-        assert_eq!(pieces.len(), 2);
+        let (pieces, count) = s.pieces(10.0, 4000.0, 1e-3);
+        assert_eq!(count, 2);
         assert!((pieces[0].0 - 5e-4).abs() < 1e-15);
         assert_eq!((pieces[0].1, pieces[0].2), (10.0, 4000.0));
         assert_eq!((pieces[1].1, pieces[1].2), (12.0, 0.0));
-        assert_eq!(s.pieces(20.0, 0.0, 1e-3), vec![(1e-3, 12.0, 0.0)]);
+        let (held, count) = s.pieces(20.0, 0.0, 1e-3);
+        assert_eq!(held[..count], [(1e-3, 12.0, 0.0)]);
+        // From beyond one limit to beyond the other: three pieces.
+        assert_eq!(s.pieces(-20.0, 40_000.0, 1e-3).1, 3);
     }
 
     /// ROM 3 with a stiff screw (a mode near -1e15 rad/s) from rest under 12 V: X_w rises

@@ -10,7 +10,9 @@
 //! What remains is the rounding of each increment, about 1e-16 of the change it makes.
 
 use crate::brake::{MAX_ORDER, OUTPUTS, Realization, StateSpace};
-use crate::numerics::discretize::{Discretization, DiscretizeError, discretize};
+use crate::numerics::discretize::{
+    Discretization, DiscretizeError, discretize, discretize_with_halvings,
+};
 use crate::numerics::double_double;
 use nalgebra::DVector;
 
@@ -75,13 +77,24 @@ struct Continuous {
 /// h/2^64 (its binary digits), to below an ulp of it.
 const HALVINGS: usize = 64;
 
-/// Exact steps of h/2, h/4, ... of one step size h, each made (by `discretize`) when first
-/// needed: a switch at an arbitrary time within a step is stepped to, and from, by sums of
-/// them (multiplications), not by a new discretisation each time.
+/// A cached step size: its exact step, and the exact steps of its halvings h/2, h/4, ...,
+/// h/2^64 once made. A switch at an arbitrary time within a step is stepped to, and from, by
+/// sums of the halvings (multiplications), not by a new discretisation each time. They are
+/// made all at once (`discretize_with_halvings`), at the step size's first step where the
+/// stepper makes them up front (a mode with contact switches), else at the first switch or
+/// cut; shared by copies of the stepper.
 #[derive(Clone, Debug, PartialEq)]
-struct Halvings {
-    h: f64,
-    steps: Vec<Option<Step>>,
+struct Cached {
+    step: Step,
+    halvings: Option<std::sync::Arc<[Step]>>,
+}
+
+/// A state in double-double, x = hi + lo: what a trial step returns without changing the
+/// stepper (the search for a switch tries several).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DdState {
+    hi: [f64; MAX_ORDER],
+    lo: [f64; MAX_ORDER],
 }
 
 /// A model's state, stepped exactly for inputs held (or ramped) over each step.
@@ -95,11 +108,16 @@ pub struct Stepper {
     /// The state in double-double: x = x + x_lo, |x_lo| <= ulp(x) / 2.
     x: [f64; MAX_ORDER],
     x_lo: [f64; MAX_ORDER],
-    cache: Vec<Step>,
+    /// At most CACHE_SIZE entries, reserved at construction: a step never grows it.
+    cache: Vec<Cached>,
     uses: u64,
     discretizations: u64,
-    /// Shared by the copies a hybrid step makes (it only grows, copied on write).
-    halvings: Option<std::sync::Arc<Halvings>>,
+    /// Whether a new step size's first step also makes its halvings (see [`Cached`]).
+    halvings_up_front: bool,
+    /// P^-1 (P_o - P) for the other contact mode's stepping coordinates P_o where they
+    /// differ from these (ROM 3): made once, so that a switch carries the state over without
+    /// a factorisation (or an allocation).
+    carry: Option<[[f64; MAX_ORDER]; MAX_ORDER]>,
 }
 
 impl Stepper {
@@ -139,8 +157,17 @@ impl Stepper {
             cache: Vec::with_capacity(CACHE_SIZE),
             uses: 0,
             discretizations: 0,
-            halvings: None,
+            halvings_up_front: false,
+            carry: None,
         }
+    }
+
+    /// Makes each new step size's halvings at its first step (for a mode with contact
+    /// switches: its first switch then costs no discretisation, and no step after the first
+    /// at a step size allocates).
+    pub fn with_halvings_up_front(mut self) -> Stepper {
+        self.halvings_up_front = true;
+        self
     }
 
     /// The model in its stepping coordinates.
@@ -246,21 +273,61 @@ impl Stepper {
                 *x += d;
             }
         }
-        let (x, x_lo) = (self.x, self.x_lo);
+        let (x, x_lo, up_front) = (self.x, self.x_lo, self.halvings_up_front);
         *self = Stepper::new(realization);
         self.x = x;
         self.x_lo = x_lo;
+        self.halvings_up_front = up_front;
     }
 
     /// Takes over the state of `other`, a stepper of the same model in other stepping
     /// coordinates (the other contact mode): z = z_o + P^-1 (P_o - P) z_o, which keeps every
     /// digit (hi and lo) when the coordinates are the same and nearly all when they are close.
     pub fn carry_state_from(&mut self, other: &Stepper) {
-        let n = self.n;
+        self.x = other.x;
+        self.x_lo = other.x_lo;
+        if let Some(correction) = self.correction_from(other) {
+            self.correct_by(&correction, &other.x);
+        }
+    }
+
+    /// As [`carry_state_from`](Self::carry_state_from) for `other`, the stepper of the other
+    /// contact mode that [`expect_states_from`](Self::expect_states_from) was given: with
+    /// the correction made there, so that a switch neither factorises nor allocates.
+    pub fn switch_from(&mut self, other: &Stepper) {
         self.x = other.x;
         self.x_lo = other.x_lo;
         if self.to_state == other.to_state {
             return;
+        }
+        if let Some(correction) = self.carry {
+            self.correct_by(&correction, &other.x);
+        }
+    }
+
+    /// Makes the correction [`switch_from`](Self::switch_from) applies to states of `other`
+    /// (the other contact mode's stepper) once, here.
+    pub fn expect_states_from(&mut self, other: &Stepper) {
+        self.carry = self.correction_from(other);
+    }
+
+    /// x += correction z: dz summed in the column order of a matrix-vector product.
+    fn correct_by(&mut self, correction: &[[f64; MAX_ORDER]; MAX_ORDER], z: &[f64; MAX_ORDER]) {
+        for (r, x) in self.x.iter_mut().enumerate().take(self.n) {
+            let mut dz = correction[r][0] * z[0];
+            for j in 1..self.n {
+                dz += correction[r][j] * z[j];
+            }
+            *x += dz;
+        }
+    }
+
+    /// P^-1 (P_o - P) between `other`'s stepping coordinates and these; `None` when they are
+    /// the same, or when P is singular (then the state is taken over as it is).
+    fn correction_from(&self, other: &Stepper) -> Option<[[f64; MAX_ORDER]; MAX_ORDER]> {
+        let n = self.n;
+        if self.to_state == other.to_state {
+            return None;
         }
         let p = |s: &Stepper| {
             s.to_state
@@ -269,13 +336,28 @@ impl Stepper {
                 .unwrap_or_else(|| nalgebra::DMatrix::identity(n, n))
         };
         let (p_other, p_self) = (p(other), p(self));
-        if let Some(correction) = p_self.clone().lu().solve(&(p_other - &p_self)) {
-            let z = DVector::from_row_slice(&other.x[..n]);
-            let dz = correction * z;
-            for (x, d) in self.x.iter_mut().zip(dz.iter()) {
-                *x += d;
+        let c = p_self.clone().lu().solve(&(p_other - &p_self))?;
+        let mut correction = [[0.0; MAX_ORDER]; MAX_ORDER];
+        for (r, row) in correction.iter_mut().enumerate().take(n) {
+            for (j, v) in row.iter_mut().enumerate().take(n) {
+                *v = c[(r, j)];
             }
         }
+        Some(correction)
+    }
+
+    /// The state in double-double.
+    pub fn dd_state(&self) -> DdState {
+        DdState {
+            hi: self.x,
+            lo: self.x_lo,
+        }
+    }
+
+    /// Continues from a state `dd_state` or `state_within` gave.
+    pub fn set_dd_state(&mut self, s: DdState) {
+        self.x = s.hi;
+        self.x_lo = s.lo;
     }
 
     /// How many discretisations have been computed (cache misses).
@@ -283,9 +365,10 @@ impl Stepper {
         self.discretizations
     }
 
-    /// Makes sure the step matrices for h are cached, computing them if needed, and returns
-    /// the index of the cached entry. Nothing changes on error.
-    fn prepare(&mut self, h: f64) -> Result<usize, DiscretizeError> {
+    /// Makes sure the step matrices for h are cached, computing them if needed (with
+    /// `halvings`, its halvings with them), and returns the index of the cached entry.
+    /// Nothing changes on error.
+    fn prepare(&mut self, h: f64, halvings: bool) -> Result<usize, DiscretizeError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(DiscretizeError::BadStep(h));
         }
@@ -293,34 +376,52 @@ impl Stepper {
         if let Some(i) = self
             .cache
             .iter()
-            .position(|s| (h - s.h).abs() <= STEP_TOLERANCE * s.h)
+            .position(|c| (h - c.step.h).abs() <= STEP_TOLERANCE * c.step.h)
         {
-            self.cache[i].last_use = self.uses;
+            self.cache[i].step.last_use = self.uses;
             return Ok(i);
         }
-        let d = discretize(&self.model.a, &self.model.b, h)?;
-        self.discretizations += 1;
-        let step = Step::new(&d, self.uses);
+        let entry = if halvings {
+            let (d, made) = discretize_with_halvings(&self.model.a, &self.model.b, h, HALVINGS)?;
+            self.discretizations += 1 + HALVINGS as u64;
+            Cached {
+                step: Step::new(&d, self.uses),
+                halvings: Some(made.iter().map(|d| Step::new(d, 0)).collect()),
+            }
+        } else {
+            let d = discretize(&self.model.a, &self.model.b, h)?;
+            self.discretizations += 1;
+            Cached {
+                step: Step::new(&d, self.uses),
+                halvings: None,
+            }
+        };
         if self.cache.len() < CACHE_SIZE {
-            self.cache.push(step);
+            self.cache.push(entry);
             Ok(self.cache.len() - 1)
         } else {
             let (i, _) = self
                 .cache
                 .iter()
                 .enumerate()
-                .min_by_key(|(_, s)| s.last_use)
+                .min_by_key(|(_, c)| c.step.last_use)
                 .expect("the cache is full, so not empty");
-            self.cache[i] = step;
+            self.cache[i] = entry;
             Ok(i)
         }
+    }
+
+    /// Makes the step matrices of h (and its halvings, where this stepper makes them up
+    /// front) now, as its first step would.
+    pub fn prepare_step(&mut self, h: f64) -> Result<(), DiscretizeError> {
+        self.prepare(h, self.halvings_up_front).map(|_| ())
     }
 
     /// Advances the state over h for the input u + du (t - t_k): a zero-order hold when
     /// du = 0, a first-order hold otherwise. On error the state is unchanged.
     pub fn step(&mut self, u: f64, du: f64, h: f64) -> Result<(), DiscretizeError> {
-        let i = self.prepare(h)?;
-        let (hi, lo) = self.advanced_state(&self.cache[i], u, du, h)?;
+        let i = self.prepare(h, self.halvings_up_front)?;
+        let (hi, lo) = self.advanced_state(&self.cache[i].step, u, du, h)?;
         self.x = hi;
         self.x_lo = lo;
         Ok(())
@@ -343,56 +444,44 @@ impl Stepper {
         if (h - tau).abs() <= STEP_TOLERANCE * h {
             return self.step(u, du, tau);
         }
-        let mut table = match self.halvings.take() {
-            Some(t) if t.h == h => t,
-            _ => std::sync::Arc::new(Halvings {
-                h,
-                steps: vec![None; HALVINGS],
-            }),
-        };
-        let result = self.step_by_halvings(&mut table, u, du, tau);
-        self.halvings = Some(table);
-        result
-    }
-
-    fn step_by_halvings(
-        &mut self,
-        table: &mut std::sync::Arc<Halvings>,
-        u: f64,
-        du: f64,
-        tau: f64,
-    ) -> Result<(), DiscretizeError> {
+        let table = self.halvings_of(h)?;
         let (mut hi, mut lo) = (self.x, self.x_lo);
         let (mut rest, mut at) = (tau, 0.0);
-        let mut piece = table.h;
-        for j in 0..HALVINGS {
+        for step in table.iter() {
             if rest <= 0.0 {
                 break;
             }
-            piece *= 0.5;
+            let piece = step.h;
             if rest < piece {
                 continue;
             }
-            if table.steps[j].is_none() {
-                let d = discretize(&self.model.a, &self.model.b, piece)?;
-                self.discretizations += 1;
-                std::sync::Arc::make_mut(table).steps[j] = Some(Step::new(&d, 0));
-            }
-            if let Some(step) = table.steps[j].as_ref() {
-                let (x, x_lo) = (self.x, self.x_lo);
-                self.x = hi;
-                self.x_lo = lo;
-                let advanced = self.advanced_state(step, u + du * at, du, piece);
-                self.x = x;
-                self.x_lo = x_lo;
-                (hi, lo) = advanced?;
-            }
+            let (x, x_lo) = (self.x, self.x_lo);
+            self.x = hi;
+            self.x_lo = lo;
+            let advanced = self.advanced_state(step, u + du * at, du, piece);
+            self.x = x;
+            self.x_lo = x_lo;
+            (hi, lo) = advanced?;
             rest -= piece;
             at += piece;
         }
         self.x = hi;
         self.x_lo = lo;
         Ok(())
+    }
+
+    /// The halvings of the cached step size that serves h, made now if they are not yet.
+    fn halvings_of(&mut self, h: f64) -> Result<std::sync::Arc<[Step]>, DiscretizeError> {
+        let i = self.prepare(h, true)?;
+        if let Some(table) = &self.cache[i].halvings {
+            return Ok(table.clone());
+        }
+        let h_c = self.cache[i].step.h;
+        let (_, made) = discretize_with_halvings(&self.model.a, &self.model.b, h_c, HALVINGS)?;
+        self.discretizations += HALVINGS as u64;
+        let table: std::sync::Arc<[Step]> = made.iter().map(|d| Step::new(d, 0)).collect();
+        self.cache[i].halvings = Some(table.clone());
+        Ok(table)
     }
 
     /// The state after the cached step `s` serves a step of h (within the cache's tolerance
@@ -441,28 +530,38 @@ impl Stepper {
     }
 
     /// The state after a step over tau within a step of h (see [`Stepper::step_within`]),
-    /// leaving this stepper's state as it is (but keeping the halvings it made).
-    pub fn advanced_within(
+    /// leaving this stepper's state as it is (but keeping the step matrices it made).
+    pub fn state_within(
         &mut self,
         u: f64,
         du: f64,
         tau: f64,
         h: f64,
-    ) -> Result<Stepper, DiscretizeError> {
-        let mut next = self.clone();
-        next.step_within(u, du, tau, h)?;
-        self.halvings.clone_from(&next.halvings);
-        Ok(next)
+    ) -> Result<DdState, DiscretizeError> {
+        let before = self.dd_state();
+        let stepped = self.step_within(u, du, tau, h).map(|()| self.dd_state());
+        self.set_dd_state(before);
+        stepped
     }
 
     /// Output `i` (in the order of `OUTPUTS`) for the current state and input u.
     pub fn output(&self, i: usize, u: f64) -> f64 {
+        self.output_of(&self.dd_state(), i, u)
+    }
+
+    /// Output `i` for the state `s` (of this stepper's model) and input u.
+    pub fn output_of(&self, s: &DdState, i: usize, u: f64) -> f64 {
         let c = &self.continuous;
         let mut acc = c.d[i] * u;
         for j in 0..self.n {
-            acc += c.c[i][j] * self.x[j] + c.c[i][j] * self.x_lo[j];
+            acc += c.c[i][j] * s.hi[j] + c.c[i][j] * s.lo[j];
         }
         acc
+    }
+
+    /// The time derivative of output `i` for the state `s`: C_i (A x + B u) + D_i du.
+    pub fn output_derivative_of(&self, s: &DdState, i: usize, u: f64, du: f64) -> f64 {
+        self.output_rate(i, &self.rate(&s.hi, u), du)
     }
 
     /// The outputs y = C x + D u for the current state and input u.
@@ -472,7 +571,7 @@ impl Stepper {
 
     /// The time derivative of output `i`: C_i (A x + B u) + D_i du.
     pub fn output_derivative(&self, i: usize, u: f64, du: f64) -> f64 {
-        self.output_rate(i, &self.rate(&self.x, u), du)
+        self.output_derivative_of(&self.dd_state(), i, u, du)
     }
 
     /// The time derivatives dy/dt = C (A x + B u) + D du of the outputs.
