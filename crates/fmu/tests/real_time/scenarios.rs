@@ -1,0 +1,233 @@
+//! The real-time scenarios both heap tests run (`heap_calls.rs` with a counting global
+//! allocator, `malloc_calls.rs` with an interposed malloc): every brake through the FMI 2.0
+//! calls a real-time master makes, in every mode a rig meets (issue 26).
+
+use ewb::ModelId;
+use ewb::fmi::sys::*;
+
+/// The FMI 2.0 calls of a Co-Simulation master, as C function pointers: from the shipped
+/// library (`Library`) or the same generic functions linked in-process.
+#[derive(Clone, Copy)]
+pub struct Calls {
+    pub instantiate: unsafe extern "C" fn(
+        fmi2String,
+        fmi2Type,
+        fmi2String,
+        fmi2String,
+        *const fmi2CallbackFunctions,
+        fmi2Boolean,
+        fmi2Boolean,
+    ) -> fmi2Component,
+    pub setup: unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status,
+    pub enter_init: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    pub exit_init: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    pub set_real: unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status,
+    pub set_integer:
+        unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status,
+    pub get_real: unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status,
+    pub do_step: unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status,
+    pub free: unsafe extern "C" fn(fmi2Component),
+}
+
+/// How a scenario commands the brake.
+#[derive(Clone, Copy, Debug)]
+pub enum Drive {
+    /// A bang-bang master: V_m = -amplitude once X_w exceeds 0.05 mm, +amplitude once it is
+    /// below -0.05 mm: apply, release, lift-off and re-contact in a limit cycle (a square
+    /// wave in time does not do: the slow motor drifts off the disc for good), saturation at
+    /// V_max = 12 V when the amplitude exceeds it.
+    Voltage { amplitude: f64 },
+    /// control = force, F_req = 4 kN and 0 in turns of 0.7 s, sampled by the ECU at
+    /// T_ctrl = 1 ms; under the unilateral law with a clearance x_gap = 0.1 mm, so that each
+    /// release lifts the pads off and each apply brings them back.
+    Force,
+}
+
+/// One scenario: a drive, a contact law and a step size.
+#[derive(Clone, Copy, Debug)]
+pub struct Scenario {
+    pub drive: Drive,
+    /// 1 linear, 2 unilateral (the FMUs' default).
+    pub contact: i32,
+    pub h: f64,
+    /// Simulated time [s].
+    pub duration: f64,
+}
+
+impl Scenario {
+    pub fn name(&self) -> String {
+        let law = if self.contact == 1 {
+            "linear"
+        } else {
+            "unilateral"
+        };
+        match self.drive {
+            Drive::Voltage { amplitude } => {
+                format!("voltage +-{amplitude} V, {law}, h = {} s", self.h)
+            }
+            Drive::Force => format!("force 4 kN / 0 every 0.7 s, {law}, h = {} s", self.h),
+        }
+    }
+
+    fn steps(&self) -> u64 {
+        (self.duration / self.h).round() as u64
+    }
+}
+
+/// The scenarios: lift-off and re-contact with and without saturation, the linear law, and
+/// force-request mode with steps shorter than, equal to and longer than T_ctrl.
+pub fn scenarios(duration: f64) -> Vec<Scenario> {
+    let s = |drive, contact, h| Scenario {
+        drive,
+        contact,
+        h,
+        duration,
+    };
+    vec![
+        s(Drive::Voltage { amplitude: 12.0 }, 2, 1e-3),
+        s(Drive::Voltage { amplitude: 15.0 }, 2, 1e-3),
+        s(Drive::Voltage { amplitude: 15.0 }, 1, 1e-3),
+        s(Drive::Force, 2, 1e-3),
+        s(Drive::Force, 2, 2.5e-4),
+        s(Drive::Force, 2, 4e-3),
+        s(Drive::Force, 1, 1e-3),
+    ]
+}
+
+/// What a run saw: heap calls after the first step, steps taken, contact switches seen.
+#[derive(Debug)]
+pub struct Run {
+    pub heap_calls: u64,
+    pub steps: u64,
+    /// Sign changes of X_w between steps (a lower bound on the switches).
+    pub crossings: u64,
+    /// Steps at which V_drive sat at the supply limit.
+    pub saturated: u64,
+}
+
+/// Runs `scenario` on model `id`; `count(on)` starts (`true`) and stops counting heap calls
+/// on this thread and returns the count so far. Between the calls only the FMI calls run:
+/// every value reference and buffer is made before.
+pub fn run(calls: Calls, id: ModelId, scenario: Scenario, count: &dyn Fn(bool) -> u64) -> Run {
+    let info = ewb::brake_fmu::info(id);
+    let vr = |name: &str| {
+        info.variables
+            .iter()
+            .position(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable {name}")) as u32
+    };
+    let (v_m, f_req, x_w, f_c, v_drive) =
+        (vr("V_m"), vr("F_req"), vr("X_w"), vr("F_c"), vr("V_drive"));
+    let (contact, control, x_gap) = (vr("contact"), vr("control"), vr("x_gap"));
+    let name = std::ffi::CString::new(format!("real-time {id}")).unwrap();
+    let guid = std::ffi::CString::new(info.guid.clone()).unwrap();
+    let callbacks = ewb_test_support::ffi::callbacks();
+    let force = matches!(scenario.drive, Drive::Force);
+    // SAFETY: valid strings and callbacks; the component is used only while it lives, with
+    // arrays of the lengths given.
+    unsafe {
+        let c = (calls.instantiate)(
+            name.as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            c"file:///nowhere".as_ptr(),
+            &callbacks,
+            0,
+            0,
+        );
+        assert!(!c.is_null(), "{id}: instantiation failed");
+        let ok = fmi2Status_fmi2OK;
+        assert_eq!((calls.set_integer)(c, &contact, 1, &scenario.contact), ok);
+        assert_eq!(
+            (calls.set_integer)(c, &control, 1, &(if force { 2 } else { 1 })),
+            ok
+        );
+        if force && scenario.contact == 2 {
+            assert_eq!((calls.set_real)(c, &x_gap, 1, &1e-4), ok);
+        }
+        assert_eq!((calls.setup)(c, 0, 0.0, 0.0, 0, 0.0), ok);
+        assert_eq!((calls.enter_init)(c), ok);
+        assert_eq!((calls.exit_init)(c), ok);
+        let (input, steps) = (if force { f_req } else { v_m }, scenario.steps());
+        let outputs = [f_c, x_w, v_drive];
+        let mut y = [0.0; 3];
+        let (mut crossings, mut saturated, mut last_x) = (0, 0, 0.0f64);
+        let mut pushing = true;
+        for n in 0..steps {
+            if n == 1 {
+                count(true);
+            }
+            let t = n as f64 * scenario.h;
+            let u = match scenario.drive {
+                Drive::Voltage { amplitude } => {
+                    pushing = (pushing && last_x < 5e-5) || last_x < -5e-5;
+                    if pushing { amplitude } else { -amplitude }
+                }
+                Drive::Force if ((t / 0.7) as u64).is_multiple_of(2) => 4000.0,
+                Drive::Force => 0.0,
+            };
+            assert_eq!((calls.set_real)(c, &input, 1, &u), ok);
+            let status = (calls.do_step)(c, t, scenario.h, 1);
+            assert_eq!(status, ok, "{id}, {}: step {n}", scenario.name());
+            assert_eq!((calls.get_real)(c, outputs.as_ptr(), 3, y.as_mut_ptr()), ok);
+            if n > 0 && (y[1] < 0.0) != (last_x < 0.0) {
+                crossings += 1;
+            }
+            saturated += u64::from(y[2].abs() == 12.0 && u.abs() > 12.0);
+            last_x = y[1];
+        }
+        let heap_calls = count(false);
+        (calls.free)(c);
+        Run {
+            heap_calls,
+            steps,
+            crossings,
+            saturated,
+        }
+    }
+}
+
+/// Runs every scenario on every brake and asserts that none touched the heap after its
+/// first step, that the scenarios met what they are for (switches under the unilateral
+/// law, saturation beyond 12 V), and that at least `min_steps` steps were counted.
+pub fn assert_no_heap_calls(
+    calls_of: &dyn Fn(ModelId) -> Calls,
+    duration: f64,
+    min_steps: u64,
+    count: &dyn Fn(bool) -> u64,
+) {
+    let mut failures = Vec::new();
+    let mut counted = 0;
+    for id in ModelId::ALL {
+        let calls = calls_of(id);
+        for scenario in scenarios(duration) {
+            let r = run(calls, id, scenario, count);
+            println!("{id}, {}: {r:?}", scenario.name());
+            counted += r.steps - 1;
+            if scenario.contact == 2 {
+                assert!(
+                    r.crossings >= 2,
+                    "{id}, {}: no lift-off: {r:?}",
+                    scenario.name()
+                );
+            }
+            if matches!(scenario.drive, Drive::Voltage { amplitude } if amplitude > 12.0) {
+                assert!(
+                    r.saturated > 0,
+                    "{id}, {}: no saturation: {r:?}",
+                    scenario.name()
+                );
+            }
+            if r.heap_calls != 0 {
+                failures.push(format!(
+                    "{id}, {}: {} heap calls in {} steps",
+                    scenario.name(),
+                    r.heap_calls,
+                    r.steps - 1
+                ));
+            }
+        }
+    }
+    assert!(counted >= min_steps, "only {counted} steps counted");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
