@@ -18,6 +18,7 @@ use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::Instant;
 
+mod real_time;
 mod rk4;
 use rk4::rk4_at_equal_accuracy;
 
@@ -77,6 +78,11 @@ impl Api {
     /// An instance in StepComplete at t = 0, with the Integer (Enumeration) parameters given
     /// by name set before initialization.
     fn start_with(&self, integers: &[(&str, i32)]) -> fmi2Component {
+        self.start_configured(integers, &[])
+    }
+
+    /// As `start_with`, with Real parameters too.
+    fn start_configured(&self, integers: &[(&str, i32)], reals: &[(&str, f64)]) -> fmi2Component {
         // SAFETY: valid strings and callbacks; FMI calls in the standard's order.
         unsafe {
             let c = (self.instantiate)(
@@ -93,6 +99,10 @@ impl Api {
             for &(name, item) in integers {
                 let vr = info.value_reference(name).unwrap().0;
                 assert_eq!((self.set_integer)(c, &vr, 1, &item), 0);
+            }
+            for &(name, value) in reals {
+                let vr = info.value_reference(name).unwrap().0;
+                assert_eq!((self.set_real)(c, &vr, 1, &value), 0);
             }
             assert_eq!((self.setup)(c, 0, 0.0, 0.0, 0, 0.0), 0);
             assert_eq!((self.enter)(c), 0);
@@ -260,6 +270,23 @@ fn contact_step_costs(id: ModelId) -> (f64, u64, f64, u64, f64, f64) {
     )
 }
 
+/// The brake's own step in process, without the FMI layer, as the FMU makes it: the hybrid
+/// stepper under the unilateral law (the FMUs' default) + outputs.
+fn hybrid_ns(id: ModelId) -> f64 {
+    let mut s =
+        HybridStepper::new(id, &Parameters::default(), ContactLaw::Unilateral, 12.0).unwrap();
+    let steps = 2_000_000;
+    ns_per(steps, || {
+        let mut y = 0.0;
+        for k in 0..steps {
+            let u = input(k);
+            s.step(u, 0.0, 1e-3).unwrap();
+            y = s.output(0, u);
+        }
+        black_box(y);
+    })
+}
+
 /// The library stepper alone, without the FMI layer: step + outputs.
 fn library_ns(id: ModelId) -> f64 {
     let mut s = Stepper::new(id.realization(&Parameters::default()));
@@ -332,6 +359,7 @@ fn main() {
     let mut fleet = String::new();
     // (model, FMU / bare, RK4 / FMU, new discretisation [us]) for the goals.
     let mut ratios: Vec<(ModelId, f64, Option<f64>, f64)> = Vec::new();
+    let (mut fmu_ns, mut fleet_10k) = (Vec::new(), 0.0);
     for id in ModelId::ALL {
         let api = Api::load(id);
         let h = 1e-3;
@@ -391,6 +419,7 @@ fn main() {
                     }
                 });
                 writeln!(fleet, "| {count} | {ns:.0} | {:.2e} |", 1e9 / ns).unwrap();
+                fleet_10k = 1e9 / ns;
             }
         }
         for c in many {
@@ -399,6 +428,7 @@ fn main() {
         }
         let bare = bare_ns(id);
         let library = library_ns(id);
+        fmu_ns.push(fixed);
         let rk = rk4_at_equal_accuracy(id);
         ratios.push((
             id,
@@ -457,7 +487,7 @@ fn main() {
 
     // 8. The contact law.
     let mut contact = String::new();
-    writeln!(contact, "\n## Unilateral contact\n\nThe FMUs' default law lifts the pads off the disc at X_w < 0 (issue 12). A step the modal bound proves free of crossings (a held brake, a brake far off the disc) costs one bound on top of the linear step; a step near X_w = 0 is scanned on the modal form; a step with a switch also steps exactly to the switch, corrects it by Newton's method and steps the rest of the step in the other mode, both by sums of the exact steps of h/2, h/4, ... (the binary digits of the times), which each mode makes once per step size h: the first switches at a new h pay for them (the column *first switch*).\n").unwrap();
+    writeln!(contact, "\n## Unilateral contact\n\nThe FMUs' default law lifts the pads off the disc at X_w < 0 (issue 12). A step the modal bound proves free of crossings (a held brake, a brake far off the disc) costs one bound on top of the linear step; a step near X_w = 0 is scanned on the modal form; a step with a switch also steps exactly to the switch, corrects it by Newton's method and steps the rest of the step in the other mode, both by sums of the exact steps of h/2, h/4, ... (the binary digits of the times), which both modes make at the first step of a step size h (issue 26): the column *first switch* is the first manoeuvre's slowest switch, after that first step.\n").unwrap();
     writeln!(contact, "| model | held brake, linear law [ns] | held brake, unilateral law [ns] | unilateral / linear | scanned steps without a switch (per 1000 steps) | their mean [us] | steps with a switch | their mean [us] | their max [us] | first switch at a new h [us] |").unwrap();
     writeln!(contact, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let (mut worst_held, mut worst_switch) = (0f64, 0f64);
@@ -493,6 +523,49 @@ fn main() {
         writeln!(force, "{row}").unwrap();
     }
 
+    // 10. Real time (issue 26).
+    let mut real = String::new();
+    writeln!(real, "\n## Real time\n\nIssue 26. *library step*: `HybridStepper::step` under the unilateral law + F_c in process, as the FMU steps it, with the FMU step's inputs; *FMU - library*: what the FMI layer adds (three C calls). *Worst step*: over 20,000 steps of 1 ms after the first, the largest of the least of three runs, step by step (three fresh instances run the same steps, so that preemption does not count); *voltage*: a bang-bang master on X_w (+-12 V, switching at +-0.05 mm: lift-off and re-contact in a limit cycle, as in the heap tests); *force*: control = force, x_gap = 0.1 mm, F_req 4 kN and 0 in turns of 0.7 s. *First step*: the first step at h = 1 ms of a fresh instance (the least of three), which makes both contact modes' step matrices and their 64 halvings. *Heap*: glibc's heap in use by 1000 instances, divided, before and after their first step. No step after the first allocates: tests heap_calls.rs and malloc_calls.rs count it.\n").unwrap();
+    writeln!(real, "| model | library step [ns] | FMU step [ns] | FMU - library [ns] | worst step, voltage [us] (at step) | worst step, force [us] (at step) | median step, voltage [ns] | first step, voltage [us] | first step, force [us] | switches per run, voltage / force | heap per instance, initialised / after the first step [KiB] |").unwrap();
+    writeln!(real, "|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    let (mut worst_all, mut first_all, mut worst_gap, mut heap_worst) = (0f64, 0f64, 0f64, 0f64);
+    for (k, id) in ModelId::ALL.into_iter().enumerate() {
+        let api = Api::load(id);
+        let library = hybrid_ns(id);
+        let fixed = fmu_ns[k];
+        let (wv, at_v, median_v, first_v, sw_v) =
+            real_time::worst_case(&api, id, real_time::Drive::Voltage);
+        let (wf, at_f, _, first_f, sw_f) = real_time::worst_case(&api, id, real_time::Drive::Force);
+        let (initialised, stepped) = real_time::heap_per_instance(&api);
+        worst_all = worst_all.max(wv).max(wf);
+        first_all = first_all.max(first_v).max(first_f);
+        worst_gap = worst_gap.max(fixed - library);
+        heap_worst = heap_worst.max(initialised);
+        let row = format!(
+            "| {id} | {library:.0} | {fixed:.0} | {:.0} | {wv:.1} ({at_v}) | {wf:.1} ({at_f}) | {median_v:.0} | {first_v:.0} | {first_f:.0} | {sw_v} / {sw_f} | {initialised:.1} / {stepped:.1} |",
+            fixed - library
+        );
+        println!("{row}");
+        writeln!(real, "{row}").unwrap();
+    }
+    let verdict = |met: bool| if met { "met" } else { "not met" };
+    let benchmark_fmu = fmu_ns[0];
+    let benchmark_new_h = ratios[0].3;
+    writeln!(real, "\nGoals of issue 26, as measured in this run:\n").unwrap();
+    writeln!(real, "- No heap call after the first step: tested (heap_calls.rs with a counting global allocator, malloc_calls.rs with an interposed malloc, both over every mode), not timed here.").unwrap();
+    writeln!(real, "- Worst step at a fixed h after the first at most 50 us: **{worst_all:.1} us at worst, {}**.", verdict(worst_all <= 50.0)).unwrap();
+    writeln!(
+        real,
+        "- First step at a new h under 5 ms: **{:.2} ms at worst, {}**.",
+        first_all / 1e3,
+        verdict(first_all < 5e3)
+    )
+    .unwrap();
+    writeln!(real, "- FMU step within 20 ns of the library step: **{worst_gap:.0} ns at worst, {}**; at most 70 ns for EwbBenchmark: **{benchmark_fmu:.0} ns, {}**.", verdict(worst_gap <= 20.0), verdict(benchmark_fmu <= 70.0)).unwrap();
+    writeln!(real, "- At most 12 KiB per initialised instance: **{heap_worst:.1} KiB at worst, {}**; 10,000 instances at least 4e6 steps/s: **{fleet_10k:.2e}, {}**.", verdict(heap_worst <= 12.0), verdict(fleet_10k >= 4e6)).unwrap();
+    writeln!(real, "- A new step size under 20 us for EwbBenchmark (the column *h changing every step*): **{benchmark_new_h:.0} us, {}**.", verdict(benchmark_new_h < 20.0)).unwrap();
+    println!("{real}");
+
     let worst_ratio = ratios.iter().map(|r| r.1).fold(0f64, f64::max);
     let best_ratio = ratios.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
     let rk_benchmark = ratios[0].2.unwrap_or(f64::NAN);
@@ -513,7 +586,7 @@ fn main() {
     .unwrap();
     writeln!(goals, "- A new discretisation under 20 us: **met for ROMs 5 and 6 only, {slowest:.0} us at worst (ROM 3)**. What stands in the way: the double-double Taylor series and squarings of the augmented 6x6 or 7x7 matrix (the first-order-hold column included); twofloat's arithmetic calls the C library's fma, which is not inlined in a portable x86-64 build: built with `-C target-feature=+fma` the benchmark model's discretisation measured 36 us instead of 57 us (once, on this machine). Masters re-discretise only when h changes by more than 1e-9 (relative).").unwrap();
     writeln!(goals, "- A step with no switch within 1.5x of the linear step (a held brake): **{worst_held:.2}x at worst, {}**.", if worst_held <= 1.5 { "met" } else { "not met" }).unwrap();
-    writeln!(goals, "- A step with a switch under 50 us: **{worst_switch:.0} us at worst, {}**, once each mode has the halvings of the step size; the first switch at a new step size makes them (the column *first switch*, a one-off per step size and mode, like a new discretisation). Steps near X_w = 0 that the bound cannot clear are scanned without a switch (the column *scanned steps*); they are neither, and cost what the table says.", if worst_switch < 50.0 { "met" } else { "not met" }).unwrap();
+    writeln!(goals, "- A step with a switch under 50 us: **{worst_switch:.0} us at worst, {}** (one timing per step here; the section *Real time* takes the least of three runs, so that preemption does not count). Steps near X_w = 0 that the bound cannot clear are scanned without a switch (the column *scanned steps*); they are neither, and cost what the table says.", if worst_switch < 50.0 { "met" } else { "not met" }).unwrap();
     let rustc = std::process::Command::new("rustc")
         .arg("--version")
         .output()
@@ -529,19 +602,24 @@ fn main() {
          - **h changing every step**: each step size differs from all cached ones by more than \
          the reuse tolerance (1e-9), so every step computes a new discretisation (double-double \
          Taylor series).\n\
-         - **memory / instance**: heap in use (glibc mallinfo2) by 10,000 initialised instances, \
-         divided.\n\
+         - **memory / instance**: heap in use (glibc mallinfo2) by 10,000 instances, initialised \
+         and stepped once (their first step makes both contact modes' step matrices and \
+         halvings), divided.\n\
          - **library step**: `Stepper::step` + `Stepper::outputs` in process, no FMI layer.\n\
          - **bare recurrence**: x <- A_d x + B_d u, y = C x + D u on the same matrices, plain f64 \
          (the limit of the approach; the FMU additionally keeps its state in double-double).\n\
          - **RK4**: classic fixed-step RK4 of the continuous model, with the fewest sub-steps per \
          ms (powers of two, from the stability limit up) that keep F_c within 1e-6 of its peak \
-         over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}{contact}{force}\n{goals}"
+         over a 12 V, 2 s step; its cost per 1 ms communication step.\n\n{md}\n{fleet}{contact}{force}{real}\n{goals}"
     );
-    // The design comparison's section (crates/analysis/benches/comparison.rs) is kept.
+    // The profile (written by hand, from perf) and the design comparison's section
+    // (crates/analysis/benches/comparison.rs) are kept.
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../BENCHMARKS.md");
     let old = std::fs::read_to_string(path).unwrap_or_default();
-    let kept = old.find("\n## Design comparison").map_or("", |k| &old[k..]);
+    let kept = old
+        .find("\n## Where the time goes")
+        .or_else(|| old.find("\n## Design comparison"))
+        .map_or("", |k| &old[k..]);
     std::fs::write(path, format!("{}\n{kept}", doc.trim_end())).unwrap();
     println!("wrote BENCHMARKS.md");
 }
