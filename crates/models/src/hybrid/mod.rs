@@ -14,7 +14,8 @@
 //! placed on the exact solution: the stepper steps exactly to it, corrects it by Newton's
 //! method on the exact X_w and its rate, and continues in the other mode from there. Those
 //! part-steps are sums of exact steps of h/2, h/4, ... (the binary digits of the time),
-//! made once per step size h ([`Stepper::step_within`]). A dip
+//! made with the step matrices of both modes at the first step of a step size h
+//! ([`Stepper::step_within`], `prepare`), so that no later step of h allocates. A dip
 //! through zero and back within less than 1/64 of the fastest period can be missed: such a
 //! dip moves F_c by less than 1e-12 of its peak on the designs tested.
 
