@@ -15,8 +15,9 @@ cd "$(dirname "$0")/.."
 
 source scripts/venv.sh
 
-# The Windows DLLs the FMUs carry, under Wine: the C-ABI tests built for Windows, and the
-# trace of crates/fmu/tests/cross_platform.rs that the Linux run compares bit for bit.
+# The Windows DLLs the FMUs carry, under Wine: the C-ABI tests built for Windows, the trace of
+# crates/fmu/tests/cross_platform.rs that the Linux run compares bit for bit, and the
+# allocation count of heap_calls.rs (the Windows build of the same code).
 if [ -d target/binaries/win64 ]; then
     source scripts/windows/toolchain.sh
     echo "test.sh: Rust C-ABI tests for Windows, under Wine, on the DLLs in target/binaries/win64"
@@ -24,7 +25,8 @@ if [ -d target/binaries/win64 ]; then
     rm -f "$trace"
     EWB_TRACE_WRITE="$trace" windows_test --quiet -p ewb-fmu --test c_abi --test c_abi_attacks \
         --test contact --test force --test fuzz --test cosim --test model_exchange \
-        --test hardening --test vehicle --test model_structure --test cross_platform
+        --test hardening --test vehicle --test model_structure --test cross_platform \
+        --test heap_calls
     export EWB_TRACE_COMPARE="$trace"
 else
     echo "test.sh: WARNING: the FMUs carry no win64 binaries: the Windows tests do not run" >&2
