@@ -108,7 +108,9 @@ pub struct Stepper {
     /// The state in double-double: x = x + x_lo, |x_lo| <= ulp(x) / 2.
     x: [f64; MAX_ORDER],
     x_lo: [f64; MAX_ORDER],
-    /// At most CACHE_SIZE entries, reserved at construction: a step never grows it.
+    /// At most CACHE_SIZE entries; it grows at a new step size's first step only (not
+    /// reserved at construction: most instances use one or two step sizes, and 8 entries of
+    /// both modes would be 5 KiB of each instance).
     cache: Vec<Cached>,
     uses: u64,
     discretizations: u64,
@@ -154,7 +156,7 @@ impl Stepper {
             n,
             x: [0.0; MAX_ORDER],
             x_lo: [0.0; MAX_ORDER],
-            cache: Vec::with_capacity(CACHE_SIZE),
+            cache: Vec::new(),
             uses: 0,
             discretizations: 0,
             halvings_up_front: false,
