@@ -221,11 +221,10 @@ impl Augmented {
         Ok((s, times_power_of_two(h, -s)))
     }
 
-    /// e^{M h_scaled} in double-double, by its Taylor series (||M|| h_scaled <= 1/2).
-    fn taylor(&self, h_scaled: f64) -> DdMatrix {
+    /// M h in double-double (each product exact).
+    fn times(&self, h: f64) -> DdMatrix {
         let k = self.n + 2;
-        let theta = self.column_norm * h_scaled;
-        let step = TwoFloat::from(h_scaled);
+        let step = TwoFloat::from(h);
         let mut t = DdMatrix {
             n: k,
             v: vec![TwoFloat::from(0.0); k * k],
@@ -235,6 +234,14 @@ impl Augmented {
                 t.v[i * k + j] = TwoFloat::from(self.m[(i, j)]) * step;
             }
         }
+        t
+    }
+
+    /// e^{M h_scaled} in double-double, by its Taylor series (||M|| h_scaled <= 1/2).
+    fn taylor(&self, h_scaled: f64) -> DdMatrix {
+        let k = self.n + 2;
+        let theta = self.column_norm * h_scaled;
+        let t = self.times(h_scaled);
 
         let q = Self::degree(theta);
 
@@ -289,17 +296,7 @@ impl Augmented {
 
     /// T^1 ... T^q for T = M h (||M|| h <= 1/2), q the degree at h.
     fn powers(&self, h: f64) -> Vec<DdMatrix> {
-        let k = self.n + 2;
-        let step = TwoFloat::from(h);
-        let mut t = DdMatrix {
-            n: k,
-            v: vec![TwoFloat::from(0.0); k * k],
-        };
-        for i in 0..k {
-            for j in 0..k {
-                t.v[i * k + j] = TwoFloat::from(self.m[(i, j)]) * step;
-            }
-        }
+        let t = self.times(h);
         let q = Self::degree(self.column_norm * h);
         let mut powers = vec![t];
         for i in 1..q {
