@@ -44,33 +44,6 @@ pub(crate) fn header(magic: u64) -> Header {
     }
 }
 
-/// The model's facts for one FMI version ([`Instance::info_for`]), built at the first
-/// instantiation and shared by every later instance of the library: a lazily computed
-/// constant (it depends on the model type and the FMI version only, never changes, and is
-/// read only), which takes the table of variables, a dozen KiB, out of each instance and its
-/// making out of each instantiation. Each export macro holds one for its library.
-pub struct SharedInfo(std::sync::OnceLock<std::sync::Arc<FmuInfo>>);
-
-impl SharedInfo {
-    /// Empty until the first instantiation.
-    pub const fn new() -> SharedInfo {
-        SharedInfo(std::sync::OnceLock::new())
-    }
-
-    /// The facts of `S` for `standard`; the same for every call (one model type per library).
-    pub fn get<S: Slave>(&self, standard: &crate::state::Standard) -> std::sync::Arc<FmuInfo> {
-        self.0
-            .get_or_init(|| std::sync::Arc::new(Instance::<S>::info_for(standard)))
-            .clone()
-    }
-}
-
-impl Default for SharedInfo {
-    fn default() -> Self {
-        SharedInfo::new()
-    }
-}
-
 /// The importer's logger, as each FMI version declares it.
 #[derive(Clone, Copy)]
 pub enum Logger {
@@ -237,14 +210,11 @@ pub(crate) unsafe fn with_parts<S: Slave>(
             Status::Fatal
         }
     };
-    // Most calls log nothing: their path ends here.
-    if component.instance.has_log() {
-        let records = component.instance.take_log();
-        // The flush, too, must not unwind into the caller.
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            send(component.logger, &component.name, records);
-        }));
-    }
+    let records = component.instance.take_log();
+    // The flush, too, must not unwind into the caller.
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        send(component.logger, &component.name, records);
+    }));
     status
 }
 

@@ -82,8 +82,7 @@ pub struct Instance<S: Slave> {
     interface: Interface,
     /// The FMI version's function names and state machine.
     standard: Standard,
-    /// Shared by the library's instances: it depends on the model type and FMI version only.
-    info: std::sync::Arc<FmuInfo>,
+    info: FmuInfo,
     state: State,
     values: Values,
     /// The rates of the inputs over the next step (fmi2SetRealInputDerivatives).
@@ -125,25 +124,12 @@ impl EventUse {
 }
 
 impl<S: Slave> Instance<S> {
-    /// The model's facts as the version's `standard` declares them: FMI 2.0 leaves out the
-    /// variables declared for FMI 3.0 only.
-    pub fn info_for(standard: &Standard) -> FmuInfo {
+    /// An instance of `S` in state Instantiated, with the start values, for the version's `standard`.
+    pub fn new(name: &str, interface: Interface, logging_on: bool, standard: Standard) -> Self {
         let mut info = S::info();
         if standard.version < 3 {
             info.variables.retain(|v| !v.fmi3_only);
         }
-        info
-    }
-
-    /// An instance of `S` in state Instantiated, with the start values, for the version's
-    /// `standard`, whose facts `info` are ([`Instance::info_for`], shared by instances).
-    pub fn new(
-        name: &str,
-        interface: Interface,
-        logging_on: bool,
-        standard: Standard,
-        info: std::sync::Arc<FmuInfo>,
-    ) -> Self {
         let values = Values::start(&info);
         let rates = InputRates::hold(&info);
         let categories = vec![true; info.log_categories.len()];
@@ -215,12 +201,6 @@ impl<S: Slave> Instance<S> {
     /// The C function of `call` in this instance's FMI version, for messages.
     pub fn function(&self, call: Call) -> &'static str {
         (self.standard.function)(call)
-    }
-
-    /// Whether messages are queued.
-    #[inline]
-    pub fn has_log(&self) -> bool {
-        !self.log.is_empty()
     }
 
     /// Takes the messages queued since the last call.

@@ -78,15 +78,8 @@ unsafe extern "C" fn instantiate<S: Slave>(
     visible: fmi2Boolean,
     logging: fmi2Boolean,
 ) -> fmi2Component {
-    // One model type per SharedInfo: each instance of a test model gets its own (a static
-    // in a generic function would be shared by all seven).
-    let shared = ewb::fmi::ffi::SharedInfo::new();
     // SAFETY: the caller's arguments, as for fmi2Instantiate.
-    unsafe {
-        x::instantiate::<S>(
-            &shared, name, ty, guid, resources, functions, visible, logging,
-        )
-    }
+    unsafe { x::instantiate::<S>(name, ty, guid, resources, functions, visible, logging) }
 }
 unsafe extern "C" fn setup<S: Slave>(
     c: fmi2Component,

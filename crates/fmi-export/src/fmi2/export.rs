@@ -31,11 +31,8 @@ unsafe fn checked<S: Slave>(
 /// fmi2Instantiate.
 ///
 /// # Safety
-/// Strings must be NULL or NUL-terminated; `functions` NULL or a valid pointer. `shared`
-/// serves one model type `S` only (the library's own, from `export_fmu!`).
-#[allow(clippy::too_many_arguments)]
+/// Strings must be NULL or NUL-terminated; `functions` NULL or a valid pointer.
 pub unsafe fn instantiate<S: Slave>(
-    shared: &ffi::SharedInfo,
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
@@ -52,7 +49,7 @@ pub unsafe fn instantiate<S: Slave>(
         let logger = callbacks.map_or(Logger::Fmi2(None, std::ptr::null_mut()), |f| {
             Logger::Fmi2(f.logger, f.componentEnvironment)
         });
-        let info = shared.get::<S>(&super::FMI2);
+        let info = S::info();
         let refuse = |why: String| ffi::refuse(logger, name.unwrap_or(""), "fmi2Instantiate", &why);
         if callbacks.is_none() {
             return refuse("functions is NULL".into());
@@ -80,7 +77,7 @@ pub unsafe fn instantiate<S: Slave>(
         if let Err(why) = ffi::check_token(&info, "fmuGUID", guid) {
             return refuse(why);
         }
-        let instance = Instance::<S>::new(name, interface, logging_on != 0, super::FMI2, info);
+        let instance = Instance::<S>::new(name, interface, logging_on != 0, super::FMI2);
         Component::into_raw(instance, logger)
     }));
     result.unwrap_or(std::ptr::null_mut())

@@ -15,8 +15,6 @@ macro_rules! export_fmu {
             use $crate::sys::*;
             use $crate::variables::{BaseType, Value};
             type S = $slave;
-            /// The FMU's facts, shared by this library's instances.
-            static SHARED: $crate::ffi::SharedInfo = $crate::ffi::SharedInfo::new();
 
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const std::ffi::c_char {
@@ -31,8 +29,7 @@ macro_rules! export_fmu {
                 fmi2Instantiate(name: fmi2String, ty: fmi2Type, guid: fmi2String,
                     resources: fmi2String, functions: *const fmi2CallbackFunctions,
                     visible: fmi2Boolean, logging: fmi2Boolean) -> fmi2Component
-                    => x::instantiate::<S>(&SHARED, name, ty, guid, resources, functions, visible,
-                        logging);
+                    => x::instantiate::<S>(name, ty, guid, resources, functions, visible, logging);
                 fmi2FreeInstance(c: fmi2Component) -> () => x::free_instance::<S>(c);
                 fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize,
                     categories: *const fmi2String) -> fmi2Status

@@ -39,11 +39,8 @@ pub fn version() -> *const c_char {
 /// fmi2Instantiate (a name, the instantiation token, the interface offered).
 ///
 /// # Safety
-/// Strings must be NULL or NUL-terminated. `shared` serves one model type `S` only (the
-/// library's own, from `export_fmu3!`).
-#[allow(clippy::too_many_arguments)]
+/// Strings must be NULL or NUL-terminated.
 pub unsafe fn instantiate<S: Slave>(
-    shared: &ffi::SharedInfo,
     instance_name: *const c_char,
     token: *const c_char,
     interface: Interface,
@@ -60,7 +57,7 @@ pub unsafe fn instantiate<S: Slave>(
         // SAFETY: by this function's contract.
         let (name, token) = unsafe { (text(instance_name), text(token)) };
         let logger = Logger::Fmi3(log, environment);
-        let info = shared.get::<S>(&super::FMI3);
+        let info = S::info();
         let refuse = |why: String| ffi::refuse(logger, name.unwrap_or(""), function, &why);
         let name = match ffi::instance_name(name) {
             Ok(n) => n,
@@ -75,7 +72,7 @@ pub unsafe fn instantiate<S: Slave>(
         if let Err(why) = ffi::check_token(&info, "instantiationToken", token) {
             return refuse(why);
         }
-        let mut instance = Instance::<S>::new(name, interface, logging_on != 0, super::FMI3, info);
+        let mut instance = Instance::<S>::new(name, interface, logging_on != 0, super::FMI3);
         instance.use_events(events);
         ffi::Component::into_raw(instance, logger)
     }));

@@ -18,8 +18,6 @@ macro_rules! export_fmu3 {
             use $crate::variables::Value;
             type S = $slave;
             type Vr = u32;
-            /// The FMU's facts, shared by this library's instances.
-            static SHARED: $crate::ffi::SharedInfo = $crate::ffi::SharedInfo::new();
             type Text = *const c_char;
             type Env = *mut c_void;
             type Log = $crate::sys3::fmi3LogMessageCallback;
@@ -43,13 +41,13 @@ macro_rules! export_fmu3 {
             $crate::fmi2_stubs! {
                 fmi3InstantiateModelExchange(name: Text, token: Text, _resources: Text,
                     _visible: Flag, logging: Flag, env: Env, log: Log) -> Handle
-                    => x::instantiate::<S>(&SHARED, name, token, Interface::ModelExchange,
+                    => x::instantiate::<S>(name, token, Interface::ModelExchange,
                         EventUse::default(), logging, env, log);
                 fmi3InstantiateCoSimulation(name: Text, token: Text, _resources: Text,
                     _visible: Flag, logging: Flag, event_mode: Flag, early_return: Flag,
                     _required: *const Vr, _n_required: usize, env: Env, log: Log,
                     _intermediate: Any) -> Handle
-                    => x::instantiate::<S>(&SHARED, name, token, Interface::CoSimulation,
+                    => x::instantiate::<S>(name, token, Interface::CoSimulation,
                         EventUse { event_mode_used: event_mode != 0,
                             early_return_allowed: early_return != 0 }, logging, env, log);
                 fmi3InstantiateScheduledExecution(name: Text, _token: Text, _resources: Text,

@@ -139,11 +139,9 @@ unsafe fn instantiated(name: &std::ffi::CStr) -> fmi2Component {
         logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
         ..NO_LOGGER
     };
-    static PANICKY: crate::ffi::SharedInfo = crate::ffi::SharedInfo::new();
     // SAFETY: valid strings and callbacks (copied by the FMU).
     let c = unsafe {
         instantiate::<Panicky>(
-            &PANICKY,
             name.as_ptr(),
             fmi2Type_fmi2CoSimulation,
             c"{panicky}".as_ptr(),
