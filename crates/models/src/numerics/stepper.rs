@@ -299,9 +299,7 @@ impl Stepper {
     pub fn switch_from(&mut self, other: &Stepper) {
         self.x = other.x;
         self.x_lo = other.x_lo;
-        if self.to_state == other.to_state {
-            return;
-        }
+        // None where the coordinates are the same (or P is singular), as `correction_from`.
         if let Some(correction) = self.carry {
             self.correct_by(&correction, &other.x);
         }
