@@ -185,10 +185,10 @@
       <Real unit="N/m" min="0" start="44838500"/>
     </ScalarVariable>
     <ScalarVariable name="mu" valueReference="23" description="Pad friction coefficient" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1" min="0" start="0.35"/>
+      <Real unit="1" min="0" max="2" start="0.35"/>
     </ScalarVariable>
     <ScalarVariable name="r_eff" valueReference="24" description="Effective friction radius of the disc, for T_b. The paper gives none: the default 0.12 m assumes a typical passenger-car disc of 300 mm diameter" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.12"/>
+      <Real unit="m" min="0.001" max="2" start="0.12"/>
     </ScalarVariable>
     <ScalarVariable name="n_faces" valueReference="25" description="Number of friction faces (pads) acting on the disc, for T_b" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="16" start="2"/>
@@ -203,7 +203,7 @@
       <Real unit="m" min="0" max="0.01" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="V_max" valueReference="29" description="Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver saturates; default 12 V)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V" min="0" start="12"/>
+      <Real unit="V" min="0.001" max="1000" start="12"/>
     </ScalarVariable>
     <ScalarVariable name="F_req" valueReference="30" description="Requested clamping force (control = force): sampled by the ECU at its instants; &lt;= 0 releases the brake" causality="input" variability="continuous">
       <Real unit="N" start="0"/>

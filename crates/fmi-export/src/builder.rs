@@ -153,7 +153,20 @@ impl FmuInfoBuilder {
     }
 
     /// The facts.
+    ///
+    /// # Panics
+    /// If a variable every FMI version declares follows one declared for FMI 3.0 only: those
+    /// stay at the table's end, so that FMI 2.0's value references and the serialised FMU
+    /// states, which hold the variables of every version, are those of FMI 3.0 too.
     pub fn build(self) -> FmuInfo {
+        let vars = &self.info.variables;
+        if let Some(w) = vars.windows(2).find(|w| w[0].fmi3_only && !w[1].fmi3_only) {
+            panic!(
+                "{}: variable {} (every FMI version) follows {} (FMI 3.0 only): declare the \
+                 FMI 3.0 variables last",
+                self.info.model_identifier, w[1].name, w[0].name
+            );
+        }
         self.info
     }
 }

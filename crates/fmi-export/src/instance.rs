@@ -91,6 +91,9 @@ pub struct Instance<S: Slave> {
     ramping: bool,
     slave: Option<S>,
     time: f64,
+    /// Model Exchange: the time of the last event (the start time after initialization), before
+    /// which an importer's time never goes back (only an FMU state takes it back).
+    event_time: f64,
     /// The stopTime of fmi2SetupExperiment, if defined: no step or time may pass it.
     stop_time: Option<StopTime>,
     logging_on: bool,
@@ -146,6 +149,7 @@ impl<S: Slave> Instance<S> {
             info,
             slave: None,
             time: 0.0,
+            event_time: f64::NEG_INFINITY,
             stop_time: None,
             logging_on,
             categories,
@@ -371,17 +375,18 @@ impl<S: Slave> Instance<S> {
     /// fmi2SetupExperiment.
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Outcome {
         if !start.is_finite() {
-            return Err(Fault::Error(format!("startTime = {start} is not finite")));
+            return Err(Fault::Error(format!("startTime = {start:?} is not finite")));
         }
         if let Some(stop) = stop.filter(|stop| stop.is_nan() || *stop < start) {
             return Err(Fault::Error(format!(
-                "stopTime = {stop} must be a number >= startTime = {start}"
+                "stopTime = {stop:?} must be a number >= startTime = {start:?}"
             )));
         }
         self.time = start;
+        self.event_time = start;
         self.stop_time = stop.map(|stop| StopTime { stop, start });
         self.debug(Call::SetupExperiment, || {
-            format!(": startTime = {start}, stopTime = {stop:?}")
+            format!(": startTime = {start:?}, stopTime = {stop:?}")
         });
         Ok(Status::Ok)
     }
@@ -429,6 +434,7 @@ impl<S: Slave> Instance<S> {
         self.ramping = false;
         self.slave = None;
         self.time = 0.0;
+        self.event_time = f64::NEG_INFINITY;
         self.stop_time = None;
         self.state = State::Instantiated;
         self.debug(Call::Reset, || ": start values restored".to_string());
@@ -475,6 +481,8 @@ impl<S: Slave> Instance<S> {
         }
         self.state = snapshot.state;
         self.time = snapshot.time;
+        // The snapshot does not hold its last event: its own time bounds the time from below.
+        self.event_time = snapshot.time;
         self.stop_time = snapshot.stop_time;
         self.values.clone_from(&snapshot.values);
         self.rates.clone_from(&snapshot.rates);

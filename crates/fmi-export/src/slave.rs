@@ -72,6 +72,13 @@ pub trait Slave: Sized + Clone {
     fn check_start(_info: &FmuInfo, _values: &Values) -> ModelResult<()> {
         Ok(())
     }
+    /// The value another variable takes when `vr` is set to `value`, where the two are
+    /// views of one setting (an Enumeration and a Boolean for importers that cannot set
+    /// Enumerations): the set changes both, and a call that sets both must agree. By
+    /// default no variable implies another.
+    fn implied(_info: &FmuInfo, _vr: ValueReference, _value: &Value) -> Option<(ValueReference, Value)> {
+        None
+    }
     /// The model at the start time, for a set of values that passed `check`.
     fn new(info: &FmuInfo, values: &Values) -> ModelResult<Self>;
     /// Advances the model over the communication step [t, t + h] with the inputs in `values`,

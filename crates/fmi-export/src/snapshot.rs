@@ -62,7 +62,8 @@ impl<S: Slave> Snapshot<S> {
                 out.extend(start.to_le_bytes());
             }
         }
-        let (reals, integers, booleans, strings) = self.values.parts();
+        // The variables every FMI version declares, so that the state crosses versions.
+        let (reals, integers, booleans, strings) = self.values.portable_parts(info);
         numbers(&mut out, reals);
         out.extend((integers.len() as u32).to_le_bytes());
         integers.iter().for_each(|i| out.extend(i.to_le_bytes()));
@@ -72,7 +73,7 @@ impl<S: Slave> Snapshot<S> {
         strings
             .iter()
             .for_each(|s| text(&mut out, &s.to_string_lossy()));
-        numbers(&mut out, self.rates.as_slice());
+        numbers(&mut out, self.rates.portable(info));
         match &self.slave {
             None => out.push(0),
             Some(s) => {
@@ -205,8 +206,16 @@ impl<S: Slave> Snapshot<S> {
         for (v, &d) in reals.zip(rates.as_slice()) {
             if !d.is_finite() || (d != 0.0 && v.causality != Causality::Input) {
                 return Err(format!(
-                    "the FMU state's derivative of {} = {d} is not allowed: only inputs ramp, at a finite rate",
+                    "the FMU state's derivative of {} = {d:?} is not allowed: only inputs ramp, at a finite rate",
                     v.name
+                ));
+            }
+            if d != 0.0 && standard.version >= 3 {
+                return Err(format!(
+                    "the FMU state's input {} ramps at {d:?} per second (fmi2SetRealInputDerivatives \
+                     of an FMI 2.0 instance): FMI {} has no input derivatives, so this instance \
+                     cannot continue the ramp; take the state between steps with the rate at 0",
+                    v.name, standard.version
                 ));
             }
         }

@@ -98,6 +98,17 @@ pub struct Values {
     slots: Arc<[Slot]>,
 }
 
+/// How many Real, Integer, Boolean and String variables every FMI version declares: those
+/// before the first variable declared for FMI 3.0 only, which the table keeps at its end
+/// (`FmuInfo`'s builder checks it).
+fn portable_counts(info: &FmuInfo) -> [usize; 4] {
+    let mut count = [0usize; 4];
+    for v in info.variables.iter().take_while(|v| !v.fmi3_only) {
+        count[v.kind.base_type() as usize] += 1;
+    }
+    count
+}
+
 /// A default of a type for a variable without a start value (an output, a derivative).
 fn default_of(base: BaseType) -> Value {
     match base {
@@ -242,13 +253,25 @@ impl Values {
         })
     }
 
-    /// The values of each base type, for the serialised FMU state.
-    pub(crate) fn parts(&self) -> (&[f64], &[i32], &[bool], &[CString]) {
-        (&self.reals, &self.integers, &self.booleans, &self.strings)
+    /// Values of the table `info` from the arrays of each type (a serialised FMU state), if
+    /// their lengths fit the table.
+    /// The values of the variables every FMI version declares, by type: the serialised
+    /// form, so that an FMU state crosses between a model's FMI 2.0 and FMI 3.0 FMUs (the
+    /// variables declared for FMI 3.0 only are at the table's end, and are computed: the
+    /// time and event indicators).
+    pub(crate) fn portable_parts(&self, info: &FmuInfo) -> (&[f64], &[i32], &[bool], &[CString]) {
+        let [r, i, b, s] = portable_counts(info);
+        (
+            &self.reals[..r],
+            &self.integers[..i],
+            &self.booleans[..b],
+            &self.strings[..s],
+        )
     }
 
     /// Values of the table `info` from the arrays of each type (a serialised FMU state), if
-    /// their lengths fit the table.
+    /// their lengths fit the variables every FMI version declares (the portable form) or
+    /// the whole table; the variables of a later version only keep their start values.
     pub(crate) fn from_parts(
         info: &FmuInfo,
         reals: Vec<f64>,
@@ -257,23 +280,26 @@ impl Values {
         strings: Vec<String>,
     ) -> Result<Values, String> {
         let mut values = Values::start(info);
-        let expected = (
+        let whole = [
             values.reals.len(),
             values.integers.len(),
             values.booleans.len(),
             values.strings.len(),
-        );
-        let got = (reals.len(), integers.len(), booleans.len(), strings.len());
-        if got != expected {
+        ];
+        let portable = portable_counts(info);
+        let got = [reals.len(), integers.len(), booleans.len(), strings.len()];
+        if got != portable && got != whole {
             return Err(format!(
                 "the FMU state holds {got:?} (Real, Integer, Boolean, String) values; this FMU \
-                 has {expected:?}"
+                 has {portable:?} (the variables of every FMI version)"
             ));
         }
-        values.reals = reals;
-        values.integers = integers;
-        values.booleans = booleans;
-        values.strings = strings.iter().map(|s| c_string(s)).collect();
+        values.reals[..got[0]].copy_from_slice(&reals);
+        values.integers[..got[1]].copy_from_slice(&integers);
+        values.booleans[..got[2]].copy_from_slice(&booleans);
+        for (slot, s) in values.strings.iter_mut().zip(&strings) {
+            *slot = c_string(s);
+        }
         Ok(values)
     }
 }
@@ -316,15 +342,23 @@ impl InputRates {
         &self.rates
     }
 
+    /// The rates of the Real variables every FMI version declares (the serialised form).
+    pub(crate) fn portable(&self, info: &FmuInfo) -> &[f64] {
+        &self.rates[..portable_counts(info)[0]]
+    }
+
+    /// The rates from a serialised state: of the portable Reals, or of all (as `Values`).
     pub(crate) fn from_slice(info: &FmuInfo, rates: Vec<f64>) -> Result<InputRates, String> {
-        let hold = InputRates::hold(info);
-        if rates.len() != hold.rates.len() {
+        let mut hold = InputRates::hold(info);
+        let portable = portable_counts(info)[0];
+        if rates.len() != portable && rates.len() != hold.rates.len() {
             return Err(format!(
-                "the FMU state holds {} input rates; this FMU has {} Real variables",
+                "the FMU state holds {} input rates; this FMU has {portable} Real variables \
+                 (of every FMI version)",
                 rates.len(),
-                hold.rates.len()
             ));
         }
-        Ok(InputRates { rates })
+        hold.rates[..rates.len()].copy_from_slice(&rates);
+        Ok(hold)
     }
 }

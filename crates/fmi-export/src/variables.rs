@@ -383,9 +383,9 @@ impl Variable {
     pub fn range_text(&self, enumerations: &[EnumerationType]) -> String {
         match self.kind {
             Kind::Real { min, max, unit, .. } => match (min, max) {
-                (Some(a), Some(b)) => format!("it must lie in [{a}, {b}] {unit}"),
-                (Some(a), None) => format!("it must be >= {a} {unit}"),
-                (None, Some(b)) => format!("it must be <= {b} {unit}"),
+                (Some(a), Some(b)) => format!("it must lie in [{a:?}, {b:?}] {unit}"),
+                (Some(a), None) => format!("it must be >= {a:?} {unit}"),
+                (None, Some(b)) => format!("it must be <= {b:?} {unit}"),
                 (None, None) => "it must be finite".to_string(),
             },
             Kind::Integer { min, max } => format!(

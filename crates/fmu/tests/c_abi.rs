@@ -210,7 +210,7 @@ fn bad_steps_are_refused() {
             "h-zero",
             0.0,
             0.0,
-            "communicationStepSize = 0 is not allowed",
+            "communicationStepSize = 0.0 is not allowed",
         ),
         (
             "h-negative",
@@ -223,7 +223,7 @@ fn bad_steps_are_refused() {
             "t-wrong",
             1e-6,
             1e-3,
-            "currentCommunicationPoint = 0.000001 is not this FMU's time 0",
+            "currentCommunicationPoint = 1e-6 is not this FMU's time 0.0",
         ),
         ("t-nan", f64::NAN, 1e-3, "currentCommunicationPoint = NaN"),
     ] {

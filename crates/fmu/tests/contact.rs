@@ -128,8 +128,8 @@ fn model_exchange_switches_the_mode_in_event_mode() {
         assert_eq!(unsafe { indicators(c, z.as_mut_ptr(), 1) }, OK);
         assert_eq!(
             z[0],
-            -fmu.get(c, &[vr("X_w")]).1[0],
-            "{id}: the indicator is -X_w"
+            -fmu.get(c, &[vr("X_w")]).1[0] - ewb::brake_fmu::CONTACT_BAND,
+            "{id}: the indicator is -X_w - CONTACT_BAND"
         );
         assert!(z[0] > 0.0, "lifted: the domain z > 0");
         // The solver found the sign change: Event Mode switches the mode.
@@ -182,7 +182,7 @@ type Refusal = (
 #[test]
 fn clearance_and_supply_limit_are_checked() {
     let fmu = Fmu::load(ModelId::Rom5);
-    let cases: [Refusal; 6] = [
+    let cases: [Refusal; 8] = [
         (
             "gap-and-start",
             &[("x_gap", 1e-4), ("theta_m", 1.0)],
@@ -199,7 +199,19 @@ fn clearance_and_supply_limit_are_checked() {
             "no-supply",
             &[("V_max", 0.0)],
             &[],
-            "parameter V_max = 0.0 is not allowed: it must be a finite number > 0 (V)",
+            "parameter V_max = 0.0 is not allowed: it must be a number with 0.001 <= value <= 1000.0 (V)",
+        ),
+        (
+            "megavolt-supply",
+            &[("V_max", 1e6)],
+            &[],
+            "parameter V_max = 1000000.0 is not allowed: it must be a number with 0.001 <= value <= 1000.0 (V)",
+        ),
+        (
+            "huge-radius",
+            &[("r_eff", 1e308)],
+            &[],
+            "parameter r_eff = 1e308 is not allowed: it must be a number with 0.001 <= value <= 2.0 (m)",
         ),
         (
             "negative-gap",
@@ -340,8 +352,9 @@ fn a_controller_state_in_voltage_mode_is_refused_in_plain_words() {
     fmu.free(c);
 }
 
-/// FMI's event-indicator domains are z > 0 and z <= 0. The indicator -X_w puts the rest
-/// state (X_w = 0, pads touching) in the contact domain with every X_w > 0, so a brake
+/// FMI's event-indicator domains are z > 0 and z <= 0. The indicator -X_w - CONTACT_BAND puts
+/// the rest state (X_w = 0, pads touching) in the contact domain with every X_w > 0 and a
+/// solver's rounding of X_w a hair below 0 (1e-15 m, the band), so a brake
 /// leaving rest into the disc has no event (X_w itself changed domain as it left 0: CVODE
 /// stopped at 3.3e-9 s); under the linear law the indicator never changes.
 #[test]
@@ -369,9 +382,14 @@ fn leaving_rest_into_the_disc_changes_no_event_domain() {
             pressed[theta] = 1e-9;
             let mut lifted = vec![0.0; n];
             lifted[theta] = -1e-9;
+            // A solver's rounding of the rest state: X_w (g theta_m in ROMs 5, 6) a hair
+            // below 0. fmpy's CVODE from rest met X_w = -1.4e-42 m and saw the pads lift.
+            let mut rounded = vec![0.0; n];
+            rounded[theta] = -1e-40;
             if let Some(k) = id.states().iter().position(|s| *s == "X_w") {
                 pressed[k] = 1e-15;
-                lifted[k] = -1e-15;
+                lifted[k] = -1e-14;
+                rounded[k] = -1.4e-42;
             }
             let new_discrete: NewDiscrete = fmu.sym("fmi2NewDiscreteStates");
             let mut info = fmi2EventInfo::default();
@@ -379,7 +397,9 @@ fn leaving_rest_into_the_disc_changes_no_event_domain() {
             assert_eq!(unsafe { new_discrete(c, &mut info) }, OK);
             assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", c), OK);
             let (rest, into, off) = (z(&vec![0.0; n]), z(&pressed), z(&lifted));
+            let near = z(&rounded);
             assert!(rest <= 0.0 && into <= 0.0, "{name}: {rest}, {into}");
+            assert!(near <= 0.0, "{name}: X_w rounded below 0 flips the domain ({near})");
             if linear {
                 assert_eq!((rest, into, off), (-1.0, -1.0, -1.0), "{name}");
             } else {

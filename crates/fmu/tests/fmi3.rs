@@ -565,9 +565,11 @@ fn oracle(mode: Mode, op: Op, me: bool, event_mode: bool) -> Result<Mode, ()> {
             ok(mode)
         }
         (Op::SetVm, Instantiated | Initialization | Event | ContinuousTime | Step) => ok(mode),
-        (Op::GetFc, Initialization | Event | ContinuousTime | Step | Terminated | Error) => {
-            ok(mode)
-        }
+        // FMI 3.0.2 lets an importer get values in Instantiated too.
+        (
+            Op::GetFc,
+            Instantiated | Initialization | Event | ContinuousTime | Step | Terminated | Error,
+        ) => ok(mode),
         (Op::DoStep, Step) if !me => ok(Step),
         (Op::Terminate, Event | ContinuousTime | Step) => ok(Terminated),
         _ => Err(()),

@@ -162,16 +162,25 @@ impl Default for Design {
 /// disc; 10 mm is beyond any brake, and the wedge travel to close it stays far from overflow.
 pub const MAX_X_GAP: f64 = 1e-2;
 
+/// The effective friction radius's range [m]: a disc's effective radius is some 0.1 to
+/// 0.25 m on cars and trucks; 1 mm to 2 m keeps every brake and keeps T_b = n mu r_eff F_c
+/// far from overflow.
+pub const R_EFF_RANGE: (f64, f64) = (1e-3, 2.0);
+
+/// The supply limit's range [V]: vehicle supplies are 12 V to 800 V; 1 mV to 1 kV keeps
+/// every one of them.
+pub const V_MAX_RANGE: (f64, f64) = (1e-3, 1e3);
+
 /// The real settings of the installation (the others are the paper's parameters and the
 /// ECU's gains). `{default}` in a description stands for the default value.
 pub const INSTALLATION_REALS: [Setting<Design>; 3] = crate::settings::settings![
-    r_eff: "r_eff", "m", Range::Positive,
+    r_eff: "r_eff", "m", Range::Within(R_EFF_RANGE.0, R_EFF_RANGE.1),
         "Effective friction radius of the disc, for T_b. The paper gives none: the default \
          {default} m assumes a typical passenger-car disc of 300 mm diameter";
     x_gap: "x_gap", "m", Range::Within(0.0, MAX_X_GAP),
         "Clearance: at rest the pads stand x_gap off the disc (the start state is then X_w = \
          -x_gap, theta_m = -x_gap/(a_3 a_4); unilateral contact)";
-    v_max: "V_max", "V", Range::Positive,
+    v_max: "V_max", "V", Range::Within(V_MAX_RANGE.0, V_MAX_RANGE.1),
         "Supply limit: the motor sees V_m clamped to [-V_max, V_max] (the driver saturates; \
          default {default} V)";
 ];

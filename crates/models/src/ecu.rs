@@ -66,8 +66,34 @@ pub const GAINS: [Gain; 5] = crate::settings::settings![
 ];
 
 /// Instants closer than this fraction of T_ctrl to a step's end belong to the next step
-/// (a master's accumulated time differs from t_start + k T_ctrl in its last bits).
+/// (a master's accumulated time differs from t_start + k T_ctrl in its last bits): the
+/// least tolerance, at times whose ulps are far below it.
 pub const SAME_INSTANT: f64 = 1e-9;
+
+/// The largest tolerance, as a fraction of the shorter of the step and T_ctrl: a master's
+/// clock that drifted further from the instants' grid is no longer "the same time".
+pub const MAX_SAME_INSTANT: f64 = 1e-3;
+
+/// How far a master's time at `time` may lie from an instant and still be the same time:
+/// a master that adds up its steps of `h` (t += h, or continuing from lastSuccessfulTime)
+/// rounds each sum by up to half an ulp of the time, always the same way while the time
+/// stays within one binade, so after the |time|/h steps that led there it is off by up to
+/// |time|/h half-ulps. Twice that, at least SAME_INSTANT T_ctrl, at most MAX_SAME_INSTANT of
+/// the shorter of h and T_ctrl.
+pub fn same_instant_tolerance(time: f64, h: f64, period: f64) -> f64 {
+    let floor = SAME_INSTANT * period;
+    let ulp = |x: f64| {
+        let x = x.abs();
+        if x.is_finite() {
+            f64::from_bits(x.to_bits() + 1) - x
+        } else {
+            0.0
+        }
+    };
+    let steps = if h > 0.0 { (time.abs() / h).min(1e300) } else { 0.0 };
+    let drift = (steps + 1.0) * ulp(time);
+    floor.max(drift.min(MAX_SAME_INSTANT * h.min(period)))
+}
 
 /// The shortest sample period [s]: brake ECUs sample at 1 to 10 kHz; 1 MHz is far beyond
 /// them, and keeps t + T_ctrl apart from t for every time below 4e9 s.
@@ -93,8 +119,8 @@ impl fmt::Display for EcuError {
             EcuError::Plant(e) => e.fmt(f),
             EcuError::TooManyInstants { step, period } => write!(
                 f,
-                "a step of {step} s holds more than {MAX_INSTANTS_PER_STEP} controller \
-                 instants of T_ctrl = {period} s: use shorter steps or a longer T_ctrl"
+                "a step of {step:?} s holds more than {MAX_INSTANTS_PER_STEP} controller \
+                 instants of T_ctrl = {period:?} s: use shorter steps or a longer T_ctrl"
             ),
         }
     }
@@ -176,13 +202,20 @@ impl Ecu {
         self.start + k as f64 * self.gains.period
     }
 
+    /// The index k of the next instant t_k.
+    pub fn next_instant_index(&self) -> u64 {
+        self.next
+    }
+
     /// The next instant.
     pub fn next_instant(&self) -> f64 {
         self.instant(self.next)
     }
 
-    fn tolerance(&self) -> f64 {
-        SAME_INSTANT * self.gains.period
+    /// How far from an instant a master's time near `time`, reached by steps of about `h`,
+    /// is still that instant ([`same_instant_tolerance`]).
+    fn tolerance(&self, time: f64, h: f64) -> f64 {
+        same_instant_tolerance(time, h, self.gains.period)
     }
 
     /// Whether the clock can start at t_0: the instants t_0 + k T_ctrl must be distinct
@@ -216,6 +249,18 @@ impl Ecu {
         self.sample(reading);
     }
 
+    /// Runs instant 0 again for a new reading, if it is the only instant run and `time` is
+    /// its own: FMI 3.0's importer sets the start's inputs in the Event Mode that follows
+    /// initialization, where the instant's discrete state is computed. Instant 0 starts from
+    /// z = 0, so running it again is the same as running it once with these inputs.
+    pub fn rerun_start(&mut self, time: f64, reading: Reading) -> bool {
+        if self.next != 1 || time.to_bits() != self.start.to_bits() {
+            return false;
+        }
+        self.start(time, reading);
+        true
+    }
+
     /// Runs the instant t_next for a reading at it.
     fn sample(&mut self, r: Reading) {
         let g = self.gains;
@@ -237,7 +282,8 @@ impl Ecu {
                 law(self.integral)
             }
         };
-        self.held = v.clamp(-self.v_max, self.v_max);
+        // + 0.0: a voltage of -0 V is written +0.
+        self.held = v.clamp(-self.v_max, self.v_max) + 0.0;
         self.next += 1;
     }
 
@@ -253,7 +299,10 @@ impl Ecu {
         f_req: f64,
         df_req: f64,
     ) -> Result<(), EcuError> {
-        let (end, tol) = (t + h, self.tolerance());
+        let end = t + h;
+        // The same tolerance at both ends of a step: the instant at its end that it leaves to
+        // the next step is one that step finds at its start.
+        let tol = self.tolerance(end, h);
         let due = |ecu: &Ecu| ecu.next_instant() < end - tol;
         if !due(self) {
             return Ok(plant.step(self.held, 0.0, h)?);
@@ -305,7 +354,8 @@ impl Ecu {
         f_req: f64,
         df_req: f64,
     ) -> Result<(), EcuError> {
-        let (end, tol) = (t + h, self.tolerance());
+        let end = t + h;
+        let tol = self.tolerance(end, h);
         // Times within the step as offsets from t, so that a step whose instant is at its
         // start is stepped over exactly h (not (t + h) - t), as in voltage mode.
         let mut done = 0.0;
@@ -340,7 +390,7 @@ impl Ecu {
         f_req: f64,
         df_req: f64,
     ) -> Result<f64, EcuError> {
-        let tol = self.tolerance();
+        let tol = self.tolerance(t + h, h);
         let mut ecu = self.clone();
         let offset = ecu.next_instant() - t;
         if offset <= tol {
@@ -350,18 +400,22 @@ impl Ecu {
         let next = ecu.next_instant() - t;
         let horizon = if next < h - tol { next } else { h };
         // The plant changes nothing on error, and the ECU is committed after it.
-        let reached = plant.step_to_switch(ecu.held, 0.0, horizon)?;
+        let least = crate::hybrid::least_progress(t);
+        let reached = plant.step_to_switch(ecu.held, 0.0, horizon, least)?;
         *self = ecu;
         Ok(reached)
     }
 
     /// Model Exchange, at a time event at `time`: runs the instant if it is due, and makes
-    /// the next instant the first one after `time`. Returns whether it ran.
-    pub fn sample_due(&mut self, time: f64, reading: Reading) -> bool {
-        let tol = self.tolerance();
+    /// the next instant the first one after `time`. Returns None if none was due, else how
+    /// many instants the importer's time passed before this event (their time events were
+    /// not handled; they are gone).
+    pub fn sample_due(&mut self, time: f64, reading: Reading) -> Option<u64> {
+        let tol = self.tolerance(time, self.gains.period);
         if time < self.next_instant() - tol {
-            return false;
+            return None;
         }
+        let ran = self.next;
         self.sample(reading);
         if self.next_instant() <= time + tol {
             // The integrator stepped past instants: they are gone; continue after `time`.
@@ -379,7 +433,7 @@ impl Ecu {
                 self.next += 1;
             }
         }
-        true
+        Some(self.next.saturating_sub(ran + 1))
     }
 
     /// The ECU's state: z, the held voltage, t_start and the next instant's index.
@@ -401,20 +455,20 @@ impl Ecu {
         };
         if !integral.is_finite() || !start.is_finite() {
             return Err(format!(
-                "the controller's saved integrator z = {integral} or t_start = {start} is not \
-                 finite"
+                "the controller's saved integrator z = {integral:?} or t_start = {start:?} is \
+                 not finite"
             ));
         }
         if held.is_nan() || held.abs() > self.v_max {
             return Err(format!(
-                "the controller's saved voltage {held} V is outside [-V_max, V_max] = \
-                 [-{0}, {0}] V",
+                "the controller's saved voltage {held:?} V is outside [-V_max, V_max] = \
+                 [-{0:?}, {0:?}] V",
                 self.v_max
             ));
         }
         if next.is_nan() || next < 0.0 || next.fract() != 0.0 || next > 2f64.powi(53) {
             return Err(format!(
-                "the controller's saved instant index {next} is not a whole number >= 0"
+                "the controller's saved instant index {next:?} is not a whole number >= 0"
             ));
         }
         let limit = self.integral_limit();
@@ -431,14 +485,17 @@ impl Ecu {
             next: next as u64,
             ..self.clone()
         };
-        let (tol, at) = (trial.tolerance(), trial.next_instant());
+        let (tol, at) = (
+            trial.tolerance(time, self.gains.period),
+            trial.next_instant(),
+        );
         // After instant 0 at t_start, the next instant lies within one period after `time`
         // (at `time` itself, or before it in Model Exchange, before its time event is handled).
         let behind = caught_up && at < time - tol;
         if !(next >= 1.0 && start <= time + tol && !behind && at <= time + self.gains.period + tol)
         {
             return Err(format!(
-                "the controller's saved clock (t_start = {start:?} s, next instant {next} at \
+                "the controller's saved clock (t_start = {start:?} s, next instant {next:?} at \
                  {at:?} s) does not fit the FMU state's time {time:?} s: the clock starts at or \
                  before that time and its next instant lies within T_ctrl = {:?} s after it",
                 self.gains.period
@@ -547,17 +604,72 @@ mod tests {
         );
     }
 
+    /// Force mode under a master that adds up its time (t += h) gives the plain master's
+    /// results (t = k h) bit for bit: the instants on its communication points stay at the
+    /// steps' starts, and no step is cut into pieces of new lengths. With the fixed 1e-9
+    /// T_ctrl tolerance the accumulated clock passed it near t = 8 s and the two runs parted.
+    #[test]
+    fn a_master_that_adds_up_its_time_meets_the_same_instants() {
+        use crate::brake::parameters::Parameters;
+        use crate::brake::{ModelId, OUTPUTS};
+        use crate::hybrid::ContactLaw;
+        let p = Parameters::default();
+        let h = 1e-3;
+        let run = |accumulate: bool| {
+            let mut plant =
+                HybridStepper::new(ModelId::Rom5, &p, ContactLaw::Unilateral, 12.0).unwrap();
+            let mut ecu = Ecu::new(Gains::default(), 0.0, 12.0);
+            ecu.start(0.0, Reading::of(&plant, 0.0, 4000.0));
+            let (mut t, mut trace) = (0.0f64, Vec::new());
+            for k in 0..12_000u32 {
+                let time = if accumulate { t } else { f64::from(k) * h };
+                let f_req = if (k / 1000) % 2 == 0 { 4000.0 } else { 0.0 };
+                ecu.step(&mut plant, time, h, f_req, 0.0).unwrap();
+                t += h;
+                trace.push((0..OUTPUTS.len()).map(|i| plant.output(i, ecu.held())).collect::<Vec<_>>());
+            }
+            (trace, plant.stepper().discretizations(), t)
+        };
+        let (plain, plain_steps, _) = run(false);
+        let (added, added_steps, t) = run(true);
+        // The clock did drift beyond the old tolerance.
+        assert!((t - 12.0).abs() > SAME_INSTANT * 1e-3, "{t}");
+        assert_eq!(added_steps, plain_steps, "no new step sizes");
+        for (k, (a, b)) in added.iter().zip(&plain).enumerate() {
+            assert_eq!(a, b, "step {k}");
+        }
+    }
+
+    #[test]
+    fn the_tolerance_grows_with_the_time_and_stays_below_the_step() {
+        let period = 1e-3;
+        assert_eq!(same_instant_tolerance(0.0, 1e-3, period), SAME_INSTANT * period);
+        let at_8 = same_instant_tolerance(8.0, 1e-3, period);
+        // 8000 steps of half an ulp of 8 (1.8e-15 s): about 1.4e-11 s.
+        assert!(at_8 > 8000.0 * 0.5 * 1.7e-15 && at_8 < 1e-10, "{at_8}");
+        // Capped at a thousandth of the shorter of h and T_ctrl.
+        assert_eq!(same_instant_tolerance(1e9, 1e-4, period), MAX_SAME_INSTANT * 1e-4);
+        assert!(same_instant_tolerance(f64::MAX, 1e-3, period).is_finite());
+    }
+
     #[test]
     fn instants_near_a_step_end_belong_to_the_next_step() {
         let mut ecu = Ecu::new(Gains::default(), 0.0, 12.0);
         ecu.start(1.0, reading(0.0, 0.0, 0.0, 0.0));
         assert_eq!(ecu.next_instant(), 1.0 + 1e-3);
         // A time event a rounding early still runs its instant; the next is the one after.
-        assert!(ecu.sample_due(1.0 + 1e-3 - 1e-15, reading(0.0, 0.0, 0.0, 0.0)));
+        assert_eq!(
+            ecu.sample_due(1.0 + 1e-3 - 1e-15, reading(0.0, 0.0, 0.0, 0.0)),
+            Some(0)
+        );
         assert_eq!(ecu.next, 2);
-        assert!(!ecu.sample_due(1.0015, reading(0.0, 0.0, 0.0, 0.0)));
-        // An integrator that stepped past instants 2..4 continues after them.
-        assert!(ecu.sample_due(1.0045, reading(0.0, 0.0, 0.0, 0.0)));
+        assert_eq!(ecu.sample_due(1.0015, reading(0.0, 0.0, 0.0, 0.0)), None);
+        // An integrator that stepped past instants 2..4 continues after them: 2 passed
+        // (instants 3 and 4), instant 2 runs late.
+        assert_eq!(
+            ecu.sample_due(1.0045, reading(0.0, 0.0, 0.0, 0.0)),
+            Some(2)
+        );
         assert_eq!(ecu.next, 5);
     }
 

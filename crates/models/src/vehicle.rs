@@ -190,7 +190,7 @@ impl std::fmt::Display for VehicleError {
                 slip_bound,
             } => write!(
                 f,
-                "a step of {h} s needs {substeps:e} integration sub-steps, more than \
+                "a step of {h:?} s needs {substeps:e} integration sub-steps, more than \
                  {MAX_SUBSTEPS}: use shorter steps or {}",
                 if *slip_bound {
                     "a larger v_stop (the slip's rate near standstill sets the sub-steps)"
@@ -200,12 +200,12 @@ impl std::fmt::Display for VehicleError {
             ),
             VehicleError::NotFinite { h } => write!(
                 f,
-                "the vehicle's state after a step of {h} s is not finite: its parameters are \
+                "the vehicle's state after a step of {h:?} s is not finite: its parameters are \
                  beyond any vehicle (see their ranges)"
             ),
             VehicleError::Torque(t) => write!(
                 f,
-                "T_b = {t} N m is not allowed: the brake torque is a finite magnitude >= 0 \
+                "T_b = {t:?} N m is not allowed: the brake torque is a finite magnitude >= 0 \
                  (it acts against the wheel's rotation)"
             ),
         }
@@ -364,7 +364,7 @@ impl QuarterVehicle {
         ] {
             if !(x.is_finite() && x >= 0.0) {
                 return Err(format!(
-                    "the vehicle's saved {name} = {x} is not allowed: it must be a finite \
+                    "the vehicle's saved {name} = {x:?} is not allowed: it must be a finite \
                      number >= 0"
                 ));
             }
@@ -375,7 +375,7 @@ impl QuarterVehicle {
             Some(stop)
         } else {
             return Err(format!(
-                "the vehicle's saved stop time {stop} is not allowed: -1 (moving), or a time \
+                "the vehicle's saved stop time {stop:?} is not allowed: -1 (moving), or a time \
                  in [0, {elapsed}] with v = omega_wheel = 0"
             ));
         };

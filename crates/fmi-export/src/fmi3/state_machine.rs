@@ -157,10 +157,19 @@ pub fn allows(call: Call, state: State, interface: Interface) -> bool {
             state,
             EventMode | ContinuousTimeMode | StepComplete | StepFailed
         ),
-        Call::GetValues(_)
-        | Call::GetOther(_)
-        | Call::GetDirectionalDerivative
-        | Call::GetAdjointDerivative => matches!(
+        // FMI 3.0.2: the start values can be got in Instantiated too (the Reference-FMUs do).
+        Call::GetValues(_) | Call::GetOther(_) => matches!(
+            state,
+            Instantiated
+                | InitializationMode
+                | EventMode
+                | ContinuousTimeMode
+                | StepComplete
+                | StepFailed
+                | Terminated
+                | Error
+        ),
+        Call::GetDirectionalDerivative | Call::GetAdjointDerivative => matches!(
             state,
             InitializationMode
                 | EventMode

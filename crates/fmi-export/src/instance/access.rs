@@ -52,7 +52,7 @@ impl<S: Slave> Instance<S> {
         };
         let name = self.info.variables[vr.index()].name;
         let message = format!(
-            "{what}{name} = {value} is not a finite number: the states are too large for \
+            "{what}{name} = {value:?} is not a finite number: the states are too large for \
              double precision (the model is linear, so every value scales with them)"
         );
         Err(match self.interface {
@@ -141,9 +141,28 @@ impl<S: Slave> Instance<S> {
         let mut parameters_changed = false;
         let before_end = matches!(self.state, State::Instantiated | State::InitializationMode);
         let continuous_time = self.state == State::ContinuousTimeMode;
+        // FMI 3.0 lets a Model Exchange importer set a continuous-time state by its variable
+        // in Continuous-Time Mode, as fmi3SetContinuousStates does (FMI 3.0.2, 3.2.1).
+        let state_settable = continuous_time
+            && self.interface == Interface::ModelExchange
+            && self.standard.version >= 3;
+        let mut states_set = false;
         for (vr, value) in new() {
             let v = &self.info.variables[vr.index()];
+            let is_state = self.info.states.contains(&vr);
             let settable = match (v.causality, v.variability) {
+                _ if is_state && state_settable => {
+                    if !matches!(value, Value::Real(x) if x.is_finite()) {
+                        return Err(Fault::Error(format!(
+                            "cannot set the state {} (value reference {vr}) to {}: it must be \
+                             finite",
+                            v.name,
+                            value.shown()
+                        )));
+                    }
+                    states_set = true;
+                    continue;
+                }
                 // A state's start value, until initialization ends.
                 (Causality::Output, _) if v.initial == Some(Initial::Exact) && before_end => Ok(()),
                 (Causality::Output, _) => Err("it is an output"),
@@ -177,6 +196,13 @@ impl<S: Slave> Instance<S> {
             // A state's start value, too, is part of what the model is built from.
             parameters_changed |= v.causality != Causality::Input;
         }
+        if states_set && parameters_changed {
+            return Err(Fault::Error(
+                "a continuous-time state and a parameter or start value cannot be set in one \
+                 call in Continuous-Time Mode"
+                    .into(),
+            ));
+        }
         if !parameters_changed {
             // Inputs alone cannot make the design invalid: the per-step fmi2SetReal of an
             // input costs no check of the design.
@@ -191,6 +217,31 @@ impl<S: Slave> Instance<S> {
         let mut tentative = self.values.clone();
         for (vr, value) in new() {
             tentative.set(vr, value);
+        }
+        // Two views of one setting: the other view follows, and a call that sets both must
+        // agree.
+        for (vr, value) in new() {
+            let Some((other, implied)) = S::implied(&self.info, vr, &value) else {
+                continue;
+            };
+            match new().find(|&(v, _)| v == other) {
+                Some((_, given)) if given != implied => {
+                    let (a, b) = (&self.info.variables[vr.index()], &self.info.variables[other.index()]);
+                    return Err(Fault::Error(format!(
+                        "{} = {} and {} = {} disagree: they are one setting, and {0} = {1} \
+                         is {2} = {}",
+                        a.name,
+                        value.shown(),
+                        b.name,
+                        given.shown(),
+                        implied.shown()
+                    )));
+                }
+                Some(_) => {}
+                None => {
+                    tentative.set(other, implied);
+                }
+            }
         }
         let warnings = S::check(&self.info, &tentative)?;
         if before_end {
@@ -207,7 +258,7 @@ impl<S: Slave> Instance<S> {
                     let old = self.values.get(vr).map(|v| v.shown()).unwrap_or_default();
                     self.debug(call, || {
                         format!(
-                            ": {variable} changed from {old} to {} at t = {t}",
+                            ": {variable} changed from {old} to {} at t = {t:?}",
                             value.shown()
                         )
                     });

@@ -70,13 +70,13 @@ impl<S: Slave> Instance<S> {
     fn step(&mut self, t: f64, h: f64, until_event: bool) -> Result<StepEnd, Fault> {
         if !(h.is_finite() && h > 0.0) {
             return Err(Fault::Error(format!(
-                "communicationStepSize = {h} is not allowed: it must be finite and > 0"
+                "communicationStepSize = {h:?} is not allowed: it must be finite and > 0"
             )));
         }
         let tolerance = time_tolerance(t.abs().max(self.time.abs()), h);
         if !t.is_finite() || (t - self.time).abs() > tolerance {
             return Err(Fault::Error(format!(
-                "currentCommunicationPoint = {t} is not this FMU's time {} (it can neither \
+                "currentCommunicationPoint = {t:?} is not this FMU's time {:?} (it can neither \
                  skip nor repeat time)",
                 self.time
             )));
@@ -85,7 +85,7 @@ impl<S: Slave> Instance<S> {
             && t + h > self.stop_limit(h)
         {
             return Err(Fault::Error(format!(
-                "the step from {t} over {h} s ends at {} s, past stopTime = {stop} s ({})",
+                "the step from {t:?} over {h:?} s ends at {:?} s, past stopTime = {stop:?} s ({})",
                 t + h,
                 self.function(Call::SetupExperiment)
             )));
@@ -144,11 +144,11 @@ impl<S: Slave> Instance<S> {
         self.debug(Call::DoStep, || {
             if early {
                 format!(
-                    ": {t} + {h} s returned early at {} s (an event)",
+                    ": {t:?} + {h:?} s returned early at {:?} s (an event)",
                     t + length
                 )
             } else {
-                format!(": {t} + {h} s")
+                format!(": {t:?} + {h:?} s")
             }
         });
         Ok(StepEnd {
@@ -199,7 +199,7 @@ impl<S: Slave> Instance<S> {
         if let Some((vr, v)) = vrs.iter().zip(values).find(|(_, v)| !v.is_finite()) {
             let name = self.info.variables[vr.index()].name;
             return Err(Fault::Error(format!(
-                "the derivative of {name} = {v} is not finite"
+                "the derivative of {name} = {v:?} is not finite"
             )));
         }
         for (&vr, &v) in vrs.iter().zip(values) {
@@ -244,6 +244,7 @@ impl<S: Slave> Instance<S> {
         self.require("providesDirectionalDerivative", |c| {
             c.provides_directional_derivative
         })?;
+        finite_seed(seed)?;
         if self.interface == Interface::ModelExchange {
             return self.me_directional_derivative(unknowns, knowns, seed, out);
         }
@@ -284,6 +285,7 @@ impl<S: Slave> Instance<S> {
         seed: &[f64],
         out: &mut [f64],
     ) -> Outcome {
+        finite_seed(seed)?;
         let mut unit = vec![0.0; knowns.len()];
         let mut column = vec![0.0; unknowns.len()];
         let mut result = vec![0.0; knowns.len()];
@@ -295,5 +297,17 @@ impl<S: Slave> Instance<S> {
         }
         out.copy_from_slice(&result);
         self.all_finite(knowns, out, "the adjoint derivative for ")
+    }
+}
+
+/// A seed of the directional or adjoint derivative must be finite: a NaN or infinite one
+/// is the caller's, refused with Error, not a result too large for double precision.
+fn finite_seed(seed: &[f64]) -> Outcome {
+    match seed.iter().position(|s| !s.is_finite()) {
+        Some(k) => Err(Fault::Error(format!(
+            "seed[{k}] = {:?} is not allowed: a seed must be finite",
+            seed[k]
+        ))),
+        None => Ok(Status::Ok),
     }
 }

@@ -4,23 +4,31 @@
 use super::{Instance, Slave};
 use crate::fault::{Fault, Outcome};
 use crate::state::{Call, State, Status};
-use crate::time::{ME_STOP_MARGIN, StopTime};
+use crate::time::{ME_STOP_MARGIN, StopTime, time_tolerance};
 use crate::variables::{Causality, Value, ValueReference};
 
 impl<S: Slave> Instance<S> {
     /// fmi2SetTime.
     pub fn set_time(&mut self, t: f64) -> Outcome {
         if !t.is_finite() {
-            return Err(Fault::Error(format!("time = {t} is not finite")));
+            return Err(Fault::Error(format!("time = {t:?} is not finite")));
         }
         if let Some(StopTime { stop, .. }) = self.stop_time
             && t > self.stop_limit(0.0)
         {
             let margin = ME_STOP_MARGIN * 100.0;
             return Err(Fault::Error(format!(
-                "time = {t} s is past stopTime = {stop} s ({}), beyond the {margin} % of the \
+                "time = {t:?} s is past stopTime = {stop:?} s ({}), beyond the {margin} % of the \
                  experiment an integrator may step past it",
                 self.function(Call::SetupExperiment)
+            )));
+        }
+        let last = self.event_time;
+        if t < last - time_tolerance(last, 0.0) {
+            return Err(Fault::Error(format!(
+                "time = {t:?} s is before the last event or the start, at {last:?} s: an \
+                 integrator's time never goes back past an event (an FMU state can take the \
+                 instance back)"
             )));
         }
         self.time = t;
@@ -125,10 +133,19 @@ impl<S: Slave> Instance<S> {
             .as_mut()
             .and_then(|slave| slave.update_discrete(&self.values, time));
         self.state = State::EventMode;
+        self.event_time = time;
         self.debug(Call::NewDiscreteStates, || {
-            format!(" at t = {time}: next time event {next:?}")
+            format!(" at t = {time:?}: next time event {next:?}")
         });
-        Ok((Status::Ok, next))
+        // What the model noticed at the event (time events the importer passed) is a warning.
+        let warned = self.log.len();
+        self.take_notes(Call::NewDiscreteStates);
+        let status = if self.log.len() > warned {
+            Status::Warning
+        } else {
+            Status::Ok
+        };
+        Ok((status, next))
     }
 
     /// Model Exchange directional derivatives: outputs and derivatives with respect to

@@ -93,14 +93,22 @@ impl Layout {
         table::contact_of(values.integer(self.contact))
     }
 
-    /// Force-request mode when control = force, or force_control = true (for importers
-    /// that cannot set the Enumeration).
+    /// Force-request mode when control = force, which force_control = true sets (for
+    /// importers that cannot set the Enumeration; `BrakeSlave::implied` keeps the two alike,
+    /// and the design's check refuses them apart).
     pub(super) fn control(&self, values: &Values) -> Control {
-        if values.boolean(self.force_control) {
-            Control::Force
-        } else {
-            table::control_of(values.integer(self.control))
-        }
+        table::control_of(values.integer(self.control))
+    }
+
+    /// Whether control and force_control disagree (a blob written apart from the sets).
+    pub(super) fn control_conflict(&self, values: &Values) -> Option<String> {
+        let (control, flag) = (values.integer(self.control), values.boolean(self.force_control));
+        (flag != (self.control(values) == Control::Force)).then(|| {
+            format!(
+                "control = {control} and force_control = {flag} are not allowed together: \
+                 force_control = true is control = force (2), false is control = voltage (1)"
+            )
+        })
     }
 
     /// The ECU's settings from the values of their variables.

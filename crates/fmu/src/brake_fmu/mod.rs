@@ -47,6 +47,9 @@ pub struct BrakeSlave<M: Model> {
     torque_per_force: f64,
     /// Force-request mode: the brake ECU that drives the motor.
     ecu: Option<Ecu>,
+    /// Model Exchange: what the last event noticed (instants whose time events the
+    /// importer passed), said at the next notes.
+    note: Option<String>,
     model: PhantomData<M>,
 }
 
@@ -63,6 +66,7 @@ impl<M: Model> Clone for BrakeSlave<M> {
             layout: self.layout.clone(),
             torque_per_force: self.torque_per_force,
             ecu: self.ecu.clone(),
+            note: self.note.clone(),
             model: PhantomData,
         }
     }
@@ -152,6 +156,11 @@ const SATURATION_NOTICE: f64 = 1e-9;
 /// The row of X_w in the model outputs.
 const TRAVEL: usize = 1;
 
+/// Model Exchange: how far below the disc X_w must be for the pads to lift [m], 1e-12 of
+/// X_w's nominal (1 mm): far below any physical effect (K_cal times it is some 1e-8 N),
+/// far above a solver's rounding of a state at rest on the disc.
+pub const CONTACT_BAND: f64 = 1e-15;
+
 impl<M: Model> Slave for BrakeSlave<M> {
     fn info() -> FmuInfo {
         let id = M::ID;
@@ -192,11 +201,31 @@ impl<M: Model> Slave for BrakeSlave<M> {
 
     fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>> {
         let layout = Layout::of::<M>(info)?;
+        if let Some(conflict) = layout.control_conflict(values) {
+            return Err(conflict.into());
+        }
         let warnings = layout.design(values).validate(M::ID)?;
         Ok(warnings
             .iter()
             .map(std::string::ToString::to_string)
             .collect())
+    }
+
+    /// control = force (2) is force_control = true, and control = voltage (1) false: one
+    /// setting, seen as an Enumeration and as a Boolean.
+    fn implied(info: &FmuInfo, vr: ValueReference, value: &Value) -> Option<(ValueReference, Value)> {
+        let layout = Layout::of::<M>(info).ok()?;
+        let force = table::control_value(Control::Force);
+        match *value {
+            Value::Integer(c) if vr == layout.control.vr() => {
+                Some((layout.force_control.vr(), Value::Boolean(c == force)))
+            }
+            Value::Boolean(on) if vr == layout.force_control.vr() => {
+                let control = if on { Control::Force } else { Control::Voltage };
+                Some((layout.control.vr(), Value::Integer(table::control_value(control))))
+            }
+            _ => None,
+        }
     }
 
     fn check_start(info: &FmuInfo, values: &Values) -> ModelResult<()> {
@@ -244,6 +273,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
             warned: false,
             torque_per_force: layout.torque_per_force(values, &p),
             ecu: layout.ecu(values, &p),
+            note: None,
             layout: Arc::new(layout),
             model: PhantomData,
         })
@@ -269,8 +299,12 @@ impl<M: Model> Slave for BrakeSlave<M> {
         let Some(ecu) = &mut self.ecu else {
             return Ok(None);
         };
-        let reading = Reading::of(&self.stepper, ecu.held(), values.real(self.layout.f_req));
-        ecu.sample_due(time, reading);
+        let f_req = values.real(self.layout.f_req);
+        // Instant 0 read the plant under the 0 V an ECU holds before its clock starts.
+        if !ecu.rerun_start(time, Reading::of(&self.stepper, 0.0, f_req)) {
+            let reading = Reading::of(&self.stepper, ecu.held(), f_req);
+            ecu.sample_due(time, reading);
+        }
         Ok(Some(ecu.next_instant()))
     }
 
@@ -286,7 +320,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
             _ => {}
         }
         let (row, factor) = self.output_row(vr);
-        factor * self.stepper.output(row, self.stepper_input(values))
+        self.physical(row, factor * self.stepper.output(row, self.stepper_input(values)))
     }
 
     fn output_derivative(&self, vr: ValueReference, values: &Values, rates: &InputRates) -> f64 {
@@ -350,7 +384,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
             _ => {
                 let (row, factor) = self.output_row(vr);
                 let y = self.times_states(ss.c.row(row).iter().copied(), values);
-                factor * (y + ss.d[row] * u)
+                self.physical(row, factor * (y + ss.d[row] * u))
             }
         }
     }
@@ -431,7 +465,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
 
     fn notes(&mut self, values: &Values) -> Vec<String> {
         if self.ecu.is_some() {
-            return Vec::new();
+            return self.note.take().into_iter().collect();
         }
         let v_m = values.real(self.layout.v_m);
         // Beyond a rounding of the limit itself (an importer's interpolation of a 12 V input
@@ -441,16 +475,17 @@ impl<M: Model> Slave for BrakeSlave<M> {
         }
         self.warned = true;
         vec![format!(
-            "V_m = {v_m} V exceeds the supply limit V_max = {} V: the motor sees {} V (the \
+            "V_m = {v_m:?} V exceeds the supply limit V_max = {:?} V: the motor sees {:?} V (the \
              driver saturates; said once per instance)",
             self.v_max,
             drive(v_m, self.v_max)
         )]
     }
 
-    /// -X_w (-g theta_m in ROMs 5, 6): FMI's domains z > 0 and z <= 0 are then exactly the
-    /// modes, lifted (X_w < 0) and in contact (X_w >= 0), so a brake leaving rest at X_w = 0
-    /// into the disc changes no domain. Under the linear law there is no switch: -1, always.
+    /// -X_w - CONTACT_BAND (X_w = g theta_m in ROMs 5, 6): FMI's domains z > 0 and z <= 0 are
+    /// then exactly the modes, lifted (X_w < -CONTACT_BAND) and in contact, so a brake
+    /// leaving rest at X_w = 0 into the disc changes no domain. Under the linear law there is
+    /// no switch: -1, always.
     fn event_indicators(&self, values: &Values, out: &mut [f64]) {
         if let Some(z) = out.first_mut() {
             *z = self.indicator(values);
@@ -462,8 +497,20 @@ impl<M: Model> Slave for BrakeSlave<M> {
             self.update_pads(values);
         }
         let reading = self.me_reading(values);
+        let start = Reading::of(&self.stepper, 0.0, reading.f_req);
         let ecu = self.ecu.as_mut()?;
-        ecu.sample_due(time, reading);
+        // The inputs of the Event Mode after initialization are instant 0's (as
+        // `update_at_event`); the stepper holds the start state there.
+        if !ecu.rerun_start(time, start)
+            && let Some(passed @ 1..) = ecu.sample_due(time, reading)
+        {
+            self.note = Some(format!(
+                "the importer's time reached {time:?} s before it handled the ECU's time \
+                 events: the instant due at {:?} s ran late, and {passed} later instants of \
+                 T_ctrl were passed and skipped (handle each time event at its nextEventTime)",
+                ecu.instant(ecu.next_instant_index() - passed - 1)
+            ));
+        }
         Some(ecu.next_instant())
     }
 }
@@ -494,7 +541,8 @@ impl<M: Model> BrakeSlave<M> {
                 let v_m = self.layout.v_m;
                 let (v, dv) = (values.real(v_m), rates.rate(v_m));
                 if to_event {
-                    self.stepper.step_to_switch(v, dv, h)
+                    let least = ewb_models::hybrid::least_progress(t);
+                    self.stepper.step_to_switch(v, dv, h, least)
                 } else {
                     self.stepper.step(v, dv, h).map(|()| h)
                 }
@@ -504,11 +552,24 @@ impl<M: Model> BrakeSlave<M> {
         result.map_err(|e| ModelError::Refused(e.to_string()))
     }
 
-    /// Model Exchange: the event indicator for the continuous states in `values`.
+    /// An output as the brake can give it: F_c and T_b (model row F_C) never below 0 under
+    /// the unilateral law, whatever the rounding of a state a hair off the disc, and -0
+    /// written +0. NaN stays NaN, for the layer to refuse.
+    fn physical(&self, row: usize, y: f64) -> f64 {
+        if row == ewb_models::brake::F_C && self.law == ContactLaw::Unilateral && y <= 0.0 {
+            return 0.0;
+        }
+        y + 0.0
+    }
+
+    /// Model Exchange: the event indicator for the continuous states in `values`, -X_w -
+    /// [`CONTACT_BAND`]: the pads lift where X_w falls below -CONTACT_BAND, so that a solver's
+    /// rounding of a brake pressed onto the disc from rest (X_w some 1e-42 m below 0) changes
+    /// no domain.
     fn indicator(&self, values: &Values) -> f64 {
         match self.law {
             ContactLaw::Linear => -1.0,
-            ContactLaw::Unilateral => -self.me_travel(values),
+            ContactLaw::Unilateral => -self.me_travel(values) - CONTACT_BAND,
         }
     }
 
@@ -528,7 +589,7 @@ impl<M: Model> BrakeSlave<M> {
                 .map(|(c, d)| c * d)
                 .sum::<f64>()
         };
-        self.pads = if travel < 0.0 || (travel == 0.0 && moving() < 0.0) {
+        self.pads = if travel < -CONTACT_BAND || (travel == -CONTACT_BAND && moving() < 0.0) {
             Pads::Lifted
         } else {
             Pads::Contact

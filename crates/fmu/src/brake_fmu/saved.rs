@@ -33,7 +33,7 @@ impl<M: Model> BrakeSlave<M> {
             Pads::Lifted
         } else {
             return Err(format!(
-                "the saved Model Exchange mode {code} is neither 0 (pads in contact) nor, under \
+                "the saved Model Exchange mode {code:?} is neither 0 (pads in contact) nor, under \
                  the unilateral law, 1 (lifted)"
             )
             .into());

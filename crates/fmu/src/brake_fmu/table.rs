@@ -73,6 +73,11 @@ pub fn control_of(item: i32) -> Control {
     model_value(&CONTROLS, item, Control::Voltage)
 }
 
+/// The Control enumeration value of a control mode.
+pub fn control_value(control: Control) -> i32 {
+    ewb_models::design::item_value(&CONTROLS, control)
+}
+
 /// Name, unit and meaning of the time derivative of each output that can be a state, in
 /// the order of `OUTPUTS` (F_c is never a state).
 const DERIVATIVES: [(&str, &str, &str); 6] = [

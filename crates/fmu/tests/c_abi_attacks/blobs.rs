@@ -143,7 +143,7 @@ fn a_restored_blob_passes_the_checks_of_fmi2_set() {
         edits.push((
             "derivative".into(),
             blob.with_f64(ramp_of_output, 1.0),
-            "derivative of F_c = 1 is not allowed".into(),
+            "derivative of F_c = 1.0 is not allowed".into(),
         ));
         // The model's numbers: the Model Exchange mode, the controller's four (zeros in
         // voltage mode), the stepper's mode, then the stepper's state (n high parts, n low
@@ -152,7 +152,7 @@ fn a_restored_blob_passes_the_checks_of_fmi2_set() {
         edits.push((
             "ME mode".into(),
             blob.with_f64(blob.model_at, 7.0),
-            "the saved Model Exchange mode 7 is neither 0".into(),
+            "the saved Model Exchange mode 7.0 is neither 0".into(),
         ));
         edits.push((
             "controller in voltage mode".into(),

@@ -118,6 +118,10 @@ pub use crate::settings::{Range, Setting};
 /// One real parameter of the design.
 pub type RealParameter = Setting<Parameters>;
 
+/// The largest pad friction coefficient: brake pads run at 0.3 to 0.5; 2 is beyond any
+/// (and keeps T_b = n mu r_eff F_c far from overflow).
+pub const MAX_MU: f64 = 2.0;
+
 /// The 15 real parameters, in the paper's order (section 2.1).
 pub const REAL_PARAMETERS: [RealParameter; 15] = crate::settings::settings![
     r_m: "R_m", "Ohm", Range::Positive, "Motor resistance";
@@ -134,7 +138,7 @@ pub const REAL_PARAMETERS: [RealParameter; 15] = crate::settings::settings![
     m_w: "M_w", "kg", Range::Positive, "Wedge mass";
     alpha: "alpha", "rad", Range::AcuteAngle, "Wedge angle";
     k_cal: "K_cal", "N/m", Range::Positive, "Caliper stiffness";
-    mu: "mu", "1", Range::NonNegative, "Pad friction coefficient";
+    mu: "mu", "1", Range::Within(0.0, MAX_MU), "Pad friction coefficient";
 ];
 
 /// A parameter value the models cannot use.
@@ -169,7 +173,7 @@ impl fmt::Display for Warning {
         match self {
             Warning::SelfLocking { mu, tan_alpha } => write!(
                 f,
-                "mu = {mu} >= tan(alpha) = {tan_alpha}: the wedge is self-locking and the \
+                "mu = {mu:?} >= tan(alpha) = {tan_alpha:?}: the wedge is self-locking and the \
                  linear model is unstable (the clamping force grows without bound)"
             ),
         }
@@ -374,7 +378,11 @@ mod tests {
 
     #[test]
     fn vanishing_wedge_stiffness_is_an_error() {
-        let mut p = Parameters::default();
+        // A soft screw, so that the vanishing point lies within mu's range (<= 2).
+        let mut p = Parameters {
+            k_a: 1e6,
+            ..Parameters::default()
+        };
         // K_a + a_1 a_4^2 = 0  <=>  mu = tan(alpha) + K_a / (K_cal tan(alpha) cos^2(beta)).
         let t = libm::tan(p.alpha);
         p.mu = t + p.k_a / (p.k_cal * t * libm::cos(p.beta()).powi(2));

@@ -67,11 +67,11 @@ impl fmt::Display for HybridError {
             HybridError::Chatter { h, switches } if 2 * switches > MAX_EVENTS_PER_STEP => write!(
                 f,
                 "the pads touched and left the disc more than {MAX_EVENTS_PER_STEP} times \
-                 within one step of {h} s: use a shorter step"
+                 within one step of {h:?} s: use a shorter step"
             ),
             HybridError::Chatter { h, switches } => write!(
                 f,
-                "the contact events within one step of {h} s could not be resolved: the modal \
+                "the contact events within one step of {h:?} s could not be resolved: the modal \
                  form of this design reported {MAX_EVENTS_PER_STEP} crossings of X_w = 0 that \
                  the exact solution confirmed only {switches} times (a shorter step does not \
                  help): use contact = linear, or change the design slightly"
@@ -158,6 +158,14 @@ pub struct Checkpoint {
 /// At most three pieces: the clamped ramp meets each of the two limits at most once.
 type Pieces = ([(f64, f64, f64); 3], usize);
 
+/// The least length of a step from `t` that moves the time: an early return at a switch
+/// sooner than this would leave the importer where it was (its lastSuccessfulTime equal to
+/// its communication point), so such a switch is stepped across instead.
+pub fn least_progress(t: f64) -> f64 {
+    let t = t.abs();
+    if t.is_finite() { t.next_up() - t } else { 0.0 }
+}
+
 /// The voltage the motor sees: V_m clamped to [-v_max, v_max].
 pub fn drive(v_m: f64, v_max: f64) -> f64 {
     v_m.clamp(-v_max, v_max)
@@ -227,13 +235,24 @@ impl HybridStepper {
     /// Under the unilateral law, the first step of a step size h makes what any later step
     /// of h may need, so that none of them allocates or discretises: the step matrices of h
     /// in both modes with their halvings (a switch steps to its time and on from it by them)
-    /// and both modes' bounds. A no-op for h prepared last.
+    /// and both modes' bounds. A no-op for h prepared last. Only the current mode's failure
+    /// fails the step: the other mode may overflow over a step it is never entered in (a
+    /// free wedge's ramp over 1e18 s); a switch into it then makes its matrices, and fails
+    /// there if they overflow.
     fn prepare(&mut self, h: f64) -> Result<(), HybridError> {
         if self.law == ContactLaw::Linear || h.to_bits() == self.prepared.to_bits() {
             return Ok(());
         }
-        for mode in [&mut self.contact, &mut self.lifted] {
-            mode.stepper.prepare_step(h)?;
+        let active = self.pads;
+        for (pads, mode) in [
+            (Pads::Contact, &mut self.contact),
+            (Pads::Lifted, &mut self.lifted),
+        ] {
+            match mode.stepper.prepare_step(h) {
+                Err(e) if pads == active => return Err(e.into()),
+                Err(_) => continue,
+                Ok(()) => {}
+            }
             if let Some(modal) = &mode.modal {
                 mode.bound = Some(modal.propagator(h));
             }
@@ -330,7 +349,7 @@ impl HybridStepper {
             Pads::Lifted
         } else {
             return Err(format!(
-                "the saved mode {code} is neither 0 (pads in contact) nor 1 (lifted)"
+                "the saved mode {code:?} is neither 0 (pads in contact) nor 1 (lifted)"
             ));
         };
         let mut trial = self.clone();
@@ -423,25 +442,34 @@ impl HybridStepper {
     /// Advances over h with V_m + dv_m t, the motor seeing it clamped to the supply limit.
     /// On error nothing changes.
     pub fn step(&mut self, v_m: f64, dv_m: f64, h: f64) -> Result<(), HybridError> {
-        self.advance(v_m, dv_m, h, false).map(|_| ())
+        self.advance(v_m, dv_m, h, None).map(|_| ())
     }
 
     /// Like [`step`](Self::step), but stops just past the first switch of the pads (where
-    /// the state has crossed to the other side and the mode has switched): returns the
-    /// length stepped, h if the pads did not switch. On error nothing changes.
-    pub fn step_to_switch(&mut self, v_m: f64, dv_m: f64, h: f64) -> Result<f64, HybridError> {
-        self.advance(v_m, dv_m, h, true)
+    /// the state has crossed to the other side and the mode has switched) that lies at least
+    /// `least` into the step (a switch before it is stepped across, as in `step`: an early
+    /// return must move the importer's time, see [`least_progress`]): returns the length
+    /// stepped, h if the pads did not switch. On error nothing changes.
+    pub fn step_to_switch(
+        &mut self,
+        v_m: f64,
+        dv_m: f64,
+        h: f64,
+        least: f64,
+    ) -> Result<f64, HybridError> {
+        self.advance(v_m, dv_m, h, Some(least))
     }
 
-    /// A step over h, or (`to_switch`) up to the first switch; returns the length stepped.
-    /// Inlined, so that `step`'s fast path is the same code as before `to_switch` existed.
+    /// A step over h, or (`to_switch`: Some(least)) up to the first switch at least `least`
+    /// into it; returns the length stepped. Inlined, so that `step`'s fast path is the same
+    /// code as before `to_switch` existed.
     #[inline]
     fn advance(
         &mut self,
         v_m: f64,
         dv_m: f64,
         h: f64,
-        to_switch: bool,
+        to_switch: Option<f64>,
     ) -> Result<f64, HybridError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(DiscretizeError::BadStep(h).into());
@@ -474,13 +502,14 @@ impl HybridStepper {
         v_m: f64,
         dv_m: f64,
         h: f64,
-        to_switch: bool,
+        to_switch: Option<f64>,
     ) -> Result<f64, HybridError> {
         let mut events = Events::default();
         let mut done = 0.0;
         let (pieces, count) = self.pieces(v_m, dv_m, h);
         for &(length, u, du) in &pieces[..count] {
-            match self.step_piece(u, du, length, h, &mut events, to_switch)? {
+            let least = to_switch.map(|least| least - done);
+            match self.step_piece(u, du, length, h, &mut events, least)? {
                 Some(at) => return Ok(done + at),
                 None => done += length,
             }
@@ -514,7 +543,7 @@ impl HybridStepper {
         length: f64,
         h: f64,
         events: &mut Events,
-        to_switch: bool,
+        to_switch: Option<f64>,
     ) -> Result<Option<f64>, HybridError> {
         let mut done = 0.0;
         loop {
@@ -541,7 +570,8 @@ impl HybridStepper {
                     switches: events.switches,
                 });
             }
-            let (trial, confirmed) = self.step_to_crossing(u_now, du, t, rest, h, to_switch)?;
+            let (trial, confirmed) =
+                self.step_to_crossing(u_now, du, t, rest, h, to_switch.is_some())?;
             let at = trial.h;
             self.active_mut().stepper.set_dd_state(trial.state);
             done += at;
@@ -554,7 +584,7 @@ impl HybridStepper {
                 self.pads = other;
                 self.switches += 1;
                 events.switches += 1;
-                if to_switch && done < length {
+                if to_switch.is_some_and(|least| done >= least) && done < length {
                     return Ok(Some(done));
                 }
             }
@@ -629,6 +659,33 @@ mod tests {
                     );
                 }
                 assert_eq!(unilateral.switches(), 0);
+            }
+        }
+    }
+
+    /// One huge 12 V step from rest: the pads never lift, so the unilateral law gives the
+    /// linear law's steady state. Its lifted mode, which this step never enters, overflows
+    /// over such a step (a free wedge's ramp); preparing it failed the step.
+    #[test]
+    fn a_huge_step_in_contact_reaches_the_steady_state_under_both_laws() {
+        let p = Parameters::default();
+        for id in ModelId::ALL {
+            for h in [1e3, 1e18, 1e300] {
+                let new = |law| HybridStepper::new(id, &p, law, 12.0).unwrap();
+                let (mut linear, mut unilateral) =
+                    (new(ContactLaw::Linear), new(ContactLaw::Unilateral));
+                let Ok(()) = linear.step(12.0, 0.0, h) else {
+                    continue;
+                };
+                unilateral
+                    .step(12.0, 0.0, h)
+                    .unwrap_or_else(|e| panic!("{id}, h = {h:e}: {e}"));
+                assert_eq!(unilateral.pads(), Pads::Contact, "{id}, h = {h:e}");
+                let (f_l, f_u) = (linear.output(0, 12.0), unilateral.output(0, 12.0));
+                assert!(
+                    (f_u - f_l).abs() <= 1e-9 * f_l.abs() && f_l > 1e5,
+                    "{id}, h = {h:e}: F_c {f_u} against {f_l}"
+                );
             }
         }
     }
