@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the seven FMI 2.0 FMUs (Co-Simulation and Model Exchange) into target/fmu/<ID>.fmu
+# Builds the eight FMUs (the seven brakes and the quarter vehicle; Co-Simulation and Model
+# Exchange) for FMI 2.0 into target/fmu/<ID>.fmu and for FMI 3.0 into target/fmu3/<ID>.fmu,
 # and checks them. Works on a fresh machine: installs libclang (which fmi-sys needs) with
 # apt-get when it is missing and this script may, and the portable-build toolchain from PyPI;
 # needs no zip program (Python's zipfile packs the FMUs).
@@ -53,6 +54,29 @@ else
     echo "build_fmu.sh: WARNING: portable builds are set up for x86_64 only; building natively on $(uname -m)" >&2
 fi
 
+# The checks both FMI versions' archives pass.
+# The newest glibc symbol version a Linux library needs (readelf reads every architecture's
+# ELF), refused when newer than the baseline of a portable build.
+check_glibc() {
+    local lib=$1 glibc
+    glibc=$(readelf -W --dyn-syms "$lib" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -n 1)
+    if [ -n "$portable" ] && [ "$(printf '%s\n%s\n' "$glibc" "$GLIBC_BASELINE" | sort -V | tail -n 1)" != "$GLIBC_BASELINE" ]; then
+        echo "build_fmu.sh: $lib needs GLIBC_$glibc, newer than the baseline $GLIBC_BASELINE" >&2
+        exit 1
+    fi
+    echo "$glibc"
+}
+# The archive holds at least the files named after it.
+check_layout() {
+    python3 - "$@" <<'EOF'
+import sys, zipfile
+path, need = sys.argv[1], set(sys.argv[2:])
+missing = need - set(zipfile.ZipFile(path).namelist())
+if missing:
+    sys.exit(f"build_fmu.sh: {path} lacks {sorted(missing)}")
+EOF
+}
+
 cargo build --release --quiet --bin ewb --bin ewb-fmu
 if [ -n "$portable" ]; then
     echo "build_fmu.sh: building the FMU libraries for glibc >= $GLIBC_BASELINE (cargo zigbuild --release --target $portable)"
@@ -102,7 +126,8 @@ elif windows_toolchain; then
             diff <(echo "$linux") <(echo "$exports") >&2 || true
             exit 1
         fi
-        x86_64-w64-mingw32-strip -o "target/binaries/win64/$id.dll" "$dll"
+        # Stripped by the linker (scripts/windows/linker.sh): strip here would stamp the time.
+        cp "$dll" "target/binaries/win64/$id.dll"
     done
     windows=win64
 fi
@@ -143,28 +168,15 @@ for id in $FMUS; do
 
     # Checks: the archive's layout, that the library exports the fmi2 functions only, and the
     # newest glibc symbol version it needs.
-    python3 - "$out/$id.fmu" "$id" $windows <<'EOF'
-import sys, zipfile
-path, ident = sys.argv[1], sys.argv[2]
-names = set(zipfile.ZipFile(path).namelist())
-need = {"modelDescription.xml", "model.png", f"binaries/linux64/{ident}.so", "documentation/index.html"}
-if "win64" in sys.argv[3:]:
-    need.add(f"binaries/win64/{ident}.dll")
-missing = need - names
-if missing:
-    sys.exit(f"build_fmu.sh: {path} lacks {sorted(missing)}")
-EOF
+    check_layout "$out/$id.fmu" modelDescription.xml model.png "binaries/linux64/$id.so" \
+        documentation/index.html ${windows:+"binaries/win64/$id.dll"}
     extra=$(nm -D --defined-only "$lib" | awk '{print $3}' | grep -v '^fmi2' || true)
     if [ -n "$extra" ]; then
         echo "build_fmu.sh: $lib exports symbols other than fmi2*: $extra" >&2
         exit 1
     fi
     count=$(nm -D --defined-only "$lib" | grep -c ' T fmi2')
-    glibc=$(objdump -T "$lib" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -n 1)
-    if [ -n "$portable" ] && [ "$(printf '%s\n%s\n' "$glibc" "$GLIBC_BASELINE" | sort -V | tail -n 1)" != "$GLIBC_BASELINE" ]; then
-        echo "build_fmu.sh: $lib needs GLIBC_$glibc, newer than the baseline $GLIBC_BASELINE" >&2
-        exit 1
-    fi
+    glibc=$(check_glibc "$lib")
     echo "  $out/$id.fmu ($count fmi2 functions exported; needs GLIBC_$glibc; binaries: $platforms)"
 done
 echo "build_fmu.sh: $(echo $FMUS | wc -w) FMUs in $out/"
@@ -188,8 +200,8 @@ fi
 for id in $FMUS; do
     cp "$libraries/libfmi3_$id.so" "target/binaries3/x86_64-linux/$id.so"
     if [ -n "$windows" ]; then
-        x86_64-w64-mingw32-strip -o "target/binaries3/x86_64-windows/$id.dll" \
-            "$WINDOWS_DIR/$WINDOWS_TARGET/release/examples/fmi3_$id.dll"
+        cp "$WINDOWS_DIR/$WINDOWS_TARGET/release/examples/fmi3_$id.dll" \
+            "target/binaries3/x86_64-windows/$id.dll"
     fi
     if [ -n "$aarch64" ]; then
         cp "$AARCH64_DIR/$AARCH64_TARGET/release/examples/libfmi3_$id.so" "target/binaries3/aarch64-linux/$id.so"
@@ -244,7 +256,16 @@ for id in $FMUS; do
         fi
     done
     count=$(nm -D --defined-only "$lib" | grep -c ' T fmi3')
-    echo "  $out3/$id.fmu (FMI 3.0; $count fmi3 functions exported; binaries: $platforms)"
+    # The same checks as FMI 2.0's: the layout, and glibc on both Linux platforms.
+    check_layout "$out3/$id.fmu" modelDescription.xml "binaries/x86_64-linux/$id.so" \
+        documentation/index.html terminalsAndIcons/terminalsAndIcons.xml terminalsAndIcons/icon.png \
+        ${windows:+"binaries/x86_64-windows/$id.dll"} ${aarch64:+"binaries/aarch64-linux/$id.so"}
+    glibc=$(check_glibc "$lib")
+    glibc_arm=""
+    if [ -n "$aarch64" ]; then
+        glibc_arm="; aarch64-linux needs GLIBC_$(check_glibc "target/binaries3/aarch64-linux/$id.so")"
+    fi
+    echo "  $out3/$id.fmu (FMI 3.0; $count fmi3 functions exported; needs GLIBC_$glibc$glibc_arm; binaries: $platforms)"
 done
 echo "build_fmu.sh: $(echo $FMUS | wc -w) FMI 3.0 FMUs in $out3/"
 

@@ -2,13 +2,19 @@
 # Builds fmusim, the Reference-FMUs' simulator (tag v0.0.39: fmusim left master later), from its
 # C sources into target/fmusim/fmusim, against Debian's libxml2, minizip, zlib and SUNDIALS
 # (CVODE 6.4, whose SUNContext_Create takes a NULL communicator where 7.x takes SUN_COMM_NULL;
-# the only difference fmusim meets). The sources come from a git directory of
-# modelica/Reference-FMUs: REFERENCE_FMUS_GIT, by default this machine's stored copy. Installs
-# the libraries with apt-get once (as root). Exits 2, saying why, where the sources are missing.
+# the only difference fmusim meets). The sources come from the git directory of a clone of
+# modelica/Reference-FMUs that REFERENCE_FMUS_GIT names (git clone
+# https://github.com/modelica/Reference-FMUs, then REFERENCE_FMUS_GIT=Reference-FMUs/.git; a
+# bare clone's directory serves too); there is no default. Installs the libraries with apt-get
+# once (as root). Exits 2, saying why, where the sources are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TAG=v0.0.39
-GIT="${REFERENCE_FMUS_GIT:-/work/.mirror/modelica+Reference-FMUs/repo}"
+GIT="${REFERENCE_FMUS_GIT:-}"
+if [ -z "$GIT" ]; then
+    echo "fmusim.sh: REFERENCE_FMUS_GIT is not set: clone https://github.com/modelica/Reference-FMUs and set it to the clone's .git directory (tag $TAG is needed)" >&2
+    exit 2
+fi
 OUT=target/fmusim
 PACKAGES="libxml2-dev libminizip-dev zlib1g-dev libsundials-dev"
 if [ -x "$OUT/fmusim" ] && [ "$(cat "$OUT/source" 2>/dev/null)" = "$GIT $TAG" ]; then

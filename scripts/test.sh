@@ -40,8 +40,9 @@ if [ -d target/binaries3/x86_64-windows ]; then
     source scripts/windows/toolchain.sh
     echo "test.sh: Rust FMI 3.0 C-ABI tests for Windows, under Wine, on target/binaries3/x86_64-windows"
     rm -f "$WINDOWS_DIR/trace3.txt"
+    # With the FMI 2.0 DLLs (windows_test names them) for the masters' zoo and the hand-overs.
     EWB_FMU3_LIBRARIES="$PWD/target/binaries3/x86_64-windows" EWB_TRACE3_WRITE="$WINDOWS_DIR/trace3.txt" \
-        windows_test --quiet -p ewb-fmu --test fmi3
+        windows_test --quiet -p ewb-fmu --test fmi3 --test masters --test promises
     traces3+=("$WINDOWS_DIR/trace3.txt")
 else
     echo "test.sh: WARNING: the FMI 3.0 FMUs carry no x86_64-windows binaries: their tests do not run" >&2
@@ -50,7 +51,8 @@ if [ -d target/binaries3/aarch64-linux ]; then
     source scripts/aarch64/toolchain.sh
     echo "test.sh: Rust FMI 3.0 C-ABI tests for aarch64, under QEMU, on target/binaries3/aarch64-linux"
     rm -f "$AARCH64_DIR/trace3.txt"
-    EWB_TRACE3_WRITE="$AARCH64_DIR/trace3.txt" aarch64_test --quiet -p ewb-fmu --test fmi3
+    # The masters' zoo on the FMI 3.0 libraries (aarch64 ships no FMI 2.0 ones).
+    EWB_TRACE3_WRITE="$AARCH64_DIR/trace3.txt" aarch64_test --quiet -p ewb-fmu --test fmi3 --test masters
     traces3+=("$AARCH64_DIR/trace3.txt")
 else
     echo "test.sh: WARNING: the FMI 3.0 FMUs carry no aarch64-linux binaries: their tests do not run" >&2

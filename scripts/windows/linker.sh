@@ -3,7 +3,9 @@
 # - rustc hands the linker a .def file exporting every #[no_mangle] function of every linked
 #   crate, fmi-sys's callback_log included (--exclude-symbols does not remove it): the DLL
 #   is to export the FMI functions alone (fmi2* or fmi3*), so the .def file is cut to those.
-# - No PE timestamp (--no-insert-timestamp): the same sources give the same DLL.
+# - No PE timestamp (--no-insert-timestamp), and the symbols stripped by the linker itself
+#   (-s): the same sources give the same DLL. MinGW's strip, run afterwards, wrote the current
+#   time into the PE header (and its checksum), so two builds differed in 4 bytes.
 # build_fmu.sh sets it as CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER (scripts/windows/build.sh).
 set -euo pipefail
 args=()
@@ -17,4 +19,4 @@ for a in "$@"; do
         args+=("$a")
     fi
 done
-exec x86_64-w64-mingw32-gcc "${args[@]}" -Wl,--no-insert-timestamp
+exec x86_64-w64-mingw32-gcc "${args[@]}" -s -Wl,--no-insert-timestamp

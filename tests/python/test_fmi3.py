@@ -273,6 +273,24 @@ def test_model_exchange_with_cvode_agrees_with_co_simulation(model):
     assert np.min(me["F_c"]) >= 0.0
 
 
+@pytest.mark.parametrize("version", ["fmu", "fmu3"])
+@pytest.mark.parametrize("model", ref.MODELS)
+def test_model_exchange_runs_at_fmpys_defaults_in_both_versions(model, version):
+    """An importer's default run: fmpy's CVODE at its default tolerance and output interval,
+    12 V for 0.3 s then -12 V (lift-off) over 2 s, must finish in either version's FMU (issue
+    32 found the FMI 3.0 FMUs of four models stopped with "mxstep steps taken" after the
+    lift-off, where their FMI 2.0 FMUs, whose nominals are 1, passed; not reproduced on this
+    machine's fmpy 0.3.32), and give the pads' physics: F_c >= 0, the pads off at the end."""
+    rows = [(0.0, 12.0), (0.3, 12.0), (0.3, -12.0), (2.0, -12.0)]
+    step = np.array(rows, dtype=[("time", float), ("V_m", float)])
+    path = os.path.join(ROOT, "target", version, model + ".fmu")
+    r = simulate_fmu(path, fmi_type="ModelExchange", stop_time=2.0, input=step,
+                     output=["F_c", "X_w"])
+    assert r["time"][-1] == pytest.approx(2.0)
+    assert np.min(r["F_c"]) >= 0.0 and np.max(r["F_c"]) > 1e3
+    assert r["F_c"][-1] == 0.0 and r["X_w"][-1] < 0.0
+
+
 @pytest.mark.parametrize("model", ["EwbBenchmark", "EwbRom5"])
 def test_the_states_nominals_are_declared_and_answered(model):
     md = read_model_description(fmu3(model))

@@ -1,5 +1,6 @@
-//! One FMU instance: the FMI 2.0 state machines, the variable values and the log, in safe
-//! Rust. The C functions in `export` only translate pointers to and from it.
+//! One FMU instance: its state (checked against its FMI version's state machine, which the
+//! front end gives as a `Standard`), the variable values and the log, in safe Rust. The C
+//! functions of `fmi2::export` and `fmi3::export` only translate pointers to and from it.
 //!
 //! Every call goes through [`Instance::run`]: the state check once, then the call's body,
 //! which returns `Result<Status, Fault>`; a fault becomes an fmi2Status and one log message

@@ -76,7 +76,11 @@ pub trait Slave: Sized + Clone {
     /// views of one setting (an Enumeration and a Boolean for importers that cannot set
     /// Enumerations): the set changes both, and a call that sets both must agree. By
     /// default no variable implies another.
-    fn implied(_info: &FmuInfo, _vr: ValueReference, _value: &Value) -> Option<(ValueReference, Value)> {
+    fn implied(
+        _info: &FmuInfo,
+        _vr: ValueReference,
+        _value: &Value,
+    ) -> Option<(ValueReference, Value)> {
         None
     }
     /// The model at the start time, for a set of values that passed `check`.

@@ -1,5 +1,5 @@
-//! The seven EWB models as FMI 2.0 FMUs (Co-Simulation and Model Exchange), and the
-//! QuarterVehicle FMU (Co-Simulation) to brake with them ([`vehicle_fmu`]).
+//! The seven EWB models as FMI 2.0 and FMI 3.0 FMUs (Co-Simulation and Model Exchange), and
+//! the QuarterVehicle FMU (Co-Simulation) to brake with them ([`vehicle_fmu`]).
 //!
 //! The models (crate `ewb-models`, re-exported here whole) know nothing of FMI; the FMI layer
 //! (crate `fmi-export`, re-exported as [`fmi`]) knows nothing of brakes; [`brake_fmu`] is

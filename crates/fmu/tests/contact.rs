@@ -399,7 +399,10 @@ fn leaving_rest_into_the_disc_changes_no_event_domain() {
             let (rest, into, off) = (z(&vec![0.0; n]), z(&pressed), z(&lifted));
             let near = z(&rounded);
             assert!(rest <= 0.0 && into <= 0.0, "{name}: {rest}, {into}");
-            assert!(near <= 0.0, "{name}: X_w rounded below 0 flips the domain ({near})");
+            assert!(
+                near <= 0.0,
+                "{name}: X_w rounded below 0 flips the domain ({near})"
+            );
             if linear {
                 assert_eq!((rest, into, off), (-1.0, -1.0, -1.0), "{name}");
             } else {

@@ -388,7 +388,19 @@ impl Fmu {
 /// The value reference of a variable of the table all seven FMUs share, by its name in the
 /// modelDescription: tests name variables, they never count them.
 pub fn vr(name: &str) -> u32 {
-    vr_of(ModelId::Benchmark, name)
+    // Read off the table once: tests call this at every step.
+    static SHARED: std::sync::OnceLock<BTreeMap<&'static str, u32>> = std::sync::OnceLock::new();
+    let table = SHARED.get_or_init(|| {
+        info(ModelId::Benchmark)
+            .variables
+            .iter()
+            .enumerate()
+            .map(|(k, v)| (v.name, k as u32))
+            .collect()
+    });
+    *table
+        .get(name)
+        .unwrap_or_else(|| panic!("{} has no variable {name}", ModelId::Benchmark))
 }
 
 /// The value reference of a variable of one model's FMU (its state derivatives differ).

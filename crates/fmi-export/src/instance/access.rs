@@ -226,7 +226,10 @@ impl<S: Slave> Instance<S> {
             };
             match new().find(|&(v, _)| v == other) {
                 Some((_, given)) if given != implied => {
-                    let (a, b) = (&self.info.variables[vr.index()], &self.info.variables[other.index()]);
+                    let (a, b) = (
+                        &self.info.variables[vr.index()],
+                        &self.info.variables[other.index()],
+                    );
                     return Err(Fault::Error(format!(
                         "{} = {} and {} = {} disagree: they are one setting, and {0} = {1} \
                          is {2} = {}",

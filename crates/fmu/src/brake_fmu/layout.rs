@@ -102,7 +102,10 @@ impl Layout {
 
     /// Whether control and force_control disagree (a blob written apart from the sets).
     pub(super) fn control_conflict(&self, values: &Values) -> Option<String> {
-        let (control, flag) = (values.integer(self.control), values.boolean(self.force_control));
+        let (control, flag) = (
+            values.integer(self.control),
+            values.boolean(self.force_control),
+        );
         (flag != (self.control(values) == Control::Force)).then(|| {
             format!(
                 "control = {control} and force_control = {flag} are not allowed together: \

@@ -5,6 +5,7 @@
 
 mod describe;
 mod layout;
+mod model_exchange;
 mod saved;
 mod structure;
 mod table;
@@ -29,7 +30,8 @@ use fmi_export::variables::{Capabilities, Causality, FmuInfo, Value, ValueRefere
 use std::marker::PhantomData;
 use std::sync::Arc;
 
-/// An EWB model served as an FMI 2.0 slave (Co-Simulation and Model Exchange).
+/// An EWB model served as an FMU's model, for FMI 2.0 and FMI 3.0 alike (Co-Simulation and
+/// Model Exchange).
 pub struct BrakeSlave<M: Model> {
     /// Co-Simulation: the model stepped exactly, across lift-off and re-contact.
     stepper: HybridStepper,
@@ -92,11 +94,6 @@ impl<M: Model> BrakeSlave<M> {
             .sum()
     }
 
-    /// Model Exchange: the model of the current mode.
-    fn me_model(&self) -> &StateSpace {
-        &self.paper[usize::from(self.pads == Pads::Lifted)]
-    }
-
     /// The voltage the motor sees for the input in `values`, and d(V_drive)/d(V_m): 1 up to
     /// the supply limit, which is the paper's own 12 V input (the limit is inclusive), and 0
     /// beyond it. In force-request mode the ECU's held voltage, on which no input acts
@@ -126,27 +123,6 @@ impl<M: Model> BrakeSlave<M> {
         } else {
             rates.rate(self.layout.v_m)
         }
-    }
-
-    /// Model Exchange: what the ECU reads from the continuous states in `values`.
-    fn me_reading(&self, values: &Values) -> Reading {
-        let ss = self.me_model();
-        let (u, _) = self.drive(values);
-        let output =
-            |row: usize| self.times_states(ss.c.row(row).iter().copied(), values) + ss.d[row] * u;
-        Reading {
-            f_req: values.real(self.layout.f_req),
-            f_c: output(ewb_models::brake::F_C),
-            theta_m: output(ewb_models::brake::THETA_M),
-            omega_m: output(ewb_models::brake::OMEGA_M),
-        }
-    }
-
-    /// Model Exchange: X_w of the current mode (g theta_m in ROMs 5, 6, whose sign is
-    /// theta_m's).
-    fn me_travel(&self, values: &Values) -> f64 {
-        let ss = self.me_model();
-        self.times_states(ss.c.row(TRAVEL).iter().copied(), values)
     }
 }
 
@@ -213,7 +189,11 @@ impl<M: Model> Slave for BrakeSlave<M> {
 
     /// control = force (2) is force_control = true, and control = voltage (1) false: one
     /// setting, seen as an Enumeration and as a Boolean.
-    fn implied(info: &FmuInfo, vr: ValueReference, value: &Value) -> Option<(ValueReference, Value)> {
+    fn implied(
+        info: &FmuInfo,
+        vr: ValueReference,
+        value: &Value,
+    ) -> Option<(ValueReference, Value)> {
         let layout = Layout::of::<M>(info).ok()?;
         let force = table::control_value(Control::Force);
         match *value {
@@ -222,7 +202,10 @@ impl<M: Model> Slave for BrakeSlave<M> {
             }
             Value::Boolean(on) if vr == layout.force_control.vr() => {
                 let control = if on { Control::Force } else { Control::Voltage };
-                Some((layout.control.vr(), Value::Integer(table::control_value(control))))
+                Some((
+                    layout.control.vr(),
+                    Value::Integer(table::control_value(control)),
+                ))
             }
             _ => None,
         }
@@ -320,7 +303,10 @@ impl<M: Model> Slave for BrakeSlave<M> {
             _ => {}
         }
         let (row, factor) = self.output_row(vr);
-        self.physical(row, factor * self.stepper.output(row, self.stepper_input(values)))
+        self.physical(
+            row,
+            factor * self.stepper.output(row, self.stepper_input(values)),
+        )
     }
 
     fn output_derivative(&self, vr: ValueReference, values: &Values, rates: &InputRates) -> f64 {
@@ -561,79 +547,7 @@ impl<M: Model> BrakeSlave<M> {
         }
         y + 0.0
     }
-
-    /// Model Exchange: the event indicator for the continuous states in `values`, -X_w -
-    /// [`CONTACT_BAND`]: the pads lift where X_w falls below -CONTACT_BAND, so that a solver's
-    /// rounding of a brake pressed onto the disc from rest (X_w some 1e-42 m below 0) changes
-    /// no domain.
-    fn indicator(&self, values: &Values) -> f64 {
-        match self.law {
-            ContactLaw::Linear => -1.0,
-            ContactLaw::Unilateral => -self.me_travel(values) - CONTACT_BAND,
-        }
-    }
-
-    /// Model Exchange: the pads' mode for the continuous states in `values`.
-    fn update_pads(&mut self, values: &Values) {
-        let travel = self.me_travel(values);
-        // On the surface itself, the side the state is moving to.
-        let moving = || {
-            let ss = self.me_model();
-            let (u, _) = self.drive(values);
-            let dx: Vec<f64> = (0..ss.order())
-                .map(|k| self.times_states(ss.a.row(k).iter().copied(), values) + ss.b[k] * u)
-                .collect();
-            ss.c.row(TRAVEL)
-                .iter()
-                .zip(&dx)
-                .map(|(c, d)| c * d)
-                .sum::<f64>()
-        };
-        self.pads = if travel < -CONTACT_BAND || (travel == -CONTACT_BAND && moving() < 0.0) {
-            Pads::Lifted
-        } else {
-            Pads::Contact
-        };
-    }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Every variable the glue needs is in every model's table, and every output and
-    /// derivative has its role.
-    #[test]
-    fn every_model_finds_its_layout() {
-        for id in ModelId::ALL {
-            let info = info(id);
-            struct LayoutOf<'a>(&'a FmuInfo);
-            impl ewb_models::brake::ModelVisitor for LayoutOf<'_> {
-                type Output = Result<Layout, String>;
-                fn visit<M: Model>(self) -> Result<Layout, String> {
-                    Layout::of::<M>(self.0)
-                }
-            }
-            let layout = id.visit(LayoutOf(&info)).unwrap();
-            assert_eq!(layout.states.len(), id.order(), "{id}");
-            for (v, role) in info.variables.iter().zip(&layout.roles) {
-                let expected = match (v.causality, *role) {
-                    // T_b is F_c's row times the torque factor; the others their own row.
-                    (Causality::Output, Role::Output { row, torque }) => {
-                        ewb_models::brake::OUTPUTS[row] == if torque { "F_c" } else { v.name }
-                    }
-                    (Causality::Output, Role::Drive) => v.name == "V_drive",
-                    (Causality::Local, Role::Derivative(k)) => {
-                        v.name == format!("der({})", id.states()[k])
-                    }
-                    (Causality::Input, Role::Request) => v.name == "F_req",
-                    (Causality::Local, Role::Indicator) => v.name == table::CONTACT_INDICATOR,
-                    (Causality::Independent, Role::Value) => v.name == "time",
-                    (Causality::Input | Causality::Parameter, Role::Value) => true,
-                    _ => false,
-                };
-                assert!(expected, "{id} {}: {role:?}", v.name);
-            }
-        }
-    }
-}
+mod tests;

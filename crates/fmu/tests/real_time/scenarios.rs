@@ -43,7 +43,35 @@ pub enum Drive {
     Force,
 }
 
-/// One scenario: a drive, a contact law and a step size.
+/// How the master counts its time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Clock {
+    /// t = n h.
+    Multiplied,
+    /// t += h, as Ecos and many C masters do (continuing from lastSuccessfulTime is the
+    /// same sum): after some 8,000 steps of 1 ms its time is off n h by more than 1e-12 s.
+    Added,
+    /// t = n h moved by -2 ... 2 ulps, each step's size the difference of two such points.
+    Jittered,
+}
+
+impl Clock {
+    /// The communication point of step n, given the master's previous point and step.
+    fn point(self, n: u64, h: f64, previous: f64, last_h: f64) -> f64 {
+        let exact = n as f64 * h;
+        match self {
+            Clock::Multiplied => exact,
+            Clock::Added if n == 0 => 0.0,
+            Clock::Added => previous + last_h,
+            Clock::Jittered => {
+                let ulp = exact.next_up() - exact;
+                exact + ((n % 5) as f64 - 2.0) * ulp
+            }
+        }
+    }
+}
+
+/// One scenario: a drive, a contact law, a step size and a master's clock.
 #[derive(Clone, Copy, Debug)]
 pub struct Scenario {
     pub drive: Drive,
@@ -52,6 +80,7 @@ pub struct Scenario {
     pub h: f64,
     /// Simulated time [s].
     pub duration: f64,
+    pub clock: Clock,
 }
 
 impl Scenario {
@@ -61,11 +90,15 @@ impl Scenario {
         } else {
             "unilateral"
         };
-        match self.drive {
+        let drive = match self.drive {
             Drive::Voltage { amplitude } => {
                 format!("voltage +-{amplitude} V, {law}, h = {} s", self.h)
             }
             Drive::Force => format!("force 4 kN / 0 every 0.7 s, {law}, h = {} s", self.h),
+        };
+        match self.clock {
+            Clock::Multiplied => drive,
+            clock => format!("{drive}, clock {clock:?}"),
         }
     }
 
@@ -77,12 +110,14 @@ impl Scenario {
 /// The scenarios: lift-off and re-contact with and without saturation, the linear law, and
 /// force-request mode with steps shorter than, equal to and longer than T_ctrl.
 pub fn scenarios(duration: f64) -> Vec<Scenario> {
-    let s = |drive, contact, h| Scenario {
+    let on = |drive, contact, h, clock| Scenario {
         drive,
         contact,
         h,
         duration,
+        clock,
     };
+    let s = |drive, contact, h| on(drive, contact, h, Clock::Multiplied);
     vec![
         s(Drive::Voltage { amplitude: 12.0 }, 2, 1e-3),
         s(Drive::Voltage { amplitude: 15.0 }, 2, 1e-3),
@@ -91,6 +126,12 @@ pub fn scenarios(duration: f64) -> Vec<Scenario> {
         s(Drive::Force, 2, 2.5e-4),
         s(Drive::Force, 2, 4e-3),
         s(Drive::Force, 1, 1e-3),
+        // Masters that count time otherwise (issue 32): the instants on their communication
+        // points stay there, and no step is cut at a drifted one.
+        on(Drive::Force, 2, 1e-3, Clock::Added),
+        on(Drive::Force, 2, 2.5e-4, Clock::Added),
+        on(Drive::Force, 2, 1e-3, Clock::Jittered),
+        on(Drive::Voltage { amplitude: 12.0 }, 2, 1e-3, Clock::Added),
     ]
 }
 
@@ -153,11 +194,19 @@ pub fn run(calls: Calls, id: ModelId, scenario: Scenario, count: &dyn Fn(bool) -
         let mut y = [0.0; 3];
         let (mut crossings, mut saturated, mut last_x) = (0, 0, 0.0f64);
         let mut pushing = true;
+        let (mut t, mut last_h) = (0.0, scenario.h);
         for n in 0..steps {
             if n == 1 {
                 count(true);
             }
-            let t = n as f64 * scenario.h;
+            t = scenario.clock.point(n, scenario.h, t, last_h);
+            let next = scenario.clock.point(n + 1, scenario.h, t, scenario.h);
+            let h = if scenario.clock == Clock::Jittered {
+                next - t
+            } else {
+                scenario.h
+            };
+            last_h = h;
             let u = match scenario.drive {
                 Drive::Voltage { amplitude } => {
                     pushing = (pushing && last_x < 5e-5) || last_x < -5e-5;
@@ -167,7 +216,7 @@ pub fn run(calls: Calls, id: ModelId, scenario: Scenario, count: &dyn Fn(bool) -
                 Drive::Force => 0.0,
             };
             assert_eq!((calls.set_real)(c, &input, 1, &u), ok);
-            let status = (calls.do_step)(c, t, scenario.h, 1);
+            let status = (calls.do_step)(c, t, h, 1);
             assert_eq!(status, ok, "{id}, {}: step {n}", scenario.name());
             assert_eq!((calls.get_real)(c, outputs.as_ptr(), 3, y.as_mut_ptr()), ok);
             if n > 0 && (y[1] < 0.0) != (last_x < 0.0) {

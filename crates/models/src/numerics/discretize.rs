@@ -139,6 +139,10 @@ pub fn discretize_with_halvings(
     let mut piece = h;
     for _ in 0..count {
         piece *= 0.5;
+        // A step near the least double has fewer halvings than `count`: the rest underflow.
+        if piece == 0.0 {
+            break;
+        }
         let (s_j, scaled_j) = augmented.scaling(piece)?;
         let d = if scaled_j.to_bits() == h_scaled.to_bits() && s_j <= s {
             augmented.rounded(&chain[s_j as usize], piece)?
