@@ -101,7 +101,7 @@ def test_the_supply_limit_clamps_and_warns_once(model, capfd):
     printed = capfd.readouterr().out
     warnings = [line for line in printed.splitlines() if "exceeds the supply limit" in line]
     assert len(warnings) == 1, printed
-    assert warnings[0].startswith("[WARNING]") and "V_m = 30 V exceeds" in warnings[0]
+    assert warnings[0].startswith("[WARNING]") and "V_m = 30.0 V exceeds" in warnings[0]
 
 
 @pytest.mark.parametrize("model", ref.MODELS)

@@ -136,6 +136,21 @@ pub fn interface_of(call: Call) -> Option<Interface> {
     }
 }
 
+/// The states from Initialization Mode on in which values and derivatives can be got.
+fn gettable(state: State) -> bool {
+    use State::*;
+    matches!(
+        state,
+        InitializationMode
+            | EventMode
+            | ContinuousTimeMode
+            | StepComplete
+            | StepFailed
+            | Terminated
+            | Error
+    )
+}
+
 /// Whether FMI 3.0 allows the call in `state` of an instance of `interface` (a function of
 /// the other interface is never allowed; Error allows the getters, reset and free, Fatal only
 /// free).
@@ -158,27 +173,8 @@ pub fn allows(call: Call, state: State, interface: Interface) -> bool {
             EventMode | ContinuousTimeMode | StepComplete | StepFailed
         ),
         // FMI 3.0.2: the start values can be got in Instantiated too (the Reference-FMUs do).
-        Call::GetValues(_) | Call::GetOther(_) => matches!(
-            state,
-            Instantiated
-                | InitializationMode
-                | EventMode
-                | ContinuousTimeMode
-                | StepComplete
-                | StepFailed
-                | Terminated
-                | Error
-        ),
-        Call::GetDirectionalDerivative | Call::GetAdjointDerivative => matches!(
-            state,
-            InitializationMode
-                | EventMode
-                | ContinuousTimeMode
-                | StepComplete
-                | StepFailed
-                | Terminated
-                | Error
-        ),
+        Call::GetValues(_) | Call::GetOther(_) => state == Instantiated || gettable(state),
+        Call::GetDirectionalDerivative | Call::GetAdjointDerivative => gettable(state),
         // In Continuous-Time Mode only Float64 of continuous inputs (the variable rule is
         // the instance's): the other types change at events only.
         Call::SetValues(t) => {
