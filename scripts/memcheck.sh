@@ -2,12 +2,11 @@
 # Runs crates/fmu/tests/memory_cycles.rs (FMU life cycles through the C ABI, each through every
 # path: both control modes, both interfaces, the FMU-state calls, reset, the vehicle) under
 # valgrind memcheck. Fails on any definitely or indirectly lost byte and on any invalid read
-# or write. 50 cycles per model by default (a leak of one cycle shows 50 times; about two
-# minutes), EWB_CYCLES=1000 for the long run (about twenty). Installs valgrind with apt-get when
-# it is missing.
+# or write. 200 cycles per model by default (a leak of one cycle shows 200 times; about a
+# minute), EWB_CYCLES=1000 for the long run. Installs valgrind with apt-get when it is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-export EWB_CYCLES="${EWB_CYCLES:-50}"
+export EWB_CYCLES="${EWB_CYCLES:-200}"
 if ! command -v valgrind >/dev/null; then
     apt-get install -y -qq valgrind >/dev/null 2>&1 || { apt-get update -qq && apt-get install -y -qq valgrind; }
 fi

@@ -83,5 +83,5 @@ fi
 echo "test.sh: Python tests"
 .venv/bin/python -m pytest -q tests/python
 
-echo "test.sh: valgrind memcheck of ${EWB_CYCLES:-50} life cycles per brake and a fifth as many of the vehicle (EWB_CYCLES sets the count)"
+echo "test.sh: valgrind memcheck of ${EWB_CYCLES:-200} life cycles per brake and a fifth as many of the vehicle (EWB_CYCLES sets the count)"
 scripts/memcheck.sh
