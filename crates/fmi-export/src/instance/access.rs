@@ -149,9 +149,10 @@ impl<S: Slave> Instance<S> {
         let mut states_set = false;
         for (vr, value) in new() {
             let v = &self.info.variables[vr.index()];
-            let is_state = self.info.states.contains(&vr);
+            // Asked only where it matters: fmi2SetReal of an input is per step.
+            let is_state = state_settable && self.info.states.contains(&vr);
             let settable = match (v.causality, v.variability) {
-                _ if is_state && state_settable => {
+                _ if is_state => {
                     if !matches!(value, Value::Real(x) if x.is_finite()) {
                         return Err(Fault::Error(format!(
                             "cannot set the state {} (value reference {vr}) to {}: it must be \

@@ -194,18 +194,17 @@ impl<M: Model> Slave for BrakeSlave<M> {
         vr: ValueReference,
         value: &Value,
     ) -> Option<(ValueReference, Value)> {
-        let layout = Layout::of::<M>(info).ok()?;
+        // By name, not the whole layout: this is asked of every parameter set.
+        let (control, flag) = (
+            info.value_reference("control")?,
+            info.value_reference("force_control")?,
+        );
         let force = table::control_value(Control::Force);
         match *value {
-            Value::Integer(c) if vr == layout.control.vr() => {
-                Some((layout.force_control.vr(), Value::Boolean(c == force)))
-            }
-            Value::Boolean(on) if vr == layout.force_control.vr() => {
-                let control = if on { Control::Force } else { Control::Voltage };
-                Some((
-                    layout.control.vr(),
-                    Value::Integer(table::control_value(control)),
-                ))
+            Value::Integer(c) if vr == control => Some((flag, Value::Boolean(c == force))),
+            Value::Boolean(on) if vr == flag => {
+                let mode = if on { Control::Force } else { Control::Voltage };
+                Some((control, Value::Integer(table::control_value(mode))))
             }
             _ => None,
         }
