@@ -1,7 +1,9 @@
-"""The Windows DLLs the FMUs carry hold no build time: the PE header's TimeDateStamp is 0
-(the linker's --no-insert-timestamp, and symbols stripped by the linker). MinGW's strip,
-which build_fmu.sh ran after linking, wrote the current time there, so two builds of the same
-sources differed in 4 bytes (and the checksum computed over them)."""
+"""What a release build's binaries must be, checked on the archives themselves: the Windows
+DLLs hold no build time (the PE header's TimeDateStamp is 0: the linker's
+--no-insert-timestamp, and symbols stripped by the linker; MinGW's strip, which build_fmu.sh
+ran after linking, wrote the current time there, so two builds of the same sources differed in
+4 bytes and the checksum over them), and no Linux library of either FMI version needs a glibc
+newer than 2.17."""
 import glob
 import os
 import struct
@@ -13,9 +15,29 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 
 
+def archives(version):
+    return sorted(glob.glob(os.path.join(ROOT, "target", version, "*.fmu")))
+
+
+def release_build(version):
+    """Whether target/<version> holds a release build (./build_fmu.sh with no option): every
+    archive carries Windows DLLs. scripts/report.sh leaves a --platforms native build of FMI
+    2.0 there, against this machine's glibc, which these checks are not for."""
+    found = archives(version)
+    return bool(found) and all(
+        any(n.endswith(".dll") for n in zipfile.ZipFile(p).namelist()) for p in found)
+
+
+def releases():
+    built = [v for v in ("fmu", "fmu3") if release_build(v)]
+    if not built:
+        pytest.skip("target/fmu and target/fmu3 hold no release build: run ./build_fmu.sh")
+    return built
+
+
 def dlls():
-    for version in ("fmu", "fmu3"):
-        for path in sorted(glob.glob(os.path.join(ROOT, "target", version, "*.fmu"))):
+    for version in releases():
+        for path in archives(version):
             with zipfile.ZipFile(path) as z:
                 for name in z.namelist():
                     if name.endswith(".dll"):
@@ -33,8 +55,43 @@ def pe_timestamp(data):
 
 def test_every_windows_dll_holds_no_build_time():
     found = list(dlls())
-    if not found:
-        pytest.skip("the FMUs carry no Windows DLLs (build_fmu.sh could not build them)")
-    assert len(found) == 16, [name for name, _ in found]
+    assert len(found) == 8 * len(releases()), [name for name, _ in found]
     stamped = {name: pe_timestamp(data) for name, data in found if pe_timestamp(data) != 0}
     assert not stamped, stamped
+
+
+PLATFORMS = {"fmu": ("linux64",), "fmu3": ("x86_64-linux", "aarch64-linux")}
+
+
+def linux_libraries():
+    for version in releases():
+        platforms = PLATFORMS[version]
+        for path in archives(version):
+            with zipfile.ZipFile(path) as z:
+                for name in z.namelist():
+                    if name.endswith(".so") and name.split("/")[1] in platforms:
+                        yield f"{version}/{os.path.basename(path)}:{name}", z.read(name)
+
+
+def test_every_linux_library_needs_at_most_glibc_2_17(tmp_path):
+    """The portable baseline, checked here on the archives themselves for both FMI versions
+    and both Linux platforms (build_fmu.sh checked FMI 2.0's x86_64 libraries alone)."""
+    import re
+    import shutil
+    import subprocess
+    if shutil.which("readelf") is None:
+        pytest.skip("readelf (binutils) is not installed")
+    found = list(linux_libraries())
+    newer = {}
+    for name, data in found:
+        lib = tmp_path / "lib.so"
+        lib.write_bytes(data)
+        symbols = subprocess.run(["readelf", "-W", "--dyn-syms", str(lib)], capture_output=True,
+                                 text=True, check=True).stdout
+        versions = {tuple(int(x) for x in v.split(".")) for v in re.findall(r"GLIBC_([0-9.]+)", symbols)}
+        if not versions:
+            continue
+        if max(versions) > (2, 17):
+            newer[name] = max(versions)
+    assert len(found) == sum(8 * len(PLATFORMS[v]) for v in releases()), len(found)
+    assert not newer, newer

@@ -77,3 +77,24 @@ def test_a_run_that_never_stops_is_said_and_written_as_null(tmp_path):
     (run,) = report["runs"]
     assert run["stopped"] is False
     assert run["stopping_distance_m"] is None and run["stopping_time_s"] is None
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--fmi", "4"], "--fmi 4 is not allowed: it must be 2, 3 or all"),
+    (["--platforms", "x86"], "'x86' is not allowed: the platforms are x86_64-linux"),
+    (["--platforms"], "--platforms needs a value"),
+    (["--bogus"], "unknown argument '--bogus'"),
+])
+def test_build_fmu_refuses_a_bad_option_before_building(args, says):
+    r = subprocess.run([os.path.join(ROOT, "build_fmu.sh"), *args], capture_output=True,
+                       text=True, timeout=30, cwd=ROOT)
+    assert r.returncode == 2 and says in r.stderr, (r.returncode, r.stderr)
+    assert "building" not in r.stdout
+
+
+def test_build_fmu_explains_its_options():
+    r = subprocess.run([os.path.join(ROOT, "build_fmu.sh"), "--help"], capture_output=True,
+                       text=True, timeout=30, cwd=ROOT)
+    assert r.returncode == 0
+    for word in ("--platforms", "native", "aarch64-linux", "--fmi 2|3|all"):
+        assert word in r.stdout, word
