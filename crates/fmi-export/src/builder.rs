@@ -232,4 +232,24 @@ mod tests {
             assert!(line.contains(attributes), "{line}");
         }
     }
+
+    /// A table whose FMI 3.0-only variable is not at its end is refused when it is built:
+    /// the serialised states and FMI 2.0's value references rely on the order. (Every table
+    /// of this workspace builds: the FMUs' tests instantiate each.)
+    #[test]
+    #[should_panic(expected = "declare the FMI 3.0 variables last")]
+    fn fmi3_only_variables_come_last() {
+        let real = Kind::Real {
+            unit: "1",
+            display_unit: None,
+            min: None,
+            max: None,
+        };
+        let _ = FmuInfo::builder("Order", "1", *b"ORDERING")
+            .variables(vec![
+                Variable::output("z", real).fmi3_only(),
+                Variable::input("u", real, Value::Real(0.0)),
+            ])
+            .build();
+    }
 }
