@@ -392,14 +392,12 @@ fn a_co_simulation_state_crosses_between_fmi_versions() {
             fmu3.free(c3);
             let name = format!("handover-3-{id}-{control:?}");
             let c2 = fmu2.instantiate(&name);
-            let mut state = std::ptr::null_mut();
             assert_eq!(
-                fmu2.deserialize(c2, &blob, &mut state),
+                fmu2.restore(c2, &blob),
                 ffi::OK,
                 "{:?}",
                 ffi::messages(&name)
             );
-            assert_eq!(fmu2.set_state(c2, state), ffi::OK);
             trace.extend(steps2(&fmu2, c2, control, Clock::Multiplied, half..STEPS));
             fmu2.free(c2);
             assert_same_bits(
@@ -519,14 +517,12 @@ fn a_model_exchange_state_crosses_between_fmi_versions() {
             let blob = fmu3.serialize(c3);
             let name = format!("me-handover-back-{id}-{control:?}");
             let back = fmu2.instantiate_me(&name);
-            let mut state = std::ptr::null_mut();
             assert_eq!(
-                fmu2.deserialize(back, &blob, &mut state),
+                fmu2.restore(back, &blob),
                 ffi::OK,
                 "{:?}",
                 ffi::messages(&name)
             );
-            assert_eq!(fmu2.set_state(back, state), ffi::OK);
             assert_eq!(bits(seen2(back)), bits(seen2(c2)), "{what}: FMI 3.0 -> 2.0");
             for c in [c2, back] {
                 fmu2.free(c);

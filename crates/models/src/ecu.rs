@@ -253,15 +253,16 @@ impl Ecu {
         self.sample(reading);
     }
 
-    /// Runs instant 0 again for a new reading, if it is the only instant run and `time` is
-    /// its own: FMI 3.0's importer sets the start's inputs in the Event Mode that follows
+    /// Runs instant 0 again for the request `f_req`, if it is the only instant run and `time`
+    /// is its own: FMI 3.0's importer sets the start's inputs in the Event Mode that follows
     /// initialization, where the instant's discrete state is computed. Instant 0 starts from
-    /// z = 0, so running it again is the same as running it once with these inputs.
-    pub fn rerun_start(&mut self, time: f64, reading: Reading) -> bool {
+    /// z = 0 and reads the plant at its start state under the 0 V an ECU holds before its
+    /// clock starts, so running it again is the same as running it once with this request.
+    pub fn rerun_start(&mut self, time: f64, plant: &HybridStepper, f_req: f64) -> bool {
         if self.next != 1 || time.to_bits() != self.start.to_bits() {
             return false;
         }
-        self.start(time, reading);
+        self.start(time, Reading::of(plant, 0.0, f_req));
         true
     }
 

@@ -346,6 +346,16 @@ impl Fmu {
         }
     }
 
+    /// fmi2DeSerializeFMUstate and fmi2SetFMUstate (as `ffi3::Fmu3::restore`); the status of
+    /// the first that fails.
+    pub fn restore(&self, c: fmi2Component, bytes: &[u8]) -> fmi2Status {
+        let mut state = std::ptr::null_mut();
+        match self.deserialize(c, bytes, &mut state) {
+            OK => self.set_state(c, state),
+            failed => failed,
+        }
+    }
+
     // ---- Model Exchange ----
 
     pub fn set_time(&self, c: fmi2Component, t: f64) -> fmi2Status {

@@ -282,8 +282,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
             return Ok(None);
         };
         let f_req = values.real(self.layout.f_req);
-        // Instant 0 read the plant under the 0 V an ECU holds before its clock starts.
-        if !ecu.rerun_start(time, Reading::of(&self.stepper, 0.0, f_req)) {
+        if !ecu.rerun_start(time, &self.stepper, f_req) {
             let reading = Reading::of(&self.stepper, ecu.held(), f_req);
             ecu.sample_due(time, reading);
         }
@@ -482,11 +481,10 @@ impl<M: Model> Slave for BrakeSlave<M> {
             self.update_pads(values);
         }
         let reading = self.me_reading(values);
-        let start = Reading::of(&self.stepper, 0.0, reading.f_req);
         let ecu = self.ecu.as_mut()?;
         // The inputs of the Event Mode after initialization are instant 0's (as
         // `update_at_event`); the stepper holds the start state there.
-        if !ecu.rerun_start(time, start)
+        if !ecu.rerun_start(time, &self.stepper, reading.f_req)
             && let Some(passed @ 1..) = ecu.sample_due(time, reading)
         {
             self.note = Some(format!(
