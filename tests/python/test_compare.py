@@ -32,8 +32,8 @@ def compare_roms_report(args):
 
 
 def ewb_compare(args):
-    """The JSON `ewb compare` prints ({} when it writes report.json: --out)."""
-    p = subprocess.run([EWB, "compare", *args], capture_output=True, text=True)
+    """The JSON `ewb compare --json` prints ({} when it writes report.json: --out)."""
+    p = subprocess.run([EWB, "compare", "--json", *args], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     return {} if p.stdout.startswith("ewb compare: wrote ") else json.loads(p.stdout)
 
@@ -124,6 +124,38 @@ def test_frequency_responses_equal_30_digit_solves():
             worst_double = max(worst_double, np.max(np.abs(double - exact) / np.abs(exact)))
     # The test discriminates: plain double precision misses this bound by far.
     assert worst_double > 1e-6, worst_double
+
+
+@pytest.mark.parametrize("case", ["paper-step", "fast-motor-step", "tangential-chirp"])
+def test_ewb_compare_prints_the_table_of_the_report(tmp_path, case):
+    """`ewb compare` without --json prints the table scripts/report.sh prints (compare_roms.py,
+    from the seven FMUs under fmpy), line for line, with the recommendation and its reason."""
+    p = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "compare_roms.py"),
+                        "--out", str(tmp_path), "--no-plots", *CASES[case]],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    start = next(k for k, line in enumerate(lines) if line.startswith("model "))
+    end = next(k for k, line in enumerate(lines) if line.startswith("recommended: ")) + 2
+    ours = subprocess.run([EWB, "compare", *CASES[case]], capture_output=True, text=True)
+    assert ours.returncode == 0, ours.stderr
+    ours = ours.stdout.rstrip("\n").splitlines()
+    theirs = lines[start:end]
+    assert len(ours) == len(theirs) and ours[0] == theirs[0]
+    # The rows column by column: names exactly, numbers to the 4 digits printed, and
+    # rounding noise (a model against itself, 1e-15 dB) as zero.
+    columns = [(0, 13), (14, 19), (20, 32), (33, 43), (44, 54), (55, 66), (67, 80), (81, 99)]
+    for a, b in zip(ours[1:], theirs[1:]):
+        if not a.startswith("Ewb"):
+            assert a == b
+            continue
+        assert len(a) == len(b) == len(ours[0]), (a, b)
+        for lo, hi in columns:
+            x, y = a[lo:hi].strip(), b[lo:hi].strip()
+            try:
+                assert close(float(x), float(y), 1.5e-3, floor=1e-9), (a, b)
+            except ValueError:
+                assert x == y, (a, b)
 
 
 @pytest.mark.parametrize("args, message", [

@@ -63,7 +63,7 @@ def test_sweep_writes_the_table_and_marks_invalid_and_self_locking_designs(tmp_p
         if row["status"] == "invalid":
             continue
         one = json.loads(subprocess.run(
-            [EWB, "compare", "--set", f"mu={row['mu']!r}", "--set", f"K_a={row['K_a']!r}",
+            [EWB, "compare", "--json", "--set", f"mu={row['mu']!r}", "--set", f"K_a={row['K_a']!r}",
              "--duration", "0.3", "--frequencies", "100"],
             capture_output=True, text=True).stdout)
         assert one["recommended"] == row["recommended"]

@@ -135,8 +135,8 @@ fn bad_input_is_named_and_fails() {
             2,
             "NAME=VALUE",
         ),
-        (&["matrices"], 2, "--model is required"),
-        (&["simulate"], 2, "unknown command"),
+        (&["matrices"], 2, "--model <ID>"),
+        (&["simulate"], 2, "unrecognized subcommand 'simulate'"),
     ];
     for (args, code, text) in cases {
         let (c, out, err) = ewb(args);
@@ -196,7 +196,54 @@ fn models_lists_the_seven_and_their_facts() {
     assert!((euler - d / k).abs() <= 1e-12 * euler);
     let (code, _, err) = ewb(&["models", "--yaml"]);
     assert_eq!(code, 2);
-    assert!(err.contains("models takes --json or nothing"));
+    assert!(err.contains("unexpected argument '--yaml'"), "{err}");
+}
+
+/// Rust's conventions (clap): help per subcommand and a version exit 0; a flag that does not
+/// exist exits 2 and is named; `compare` prints the table, `compare --json` the JSON.
+#[test]
+fn the_command_line_follows_rusts_conventions() {
+    for args in [
+        &["--help"][..],
+        &["compare", "--help"],
+        &["sweep", "--help"],
+        &["--version"],
+    ] {
+        let (code, out, err) = ewb(args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(!out.is_empty(), "{args:?}");
+    }
+    let (_, version, _) = ewb(&["--version"]);
+    assert_eq!(version.trim(), format!("ewb {}", env!("CARGO_PKG_VERSION")));
+    let (_, help, _) = ewb(&["compare", "--help"]);
+    assert!(
+        help.contains("--json") && help.contains("--tolerance-pct"),
+        "{help}"
+    );
+    let (code, out, err) = ewb(&["compare", "--no-such-flag"]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty() && err.contains("'--no-such-flag'"), "{err}");
+
+    let args = ["compare", "--duration", "0.3", "--frequencies", "100"];
+    let (code, table, err) = ewb(&args);
+    assert_eq!(code, 0, "{err}");
+    let (code, json, err) = ewb(&[&args[..], &["--json"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let lines: Vec<&str> = table.lines().collect();
+    assert!(
+        lines[0].starts_with("model") && lines[0].contains("RMSE [N]"),
+        "{table}"
+    );
+    for (model, line) in json["models"].as_array().unwrap().iter().zip(&lines[1..]) {
+        assert!(line.starts_with(model["id"].as_str().unwrap()), "{line}");
+    }
+    let recommended = format!("recommended: {}", json["recommended"].as_str().unwrap());
+    let reason = format!("  {}", json["reason"].as_str().unwrap());
+    assert_eq!(
+        &lines[lines.len() - 2..],
+        [recommended.as_str(), reason.as_str()]
+    );
 }
 
 /// Options that were accepted silently or broke the command: each is refused with exit 1
@@ -251,7 +298,14 @@ fn bad_comparison_and_sweep_options_are_refused_before_any_work() {
         ),
     ] {
         let (code, out, err) = ewb(&args);
-        assert_eq!(code, 1, "{args:?}: {out} {err}");
+        // A value the command line's parser refuses exits 2, as clap's errors do; a design or
+        // an experiment that cannot be run, 1.
+        let want = if args.contains(&"--frequencies") {
+            2
+        } else {
+            1
+        };
+        assert_eq!(code, want, "{args:?}: {out} {err}");
         assert!(err.contains(message), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }

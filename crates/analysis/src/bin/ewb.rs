@@ -1,85 +1,219 @@
-//! `ewb`: the EWB models from the command line.
+//! `ewb`: the EWB models from the command line (clap: each subcommand has its own --help;
+//! a malformed command line exits 2, a bad design or file 1).
 
+use clap::{Args, Parser, Subcommand};
 use ewb_analysis::comparison::{self, Experiment, InputKind};
 use ewb_analysis::design_file::DesignFile;
 use ewb_analysis::sweep::{Axis, Sweep};
-use ewb_models::brake::parameters::Actuation;
 use ewb_models::design::Design;
 use ewb_models::{ModelId, OUTPUTS, Parameters, brake::INPUT};
 use serde_json::json;
 use std::process::ExitCode;
 
-/// The usage text, with the model IDs and actuation names from the models' own tables.
-fn usage() -> String {
-    let models: Vec<&str> = ModelId::ALL.iter().map(|m| m.name()).collect();
-    let actuations: Vec<String> = Actuation::NAMES.iter().map(|n| format!("{n:?}")).collect();
-    format!(
-        "\
-usage: ewb matrices --model ID [--design FILE.toml] [--set NAME=VALUE]...
-       ewb models [--json]
-       ewb compare [--design FILE.toml] [--set NAME=VALUE]... [OPTIONS]
-       ewb sweep --vary NAME=LO:HI:log|lin:N [--vary ...] [--design FILE.toml]
-                 [--set NAME=VALUE]... [OPTIONS] [--out DIR] [--rows FROM:TO] [--threads N]
+/// The EWB models from the command line: their matrices, their catalog, and which ROM suits
+/// a design.
+#[derive(Parser)]
+#[command(name = "ewb", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
 
-Prints the continuous-time state-space matrices of one model as JSON:
-{{\"model\", \"states\", \"inputs\", \"outputs\", \"A\", \"B\", \"C\", \"D\"}} (row-major).
+#[derive(Subcommand)]
+enum Command {
+    /// Prints one model's continuous-time state-space matrices as JSON: {"model", "states",
+    /// "inputs", "outputs", "A", "B", "C", "D"} (row-major).
+    Matrices {
+        /// EwbBenchmark, EwbRom1 ... EwbRom6.
+        #[arg(long, value_name = "ID")]
+        model: String,
+        #[command(flatten)]
+        design: DesignArgs,
+    },
+    /// Prints the model IDs, one a line; with --json each model's order, states, what it
+    /// neglects and why, its equations, and facts of the paper design.
+    Models {
+        /// The catalog as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Compares each ROM's clamping force with the benchmark's (RMSE over every sample,
+    /// exact stepping with the design's contact law and supply limit) and their frequency
+    /// responses up to the bandwidth, and recommends the lowest-order ROM that is accurate
+    /// enough: the table of scripts/report.sh, or with --json the numbers in its
+    /// report.json's schema. --design and --set take every FMU parameter (r_eff, n_faces,
+    /// contact, x_gap, V_max, ...) too.
+    Compare(CompareArgs),
+    /// Runs compare over a grid: each --vary (one or two) from LO to HI in N points, on top of
+    /// --design and --set, on every core; progress and an estimate on stderr; the table as
+    /// JSON, or with --out DIR sweep.json and sweep.csv. Invalid designs are rows with status
+    /// "invalid" and the reason; self-locking ones are compared and marked "self-locking".
+    Sweep(SweepArgs),
+    /// (A command of ewb-fmu, which knows the FMUs.)
+    #[command(hide = true)]
+    ModelDescription {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        rest: Vec<String>,
+    },
+}
 
-  --model ID         {models}
-  --design FILE      a TOML design file: any of the parameters by name (SI units, alpha
-                     in rad, actuation = {actuations});
-                     the others keep the paper design's values
-  --set NAME=VALUE   overrides one parameter (after --design); repeatable
+/// The design: the paper's, a file's, and overrides.
+#[derive(Args)]
+struct DesignArgs {
+    /// A TOML design file: any of the parameters by name (SI units, alpha in rad, actuation =
+    /// "tangential" | "optimised"); the others keep the paper design's values.
+    #[arg(long, value_name = "FILE.toml")]
+    design: Option<String>,
+    /// Overrides one parameter (after --design); repeatable.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    sets: Vec<String>,
+}
 
-(The FMUs' modelDescription.xml files come from `ewb-fmu model-description`.)
+/// The experiment of compare and sweep.
+#[derive(Args)]
+struct ExperimentArgs {
+    /// step: V from t = 0; chirp: V sin, 0.1 to 20 Hz; random: levels in [-V, V] held 0.1 s
+    /// each (SplitMix64, --seed).
+    #[arg(long, value_name = "KIND", default_value = "step", value_parser = input_kind)]
+    input: String,
+    /// Input amplitude [V].
+    #[arg(long, value_name = "V", default_value_t = 12.0, value_parser = number, allow_negative_numbers = true)]
+    voltage: f64,
+    /// Simulated time [s].
+    #[arg(long, value_name = "T", default_value_t = 2.0, value_parser = number, allow_negative_numbers = true)]
+    duration: f64,
+    /// Communication step [s].
+    #[arg(long, value_name = "H", default_value_t = 1e-3, value_parser = number, allow_negative_numbers = true)]
+    step: f64,
+    /// Seed of the random input.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = seed, allow_negative_numbers = true)]
+    seed: u64,
+    /// Largest acceptable F_c RMSE in % of the benchmark's peak.
+    #[arg(long, value_name = "P", default_value_t = 1.0, value_parser = number, allow_negative_numbers = true)]
+    tolerance_pct: f64,
+    /// Frequency [rad/s] up to which the Bode magnitude must stay within 1 dB.
+    #[arg(long, value_name = "W", default_value_t = 1e3, value_parser = number, allow_negative_numbers = true)]
+    bandwidth: f64,
+    /// The models compared, comma-separated (all); the benchmark is always included.
+    #[arg(long, value_name = "A,B")]
+    models: Option<String>,
+    /// Frequencies from 1e-2 to 1e6 rad/s, log-spaced.
+    #[arg(long, value_name = "N", default_value_t = comparison::FREQUENCIES, value_parser = frequencies)]
+    frequencies: usize,
+}
 
-models prints the model IDs, one a line; with --json, each model's order, states, what it
-neglects and why, its equations, and facts of the paper design (eigenvalues, stiffness,
-the longest stable explicit-Euler step, F_c of a 12 V step).
+#[derive(Args)]
+struct CompareArgs {
+    #[command(flatten)]
+    design: DesignArgs,
+    #[command(flatten)]
+    experiment: ExperimentArgs,
+    /// Prints the numbers as JSON (report.json's schema) instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Writes DIR/report.json instead of printing.
+    #[arg(long, value_name = "DIR")]
+    out: Option<String>,
+    /// Adds each model's F_c/V_m at the frequencies to the JSON: "frequency_response":
+    /// {"w_rad_s": [...], ID: {"re": [...], "im": [...]}}.
+    #[arg(long)]
+    responses: bool,
+    /// Accepted as compare_roms.py takes it; ewb draws no plots.
+    #[arg(long, hide = true)]
+    no_plots: bool,
+}
 
-compare compares each ROM's clamping force with the benchmark's (RMSE over every sample,
-exact stepping with the design's contact law and supply limit), their frequency responses
-up to the bandwidth, and recommends the lowest-order ROM that is accurate enough: the
-numbers of scripts/compare_roms.py, as JSON in its report.json's schema. Here --design and
---set take every FMU parameter (r_eff, n_faces, contact, x_gap, V_max, ...) too. OPTIONS:
+#[derive(Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    design: DesignArgs,
+    #[command(flatten)]
+    experiment: ExperimentArgs,
+    /// A parameter and its grid: NAME=LO:HI:log|lin:N (any numeric parameter); one or two.
+    #[arg(long, value_name = "NAME=LO:HI:log|lin:N")]
+    vary: Vec<String>,
+    /// Writes DIR/sweep.json and DIR/sweep.csv instead of printing the JSON.
+    #[arg(long, value_name = "DIR")]
+    out: Option<String>,
+    /// Computes only these grid points (row-major, the first --vary slowest): a chunk, as
+    /// scripts/design_map.py --dask distributes them.
+    #[arg(long, value_name = "FROM:TO")]
+    rows: Option<String>,
+    /// Worker threads (every core).
+    #[arg(long, value_name = "N", value_parser = threads)]
+    threads: Option<usize>,
+}
 
-  --input step|chirp|random  step: V from t = 0; chirp: V sin, 0.1 to 20 Hz; random: levels
-                     in [-V, V] held 0.1 s each (SplitMix64, --seed) (step)
-  --voltage V        input amplitude [V] (12)
-  --duration T       simulated time [s] (2)
-  --step H           communication step [s] (1e-3)
-  --seed N           seed of the random input (1)
-  --tolerance-pct P  largest acceptable F_c RMSE in % of the benchmark's peak (1)
-  --bandwidth W      frequency [rad/s] up to which the Bode magnitude must stay within 1 dB (1e3)
-  --models A,B       the models compared (all); the benchmark is always included
-  --frequencies N    frequencies from 1e-2 to 1e6 rad/s, log-spaced ({frequencies})
-  --out DIR          (compare) writes DIR/report.json instead of printing it (--no-plots is
-                     accepted, as compare_roms.py takes it; ewb draws no plots)
-  --responses        (compare) adds each model's F_c/V_m at those frequencies to the JSON:
-                     \"frequency_response\": {{\"w_rad_s\": [...], ID: {{\"re\": [...], \"im\": [...]}}}}
+fn number(text: &str) -> Result<f64, String> {
+    text.trim()
+        .parse::<f64>()
+        .map_err(|_| format!("{text:?} is not a number"))
+}
 
-sweep runs compare over a grid: each --vary (one or two; any numeric parameter) from LO to
-HI in N points, log- or lin-spaced, on top of --design and --set. It uses every core
-(--threads N), reports progress on stderr and prints the table as JSON, or with --out DIR
-writes DIR/sweep.json and DIR/sweep.csv. --rows FROM:TO computes only those grid points (in
-row-major order, the first --vary slowest): a chunk, as scripts/design_map.py --dask
-distributes them. Invalid designs are rows with status \"invalid\" and the reason;
-self-locking ones are compared and marked \"self-locking\".
-",
-        models = models.join(", "),
-        actuations = actuations.join(" | "),
-        frequencies = comparison::FREQUENCIES,
-    )
+fn seed(text: &str) -> Result<u64, String> {
+    text.parse().map_err(|_| {
+        format!(
+            "--seed = {text:?} is not allowed: it must be an integer from 0 to {}",
+            u64::MAX
+        )
+    })
+}
+
+fn frequencies(text: &str) -> Result<usize, String> {
+    text.parse::<usize>()
+        .ok()
+        .filter(|n| (2..=comparison::MAX_FREQUENCIES).contains(n))
+        .ok_or_else(|| {
+            format!(
+                "--frequencies = {text} is not allowed: it must be an integer from 2 to {}",
+                comparison::MAX_FREQUENCIES
+            )
+        })
+}
+
+fn input_kind(text: &str) -> Result<String, String> {
+    match text {
+        "step" | "chirp" | "random" => Ok(text.to_string()),
+        _ => Err(format!(
+            "--input = {text:?} is not allowed: it must be step, chirp or random"
+        )),
+    }
+}
+
+/// The most threads `ewb sweep --threads` starts.
+const MAX_THREADS: usize = 1024;
+
+fn threads(text: &str) -> Result<usize, String> {
+    text.parse::<usize>()
+        .ok()
+        .filter(|n| (1..=MAX_THREADS).contains(n))
+        .ok_or_else(|| {
+            format!(
+                "--threads = {text:?} is not allowed: it must be an integer from 1 to {MAX_THREADS}"
+            )
+        })
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Matrices { model, design } => matrices(&model, design),
+        Command::Models { json } => models(json),
+        Command::Compare(args) => compare(args),
+        Command::Sweep(args) => sweep(args),
+        Command::ModelDescription { .. } => Err(Failure::Usage(
+            "model-description is a command of ewb-fmu, which knows the FMUs: \
+             cargo run --release --bin ewb-fmu -- model-description --out modelDescription"
+                .into(),
+        )),
+    };
+    match result {
         Ok(out) => {
             println!("{out}");
             ExitCode::SUCCESS
         }
         Err(Failure::Usage(msg)) => {
-            eprintln!("ewb: {msg}\n\n{}", usage());
+            eprintln!("error: {msg}\n\nFor more information, try '--help'.");
             ExitCode::from(2)
         }
         Err(Failure::Input(msg)) => {
@@ -90,70 +224,25 @@ fn main() -> ExitCode {
 }
 
 enum Failure {
-    /// The command line is malformed.
+    /// The command line is malformed (clap's own errors exit 2 before this).
     Usage(String),
     /// The command line is well-formed but names a bad value, file or design.
     Input(String),
 }
 
-fn run(args: &[String]) -> Result<String, Failure> {
-    let (command, rest) = args
-        .split_first()
-        .ok_or_else(|| Failure::Usage("no command given".into()))?;
-    match command.as_str() {
-        "matrices" => matrices(rest),
-        "model-description" => Err(Failure::Usage(
-            "model-description is a command of ewb-fmu, which knows the FMUs: \
-             cargo run --release --bin ewb-fmu -- model-description --out modelDescription"
-                .into(),
-        )),
-        "models" => models(rest),
-        "compare" => compare(rest),
-        "sweep" => sweep(rest),
-        "-h" | "--help" | "help" => Ok(usage().trim_end().to_string()),
-        other => Err(Failure::Usage(format!(
-            "unknown command {other:?}: the commands are matrices, models, compare and sweep"
-        ))),
+fn models(as_json: bool) -> Result<String, Failure> {
+    if !as_json {
+        return Ok(ModelId::ALL.map(ewb_models::ModelId::name).join("\n"));
     }
+    let catalog = ewb_analysis::catalog::catalog(&Parameters::default()).map_err(Failure::Input)?;
+    serde_json::to_string_pretty(&catalog).map_err(|e| Failure::Input(e.to_string()))
 }
 
-fn models(args: &[String]) -> Result<String, Failure> {
-    match args {
-        [] => Ok(ModelId::ALL.map(ewb_models::ModelId::name).join("\n")),
-        [flag] if flag == "--json" => {
-            let catalog =
-                ewb_analysis::catalog::catalog(&Parameters::default()).map_err(Failure::Input)?;
-            serde_json::to_string_pretty(&catalog).map_err(|e| Failure::Input(e.to_string()))
-        }
-        other => Err(Failure::Usage(format!(
-            "models takes --json or nothing, not {other:?}"
-        ))),
-    }
-}
-
-fn matrices(args: &[String]) -> Result<String, Failure> {
-    let mut model = None;
-    let mut design = None;
-    let mut sets = Vec::new();
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        let mut value = |flag: &str| {
-            it.next()
-                .cloned()
-                .ok_or_else(|| Failure::Usage(format!("{flag} needs a value")))
-        };
-        match arg.as_str() {
-            "--model" => model = Some(value("--model")?),
-            "--design" => design = Some(value("--design")?),
-            "--set" => sets.push(value("--set")?),
-            other => return Err(Failure::Usage(format!("unknown option {other:?}"))),
-        }
-    }
-    let name = model.ok_or_else(|| Failure::Usage("--model is required".into()))?;
-    let id = ModelId::parse(&name).map_err(Failure::Input)?;
+fn matrices(name: &str, design: DesignArgs) -> Result<String, Failure> {
+    let id = ModelId::parse(name).map_err(Failure::Input)?;
     let p = read_design(
-        design,
-        &sets,
+        design.design,
+        &design.sets,
         ewb_analysis::design_file::parameters_from_toml,
         Parameters::set_by_name,
     )?;
@@ -205,120 +294,63 @@ fn read_design<T: Default>(
     Ok(design)
 }
 
-/// The most threads `ewb sweep --threads` starts.
-const MAX_THREADS: usize = 1024;
-
-/// The options of `compare` and `sweep`: the design and the experiment, and what remains.
-struct Options {
-    design: Design,
-    experiment: Experiment,
-    rest: Vec<(String, String)>,
-}
-
-/// Parses the design (--design, then each --set) and the experiment's options; other
-/// options (with their values) are returned for the command to read.
-fn options(args: &[String], extra: &[&str]) -> Result<Options, Failure> {
-    let mut design_file = None;
-    let mut sets = Vec::new();
-    let mut experiment = Experiment::default();
-    let (mut kind, mut seed) = ("step".to_string(), 1_u64);
-    let mut rest = Vec::new();
-    let mut it = args.iter();
-    while let Some(flag) = it.next() {
-        let value = it
-            .next()
-            .cloned()
-            .ok_or_else(|| Failure::Usage(format!("{flag} needs a value")))?;
-        let number = |v: &str| -> Result<f64, Failure> {
-            v.parse::<f64>()
-                .map_err(|_| Failure::Input(format!("{flag} = {v:?} is not a number")))
-        };
-        match flag.as_str() {
-            "--design" => design_file = Some(value),
-            "--set" => sets.push(value),
-            "--input" => kind = value,
-            "--voltage" => experiment.voltage = number(&value)?,
-            "--duration" => experiment.duration = number(&value)?,
-            "--step" => experiment.step = number(&value)?,
-            "--tolerance-pct" => experiment.tolerance_pct = number(&value)?,
-            "--bandwidth" => experiment.bandwidth = number(&value)?,
-            "--seed" => {
-                seed = value.parse().map_err(|_| {
-                    Failure::Input(format!(
-                        "--seed = {value:?} is not allowed: it must be an integer from 0 to {}",
-                        u64::MAX
-                    ))
-                })?;
-            }
-            "--frequencies" => {
-                experiment.frequencies = value.parse().map_err(|_| {
-                    Failure::Input(format!(
-                        "--frequencies = {value:?} is not allowed: it must be an integer from \
-                         2 to {}",
-                        comparison::MAX_FREQUENCIES
-                    ))
-                })?;
-            }
-            "--models" => {
-                let chosen = value
-                    .split(',')
-                    .map(str::trim)
-                    .filter(|m| !m.is_empty())
-                    .map(ModelId::parse)
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(Failure::Input)?;
-                // The catalog's order, the benchmark first: the reference of every comparison.
-                experiment.models = ModelId::ALL
-                    .into_iter()
-                    .filter(|m| *m == ModelId::Benchmark || chosen.contains(m))
-                    .collect();
-            }
-            other if extra.contains(&other) => rest.push((other.to_string(), value)),
-            other => return Err(Failure::Usage(format!("unknown option {other:?}"))),
-        }
+/// The design (--design, then each --set) and the experiment of compare and sweep.
+fn options(design: DesignArgs, e: ExperimentArgs) -> Result<(Design, Experiment), Failure> {
+    let mut experiment = Experiment {
+        voltage: e.voltage,
+        duration: e.duration,
+        step: e.step,
+        tolerance_pct: e.tolerance_pct,
+        bandwidth: e.bandwidth,
+        frequencies: e.frequencies,
+        ..Experiment::default()
+    };
+    if let Some(list) = e.models {
+        let chosen = list
+            .split(',')
+            .map(str::trim)
+            .filter(|m| !m.is_empty())
+            .map(ModelId::parse)
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(Failure::Input)?;
+        // The catalog's order, the benchmark first: the reference of every comparison.
+        experiment.models = ModelId::ALL
+            .into_iter()
+            .filter(|m| *m == ModelId::Benchmark || chosen.contains(m))
+            .collect();
     }
-    experiment.input = match kind.as_str() {
-        "step" => InputKind::Step,
+    experiment.input = match e.input.as_str() {
         "chirp" => InputKind::Chirp,
-        "random" => InputKind::Random { seed },
-        other => {
-            return Err(Failure::Input(format!(
-                "--input = {other:?} is not allowed: it must be step, chirp or random"
-            )));
-        }
+        "random" => InputKind::Random { seed: e.seed },
+        _ => InputKind::Step,
     };
     experiment.check().map_err(Failure::Input)?;
-    let design = read_design(design_file, &sets, Design::from_toml, Design::set_text)?;
-    Ok(Options {
-        design,
-        experiment,
-        rest,
-    })
+    let design = read_design(
+        design.design,
+        &design.sets,
+        Design::from_toml,
+        Design::set_text,
+    )?;
+    Ok((design, experiment))
 }
 
-fn compare(args: &[String]) -> Result<String, Failure> {
-    // The flags: --responses, and compare_roms.py's --no-plots (ewb draws none).
-    let with_responses = args.iter().any(|a| a == "--responses");
-    let args: Vec<String> = args
-        .iter()
-        .filter(|a| !matches!(a.as_str(), "--responses" | "--no-plots"))
-        .cloned()
-        .collect();
-    let mut o = options(&args, &["--out"])?;
-    o.experiment.keep_responses = with_responses;
-    let c =
-        comparison::compare(&o.design, &o.experiment).map_err(|e| Failure::Input(e.to_string()))?;
+fn compare(args: CompareArgs) -> Result<String, Failure> {
+    let (design, mut experiment) = options(args.design, args.experiment)?;
+    experiment.keep_responses = args.responses;
+    let c = comparison::compare(&design, &experiment).map_err(|e| Failure::Input(e.to_string()))?;
     for w in &c.warnings {
         eprintln!("ewb: warning: {w}");
     }
     let json =
-        serde_json::to_string_pretty(&c.to_json()).map_err(|e| Failure::Input(e.to_string()))?;
-    match o.rest.last() {
-        None => Ok(json),
-        Some((_, dir)) => {
-            let path = std::path::Path::new(dir).join("report.json");
-            std::fs::create_dir_all(dir)
-                .and_then(|()| std::fs::write(&path, json))
+        || serde_json::to_string_pretty(&c.to_json()).map_err(|e| Failure::Input(e.to_string()));
+    match args.out {
+        None if args.json || args.responses => json(),
+        None => Ok(c.table()),
+        Some(dir) => {
+            let path = std::path::Path::new(&dir).join("report.json");
+            let text = json()?;
+            std::fs::create_dir_all(&dir)
+                .and_then(|()| std::fs::write(&path, text))
                 .map_err(|e| Failure::Input(format!("cannot write {}: {e}", path.display())))?;
             Ok(format!("ewb compare: wrote {}", path.display()))
         }
@@ -346,30 +378,15 @@ fn writable(dir: &str) -> Result<(), Failure> {
         })
 }
 
-fn sweep(args: &[String]) -> Result<String, Failure> {
-    let o = options(args, &["--vary", "--out", "--rows", "--threads"])?;
-    let (mut axes, mut out, mut rows, mut threads) = (Vec::new(), None, None, None);
-    for (flag, value) in o.rest {
-        match flag.as_str() {
-            "--vary" => axes.push(Axis::parse(&value).map_err(Failure::Input)?),
-            "--out" => out = Some(value),
-            "--rows" => rows = Some(value),
-            _ => {
-                threads = Some(
-                    value
-                        .parse::<usize>()
-                        .ok()
-                        .filter(|n| (1..=MAX_THREADS).contains(n))
-                        .ok_or_else(|| {
-                            Failure::Input(format!(
-                                "--threads = {value:?} is not allowed: it must be an integer \
-                                 from 1 to {MAX_THREADS}"
-                            ))
-                        })?,
-                );
-            }
-        }
-    }
+fn sweep(args: SweepArgs) -> Result<String, Failure> {
+    let (design, experiment) = options(args.design, args.experiment)?;
+    let axes = args
+        .vary
+        .iter()
+        .map(|v| Axis::parse(v))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(Failure::Input)?;
+    let (out, rows, threads) = (args.out, args.rows, args.threads);
     for axis in &axes {
         if !Design::affects_comparison(&axis.name) {
             eprintln!(
@@ -383,7 +400,7 @@ fn sweep(args: &[String]) -> Result<String, Failure> {
     if let Some(dir) = &out {
         writable(dir)?;
     }
-    let sweep = Sweep::new(o.design, axes, o.experiment).map_err(Failure::Input)?;
+    let sweep = Sweep::new(design, axes, experiment).map_err(Failure::Input)?;
     let size = sweep.size();
     let range = match rows {
         None => 0..size,

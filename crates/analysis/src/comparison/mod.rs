@@ -20,6 +20,7 @@ use serde_json::{Value, json};
 mod experiment;
 mod python_format;
 mod recommendation;
+mod table;
 
 pub use experiment::{CommunicationStep, Experiment, InputKind};
 pub use python_format::{g, python_repr};
