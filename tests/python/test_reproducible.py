@@ -95,3 +95,16 @@ def test_every_linux_library_needs_at_most_glibc_2_17(tmp_path):
             newer[name] = max(versions)
     assert len(found) == sum(8 * len(PLATFORMS[v]) for v in releases()), len(found)
     assert not newer, newer
+
+
+@pytest.mark.parametrize("version", ["fmu", "fmu3"])
+def test_every_archive_entry_carries_the_fixed_date(version):
+    """The packager dates every entry 1980-01-01 00:00 (the zip format's earliest), so that
+    packing the same files again gives the same archive: no build time inside the FMU."""
+    found = archives(version)
+    if not found:
+        pytest.skip(f"target/{version} holds no FMUs: run ./build_fmu.sh")
+    for path in found:
+        with zipfile.ZipFile(path) as z:
+            dated = {i.filename: i.date_time for i in z.infolist() if i.date_time != (1980, 1, 1, 0, 0, 0)}
+            assert not dated, (path, dated)

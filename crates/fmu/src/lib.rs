@@ -8,6 +8,7 @@
 //! (FMI 3.0).
 
 pub mod brake_fmu;
+pub mod fmu_files;
 mod setting_variables;
 pub mod vehicle_fmu;
 

@@ -2,7 +2,7 @@
 //! modelDescription.xml files from the one table of variables (build_fmu.sh checks the
 //! committed ones against it).
 
-use ewb::ModelId;
+use ewb::fmu_files::{self, FmiVersion};
 use std::process::ExitCode;
 
 const USAGE: &str = "\
@@ -14,35 +14,21 @@ or with --out writes DIR/ID.xml for the given model or, without --model, for all
 terminals prints the FMI 3.0 FMU's terminalsAndIcons.xml. ID: EwbBenchmark, EwbRom1 ...
 EwbRom6, or QuarterVehicle (the vehicle to brake with them).";
 
-/// The vehicle FMU's identifier.
-const VEHICLE: &str = "QuarterVehicle";
-
 /// One FMU's modelDescription.xml by identifier, of FMI `version` (2 or 3).
 fn description_of(id: &str, version: u32) -> Result<String, String> {
-    match (id == VEHICLE, version) {
-        (true, 3) => Ok(ewb::vehicle_fmu::model_description3()),
-        (true, _) => Ok(ewb::vehicle_fmu::model_description()),
-        (false, version) => ModelId::parse(id)
-            .map(|m| match version {
-                3 => ewb::brake_fmu::model_description3(m),
-                _ => ewb::brake_fmu::model_description(m),
-            })
-            .map_err(|e| format!("{e}, or {VEHICLE}")),
-    }
-}
-
-/// One FMI 3.0 FMU's terminalsAndIcons.xml by identifier.
-fn terminals_of(id: &str) -> Result<String, String> {
-    if id == VEHICLE {
-        return ewb::vehicle_fmu::terminals_and_icons();
-    }
-    let model = ModelId::parse(id).map_err(|e| format!("{e}, or {VEHICLE}"))?;
-    ewb::brake_fmu::terminals_and_icons(model)
+    let version = if version == 3 {
+        FmiVersion::V3
+    } else {
+        FmiVersion::V2
+    };
+    fmu_files::model_description(id, version)
 }
 
 fn terminals(args: &[String]) -> Result<String, String> {
     match args {
-        [flag, id] if flag == "--model" => Ok(terminals_of(id)?.trim_end().to_string()),
+        [flag, id] if flag == "--model" => {
+            Ok(fmu_files::terminals_and_icons(id)?.trim_end().to_string())
+        }
         _ => Err("terminals takes --model ID".into()),
     }
 }
@@ -99,10 +85,10 @@ fn model_description(args: &[String]) -> Result<String, String> {
         (None, None) => Err("give --model, --out or both".into()),
         (model, Some(dir)) => {
             let ids = model.map(|m| vec![m]).unwrap_or_else(|| {
-                let mut all: Vec<String> =
-                    ModelId::ALL.iter().map(|m| m.name().to_string()).collect();
-                all.push(VEHICLE.to_string());
-                all
+                fmu_files::identifiers()
+                    .into_iter()
+                    .map(String::from)
+                    .collect()
             });
             std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {dir}: {e}"))?;
             let mut written = Vec::new();
