@@ -123,17 +123,20 @@ else
 fi
 
 cargo build --release --quiet --bin ewb --bin ewb-fmu --bin ewb-pack
+# The FMU libraries are built with -p ewb-fmu: cargo unifies the features of the shared
+# dependencies over the packages it builds, and the tools' dependencies (memchr's, through
+# object) would otherwise change the libraries' code.
 if [ -n "$portable" ]; then
     echo "build_fmu.sh: building the FMU libraries for glibc >= $GLIBC_BASELINE (cargo zigbuild --release --target $portable)"
     # cargo-zigbuild finds Zig through `python3 -m ziglang` of the toolchain's venv. It runs
     # from the toolchain's bin: Zig gives bindgen its header paths relative to the working
     # directory when they lie below it, and fmi-sys's build script runs elsewhere.
     (cd "$toolchain/bin" && PATH="$toolchain/bin:$PATH" cargo zigbuild --release --quiet \
-        --manifest-path "$OLDPWD/Cargo.toml" --examples --target "$portable")
+        --manifest-path "$OLDPWD/Cargo.toml" -p ewb-fmu --examples --target "$portable")
     libraries=target/x86_64-unknown-linux-gnu/release/examples
 else
     echo "build_fmu.sh: building the FMU libraries (cargo build --release)"
-    cargo build --release --quiet --examples
+    cargo build --release --quiet -p ewb-fmu --examples
     libraries=target/release/examples
 fi
 

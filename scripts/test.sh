@@ -67,7 +67,7 @@ fi
 # with the native build, bit for bit.
 export EWB_FMU_LIBRARIES="$PWD/target/binaries/linux64"
 echo "test.sh: Rust tests (on the shipped libraries in $EWB_FMU_LIBRARIES)"
-cargo build --release --quiet --examples
+cargo build --release --quiet -p ewb-fmu --examples
 cargo test --release
 
 # fmusim, the Reference-FMUs' simulator, from its sources (tests/python/test_fmusim.py runs

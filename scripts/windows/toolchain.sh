@@ -54,7 +54,7 @@ windows_env() {
 # Builds the FMU libraries for Windows: $WINDOWS_DIR/x86_64-pc-windows-gnu/release/examples.
 windows_build() {
     (windows_env && "$WINDOWS_CARGO" build --release --quiet --target "$WINDOWS_TARGET" \
-        -Zbuild-std --examples)
+        -Zbuild-std -p ewb-fmu --examples)
 }
 
 # A Wine prefix with the stand-in bcryptprimitives.dll that Wine 8 lacks (made once).

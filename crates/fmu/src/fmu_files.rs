@@ -1,6 +1,10 @@
 //! The eight FMUs by identifier, and the files of their archives that the code writes: the
 //! modelDescription.xml of each FMI version and FMI 3.0's terminalsAndIcons.xml. `ewb-fmu`
 //! and the packager (`ewb-pack`) both ask here, so that an identifier means one thing.
+//!
+//! Every function is `#[inline]`, so that it is compiled into the tools that call it and not
+//! into this crate's own code, which the FMU libraries link: with them the libraries are
+//! byte for byte what they were before this module existed (checked with ./build_fmu.sh).
 
 use crate::ModelId;
 
@@ -15,6 +19,7 @@ pub enum FmiVersion {
 }
 
 /// Every FMU's identifier: the seven brakes in the catalog's order, then the vehicle.
+#[inline]
 pub fn identifiers() -> Vec<&'static str> {
     ModelId::ALL
         .iter()
@@ -24,6 +29,7 @@ pub fn identifiers() -> Vec<&'static str> {
 }
 
 /// A brake's model, or the vehicle (`None`), by identifier; the error names the allowed ones.
+#[inline]
 fn model_of(id: &str) -> Result<Option<ModelId>, String> {
     if id == VEHICLE {
         return Ok(None);
@@ -34,6 +40,7 @@ fn model_of(id: &str) -> Result<Option<ModelId>, String> {
 }
 
 /// One FMU's modelDescription.xml.
+#[inline]
 pub fn model_description(id: &str, version: FmiVersion) -> Result<String, String> {
     Ok(match (model_of(id)?, version) {
         (None, FmiVersion::V2) => crate::vehicle_fmu::model_description(),
@@ -44,6 +51,7 @@ pub fn model_description(id: &str, version: FmiVersion) -> Result<String, String
 }
 
 /// One FMI 3.0 FMU's terminalsAndIcons.xml.
+#[inline]
 pub fn terminals_and_icons(id: &str) -> Result<String, String> {
     match model_of(id)? {
         None => crate::vehicle_fmu::terminals_and_icons(),
