@@ -285,6 +285,39 @@ def ewb_matrices(model, full_design, variables):
     return tuple(np.array(m[k], dtype=float) for k in ("A", "B", "C", "D"))
 
 
+def ewb_reduction(args, full_design, variables, models):
+    """Balanced truncation and residualisation of the benchmark, from `ewb compare` (the
+    reduction is in double-double arithmetic, in Rust): its "reduction" JSON and the lines it
+    prints below the recommendation."""
+    exe = os.path.join(ROOT, "target", "release", "ewb")
+    if not os.path.exists(exe):
+        raise UsageError(f"{exe} is missing: build it with ./build_fmu.sh")
+    parameters = {v.name: v for v in variables}
+    cmd = [exe, "compare"]
+    for k, v in full_design.items():
+        kind = parameters[k].type
+        if kind == "Enumeration":
+            value = item_name(parameters[k], v)
+        elif kind == "Integer":
+            value = str(int(v))
+        elif kind == "Boolean":
+            value = "true" if v else "false"
+        else:
+            value = repr(float(v))
+        cmd += ["--set", f"{k}={value}"]
+    cmd += ["--input", args.input, "--voltage", repr(args.voltage), "--duration", repr(args.duration),
+            "--step", repr(args.step), "--seed", str(args.seed),
+            "--tolerance-pct", repr(args.tolerance_pct), "--bandwidth", repr(args.bandwidth),
+            "--models", ",".join(models)]
+    table = subprocess.run(cmd, capture_output=True, text=True)
+    data = subprocess.run(cmd + ["--json"], capture_output=True, text=True)
+    if table.returncode != 0 or data.returncode != 0:
+        raise UsageError((table.stderr or data.stderr).strip())
+    lines = table.stdout.rstrip("\n").splitlines()
+    start = next(k for k, line in enumerate(lines) if line.startswith("recommended: ")) + 3
+    return json.loads(data.stdout)["reduction"], lines[start:]
+
+
 def frequency_response(abcd, w):
     """F_c / V_m at the frequencies w [rad/s]: C (jwI - A)^-1 B + D, first output row.
 
@@ -390,6 +423,7 @@ def main(argv=None):
         })
     recommended, reason = recommend(rows, args.tolerance_pct, args.bandwidth)
     law = contact_law(full, md.modelVariables)
+    reduction, reduction_lines = ewb_reduction(args, full, md.modelVariables, models)
     report = {
         "design": full,
         "contact_law": law,
@@ -404,6 +438,7 @@ def main(argv=None):
         "recommended": recommended,
         "reason": reason,
         "plots": [] if args.no_plots else plot_names(args),
+        "reduction": reduction,
     }
     with open(os.path.join(args.out, "report.json"), "w") as f:
         json.dump(report, f, indent=2)
@@ -430,7 +465,9 @@ def main(argv=None):
     print(f"\nbenchmark peak F_c {peak:.6g} N; RMSE below {10 * RESOLUTION * peak:.1g} N is below "
           "double-precision resolution")
     print(f"recommended: {recommended}\n  {reason}")
-    plots = [] if args.no_plots else plot(args, runs, signal, w, responses, peak)
+    print()
+    print("\n".join(reduction_lines))
+    plots = [] if args.no_plots else plot(args, runs, signal, w, responses, peak, reduction)
     print(f"compare_roms: wrote {', '.join(['report.json', 'report.csv'] + plots)} in {args.out}")
     return report
 
@@ -486,11 +523,46 @@ def group_label(group):
 
 def plot_names(args):
     """The plots, named after the input: step_responses.png for a step, and so on."""
-    return [f"{args.input}_responses.png", "errors.png", "bode.png"]
+    return [f"{args.input}_responses.png", "errors.png", "bode.png", "reduction.png"]
 
 
-def plot(args, runs, signal, w, responses, peak):
-    """The responses below their input, the errors, and the Bode plot. Returns the names."""
+def plot_reduction(path, reduction):
+    """The Hankel singular values of F_c/V_m, the a-priori bound of each order, the balanced
+    models' H-infinity errors and the physical ROMs' at their orders."""
+    import matplotlib.pyplot as plt
+    hsv = reduction.get("hankel_singular_values")
+    if not hsv:
+        return
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    orders = np.arange(1, len(hsv) + 1)
+    ax.semilogy(orders, hsv, "ko-", label="Hankel singular value sigma_k")
+    fc = [m for m in reduction["models"] if m["outputs"] == ["F_c"]]
+    bt = [m for m in fc if m["method"] == "bt"]
+    ax.semilogy([m["order"] for m in bt], [m["bound"] for m in bt], "s--", color="tab:gray",
+                label="a-priori bound 2 (sigma_{r+1} + ... + sigma_n) at order r")
+    for method, marker, colour in (("bt", "v", "tab:blue"), ("spa", "^", "tab:green")):
+        ms = [m for m in fc if m["method"] == method]
+        ax.semilogy([m["order"] for m in ms], [m["hinf_error"] for m in ms], marker, color=colour,
+                    ms=9, ls="none", label=f"{method.upper()}: H-infinity error at order r")
+    for model, err in reduction.get("rom_hinf_errors", {}).items():
+        if err is not None:
+            ax.semilogy([ORDER[model]], [err], "D", color="tab:red", ms=7, ls="none")
+            ax.annotate(model, (ORDER[model], err), textcoords="offset points", xytext=(6, 2),
+                        fontsize=8, color="tab:red")
+    ax.semilogy([], [], "D", color="tab:red", ls="none",
+                label="the paper's ROMs: H-infinity error at their order")
+    ax.set(xlabel="order k (or r)", ylabel="[N/V]", xticks=orders,
+           title="F_c/V_m: Hankel singular values, bounds and errors")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot(args, runs, signal, w, responses, peak, reduction):
+    """The responses below their input, the errors, the Bode plot and the reduction's
+    Hankel singular values. Returns the names."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -555,6 +627,7 @@ def plot(args, runs, signal, w, responses, peak):
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, names[2]), dpi=120)
     plt.close(fig)
+    plot_reduction(os.path.join(args.out, names[3]), reduction)
     return names
 
 

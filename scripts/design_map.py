@@ -284,7 +284,48 @@ def plot(table, out, paper):
         fig.savefig(os.path.join(out, "recommended.png"), dpi=120)
         plt.close(fig)
         files.append("recommended.png")
+    files.append(plot_least_order(table, out, title))
     return files, present + (["self-locking"] if locked.any() else [])
+
+
+def plot_least_order(table, out, title):
+    """least_order.png: per design, the least order of a balanced model of F_c (BT or SPA)
+    whose a-priori bound certifies the tolerance (ewb sweep's least_balanced_order), beside
+    the order of the recommended physical ROM."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from ewb_catalog import ORDER
+    axes, rows = table["axes"], table["rows"]
+    least = np.array([r.get("least_balanced_order") or np.nan for r in rows], dtype=float)
+    physical = np.array([ORDER[r["recommended"]] if r.get("recommended") else np.nan
+                         for r in rows], dtype=float)
+    if len(axes) == 2:
+        shape = [a["points"] for a in axes]
+        xe = cell_edges(axes[0]["values"], axes[0]["scale"])
+        ye = cell_edges(axes[1]["values"], axes[1]["scale"])
+        fig, grid = plt.subplots(1, 2, figsize=(11, 4.8), constrained_layout=True)
+        for ax, values, what in ((grid[0], least, "least certified balanced order"),
+                                 (grid[1], physical, "order of the recommended ROM")):
+            mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(values.reshape(shape).T),
+                                 cmap="viridis", vmin=0.5, vmax=5.5, shading="flat")
+            ax.set(xscale=axes[0]["scale"] if axes[0]["scale"] == "log" else "linear",
+                   yscale=axes[1]["scale"] if axes[1]["scale"] == "log" else "linear",
+                   xlabel=axes[0]["name"], ylabel=axes[1]["name"], title=what)
+        fig.colorbar(mesh, ax=grid, ticks=[1, 2, 3, 4, 5], label="order (blank: none of 1 to 4)")
+        fig.suptitle(title, fontsize=9)
+    else:
+        x = np.array(axes[0]["values"])
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        ax.step(x, least, where="mid", label="least certified balanced order (BT/SPA)")
+        ax.step(x, physical, where="mid", ls="--", label="order of the recommended ROM")
+        ax.set(xscale=axes[0]["scale"] if axes[0]["scale"] == "log" else "linear",
+               xlabel=axes[0]["name"], ylabel="order", yticks=[1, 2, 3, 4, 5], title=title)
+        ax.legend(fontsize=8)
+        ax.grid(True, alpha=0.3)
+        fig.tight_layout()
+    fig.savefig(os.path.join(out, "least_order.png"), dpi=110)
+    plt.close(fig)
+    return "least_order.png"
 
 
 def main(argv=None):

@@ -136,7 +136,8 @@ def test_ewb_compare_prints_the_table_of_the_report(tmp_path, case):
     assert p.returncode == 0, p.stderr
     lines = p.stdout.splitlines()
     start = next(k for k, line in enumerate(lines) if line.startswith("model "))
-    end = next(k for k, line in enumerate(lines) if line.startswith("recommended: ")) + 2
+    # To the end of the table: the recommendation and the balanced reduction below it.
+    end = next(k for k, line in enumerate(lines) if line.startswith("compare_roms: wrote"))
     ours = subprocess.run([EWB, "compare", *CASES[case]], capture_output=True, text=True)
     assert ours.returncode == 0, ours.stderr
     ours = ours.stdout.rstrip("\n").splitlines()

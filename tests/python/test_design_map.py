@@ -110,7 +110,7 @@ def test_the_map_shows_every_category_and_marks_the_paper_design(tmp_path):
     paper = design_map.paper_design(EWB)
     assert paper["mu"] == 0.35 and paper["K_a"] == 7.5e8
     files, categories = design_map.plot(table, str(tmp_path), paper)
-    assert files == ["recommended.png", "rmse.png"]
+    assert files == ["recommended.png", "rmse.png", "least_order.png"]
     assert "invalid" in categories and "self-locking" in categories
     assert {r["recommended"] for r in table["rows"] if r["recommended"]} <= set(categories)
 

@@ -51,11 +51,12 @@ def test_paper_design_reproduces_the_papers_findings(paper):
     for k in ("EwbRom3", "EwbRom5"):
         assert 1e4 <= m[k]["bode_departs_1dB_rad_s"] <= 5e4, m[k]
         assert m[k]["bode_max_dev_dB"] < 0.01
-    for name in ("report.json", "report.csv", "step_responses.png", "errors.png", "bode.png"):
+    for name in ("report.json", "report.csv", "step_responses.png", "errors.png", "bode.png",
+                 "reduction.png"):
         assert os.path.getsize(out / name) > 1000 or name.endswith(".csv")
     saved = json.load(open(out / "report.json"))
     assert saved["recommended"] == "EwbRom5"
-    assert saved["plots"] == ["step_responses.png", "errors.png", "bode.png"]
+    assert saved["plots"] == ["step_responses.png", "errors.png", "bode.png", "reduction.png"]
 
 
 def test_rmse_equals_an_independent_extended_precision_computation(paper):

@@ -6,6 +6,7 @@
 //! repetitions.
 
 use ewb_analysis::comparison::{Experiment, compare, responses};
+use ewb_analysis::reduction::reduce;
 use ewb_analysis::sweep::{Axis, Sweep};
 use ewb_models::design::Design;
 use std::fmt::Write as _;
@@ -60,6 +61,11 @@ fn main() {
     let curves = best(20, || {
         responses(&design, &report);
     });
+    let (w, h) = responses(&design, &goal);
+    let reduction = best(20, || {
+        reduce(&design, &goal, (&w, &h)).unwrap();
+    });
+    println!("of it, the balanced reduction: {:.2} ms", 1e3 * reduction);
     println!("one design, 200 frequencies: {:.2} ms", 1e3 * one);
     println!(
         "one design, 641 frequencies: {:.2} ms ({:.2} ms of them the frequency responses)",
@@ -101,7 +107,8 @@ fn main() {
          (`crates/analysis/benches/comparison.rs`), which rewrites this section.\n\n\
          | what | time | goal |\n|---|---|---|\n"
     );
-    writeln!(section, "| `ewb compare`'s work for one design: all seven models, the default 12 V step (2001 samples), 200 frequencies, one core | {:.1} ms | under 20 ms: **{}** |", 1e3 * one, if one < 0.02 { "met" } else { "not met" }).unwrap();
+    writeln!(section, "| `ewb compare`'s work for one design: all seven models, the default 12 V step (2001 samples), 200 frequencies, the balanced reduction, one core | {:.1} ms | under 20 ms: **{}** |", 1e3 * one, if one < 0.02 { "met" } else { "not met" }).unwrap();
+    writeln!(section, "| of it, the balanced reduction (crates/analysis/src/reduction: Gramians, HSVs, BT and SPA of orders 1 to 4 for F_c and for four outputs, their H-infinity errors and double-double steps, the ROMs' H-infinity errors) | {:.1} ms | |", 1e3 * reduction).unwrap();
     writeln!(section, "| the same with the report's 641 frequencies | {:.1} ms (frequency responses {:.1} ms of it) | |", 1e3 * full, 1e3 * curves).unwrap();
     match python {
         Some(s) => writeln!(section, "| scripts/compare_roms.py on the seven FMUs (fmpy, 30-digit mpmath Bode curves, 641 frequencies, no plots), the paper design, process start included | {s:.2} s | {:.0}x the Rust comparison with 641 frequencies |", s / full).unwrap(),

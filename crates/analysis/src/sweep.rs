@@ -327,6 +327,13 @@ impl Sweep {
             return row;
         };
         row["recommended"] = json!(c.recommended.name());
+        // The least order of a balanced model of F_c whose bound certifies the tolerance.
+        row["least_balanced_order"] = c
+            .reduction
+            .as_ref()
+            .ok()
+            .and_then(|r| r.least_order)
+            .map_or(Value::Null, |n| json!(n));
         row["benchmark_peak_F_c_N"] = json!(c.peak);
         let by_model = |f: &dyn Fn(&crate::comparison::ModelFigures) -> Value| -> Value {
             c.models
@@ -345,7 +352,11 @@ impl Sweep {
     pub fn to_csv(&self, points: &[Point]) -> String {
         let models: Vec<ModelId> = self.experiment.models.clone();
         let mut header: Vec<String> = self.axes.iter().map(|a| a.name.clone()).collect();
-        header.extend(["status".into(), "recommended".into()]);
+        header.extend([
+            "status".into(),
+            "recommended".into(),
+            "least_balanced_order".into(),
+        ]);
         header.extend(models.iter().map(|m| format!("{m}_rmse_pct")));
         header.extend(models.iter().map(|m| format!("{m}_bode_max_dev_dB")));
         header.push("message".into());
@@ -355,6 +366,11 @@ impl Sweep {
             let mut cells: Vec<String> = p.values.iter().map(|v| format!("{v:e}")).collect();
             cells.push(row["status"].as_str().unwrap_or("").into());
             cells.push(row["recommended"].as_str().unwrap_or("").into());
+            cells.push(
+                row["least_balanced_order"]
+                    .as_u64()
+                    .map_or(String::new(), |n| n.to_string()),
+            );
             for key in ["rmse_pct", "bode_max_dev_dB"] {
                 for m in &models {
                     cells.push(

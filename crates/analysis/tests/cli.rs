@@ -240,9 +240,16 @@ fn the_command_line_follows_rusts_conventions() {
     }
     let recommended = format!("recommended: {}", json["recommended"].as_str().unwrap());
     let reason = format!("  {}", json["reason"].as_str().unwrap());
-    assert_eq!(
-        &lines[lines.len() - 2..],
-        [recommended.as_str(), reason.as_str()]
+    let at = lines
+        .iter()
+        .position(|l| l.starts_with("recommended: "))
+        .unwrap();
+    assert_eq!(&lines[at..at + 2], [recommended.as_str(), reason.as_str()]);
+    // The balanced reduction below it, its least order as in the JSON.
+    let least = json["reduction"]["least_order"].as_u64().unwrap();
+    assert!(
+        lines[lines.len() - 1].starts_with(&format!("least certified order: {least} ")),
+        "{table}"
     );
 }
 

@@ -22,6 +22,7 @@ mod python_format;
 mod recommendation;
 mod table;
 
+use crate::reduction::Reduction;
 pub use experiment::{CommunicationStep, Experiment, InputKind};
 pub use python_format::{g, python_repr};
 use recommendation::recommend;
@@ -71,6 +72,9 @@ pub struct Comparison {
     /// The frequencies [rad/s] and each model's F_c/V_m at them, if the experiment keeps
     /// them.
     pub frequency_response: Option<Responses>,
+    /// Balanced truncation and residualisation of the benchmark, or why it could not be
+    /// balanced (crate::reduction).
+    pub reduction: Result<Reduction, String>,
 }
 
 /// Why a design was not compared.
@@ -188,6 +192,7 @@ fn compare_valid(
         })
         .collect::<Vec<_>>();
     let (recommended, reason) = recommend(&models, experiment);
+    let reduction = crate::reduction::reduce(design, experiment, (&w, &responses));
     Ok(Comparison {
         design: *design,
         experiment: experiment.clone(),
@@ -198,6 +203,7 @@ fn compare_valid(
         reason,
         warnings,
         frequency_response: experiment.keep_responses.then_some((w, responses)),
+        reduction,
     })
 }
 
@@ -290,6 +296,10 @@ impl Comparison {
             "recommended": self.recommended.name(),
             "reason": self.reason,
             "plots": [],
+            "reduction": match &self.reduction {
+                Ok(r) => r.to_json(),
+                Err(why) => json!({ "error": why }),
+            },
         });
         if let Some((w, responses)) = &self.frequency_response {
             let mut curves = serde_json::Map::new();

@@ -70,6 +70,15 @@ impl Comparison {
             self.recommended.name(),
             self.reason
         );
+        match &self.reduction {
+            Ok(r) => {
+                let table = r.table(self.experiment.tolerance_pct, self.peak, self.recommended);
+                let _ = write!(out, "\n\n{table}");
+            }
+            Err(why) => {
+                let _ = write!(out, "\n\nbalanced reduction: not possible here: {why}");
+            }
+        }
         out
     }
 }
@@ -80,7 +89,7 @@ mod tests {
     use ewb_models::design::Design;
 
     #[test]
-    fn the_table_has_a_row_per_model_and_ends_with_the_recommendation() {
+    fn the_table_has_a_row_per_model_the_recommendation_and_the_reduction() {
         let c = compare(&Design::default(), &Experiment::default()).unwrap();
         let table = c.table();
         let lines: Vec<&str> = table.lines().collect();
@@ -90,10 +99,15 @@ mod tests {
             assert_eq!(line.len(), lines[0].len(), "{line}");
         }
         assert_eq!(lines[c.models.len() + 1], "");
-        assert_eq!(
-            lines[lines.len() - 2],
-            format!("recommended: {}", c.recommended.name())
+        let at = lines
+            .iter()
+            .position(|l| l.starts_with("recommended: "))
+            .unwrap();
+        assert_eq!(lines[at], format!("recommended: {}", c.recommended.name()));
+        assert_eq!(lines[at + 1], format!("  {}", c.reason));
+        assert!(
+            lines[at + 3].starts_with("balanced reduction of F_c/V_m"),
+            "{table}"
         );
-        assert_eq!(lines[lines.len() - 1], format!("  {}", c.reason));
     }
 }
