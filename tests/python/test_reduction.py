@@ -92,3 +92,15 @@ def test_balanced_models_of_the_paper_design():
     # The four outputs together: X_w is an output, so its least value is reported.
     assert "min_X_w_m" in models[("bt", 2, ("F_c", "X_w", "theta_m", "I_m"))]
     assert dc > 0
+
+
+def test_the_sweep_maps_the_least_certified_order():
+    """Each row of `ewb sweep` carries the least order of `ewb compare` of its design."""
+    p = subprocess.run([EWB, "sweep", "--vary", "L_m=1e-4:5e-2:log:3", "--duration", "0.5"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    rows = json.loads(p.stdout)["rows"]
+    assert len(rows) == 3
+    for row in rows:
+        one = ewb("compare", "--json", "--set", f"L_m={row['L_m']!r}", "--duration", "0.5")
+        assert row["least_balanced_order"] == one["reduction"]["least_order"] is not None, row
