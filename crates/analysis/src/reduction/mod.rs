@@ -161,12 +161,26 @@ pub fn reduce(
                 .collect::<Vec<f64>>(),
         );
         let w = peak_search::frequencies(&logspace(-2.0, 6.0, GRID), &poles);
-        let g: Vec<Vec<DdComplex>> = w.iter().map(|&x| response(&balanced.model, x)).collect();
+        // The balanced benchmark's response in double precision too: balanced, its entries
+        // are of like size (it is the SI realisation whose high frequencies cancel in double
+        // precision, as the comparison's Bode curves do), and an error peak is resolved to
+        // about 1e-8 of itself at the resonance, where the solve's condition is 3e8.
+        let full_small = Small::new(&balanced.model);
+        let g: Vec<Vec<Complex<f64>>> = w.iter().map(|&x| full_small.response(x)).collect();
         for order in ORDERS.filter(|&r| r < n) {
             for method in [Method::Truncation, Method::Residualisation] {
-                if let Some(m) = figures(
-                    &balanced, order, method, outputs, &w, &g, &weights, &reference, &lengths, u,
-                )? {
+                let against = Against {
+                    balanced: &balanced,
+                    full: &full_small,
+                    outputs,
+                    w: &w,
+                    g: &g,
+                    weights: &weights,
+                    step: &reference,
+                    lengths: &lengths,
+                    u,
+                };
+                if let Some(m) = figures(&against, order, method)? {
                     models.push(m);
                 }
             }
@@ -191,20 +205,37 @@ pub fn reduce(
     })
 }
 
+/// What every reduced model of one output set is measured against: the balanced benchmark,
+/// its response on the sample frequencies and its step.
+struct Against<'a> {
+    balanced: &'a Balanced,
+    full: &'a Small,
+    outputs: Outputs,
+    w: &'a [f64],
+    g: &'a [Vec<Complex<f64>>],
+    weights: &'a [f64],
+    step: &'a [Vec<TwoFloat>],
+    lengths: &'a [f64],
+    u: f64,
+}
+
 /// One reduced model's figures; None where SPA's A22 is singular.
-#[allow(clippy::too_many_arguments)]
 fn figures(
-    balanced: &Balanced,
+    against: &Against,
     order: usize,
     method: Method,
-    outputs: Outputs,
-    w: &[f64],
-    g: &[Vec<DdComplex>],
-    weights: &[f64],
-    reference: &[Vec<TwoFloat>],
-    lengths: &[f64],
-    u: f64,
 ) -> Result<Option<ReducedModel>, String> {
+    let Against {
+        balanced,
+        full: full_small,
+        outputs,
+        w,
+        g,
+        weights,
+        step: reference,
+        lengths,
+        u,
+    } = *against;
     let Some(reduced) = balanced.reduce(order, method) else {
         return Ok(None);
     };
@@ -221,10 +252,10 @@ fn figures(
     // size and its solves lose nothing that matters beside the error they are compared with
     // (the benchmark's own response, where double precision cancels, is double-double).
     let small = Small::new(&reduced);
-    let distance = |full: &[DdComplex], red: &[Complex<f64>]| -> f64 {
+    let distance = |full: &[Complex<f64>], red: &[Complex<f64>]| -> f64 {
         full.iter()
             .zip(red)
-            .map(|(x, y)| (x.to_f64() - y).norm_sqr())
+            .map(|(x, y)| (x - y).norm_sqr())
             .sum::<f64>()
             .sqrt()
     };
@@ -235,14 +266,11 @@ fn figures(
         .map(|(&x, gx)| (x, distance(gx, &small.response(x))))
         .collect();
     for x in peak_search::frequencies(&[], &poles) {
-        samples.push((
-            x,
-            distance(&response(&balanced.model, x), &small.response(x)),
-        ));
+        samples.push((x, distance(&full_small.response(x), &small.response(x))));
     }
     samples.sort_by(|p, q| p.0.total_cmp(&q.0));
     let (ws, values): (Vec<f64>, Vec<f64>) = samples.into_iter().unzip();
-    let mut error = |x: f64| distance(&response(&balanced.model, x), &small.response(x));
+    let mut error = |x: f64| distance(&full_small.response(x), &small.response(x));
     let hinf_error = peak_search::peak(&ws, &values, &mut error);
     let y = step_response::step_response(
         &reduced,

@@ -5,11 +5,11 @@
 //! samples.
 
 /// Golden-section steps per refined peak (each shrinks the bracket by 0.618).
-const GOLDEN_STEPS: usize = 26;
+const GOLDEN_STEPS: usize = 22;
 /// How many of the best samples are refined.
 const REFINED: usize = 2;
 /// Samples across a pole's window, which spans this many dampings each side.
-const WINDOW_SAMPLES: usize = 81;
+const WINDOW_SAMPLES: usize = 41;
 const WINDOW_DAMPINGS: f64 = 40.0;
 
 /// A pole pair is lightly damped, its peak narrower than a grid's spacing, below this

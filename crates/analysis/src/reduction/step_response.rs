@@ -104,12 +104,13 @@ impl D2 {
         D2::quick(p, e + (self.hi * o.lo + self.lo * o.hi))
     }
 
+    /// The sum, with its error relative to the larger term (Dekker's: cancellation keeps it
+    /// at 1e-32 of the terms, which is all a state update needs; the IEEE-style sum would
+    /// keep it relative to the result at twice the cost).
     #[inline]
     fn add(self, o: D2) -> D2 {
         let (s, e) = D2::two_sum(self.hi, o.hi);
-        let (t, f) = D2::two_sum(self.lo, o.lo);
-        let r = D2::quick(s, e + t);
-        D2::quick(r.hi, r.lo + f)
+        D2::quick(s, e + self.lo + o.lo)
     }
 }
 
@@ -139,7 +140,8 @@ mod kernel {
     use super::D2;
     use twofloat::TwoFloat;
 
-    /// The inner loop's product and sum agree with twofloat's to double-double precision.
+    /// The inner loop's product and sum agree with twofloat's to double-double precision
+    /// (the sum relative to its larger term).
     #[test]
     fn products_and_sums_are_double_double() {
         let (a, b) = (
@@ -151,7 +153,8 @@ mod kernel {
             let s = D2::of(x).add(D2::of(y));
             let (p2, s2) = (x * y, x + y);
             assert!((TwoFloat::new_add(p.hi, p.lo) - p2).abs() <= p2.abs() * 1e-31);
-            assert!((TwoFloat::new_add(s.hi, s.lo) - s2).abs() <= s2.abs() * 1e-31);
+            let larger = x.abs().max(y.abs());
+            assert!((TwoFloat::new_add(s.hi, s.lo) - s2).abs() <= larger * 1e-31);
         }
     }
 }
