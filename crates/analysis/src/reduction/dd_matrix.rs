@@ -9,6 +9,8 @@ use twofloat::TwoFloat;
 
 /// At most this many Jacobi sweeps (a 5 x 5 matrix converges in under ten).
 const JACOBI_SWEEPS: usize = 60;
+/// At most this many squarings in the exponential.
+const MAX_SQUARINGS: i32 = 1100;
 
 pub fn dd(x: f64) -> TwoFloat {
     TwoFloat::from(x)
@@ -241,8 +243,10 @@ impl Dd {
             .map(|i| (0..n).map(|j| self[(i, j)].hi().abs()).sum::<f64>())
             .fold(0.0, f64::max);
         // Scaled to a norm below 1/2, where 30 terms leave less than 1e-35.
+        // Bounded: 1,100 squarings cover any finite norm (2^1024 > f64::MAX); an infinite
+        // norm gives infinities, not a loop of 2^31 squarings.
         let squarings = if norm > 0.5 {
-            (libm::log2(norm / 0.5)).ceil() as i32
+            ((libm::log2(norm / 0.5)).ceil() as i32).min(MAX_SQUARINGS)
         } else {
             0
         };
@@ -319,5 +323,8 @@ mod tests {
         assert!((f64::from(e[(0, 1)]) - libm::sin(30.0)).abs() < 1e-14);
         // Orthogonal to double-double precision.
         assert!(e.mul(&e.transpose()).sub(&Dd::identity(2)).max_abs() < 1e-28);
+        // An infinite entry ends in a bounded time, with no finite result.
+        let inf = Dd::from_f64(&DMatrix::from_row_slice(1, 1, &[f64::INFINITY]));
+        assert!(!f64::from(inf.exp()[(0, 0)]).is_finite());
     }
 }
