@@ -81,16 +81,7 @@ fn design_facts(id: ModelId, p: &Parameters) -> Result<DesignFacts, String> {
     // converge).
     let mut a = ss.a.clone();
     ewb_models::numerics::balance::balance(&mut a);
-    let mut eigenvalues: Vec<(f64, f64)> = nalgebra::linalg::Schur::try_new(
-        a,
-        f64::EPSILON,
-        ewb_models::numerics::modal::SCHUR_ITERATIONS,
-    )
-    .ok_or("the eigenvalues of A do not converge")?
-    .complex_eigenvalues()
-    .iter()
-    .map(|l| (l.re, l.im))
-    .collect();
+    let mut eigenvalues = crate::reduction::eigenvalues(&a)?;
     let magnitude = |l: &(f64, f64)| libm::hypot(l.0, l.1);
     eigenvalues.sort_by(|x, y| magnitude(x).total_cmp(&magnitude(y)));
     let stiffness_ratio =

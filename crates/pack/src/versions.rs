@@ -137,15 +137,6 @@ impl Layout {
     pub fn reference(&self) -> (Target, &'static str) {
         self.platforms[0]
     }
-
-    /// The target of a platform folder, for folders of the table (others are a user's own,
-    /// such as darwin64).
-    pub fn target_of(&self, folder: &str) -> Option<Target> {
-        self.platforms
-            .iter()
-            .find(|(_, f)| *f == folder)
-            .map(|(t, _)| *t)
-    }
 }
 
 #[cfg(test)]

@@ -117,14 +117,9 @@ pub fn reduce(
     experiment: &Experiment,
     grid: (&[f64], &[Vec<Complex<f64>>]),
 ) -> Result<Reduction, String> {
-    let ss = ModelId::Benchmark.state_space(&design.parameters);
-    let mut a = ss.a.clone();
-    let scale = ewb_models::numerics::balance::balance(&mut a);
-    let n = a.nrows();
-    let b = DMatrix::from_fn(n, 1, |i, _| ss.b[i] / scale[i]);
     let rows = Outputs::Four.rows();
-    let c = DMatrix::from_fn(rows.len(), n, |i, j| ss.c[(rows[i], j)] * scale[j]);
-    let d = DMatrix::from_fn(rows.len(), 1, |i, _| ss.d[rows[i]]);
+    let (a, b, c, d) = diagonally_balanced(ModelId::Benchmark, design, rows);
+    let n = a.nrows();
     let lengths: Vec<f64> = experiment.schedule().iter().map(|s| s.length).collect();
     let u = experiment.voltage;
     let full = DdModel::from_f64(&a, &b, &c, &d);
@@ -360,18 +355,30 @@ fn rom_errors(
 
 /// A model's F_c/V_m as a double-double model, diagonally balanced, and its balanced A.
 fn f_c_model(id: ModelId, design: &Design) -> (DdModel, DMatrix<f64>) {
+    let (a, b, c, d) = diagonally_balanced(id, design, &[F_C]);
+    (DdModel::from_f64(&a, &b, &c, &d), a)
+}
+
+/// A model's (A, B, C, D) with the outputs `rows`, balanced by the exact power-of-two
+/// similarity every algorithm here starts from (B scaled down, C up).
+fn diagonally_balanced(
+    id: ModelId,
+    design: &Design,
+    rows: &[usize],
+) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
     let ss = id.state_space(&design.parameters);
     let mut a = ss.a.clone();
     let scale = ewb_models::numerics::balance::balance(&mut a);
     let n = a.nrows();
     let b = DMatrix::from_fn(n, 1, |i, _| ss.b[i] / scale[i]);
-    let c = DMatrix::from_fn(1, n, |_, j| ss.c[(F_C, j)] * scale[j]);
-    let d = DMatrix::from_element(1, 1, ss.d[F_C]);
-    (DdModel::from_f64(&a, &b, &c, &d), a)
+    let c = DMatrix::from_fn(rows.len(), n, |i, j| ss.c[(rows[i], j)] * scale[j]);
+    let d = DMatrix::from_fn(rows.len(), 1, |i, _| ss.d[rows[i]]);
+    (a, b, c, d)
 }
 
-/// The eigenvalues (re, im) of a (balanced) A, by nalgebra's Schur form, bounded.
-fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<(f64, f64)>, String> {
+/// The eigenvalues (re, im) of a (balanced) A, by nalgebra's Schur form, bounded
+/// (nalgebra's own iteration loops until it converges). The catalog's facts use it too.
+pub(crate) fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<(f64, f64)>, String> {
     Ok(nalgebra::linalg::Schur::try_new(
         a.clone(),
         f64::EPSILON,
