@@ -1,5 +1,5 @@
 //! An FMU's fixed facts built step by step: identity first, the rest with defaults (no units,
-//! enumerations, dependencies or event indicators; Co-Simulation and Model Exchange).
+//! enumerations, dependencies or event indicators; Model Exchange as [`info_of`](crate::model::info_of) finds it).
 
 use crate::variables::{
     Capabilities, EnumerationType, Experiment, FmuInfo, Unit, ValueReference, Variable, stable_guid,
@@ -44,7 +44,7 @@ impl FmuInfo {
                 states: Vec::new(),
                 derivative_dependencies: Vec::new(),
                 event_indicators: 0,
-                model_exchange: true,
+                model_exchange: false,
             },
         }
     }
@@ -142,13 +142,6 @@ impl FmuInfoBuilder {
     #[must_use]
     pub fn event_indicators(mut self, count: usize) -> Self {
         self.info.event_indicators = count;
-        self
-    }
-
-    /// Co-Simulation only: the model integrates itself, with logic of its own.
-    #[must_use]
-    pub fn co_simulation_only(mut self) -> Self {
-        self.info.model_exchange = false;
         self
     }
 

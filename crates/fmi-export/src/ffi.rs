@@ -4,7 +4,7 @@
 //! objects (`fmu_state`). FMI 2.0 and 3.0 pass the same things (an opaque instance pointer,
 //! `u32` value references, NUL-terminated strings); only their loggers differ ([`Logger`]).
 
-use crate::instance::{Call, Fault, Instance, LogRecord, Outcome, Slave, Status};
+use crate::instance::{Call, Fault, Instance, LogRecord, Outcome, Model, Status};
 use crate::variables::{Capabilities, FmuInfo, ValueReference};
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -55,7 +55,7 @@ pub enum Logger {
 
 /// What an instance pointer (fmi2Component, fmi3Instance) points to.
 #[repr(C)]
-pub struct Component<S: Slave> {
+pub struct Component<S: Model> {
     pub(crate) header: Header,
     /// Every FMU state this instance made, live or freed: a freed one stays allocated,
     /// marked freed, until it is reused or the instance is freed, so that a stale pointer
@@ -66,7 +66,7 @@ pub struct Component<S: Slave> {
     pub(crate) instance: Instance<S>,
 }
 
-impl<S: Slave> Component<S> {
+impl<S: Model> Component<S> {
     /// A live component for `instance`, with the instance's first messages sent; the pointer
     /// the importer gets.
     pub(crate) fn into_raw(instance: Instance<S>, logger: Logger) -> *mut c_void {
@@ -179,7 +179,7 @@ pub(crate) fn check_token(info: &FmuInfo, what: &str, token: Option<&str>) -> Re
 /// `c` must be NULL or a pointer that [`Component::into_raw`] returned for the same `S` and
 /// not yet freed (a freed or foreign pointer is detected by its marker on a best-effort
 /// basis).
-pub(crate) unsafe fn with_parts<S: Slave>(
+pub(crate) unsafe fn with_parts<S: Model>(
     c: *mut c_void,
     call: Call,
     f: impl FnOnce(&mut Instance<S>, &mut Vec<Box<StateBox<S>>>) -> Status,
@@ -223,7 +223,7 @@ pub(crate) unsafe fn with_parts<S: Slave>(
 ///
 /// # Safety
 /// As for [`with_parts`].
-pub(crate) unsafe fn checked<S: Slave>(
+pub(crate) unsafe fn checked<S: Model>(
     c: *mut c_void,
     call: Call,
     body: impl FnOnce(&mut Instance<S>) -> Outcome,
@@ -240,7 +240,7 @@ pub(crate) type Needs = (&'static str, fn(&Capabilities) -> bool);
 ///
 /// # Safety
 /// As for [`with_parts`].
-pub(crate) unsafe fn with_states<S: Slave>(
+pub(crate) unsafe fn with_states<S: Model>(
     c: *mut c_void,
     call: Call,
     (flag, declared): Needs,
@@ -261,7 +261,7 @@ pub(crate) unsafe fn with_states<S: Slave>(
 ///
 /// # Safety
 /// As for [`with_parts`].
-pub(crate) unsafe fn free<S: Slave>(c: *mut c_void, call: Call) {
+pub(crate) unsafe fn free<S: Model>(c: *mut c_void, call: Call) {
     if c.is_null() {
         return;
     }

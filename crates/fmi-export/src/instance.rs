@@ -13,7 +13,7 @@ pub use co_simulation::StepEnd;
 mod model_exchange;
 
 pub use crate::fault::{Fault, Outcome};
-pub use crate::slave::Slave;
+pub use crate::model::Model;
 pub use crate::snapshot::Snapshot;
 pub use crate::state::{Call, Interface, Standard, State, Status};
 pub use crate::time::{ME_STOP_MARGIN, StopTime, TIME_ULPS};
@@ -77,7 +77,7 @@ pub fn value_references(vrs: &[u32]) -> Vec<ValueReference> {
 }
 
 /// One instance of a model: its values, state, model and log, in safe Rust.
-pub struct Instance<S: Slave> {
+pub struct Instance<S: Model> {
     /// The instance name the importer gave.
     pub name: String,
     interface: Interface,
@@ -90,7 +90,7 @@ pub struct Instance<S: Slave> {
     rates: InputRates,
     /// Whether any rate is non-zero (the per-step fast path skips them).
     ramping: bool,
-    slave: Option<S>,
+    model: Option<S>,
     time: f64,
     /// Model Exchange: the time of the last event (the start time after initialization), before
     /// which an importer's time never goes back (only an FMU state takes it back).
@@ -127,10 +127,10 @@ impl EventUse {
     }
 }
 
-impl<S: Slave> Instance<S> {
+impl<S: Model> Instance<S> {
     /// An instance of `S` in state Instantiated, with the start values, for the version's `standard`.
     pub fn new(name: &str, interface: Interface, logging_on: bool, standard: Standard) -> Self {
-        let mut info = S::info();
+        let mut info = crate::model::info_of::<S>();
         if standard.version < 3 {
             info.variables.retain(|v| !v.fmi3_only);
         }
@@ -148,7 +148,7 @@ impl<S: Slave> Instance<S> {
             ramping: false,
             values,
             info,
-            slave: None,
+            model: None,
             time: 0.0,
             event_time: f64::NEG_INFINITY,
             stop_time: None,
@@ -321,8 +321,8 @@ impl<S: Slave> Instance<S> {
 
     /// Logs the model's notes on its inputs as warnings (the call's status is its own).
     fn take_notes(&mut self, call: Call) {
-        let notes = match &mut self.slave {
-            Some(slave) => slave.notes(&self.values),
+        let notes = match &mut self.model {
+            Some(model) => model.notes(&self.values),
             None => return,
         };
         for note in notes {
@@ -340,11 +340,11 @@ impl<S: Slave> Instance<S> {
     }
 
     /// The model, built from the values if it is not yet (or not since they changed).
-    fn slave(&mut self) -> Result<&mut S, Fault> {
-        if self.slave.is_none() {
-            self.slave = Some(S::new(&self.info, &self.values)?);
+    fn model(&mut self) -> Result<&mut S, Fault> {
+        if self.model.is_none() {
+            self.model = Some(S::new(&self.info, &self.values)?);
         }
-        self.slave
+        self.model
             .as_mut()
             .ok_or_else(|| Fault::error("the model could not be built"))
     }
@@ -402,13 +402,13 @@ impl<S: Slave> Instance<S> {
     /// fmi2ExitInitializationMode: the model is built from the values set until now, and
     /// sets the values it starts from.
     pub fn exit_initialization_mode(&mut self) -> Outcome {
-        self.slave()?;
-        if let Some(slave) = &mut self.slave {
-            slave.start(&self.values, self.time)?;
-            for (vr, value) in slave.initial_values(&self.values) {
+        self.model()?;
+        if let Some(model) = &mut self.model {
+            model.start(&self.values, self.time)?;
+            for (vr, value) in model.initial_values(&self.values) {
                 self.values.set(vr, value);
             }
-            for (vr, value) in slave.discrete_outputs(&self.values) {
+            for (vr, value) in model.discrete_outputs(&self.values) {
                 self.values.set(vr, value);
             }
         }
@@ -433,7 +433,7 @@ impl<S: Slave> Instance<S> {
         self.values = Values::start(&self.info);
         self.rates = InputRates::hold(&self.info);
         self.ramping = false;
-        self.slave = None;
+        self.model = None;
         self.time = 0.0;
         self.event_time = f64::NEG_INFINITY;
         self.stop_time = None;
@@ -452,7 +452,7 @@ impl<S: Slave> Instance<S> {
             stop_time: self.stop_time,
             values: self.values.clone(),
             rates: self.rates.clone(),
-            slave: self.slave.clone(),
+            model: self.model.clone(),
         }
     }
 
@@ -488,7 +488,7 @@ impl<S: Slave> Instance<S> {
         self.values.clone_from(&snapshot.values);
         self.rates.clone_from(&snapshot.rates);
         self.ramping = self.rates.any();
-        self.slave.clone_from(&snapshot.slave);
+        self.model.clone_from(&snapshot.model);
         let (state, time) = (self.state_name(), self.time);
         self.debug(Call::FmuState(crate::state::StateCall::Set), || {
             format!(": restored to {state} at t = {time}")

@@ -1,12 +1,12 @@
 //! An FMI export layer (Co-Simulation and Model Exchange) that knows FMI, not brakes: a
 //! version-neutral core and, beside it, one front end per FMI version ([`fmi2`]). A model
-//! implements [`slave::Slave`] and builds an [`variables::FmuInfo`]; the crate that builds an
-//! FMU's shared library calls [`export_fmu!`] once.
+//! implements [`model::Model`] and builds an [`variables::FmuInfo`]; the crate that builds an
+//! FMU's shared library calls [`export_fmi2!`] once.
 //!
 //! The core:
 //! - [`variables`]: the table of variables and the FMU's fixed facts, with their builders;
 //! - [`values`]: an instance's values, typed, and the handles a model reads them through;
-//! - [`slave`]: what a model provides (the model contract) and its typed error;
+//! - [`model`]: what a model provides (the model contract) and its typed error;
 //! - [`fault`]: the one error type of the calls, answered once at the C boundary;
 //! - [`state`]: an instance's states and calls, named independently of a version, and what a
 //!   front end tells an instance ([`state::Standard`]);
@@ -27,7 +27,7 @@ pub mod ffi;
 pub mod fmi2;
 pub mod fmi3;
 pub mod instance;
-pub mod slave;
+pub mod model;
 pub mod snapshot;
 pub mod state;
 pub mod time;

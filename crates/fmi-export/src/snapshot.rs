@@ -1,7 +1,7 @@
 //! FMU states (fmi2FMUstate) and their serialised form: a copy of everything an instance is,
 //! and the checks that a blob must pass before it becomes one.
 
-use crate::slave::Slave;
+use crate::model::Model;
 use crate::state::{Interface, ModelPresence, State};
 use crate::time::StopTime;
 use crate::values::{InputRates, Values};
@@ -17,7 +17,7 @@ pub struct Snapshot<S> {
     pub(crate) stop_time: Option<StopTime>,
     pub(crate) values: Values,
     pub(crate) rates: InputRates,
-    pub(crate) slave: Option<S>,
+    pub(crate) model: Option<S>,
 }
 
 /// The serialised form: the FMU's magic (`FmuInfo::state_magic`), format version, model
@@ -32,7 +32,7 @@ fn fnv64(bytes: &[u8]) -> u64 {
     })
 }
 
-impl<S: Slave> Snapshot<S> {
+impl<S: Model> Snapshot<S> {
     /// The snapshot in its serialised form (see the module's layout).
     pub fn serialize(&self, info: &FmuInfo) -> Vec<u8> {
         let mut out = Vec::new();
@@ -74,7 +74,7 @@ impl<S: Slave> Snapshot<S> {
             .iter()
             .for_each(|s| text(&mut out, &s.to_string_lossy()));
         numbers(&mut out, self.rates.portable(info));
-        match &self.slave {
+        match &self.model {
             None => out.push(0),
             Some(s) => {
                 out.push(1);
@@ -230,7 +230,7 @@ impl<S: Slave> Snapshot<S> {
                 state.name()
             ));
         }
-        let slave = saved
+        let model = saved
             .map(|saved| S::restore(info, &values, &saved, interface, time))
             .transpose()
             .map_err(|e| format!("the FMU state's model state is invalid: {e}"))?;
@@ -242,14 +242,14 @@ impl<S: Slave> Snapshot<S> {
             stop_time,
             values,
             rates,
-            slave,
+            model,
         })
     }
 }
 
 /// Why `value` is not allowed for variable `vr`, for a set of `values` (the model's own
 /// check names the rule exactly where it can, e.g. "> 0" where the table only says min = 0).
-pub(crate) fn value_error<S: Slave>(
+pub(crate) fn value_error<S: Model>(
     info: &FmuInfo,
     values: &Values,
     vr: ValueReference,

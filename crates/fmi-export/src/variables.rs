@@ -33,7 +33,7 @@ impl fmt::Display for ValueReference {
 pub enum Causality {
     /// Set by the importer before initialization (or, if tunable, between steps).
     Parameter,
-    /// Computed from the parameters, once, by the model (`Slave::initial_values`), and never
+    /// Computed from the parameters, once, by the model (`Model::initial_values`), and never
     /// set by the importer.
     CalculatedParameter,
     /// Set by the importer at every communication point or event.
@@ -512,8 +512,9 @@ pub struct FmuInfo {
     pub derivative_dependencies: Vec<(ValueReference, Vec<ValueReference>)>,
     /// The number of event indicators (Model Exchange).
     pub event_indicators: usize,
-    /// Whether the FMU offers Model Exchange as well as Co-Simulation (a model that
-    /// integrates itself, with its own stop logic, may offer Co-Simulation only).
+    /// Whether the FMU offers Model Exchange as well as Co-Simulation: set by
+    /// [`info_of`](crate::model::info_of) from [`Model::MODEL_EXCHANGE`](crate::model::Model::MODEL_EXCHANGE),
+    /// whatever `Model::info` says.
     pub model_exchange: bool,
 }
 

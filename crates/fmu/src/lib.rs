@@ -4,7 +4,7 @@
 //! The models (crate `ewb-models`, re-exported here whole) know nothing of FMI; the FMI layer
 //! (crate `fmi-export`, re-exported as [`fmi`]) knows nothing of brakes; [`brake_fmu`] is
 //! where they meet: the one table of variables all seven share, and the glue that serves a
-//! model as an FMI slave. Each FMU's shared library is one line: `src/fmus/<ID>.rs` (FMI 2.0), `src/fmus3/<ID>.rs`
+//! model as an FMI model. Each FMU's shared library is one line: `src/fmi2/<ID>.rs` (FMI 2.0), `src/fmi3/<ID>.rs`
 //! (FMI 3.0).
 
 pub mod brake_fmu;
@@ -14,4 +14,4 @@ pub mod vehicle_fmu;
 
 pub use ewb_models::*;
 pub use fmi_export as fmi;
-pub use fmi_export::{export_fmu, export_fmu3};
+pub use fmi_export::{export_fmi2, export_fmi3};

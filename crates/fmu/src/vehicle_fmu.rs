@@ -6,7 +6,7 @@
 
 use crate::setting_variables::{parameter, real};
 use ewb_models::vehicle::{MANOEUVRE, Manoeuvre, QuarterVehicle};
-use fmi_export::slave::{ModelError, ModelResult, Slave};
+use fmi_export::model::{ModelError, ModelResult, Model};
 use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, RealVariable, Values};
 use fmi_export::variables::{
@@ -90,9 +90,9 @@ impl Layout {
     }
 }
 
-/// The quarter vehicle as an FMI 2.0 Co-Simulation slave.
+/// The quarter vehicle as an FMI 2.0 Co-Simulation model.
 #[derive(Clone, Debug)]
-pub struct VehicleSlave {
+pub struct VehicleFmu {
     vehicle: QuarterVehicle,
     manoeuvre: Manoeuvre,
     /// The start time (the vehicle counts time from it).
@@ -100,13 +100,13 @@ pub struct VehicleSlave {
     layout: std::sync::Arc<Layout>,
 }
 
-impl VehicleSlave {
+impl VehicleFmu {
     fn time(&self) -> f64 {
         self.start + self.vehicle.elapsed()
     }
 }
 
-impl Slave for VehicleSlave {
+impl Model for VehicleFmu {
     fn info() -> FmuInfo {
         let version = env!("CARGO_PKG_VERSION");
         let variables = table();
@@ -127,7 +127,6 @@ impl Slave for VehicleSlave {
             .units(units())
             .log_categories(&fmi_export::instance::LOG_CATEGORIES)
             .default_experiment(0.0, 10.0, 1e-3)
-            .co_simulation_only()
             .build();
         // No output depends on T_b directly (it acts through the step); all are computed,
         // at initialization from the parameters alone: the vehicle rolls freely at v0 (or
@@ -186,7 +185,7 @@ impl Slave for VehicleSlave {
     fn new(info: &FmuInfo, values: &Values) -> ModelResult<Self> {
         let layout = Layout::of(info)?;
         let manoeuvre = layout.manoeuvre(values);
-        Ok(VehicleSlave {
+        Ok(VehicleFmu {
             vehicle: QuarterVehicle::new(manoeuvre.vehicle, manoeuvre.v0),
             manoeuvre,
             start: 0.0,
@@ -233,16 +232,16 @@ impl Slave for VehicleSlave {
         _: Interface,
         _: f64,
     ) -> ModelResult<Self> {
-        let mut slave = Self::new(info, values)?;
+        let mut model = Self::new(info, values)?;
         let (&start, rest) = saved
             .split_first()
             .ok_or("a saved vehicle state holds its start time first")?;
         if !start.is_finite() {
             return Err(format!("the saved start time {start} is not finite").into());
         }
-        slave.start = start;
-        slave.vehicle.restore(rest)?;
-        Ok(slave)
+        model.start = start;
+        model.vehicle.restore(rest)?;
+        Ok(model)
     }
 
     fn discrete_outputs(&self, _: &Values) -> Vec<(ValueReference, Value)> {
@@ -274,12 +273,12 @@ fn units() -> Vec<Unit> {
 
 /// The modelDescription.xml of the QuarterVehicle FMU.
 pub fn model_description() -> String {
-    fmi_export::fmi2::description::model_description(&VehicleSlave::info())
+    fmi_export::fmi2::description::model_description(&fmi_export::model::info_of::<VehicleFmu>())
 }
 
 /// The FMI 3.0 modelDescription.xml of the QuarterVehicle FMU.
 pub fn model_description3() -> String {
-    fmi_export::fmi3::description::model_description(&VehicleSlave::info())
+    fmi_export::fmi3::description::model_description(&fmi_export::model::info_of::<VehicleFmu>())
 }
 
 /// terminalsAndIcons.xml of the QuarterVehicle FMI 3.0 FMU: the terminal that matches the
@@ -291,5 +290,5 @@ pub fn terminals_and_icons() -> Result<String, String> {
         description: "To the brake: the driver's request F_req out, the brake torque T_b in",
         members: vec![("F_req", "F_req"), ("T_b", "T_b")],
     };
-    fmi_export::fmi3::description::terminals_and_icons(&VehicleSlave::info(), &[terminal])
+    fmi_export::fmi3::description::terminals_and_icons(&fmi_export::model::info_of::<VehicleFmu>(), &[terminal])
 }

@@ -119,9 +119,9 @@ fn brake_trace(id: ModelId, lines: &mut Vec<String>) {
 /// The QuarterVehicle braking from 100 km/h to its stop under a held torque (RK4 sub-steps,
 /// the Burckhardt tyre's exp, the stop located within a sub-step).
 fn vehicle_trace(lines: &mut Vec<String>) {
-    use ewb::fmi::slave::Slave;
-    use ewb::vehicle_fmu::VehicleSlave;
-    let info = VehicleSlave::info();
+    use ewb::fmi::model::Model;
+    use ewb::vehicle_fmu::VehicleFmu;
+    let info = VehicleFmu::info();
     let vr = |name: &str| info.value_reference(name).unwrap().0;
     let outputs: Vec<u32> = [
         "v",

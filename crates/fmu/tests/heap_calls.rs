@@ -7,9 +7,9 @@
 mod scenarios;
 
 use ewb::ModelId;
-use ewb::brake_fmu::BrakeSlave;
+use ewb::brake_fmu::BrakeFmu;
 use ewb::fmi::fmi2::export as x;
-use ewb::fmi::slave::Slave;
+use ewb::fmi::model::Model;
 use ewb::fmi::state::Call;
 use ewb::fmi::sys::*;
 use ewb::fmi::variables::{BaseType, Value};
@@ -69,7 +69,7 @@ fn count(on: bool) -> u64 {
     CALLS.with(Cell::get)
 }
 
-unsafe extern "C" fn instantiate<S: Slave>(
+unsafe extern "C" fn instantiate<S: Model>(
     name: fmi2String,
     ty: fmi2Type,
     guid: fmi2String,
@@ -81,7 +81,7 @@ unsafe extern "C" fn instantiate<S: Slave>(
     // SAFETY: the caller's arguments, as for fmi2Instantiate.
     unsafe { x::instantiate::<S>(name, ty, guid, resources, functions, visible, logging) }
 }
-unsafe extern "C" fn setup<S: Slave>(
+unsafe extern "C" fn setup<S: Model>(
     c: fmi2Component,
     td: i32,
     tol: f64,
@@ -92,15 +92,15 @@ unsafe extern "C" fn setup<S: Slave>(
     // SAFETY: as for fmi2SetupExperiment.
     unsafe { x::setup_experiment::<S>(c, td, tol, start, sd, stop) }
 }
-unsafe extern "C" fn enter_init<S: Slave>(c: fmi2Component) -> fmi2Status {
+unsafe extern "C" fn enter_init<S: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: as for fmi2EnterInitializationMode.
     unsafe { x::enter_initialization_mode::<S>(c) }
 }
-unsafe extern "C" fn exit_init<S: Slave>(c: fmi2Component) -> fmi2Status {
+unsafe extern "C" fn exit_init<S: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: as for fmi2ExitInitializationMode.
     unsafe { x::exit_initialization_mode::<S>(c) }
 }
-unsafe extern "C" fn set_real<S: Slave>(
+unsafe extern "C" fn set_real<S: Model>(
     c: fmi2Component,
     vr: *const u32,
     n: usize,
@@ -110,7 +110,7 @@ unsafe extern "C" fn set_real<S: Slave>(
     // SAFETY: as for fmi2SetReal.
     unsafe { x::set_values::<S, f64>(c, call, BaseType::Real, vr, n, v, Value::Real) }
 }
-unsafe extern "C" fn set_integer<S: Slave>(
+unsafe extern "C" fn set_integer<S: Model>(
     c: fmi2Component,
     vr: *const u32,
     n: usize,
@@ -120,7 +120,7 @@ unsafe extern "C" fn set_integer<S: Slave>(
     // SAFETY: as for fmi2SetInteger.
     unsafe { x::set_values::<S, i32>(c, call, BaseType::Integer, vr, n, v, Value::Integer) }
 }
-unsafe extern "C" fn get_real<S: Slave>(
+unsafe extern "C" fn get_real<S: Model>(
     c: fmi2Component,
     vr: *const u32,
     n: usize,
@@ -129,16 +129,16 @@ unsafe extern "C" fn get_real<S: Slave>(
     // SAFETY: as for fmi2GetReal.
     unsafe { x::get_reals::<S>(c, vr, n, v) }
 }
-unsafe extern "C" fn do_step<S: Slave>(c: fmi2Component, t: f64, h: f64, np: i32) -> fmi2Status {
+unsafe extern "C" fn do_step<S: Model>(c: fmi2Component, t: f64, h: f64, np: i32) -> fmi2Status {
     // SAFETY: as for fmi2DoStep.
     unsafe { x::do_step::<S>(c, t, h, np) }
 }
-unsafe extern "C" fn free<S: Slave>(c: fmi2Component) {
+unsafe extern "C" fn free<S: Model>(c: fmi2Component) {
     // SAFETY: as for fmi2FreeInstance.
     unsafe { x::free_instance::<S>(c) }
 }
 
-fn calls<S: Slave>() -> Calls {
+fn calls<S: Model>() -> Calls {
     Calls {
         instantiate: instantiate::<S>,
         setup: setup::<S>,
@@ -155,13 +155,13 @@ fn calls<S: Slave>() -> Calls {
 fn calls_of(id: ModelId) -> Calls {
     use ewb::brake::*;
     match id {
-        ModelId::Benchmark => calls::<BrakeSlave<Benchmark>>(),
-        ModelId::Rom1 => calls::<BrakeSlave<Rom1>>(),
-        ModelId::Rom2 => calls::<BrakeSlave<Rom2>>(),
-        ModelId::Rom3 => calls::<BrakeSlave<Rom3>>(),
-        ModelId::Rom4 => calls::<BrakeSlave<Rom4>>(),
-        ModelId::Rom5 => calls::<BrakeSlave<Rom5>>(),
-        ModelId::Rom6 => calls::<BrakeSlave<Rom6>>(),
+        ModelId::Benchmark => calls::<BrakeFmu<Benchmark>>(),
+        ModelId::Rom1 => calls::<BrakeFmu<Rom1>>(),
+        ModelId::Rom2 => calls::<BrakeFmu<Rom2>>(),
+        ModelId::Rom3 => calls::<BrakeFmu<Rom3>>(),
+        ModelId::Rom4 => calls::<BrakeFmu<Rom4>>(),
+        ModelId::Rom5 => calls::<BrakeFmu<Rom5>>(),
+        ModelId::Rom6 => calls::<BrakeFmu<Rom6>>(),
     }
 }
 

@@ -88,12 +88,12 @@ fn thousand_cycles_per_model() {
 /// The QuarterVehicle's life cycle: instantiate, initialise, step to its stop, the
 /// FMU-state calls, reset, free.
 fn vehicle_cycles(cycles: usize) {
-    use ewb::fmi::slave::Slave;
-    use ewb::vehicle_fmu::VehicleSlave;
+    use ewb::fmi::model::Model;
+    use ewb::vehicle_fmu::VehicleFmu;
     let path = library("QuarterVehicle");
     // The id is unused: the instances carry the vehicle's own GUID.
     let fmu = Fmu::load_from(ModelId::Benchmark, &path);
-    let info = VehicleSlave::info();
+    let info = VehicleFmu::info();
     let vr = |name| info.value_reference(name).unwrap().0;
     for _ in 0..cycles {
         let name = "cycle-vehicle";

@@ -3,9 +3,9 @@
 //! tests/python/test_vehicle.py.
 
 use ewb::ModelId;
-use ewb::fmi::slave::Slave;
+use ewb::fmi::model::Model;
 use ewb::fmi::sys::*;
-use ewb::vehicle_fmu::VehicleSlave;
+use ewb::vehicle_fmu::VehicleFmu;
 use ewb_test_support::ffi::*;
 
 type GetB = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut i32) -> fmi2Status;
@@ -17,14 +17,14 @@ fn vehicle() -> Fmu {
 }
 
 fn vr(name: &str) -> u32 {
-    VehicleSlave::info().value_reference(name).unwrap().0
+    VehicleFmu::info().value_reference(name).unwrap().0
 }
 
 fn instance(fmu: &Fmu, name: &str, ty: fmi2Type) -> fmi2Component {
     fmu.instantiate_with(
         Some(name),
         ty,
-        &VehicleSlave::info().guid,
+        &VehicleFmu::info().guid,
         Some(&callbacks()),
     )
 }

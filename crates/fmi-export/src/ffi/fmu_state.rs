@@ -4,7 +4,7 @@
 //! memory. Messages name the functions of the instance's version.
 
 use super::{Header, Needs, array, array_mut, header, library_tag, with_states};
-use crate::instance::{Call, Fault, Slave, Snapshot, Status};
+use crate::instance::{Call, Fault, Model, Snapshot, Status};
 use crate::state::StateCall;
 use std::ffi::c_void;
 
@@ -21,7 +21,7 @@ const FREED_STATE_MAGIC: u64 = 0x4649_5832_4652_4545; // "FIX2FREE"
 
 /// What an FMU state (fmi2FMUstate, fmi3FMUState) points to.
 #[repr(C)]
-pub struct StateBox<S: Slave> {
+pub struct StateBox<S: Model> {
     pub(crate) header: Header,
     /// `None` once freed.
     snapshot: Option<Snapshot<S>>,
@@ -29,7 +29,7 @@ pub struct StateBox<S: Slave> {
 
 /// Stores a snapshot in the instance's states: in a freed one if there is one, else in a new
 /// one. Returns the FMU state.
-fn store<S: Slave>(states: &mut Vec<Box<StateBox<S>>>, snapshot: Snapshot<S>) -> FmuState {
+fn store<S: Model>(states: &mut Vec<Box<StateBox<S>>>, snapshot: Snapshot<S>) -> FmuState {
     let live = StateBox {
         header: header(STATE_MAGIC),
         snapshot: Some(snapshot),
@@ -49,7 +49,7 @@ fn store<S: Slave>(states: &mut Vec<Box<StateBox<S>>>, snapshot: Snapshot<S>) ->
 }
 
 /// The position of `p` among the instance's own states, comparing addresses only.
-fn own<S: Slave>(states: &[Box<StateBox<S>>], p: FmuState) -> Option<usize> {
+fn own<S: Model>(states: &[Box<StateBox<S>>], p: FmuState) -> Option<usize> {
     states
         .iter()
         .position(|b| std::ptr::eq(&**b, p as *const StateBox<S>))
@@ -62,7 +62,7 @@ fn own<S: Slave>(states: &[Box<StateBox<S>>], p: FmuState) -> Option<usize> {
 /// `p` must be NULL or point to readable memory of at least a [`Header`]: an FMU state of
 /// some instance of a library of this layer that is not yet freed (an instance keeps its
 /// freed states readable, so only a state of a freed instance is beyond this check).
-unsafe fn resolve<'a, S: Slave>(
+unsafe fn resolve<'a, S: Model>(
     states: &'a [Box<StateBox<S>>],
     p: FmuState,
     freed_by: &str,
@@ -100,7 +100,7 @@ unsafe fn resolve<'a, S: Slave>(
 ///
 /// # Safety
 /// As for [`with_parts`](super::with_parts); `out` NULL or valid.
-pub(crate) unsafe fn get_fmu_state<S: Slave>(c: *mut c_void, out: *mut FmuState) -> Status {
+pub(crate) unsafe fn get_fmu_state<S: Model>(c: *mut c_void, out: *mut FmuState) -> Status {
     let call = Call::FmuState(StateCall::Get);
     // SAFETY: by this function's contract.
     unsafe {
@@ -133,7 +133,7 @@ pub(crate) unsafe fn get_fmu_state<S: Slave>(c: *mut c_void, out: *mut FmuState)
 ///
 /// # Safety
 /// As for [`with_parts`](super::with_parts); `state` as for [`resolve`].
-pub(crate) unsafe fn set_fmu_state<S: Slave>(c: *mut c_void, state: FmuState) -> Status {
+pub(crate) unsafe fn set_fmu_state<S: Model>(c: *mut c_void, state: FmuState) -> Status {
     let call = Call::FmuState(StateCall::Set);
     // SAFETY: by this function's contract.
     unsafe {
@@ -151,7 +151,7 @@ pub(crate) unsafe fn set_fmu_state<S: Slave>(c: *mut c_void, state: FmuState) ->
 ///
 /// # Safety
 /// As for [`with_parts`](super::with_parts); `state` NULL or valid, `*state` as for [`resolve`].
-pub(crate) unsafe fn free_fmu_state<S: Slave>(c: *mut c_void, state: *mut FmuState) -> Status {
+pub(crate) unsafe fn free_fmu_state<S: Model>(c: *mut c_void, state: *mut FmuState) -> Status {
     let call = Call::FmuState(StateCall::Free);
     // SAFETY: by this function's contract.
     unsafe {
@@ -187,7 +187,7 @@ pub(crate) unsafe fn free_fmu_state<S: Slave>(c: *mut c_void, state: *mut FmuSta
 ///
 /// # Safety
 /// As for [`with_parts`](super::with_parts); `state` as for [`resolve`]; `size` NULL or valid.
-pub(crate) unsafe fn serialized_size<S: Slave>(
+pub(crate) unsafe fn serialized_size<S: Model>(
     c: *mut c_void,
     state: FmuState,
     size: *mut usize,
@@ -210,7 +210,7 @@ pub(crate) unsafe fn serialized_size<S: Slave>(
 ///
 /// # Safety
 /// As for [`with_parts`](super::with_parts); `state` as for [`resolve`]; `buffer` NULL or valid for `size` bytes.
-pub(crate) unsafe fn serialize_fmu_state<S: Slave>(
+pub(crate) unsafe fn serialize_fmu_state<S: Model>(
     c: *mut c_void,
     state: FmuState,
     buffer: *mut u8,
@@ -240,7 +240,7 @@ pub(crate) unsafe fn serialize_fmu_state<S: Slave>(
 ///
 /// # Safety
 /// As for [`with_parts`](super::with_parts); `buffer` NULL or valid for `size` bytes; `out` NULL or valid.
-pub(crate) unsafe fn deserialize_fmu_state<S: Slave>(
+pub(crate) unsafe fn deserialize_fmu_state<S: Model>(
     c: *mut c_void,
     buffer: *const u8,
     size: usize,

@@ -1,12 +1,12 @@
-//! The C ABI: every FMI 2.0 Co-Simulation function, for any [`Slave`].
+//! The C ABI: every FMI 2.0 Co-Simulation function, for any [`Model`].
 //!
 //! This is the trust boundary. Each function checks every pointer, catches panics (a panic
 //! is answered with fmi2Fatal and never crosses `extern "C"`), passes the call to the safe
 //! [`Instance`] and hands the instance's log to the importer's logger. The unprefixed symbols
-//! themselves are defined by [`export_fmu!`] in the crate that builds the
+//! themselves are defined by [`export_fmi2!`] in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
-use crate::instance::{Call, Instance, Interface, Outcome, Slave, State};
+use crate::instance::{Call, Instance, Interface, Outcome, Model, State};
 use fmi_sys::fmi2::*;
 use std::ffi::c_char;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -19,7 +19,7 @@ pub(crate) use crate::ffi::{array, array_mut, text, value_refs};
 ///
 /// # Safety
 /// As for [`ffi::with_parts`].
-unsafe fn checked<S: Slave>(
+unsafe fn checked<S: Model>(
     c: fmi2Component,
     call: Call,
     body: impl FnOnce(&mut Instance<S>) -> Outcome,
@@ -32,7 +32,7 @@ unsafe fn checked<S: Slave>(
 ///
 /// # Safety
 /// Strings must be NULL or NUL-terminated; `functions` NULL or a valid pointer.
-pub unsafe fn instantiate<S: Slave>(
+pub unsafe fn instantiate<S: Model>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
@@ -49,7 +49,7 @@ pub unsafe fn instantiate<S: Slave>(
         let logger = callbacks.map_or(Logger::Fmi2(None, std::ptr::null_mut()), |f| {
             Logger::Fmi2(f.logger, f.componentEnvironment)
         });
-        let info = S::info();
+        let info = crate::model::info_of::<S>();
         let refuse = |why: String| ffi::refuse(logger, name.unwrap_or(""), "fmi2Instantiate", &why);
         if callbacks.is_none() {
             return refuse("functions is NULL".into());
@@ -87,7 +87,7 @@ pub unsafe fn instantiate<S: Slave>(
 ///
 /// # Safety
 /// As for [`ffi::with_parts`].
-pub unsafe fn free_instance<S: Slave>(c: fmi2Component) {
+pub unsafe fn free_instance<S: Model>(c: fmi2Component) {
     // SAFETY: by this function's contract.
     unsafe { ffi::free::<S>(c, Call::FreeInstance) }
 }
@@ -98,7 +98,7 @@ macro_rules! forward {
         ///
         /// # Safety
         /// As for `with`.
-        pub unsafe fn $fn<S: Slave>(c: fmi2Component $(, $arg: $ty)*) -> fmi2Status {
+        pub unsafe fn $fn<S: Model>(c: fmi2Component $(, $arg: $ty)*) -> fmi2Status {
             // SAFETY: by this function's contract.
             unsafe { checked::<S>(c, $call, |$i| $body) }
         }
@@ -109,7 +109,7 @@ macro_rules! forward {
 ///
 /// # Safety
 /// As for [`ffi::with_parts`]; `categories` NULL or `n` valid strings.
-pub unsafe fn set_debug_logging<S: Slave>(
+pub unsafe fn set_debug_logging<S: Model>(
     c: fmi2Component,
     on: fmi2Boolean,
     n: usize,
@@ -141,7 +141,7 @@ forward!(do_step, Call::DoStep, (t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Bo
 ///
 /// # Safety
 /// As for [`ffi::with_parts`].
-pub unsafe fn unsupported<S: Slave>(
+pub unsafe fn unsupported<S: Model>(
     c: fmi2Component,
     call: Call,
     flag: &'static str,

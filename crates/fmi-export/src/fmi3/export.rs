@@ -1,4 +1,4 @@
-//! The C ABI of FMI 3.0 (Co-Simulation and Model Exchange), for any [`Slave`]: here
+//! The C ABI of FMI 3.0 (Co-Simulation and Model Exchange), for any [`Model`]: here
 //! instantiation and the state changes without arguments, reading and writing variables in
 //! `access`, the Co-Simulation and Model Exchange calls in their files, FMU states in
 //! `fmu_state`. All of it is the same trust boundary as FMI 2.0's ([`crate::ffi`]: every
@@ -7,21 +7,21 @@
 //! Rust `bool`.
 
 use crate::ffi::{self, Logger, text, to_c};
-use crate::instance::{Call, EventUse, Fault, Instance, Interface, Outcome, Slave, State};
+use crate::instance::{Call, EventUse, Fault, Instance, Interface, Outcome, Model, State};
 use fmi_sys::fmi3::*;
 use std::ffi::{c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// An fmi3Instance.
 pub type Handle = *mut c_void;
-/// fmi3Boolean as C passes it.
-pub type Flag = u8;
+/// fmi3Boolean, as the standard's header declares it (C's bool).
+pub type Flag = fmi3Boolean;
 
 /// Runs one call ([`ffi::checked`]), answered as an fmi3Status.
 ///
 /// # Safety
 /// As for [`ffi::with_parts`].
-unsafe fn checked<S: Slave>(
+unsafe fn checked<S: Model>(
     c: Handle,
     call: Call,
     body: impl FnOnce(&mut Instance<S>) -> Outcome,
@@ -40,7 +40,7 @@ pub fn version() -> *const c_char {
 ///
 /// # Safety
 /// Strings must be NULL or NUL-terminated.
-pub unsafe fn instantiate<S: Slave>(
+pub unsafe fn instantiate<S: Model>(
     instance_name: *const c_char,
     token: *const c_char,
     interface: Interface,
@@ -57,7 +57,7 @@ pub unsafe fn instantiate<S: Slave>(
         // SAFETY: by this function's contract.
         let (name, token) = unsafe { (text(instance_name), text(token)) };
         let logger = Logger::Fmi3(log, environment);
-        let info = S::info();
+        let info = crate::model::info_of::<S>();
         let refuse = |why: String| ffi::refuse(logger, name.unwrap_or(""), function, &why);
         let name = match ffi::instance_name(name) {
             Ok(n) => n,
@@ -72,7 +72,7 @@ pub unsafe fn instantiate<S: Slave>(
         if let Err(why) = ffi::check_token(&info, "instantiationToken", token) {
             return refuse(why);
         }
-        let mut instance = Instance::<S>::new(name, interface, logging_on != 0, super::FMI3);
+        let mut instance = Instance::<S>::new(name, interface, logging_on, super::FMI3);
         instance.use_events(events);
         ffi::Component::into_raw(instance, logger)
     }));
@@ -83,7 +83,7 @@ pub unsafe fn instantiate<S: Slave>(
 ///
 /// # Safety
 /// As for [`instantiate`].
-pub unsafe fn instantiate_scheduled<S: Slave>(
+pub unsafe fn instantiate_scheduled<S: Model>(
     instance_name: *const c_char,
     environment: *mut c_void,
     log: fmi3LogMessageCallback,
@@ -93,7 +93,7 @@ pub unsafe fn instantiate_scheduled<S: Slave>(
         let name = unsafe { text(instance_name) }.unwrap_or("");
         let why = format!(
             "Scheduled Execution is not offered by {}: it has Model Exchange and Co-Simulation",
-            S::info().model_identifier
+            crate::model::info_of::<S>().model_identifier
         );
         let logger = Logger::Fmi3(log, environment);
         ffi::refuse(logger, name, "fmi3InstantiateScheduledExecution", &why)
@@ -105,7 +105,7 @@ pub unsafe fn instantiate_scheduled<S: Slave>(
 ///
 /// # Safety
 /// As for [`ffi::with_parts`].
-pub unsafe fn free_instance<S: Slave>(c: Handle) {
+pub unsafe fn free_instance<S: Model>(c: Handle) {
     // SAFETY: by this function's contract.
     unsafe { ffi::free::<S>(c, Call::FreeInstance) }
 }
@@ -114,7 +114,7 @@ pub unsafe fn free_instance<S: Slave>(c: Handle) {
 ///
 /// # Safety
 /// As for [`ffi::with_parts`]; `categories` NULL or `n` valid strings.
-pub unsafe fn set_debug_logging<S: Slave>(
+pub unsafe fn set_debug_logging<S: Model>(
     c: Handle,
     on: Flag,
     n: usize,
@@ -124,7 +124,7 @@ pub unsafe fn set_debug_logging<S: Slave>(
     unsafe {
         checked::<S>(c, Call::SetDebugLogging, |i| {
             let names = ffi::texts(categories, n, "categories", |_| "a category".into())?;
-            i.set_debug_logging(on != 0, &names)
+            i.set_debug_logging(on, &names)
         })
     }
 }
@@ -134,7 +134,7 @@ pub unsafe fn set_debug_logging<S: Slave>(
 ///
 /// # Safety
 /// As for [`ffi::with_parts`].
-pub unsafe fn enter_initialization_mode<S: Slave>(
+pub unsafe fn enter_initialization_mode<S: Model>(
     c: Handle,
     start: f64,
     stop_defined: Flag,
@@ -144,7 +144,7 @@ pub unsafe fn enter_initialization_mode<S: Slave>(
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, call, |i| {
-            i.setup_experiment(start, (stop_defined != 0).then_some(stop))?;
+            i.setup_experiment(start, stop_defined.then_some(stop))?;
             i.transition(call, State::InitializationMode)
         })
     }
@@ -154,7 +154,7 @@ pub unsafe fn enter_initialization_mode<S: Slave>(
 ///
 /// # Safety
 /// As for [`ffi::with_parts`].
-pub unsafe fn simple<S: Slave>(
+pub unsafe fn simple<S: Model>(
     c: Handle,
     call: Call,
     body: impl FnOnce(&mut Instance<S>) -> Outcome,
@@ -167,7 +167,7 @@ pub unsafe fn simple<S: Slave>(
 ///
 /// # Safety
 /// As for [`ffi::with_parts`].
-pub unsafe fn enter_event_mode<S: Slave>(c: Handle) -> fmi3Status {
+pub unsafe fn enter_event_mode<S: Model>(c: Handle) -> fmi3Status {
     let call = Call::EnterEventMode;
     // SAFETY: by this function's contract.
     unsafe {
@@ -182,7 +182,7 @@ pub unsafe fn enter_event_mode<S: Slave>(c: Handle) -> fmi3Status {
 ///
 /// # Safety
 /// As for [`ffi::with_parts`].
-pub unsafe fn enter_configuration_mode<S: Slave>(c: Handle) -> fmi3Status {
+pub unsafe fn enter_configuration_mode<S: Model>(c: Handle) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, Call::EnterConfigurationMode, |_| {

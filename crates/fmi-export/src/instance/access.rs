@@ -1,7 +1,7 @@
 //! Reading and writing variables: fmi2Get/Set of Real, Integer, Boolean and String, each
 //! checked whole before any value is taken.
 
-use super::{Instance, Slave};
+use super::{Instance, Model};
 use crate::fault::{Fault, Outcome};
 use crate::snapshot::value_error;
 use crate::state::{Call, Interface, State, Status};
@@ -9,7 +9,7 @@ use crate::values::Values;
 use crate::variables::{BaseType, Causality, Initial, Value, ValueReference, Variability};
 use std::ffi::CStr;
 
-impl<S: Slave> Instance<S> {
+impl<S: Model> Instance<S> {
     /// Checks value references against the table and the base type of the call.
     pub(super) fn lookup(&self, vrs: &[ValueReference], base: BaseType) -> Outcome {
         // The common case, checked on the instance's compact array of base types (one byte
@@ -69,22 +69,25 @@ impl<S: Slave> Instance<S> {
             .iter()
             .any(|&vr| computed(self.info.variables[vr.index()].causality))
         {
-            self.slave()?;
+            self.model()?;
         }
-        let me = self.interface == Interface::ModelExchange;
+        let me = match self.interface {
+            Interface::ModelExchange => Some(self.exchange()?),
+            Interface::CoSimulation => None,
+        };
         for (o, &vr) in out.iter_mut().zip(vrs) {
             let variable = &self.info.variables[vr.index()];
             let own = self.values.real_at(vr).unwrap_or(f64::NAN);
-            *o = match (&self.slave, variable.causality) {
-                (_, Causality::Independent) => self.time,
-                (Some(slave), Causality::Output | Causality::Local) if me => {
-                    slave.continuous(vr, &self.values)
+            *o = match (&self.model, variable.causality, me) {
+                (_, Causality::Independent, _) => self.time,
+                (Some(model), Causality::Output | Causality::Local, Some(calls)) => {
+                    (calls.continuous)(model, vr, &self.values)
                 }
-                (Some(slave), Causality::Output) => slave.output(vr, &self.values),
+                (Some(model), Causality::Output, _) => model.output(vr, &self.values),
                 // In Co-Simulation a state derivative is the rate of its state output.
-                (Some(slave), Causality::Local) => match variable.derivative {
-                    Some(state) => slave.output_derivative(state, &self.values, &self.rates),
-                    None => slave.output(vr, &self.values),
+                (Some(model), Causality::Local, _) => match variable.derivative {
+                    Some(state) => model.output_derivative(state, &self.values, &self.rates),
+                    None => model.output(vr, &self.values),
                 },
                 _ => own,
             };
@@ -251,11 +254,11 @@ impl<S: Slave> Instance<S> {
         if before_end {
             S::check_start(&self.info, &tentative)?;
         }
-        match self.slave.as_mut() {
+        match self.model.as_mut() {
             // Between steps only tunable parameters get here: the model continues from its
             // state with the new design.
-            Some(slave) if !before_end => {
-                slave.retune(&self.info, &tentative)?;
+            Some(model) if !before_end => {
+                model.retune(&self.info, &tentative)?;
                 let t = self.time;
                 for (vr, value) in new() {
                     let variable = self.info.variables[vr.index()].name;
@@ -268,7 +271,7 @@ impl<S: Slave> Instance<S> {
                     });
                 }
             }
-            _ => self.slave = None,
+            _ => self.model = None,
         }
         self.values = tentative;
         self.debug(call, || format!(": {} value(s) set", vrs.len()));

@@ -1,9 +1,9 @@
 //! The Co-Simulation calls of an instance: the step, input derivatives, output derivatives
 //! and the directional derivatives of outputs with respect to inputs.
 
-use super::{Instance, Slave, directional};
+use super::{Instance, Model, directional};
 use crate::fault::{Fault, Outcome};
-use crate::slave::ModelError;
+use crate::model::ModelError;
 use crate::state::{Call, Interface, State, Status};
 use crate::time::{StopTime, time_tolerance};
 use crate::values::Values;
@@ -18,7 +18,7 @@ pub struct StepEnd {
     pub time: f64,
 }
 
-impl<S: Slave> Instance<S> {
+impl<S: Model> Instance<S> {
     /// The latest time the instance may reach with a step of h; infinite without stopTime.
     pub(super) fn stop_limit(&self, h: f64) -> f64 {
         self.stop_time
@@ -39,13 +39,13 @@ impl<S: Slave> Instance<S> {
     /// Co-Simulation's Event Mode (FMI 3.0): what is due at the instance's time is run, and
     /// the next time event is returned.
     pub fn update_at_event(&mut self) -> Result<Option<f64>, Fault> {
-        self.slave()?;
+        self.model()?;
         let time = self.time;
-        let Instance { slave, values, .. } = self;
+        let Instance { model, values, .. } = self;
         let mut next = None;
-        if let Some(slave) = slave {
-            next = slave.update_at_event(values, time)?;
-            for (vr, value) in slave.discrete_outputs(values) {
+        if let Some(model) = model {
+            next = model.update_at_event(values, time)?;
+            for (vr, value) in model.discrete_outputs(values) {
                 values.set(vr, value);
             }
         }
@@ -101,9 +101,9 @@ impl<S: Slave> Instance<S> {
                 self.function(Call::SetRealInputDerivatives)
             )));
         }
-        self.slave()?;
+        self.model()?;
         let Instance {
-            slave,
+            model,
             values,
             rates,
             ..
@@ -111,11 +111,11 @@ impl<S: Slave> Instance<S> {
         // A ramped input (FMI 2.0 only) is held to the step's end: its step is whole.
         let until_event = until_event && !self.ramping;
         let mut length = h;
-        if let Some(slave) = slave {
+        if let Some(model) = model {
             let stepped = if until_event {
-                slave.step_to_event(values, rates, t, h)
+                model.step_to_event(values, rates, t, h)
             } else {
-                slave.do_step(values, rates, t, h).map(|()| h)
+                model.do_step(values, rates, t, h).map(|()| h)
             };
             match stepped {
                 Ok(l) => length = l,
@@ -128,7 +128,7 @@ impl<S: Slave> Instance<S> {
                     return Err(e.into());
                 }
             }
-            for (vr, value) in slave.discrete_outputs(values) {
+            for (vr, value) in model.discrete_outputs(values) {
                 values.set(vr, value);
             }
         }
@@ -223,10 +223,10 @@ impl<S: Slave> Instance<S> {
     ) -> Outcome {
         self.expect_causality(vrs, Causality::Output)?;
         self.expect_first_order(orders)?;
-        self.slave()?;
-        if let Some(slave) = &self.slave {
+        self.model()?;
+        if let Some(model) = &self.model {
             for (o, &vr) in out.iter_mut().zip(vrs) {
-                *o = slave.output_derivative(vr, &self.values, &self.rates);
+                *o = model.output_derivative(vr, &self.values, &self.rates);
             }
         }
         self.all_finite(vrs, out, "the derivative of ")
@@ -263,18 +263,18 @@ impl<S: Slave> Instance<S> {
         out: &mut [f64],
         partial: impl Fn(&S, ValueReference, ValueReference, &Values) -> f64,
     ) -> Outcome {
-        self.slave()?;
-        if let Some(slave) = &self.slave {
+        self.model()?;
+        if let Some(model) = &self.model {
             let values = &self.values;
             directional(out, unknowns, knowns, seed, |y, x| {
-                partial(slave, y, x, values)
+                partial(model, y, x, values)
             });
         }
         self.all_finite(unknowns, out, "the directional derivative of ")
     }
 }
 
-impl<S: Slave> Instance<S> {
+impl<S: Model> Instance<S> {
     /// fmi3GetAdjointDerivative: out_j = sum_i seed_i d(unknowns_i)/d(knowns_j), the
     /// transposed partials times the seed, from the same partials as the directional
     /// derivative (one column per known).

@@ -1,13 +1,14 @@
 //! The Model Exchange calls of an instance: time, the continuous states, their derivatives
 //! and the directional derivatives of A, B, C, D.
 
-use super::{Instance, Slave};
+use super::{Instance, Model};
+use crate::model::ModelExchangeCalls;
 use crate::fault::{Fault, Outcome};
 use crate::state::{Call, State, Status};
 use crate::time::{ME_STOP_MARGIN, StopTime, time_tolerance};
 use crate::variables::{Causality, Value, ValueReference};
 
-impl<S: Slave> Instance<S> {
+impl<S: Model> Instance<S> {
     /// fmi2SetTime.
     pub fn set_time(&mut self, t: f64) -> Outcome {
         if !t.is_finite() {
@@ -33,6 +34,17 @@ impl<S: Slave> Instance<S> {
         }
         self.time = t;
         Ok(Status::Ok)
+    }
+
+    /// The model's Model Exchange calls: a Model Exchange instance exists only of a model that
+    /// has them (its instantiation refuses the others), so this refusal is a second line.
+    pub(super) fn exchange(&self) -> Result<ModelExchangeCalls<S>, Fault> {
+        S::MODEL_EXCHANGE.ok_or_else(|| {
+            Fault::Error(format!(
+                "{} offers Co-Simulation only",
+                self.info.model_identifier
+            ))
+        })
     }
 
     /// Checks the length of a state vector argument.
@@ -74,10 +86,11 @@ impl<S: Slave> Instance<S> {
     /// fmi2GetDerivatives.
     pub fn get_derivatives(&mut self, out: &mut [f64]) -> Outcome {
         self.expect_states(out.len())?;
-        self.slave()?;
-        if let Some(slave) = &self.slave {
+        let calls = self.exchange()?;
+        self.model()?;
+        if let Some(model) = &self.model {
             for (o, &vr) in out.iter_mut().zip(&self.derivative_vrs) {
-                *o = slave.continuous(vr, &self.values);
+                *o = (calls.continuous)(model, vr, &self.values);
             }
         }
         self.all_finite(&self.derivative_vrs, out, "")
@@ -107,9 +120,10 @@ impl<S: Slave> Instance<S> {
         if ni == 0 {
             return Ok(Status::Ok);
         }
-        self.slave()?;
-        if let Some(slave) = &self.slave {
-            slave.event_indicators(&self.values, out);
+        let calls = self.exchange()?;
+        self.model()?;
+        if let Some(model) = &self.model {
+            (calls.event_indicators)(model, &self.values, out);
         }
         match out.iter().position(|z| !z.is_finite()) {
             None => Ok(Status::Ok),
@@ -126,12 +140,13 @@ impl<S: Slave> Instance<S> {
     /// is; this layer's models need no further event iteration. Returns the status and the
     /// next time event.
     pub fn new_discrete_states(&mut self) -> Result<(Status, Option<f64>), Fault> {
-        self.slave()?;
+        let calls = self.exchange()?;
+        self.model()?;
         let time = self.time;
         let next = self
-            .slave
+            .model
             .as_mut()
-            .and_then(|slave| slave.update_discrete(&self.values, time));
+            .and_then(|model| (calls.update_discrete)(model, &self.values, time));
         self.state = State::EventMode;
         self.event_time = time;
         self.debug(Call::NewDiscreteStates, || {
@@ -174,6 +189,7 @@ impl<S: Slave> Instance<S> {
                 "value reference {k} is neither an input nor a continuous state"
             )));
         }
-        self.directional_by(unknowns, knowns, seed, out, S::continuous_partial)
+        let calls = self.exchange()?;
+        self.directional_by(unknowns, knowns, seed, out, calls.continuous_partial)
     }
 }

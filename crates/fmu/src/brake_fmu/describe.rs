@@ -10,7 +10,7 @@ pub fn info(id: ModelId) -> FmuInfo {
     impl ModelVisitor for InfoOf {
         type Output = FmuInfo;
         fn visit<M: Model>(self) -> FmuInfo {
-            BrakeSlave::<M>::info()
+            fmi_export::model::info_of::<BrakeFmu<M>>()
         }
     }
     id.visit(InfoOf)

@@ -94,7 +94,7 @@ impl Layout {
     }
 
     /// Force-request mode when control = force, which force_control = true sets (for
-    /// importers that cannot set the Enumeration; `BrakeSlave::implied` keeps the two alike,
+    /// importers that cannot set the Enumeration; `BrakeFmu::implied` keeps the two alike,
     /// and the design's check refuses them apart).
     pub(super) fn control(&self, values: &Values) -> Control {
         table::control_of(values.integer(self.control))

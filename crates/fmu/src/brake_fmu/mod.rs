@@ -1,4 +1,4 @@
-//! The EWB models as FMI slaves: the one table of variables that all seven FMUs share
+//! The EWB models as FMI models: the one table of variables that all seven FMUs share
 //! (`table`), and the glue between it and a model. The FMI layer (crate `fmi-export`) knows
 //! nothing of brakes; the models (crate `ewb-models`) know nothing of FMI; this module is
 //! where they meet. Variables are found in the table by name, once, when a model is built.
@@ -23,7 +23,9 @@ use ewb_models::brake::{Model, ModelId, StateSpace};
 use ewb_models::design::Design;
 use ewb_models::ecu::{Ecu, EcuError, GAINS, Gains, Reading};
 use ewb_models::hybrid::{ContactLaw, HybridStepper, drive};
-use fmi_export::slave::{ModelError, ModelResult, Slave};
+use fmi_export::model::{
+    Model as FmuModel, ModelError, ModelExchange, ModelExchangeCalls, ModelResult,
+};
 use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, IntegerVariable, RealVariable, Values};
 use fmi_export::variables::{Capabilities, Causality, FmuInfo, Value, ValueReference, stable_guid};
@@ -32,7 +34,7 @@ use std::sync::Arc;
 
 /// An EWB model served as an FMU's model, for FMI 2.0 and FMI 3.0 alike (Co-Simulation and
 /// Model Exchange).
-pub struct BrakeSlave<M: Model> {
+pub struct BrakeFmu<M: Model> {
     /// Co-Simulation: the model stepped exactly, across lift-off and re-contact.
     stepper: HybridStepper,
     /// Model Exchange: the model in its own coordinates with the pads in contact and lifted,
@@ -56,9 +58,9 @@ pub struct BrakeSlave<M: Model> {
 }
 
 // Not derived: that would ask M (a marker type) to be Clone.
-impl<M: Model> Clone for BrakeSlave<M> {
+impl<M: Model> Clone for BrakeFmu<M> {
     fn clone(&self) -> Self {
-        BrakeSlave {
+        BrakeFmu {
             stepper: self.stepper.clone(),
             paper: self.paper.clone(),
             pads: self.pads,
@@ -74,7 +76,7 @@ impl<M: Model> Clone for BrakeSlave<M> {
     }
 }
 
-impl<M: Model> BrakeSlave<M> {
+impl<M: Model> BrakeFmu<M> {
     /// The model output row of an output variable, and the factor that turns it into the
     /// variable (T_b is n_faces mu r_eff F_c).
     fn output_row(&self, vr: ValueReference) -> (usize, f64) {
@@ -137,7 +139,9 @@ const TRAVEL: usize = 1;
 /// far above a solver's rounding of a state at rest on the disc.
 pub const CONTACT_BAND: f64 = 1e-15;
 
-impl<M: Model> Slave for BrakeSlave<M> {
+impl<M: Model> FmuModel for BrakeFmu<M> {
+    const MODEL_EXCHANGE: Option<ModelExchangeCalls<Self>> = Some(ModelExchangeCalls::of());
+
     fn info() -> FmuInfo {
         let id = M::ID;
         let version = env!("CARGO_PKG_VERSION");
@@ -243,7 +247,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
         if x0.iter().any(|&x| x != 0.0) {
             stepper.set_state(&x0);
         }
-        Ok(BrakeSlave {
+        Ok(BrakeFmu {
             pads: stepper.pads(),
             stepper,
             paper: [
@@ -355,6 +359,62 @@ impl<M: Model> Slave for BrakeSlave<M> {
         Ok(())
     }
 
+    /// The mode (contact 0, lifted 1) for Model Exchange, the ECU's state (four zeros in
+    /// voltage mode), then the stepper's exact state and mode.
+    fn save(&self) -> Vec<f64> {
+        self.saved()
+    }
+
+    fn restore(
+        info: &FmuInfo,
+        values: &Values,
+        saved: &[f64],
+        interface: Interface,
+        time: f64,
+    ) -> ModelResult<Self> {
+        Self::new(info, values)?.restored(saved, interface, time)
+    }
+
+    fn start(&mut self, values: &Values, time: f64) -> ModelResult<()> {
+        if let Some(ecu) = &mut self.ecu {
+            ecu.check_start(time)?;
+            let f_req = values.real(self.layout.f_req);
+            ecu.start(time, Reading::of(&self.stepper, ecu.held(), f_req));
+        }
+        Ok(())
+    }
+
+    fn initial_values(&self, _: &Values) -> Vec<(ValueReference, Value)> {
+        // The states as the stepper starts from them (the clearance, or the start values).
+        self.layout
+            .states
+            .iter()
+            .zip(self.stepper.state())
+            .map(|(s, x)| (s.vr(), Value::Real(x)))
+            .collect()
+    }
+
+    fn notes(&mut self, values: &Values) -> Vec<String> {
+        if self.ecu.is_some() {
+            return self.note.take().into_iter().collect();
+        }
+        let v_m = values.real(self.layout.v_m);
+        // Beyond a rounding of the limit itself (an importer's interpolation of a 12 V input
+        // may give 12.000000000000002 V): the clamp applies either way.
+        if self.warned || v_m.abs() <= self.v_max * (1.0 + SATURATION_NOTICE) {
+            return Vec::new();
+        }
+        self.warned = true;
+        vec![format!(
+            "V_m = {v_m:?} V exceeds the supply limit V_max = {:?} V: the motor sees {:?} V (the \
+             driver saturates; said once per instance)",
+            self.v_max,
+            drive(v_m, self.v_max)
+        )]
+    }
+}
+
+impl<M: Model> ModelExchange for BrakeFmu<M> {
     fn continuous(&self, vr: ValueReference, values: &Values) -> f64 {
         let (u, _) = self.drive(values);
         let ss = self.me_model();
@@ -412,60 +472,6 @@ impl<M: Model> Slave for BrakeSlave<M> {
         }
     }
 
-    /// The mode (contact 0, lifted 1) for Model Exchange, the ECU's state (four zeros in
-    /// voltage mode), then the stepper's exact state and mode.
-    fn save(&self) -> Vec<f64> {
-        self.saved()
-    }
-
-    fn restore(
-        info: &FmuInfo,
-        values: &Values,
-        saved: &[f64],
-        interface: Interface,
-        time: f64,
-    ) -> ModelResult<Self> {
-        Self::new(info, values)?.restored(saved, interface, time)
-    }
-
-    fn start(&mut self, values: &Values, time: f64) -> ModelResult<()> {
-        if let Some(ecu) = &mut self.ecu {
-            ecu.check_start(time)?;
-            let f_req = values.real(self.layout.f_req);
-            ecu.start(time, Reading::of(&self.stepper, ecu.held(), f_req));
-        }
-        Ok(())
-    }
-
-    fn initial_values(&self, _: &Values) -> Vec<(ValueReference, Value)> {
-        // The states as the stepper starts from them (the clearance, or the start values).
-        self.layout
-            .states
-            .iter()
-            .zip(self.stepper.state())
-            .map(|(s, x)| (s.vr(), Value::Real(x)))
-            .collect()
-    }
-
-    fn notes(&mut self, values: &Values) -> Vec<String> {
-        if self.ecu.is_some() {
-            return self.note.take().into_iter().collect();
-        }
-        let v_m = values.real(self.layout.v_m);
-        // Beyond a rounding of the limit itself (an importer's interpolation of a 12 V input
-        // may give 12.000000000000002 V): the clamp applies either way.
-        if self.warned || v_m.abs() <= self.v_max * (1.0 + SATURATION_NOTICE) {
-            return Vec::new();
-        }
-        self.warned = true;
-        vec![format!(
-            "V_m = {v_m:?} V exceeds the supply limit V_max = {:?} V: the motor sees {:?} V (the \
-             driver saturates; said once per instance)",
-            self.v_max,
-            drive(v_m, self.v_max)
-        )]
-    }
-
     /// -X_w - CONTACT_BAND (X_w = g theta_m in ROMs 5, 6): FMI's domains z > 0 and z <= 0 are
     /// then exactly the modes, lifted (X_w < -CONTACT_BAND) and in contact, so a brake
     /// leaving rest at X_w = 0 into the disc changes no domain. Under the linear law there is
@@ -498,7 +504,7 @@ impl<M: Model> Slave for BrakeSlave<M> {
     }
 }
 
-impl<M: Model> BrakeSlave<M> {
+impl<M: Model> BrakeFmu<M> {
     /// Co-Simulation: the step over [t, t + h], or (`to_event`) up to its first contact
     /// switch or ECU instant; the length stepped. On error nothing changes.
     #[inline]

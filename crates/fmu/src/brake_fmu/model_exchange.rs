@@ -1,10 +1,10 @@
 //! Model Exchange's side of the glue: the model of the pads' mode, the ECU's reading, the
 //! event indicator and the mode switched in Event Mode, all from the continuous states the
-//! importer sets (part of `brake_fmu`: an `impl BrakeSlave` block).
+//! importer sets (part of `brake_fmu`: an `impl BrakeFmu` block).
 
 use super::*;
 
-impl<M: Model> BrakeSlave<M> {
+impl<M: Model> BrakeFmu<M> {
     /// Model Exchange: the model of the current mode.
     pub(super) fn me_model(&self) -> &StateSpace {
         &self.paper[usize::from(self.pads == Pads::Lifted)]

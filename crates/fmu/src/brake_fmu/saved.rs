@@ -5,7 +5,7 @@ use super::*;
 /// How many numbers the ECU's state takes in a saved state.
 const ECU_SAVED: usize = 4;
 
-impl<M: Model> BrakeSlave<M> {
+impl<M: Model> BrakeFmu<M> {
     /// The mode (contact 0, lifted 1) for Model Exchange, the ECU's state (four zeros in
     /// voltage mode), then the stepper's exact state and mode.
     pub(super) fn saved(&self) -> Vec<f64> {
@@ -15,21 +15,21 @@ impl<M: Model> BrakeSlave<M> {
         saved
     }
 
-    /// The freshly built model put into a state from [`BrakeSlave::saved`], for an
-    /// instance of `interface` at `time` (as `Slave::restore`).
+    /// The freshly built model put into a state from [`BrakeFmu::saved`], for an
+    /// instance of `interface` at `time` (as `Model::restore`).
     pub(super) fn restored(
         mut self,
         saved: &[f64],
         interface: Interface,
         time: f64,
     ) -> ModelResult<Self> {
-        let slave = &mut self;
+        let model = &mut self;
         let (&code, rest) = saved
             .split_first()
             .ok_or("a saved state holds at least its mode")?;
-        slave.pads = if code == 0.0 {
+        model.pads = if code == 0.0 {
             Pads::Contact
-        } else if code == 1.0 && slave.law == ContactLaw::Unilateral {
+        } else if code == 1.0 && model.law == ContactLaw::Unilateral {
             Pads::Lifted
         } else {
             return Err(format!(
@@ -42,7 +42,7 @@ impl<M: Model> BrakeSlave<M> {
             return Err("a saved state holds the controller's state after its mode".into());
         }
         let (ecu, rest) = rest.split_at(ECU_SAVED);
-        match &mut slave.ecu {
+        match &mut model.ecu {
             // Co-Simulation runs every instant before the step's end; a Model Exchange
             // integrator may have passed instants it has not handled yet.
             Some(saved) => saved.restore(ecu, time, interface == Interface::CoSimulation)?,
@@ -55,7 +55,7 @@ impl<M: Model> BrakeSlave<M> {
             }
             None => {}
         }
-        slave.stepper.restore(rest)?;
+        model.stepper.restore(rest)?;
         Ok(self)
     }
 }

@@ -2,7 +2,7 @@
 //! String.
 
 use super::{array, array_mut, checked, value_refs};
-use crate::instance::{Call, Slave};
+use crate::instance::{Call, Model};
 use crate::variables::{BaseType, Value};
 use fmi_sys::fmi2::*;
 
@@ -10,7 +10,7 @@ use fmi_sys::fmi2::*;
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts); `vr` and `value` NULL or valid for `n` elements.
-pub unsafe fn get_reals<S: Slave>(
+pub unsafe fn get_reals<S: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
@@ -29,7 +29,7 @@ pub unsafe fn get_reals<S: Slave>(
 ///
 /// # Safety
 /// As for [`get_reals`].
-pub unsafe fn get_values<S: Slave, T>(
+pub unsafe fn get_values<S: Model, T>(
     c: fmi2Component,
     call: Call,
     base: BaseType,
@@ -51,7 +51,7 @@ pub unsafe fn get_values<S: Slave, T>(
 ///
 /// # Safety
 /// As for [`get_reals`].
-pub unsafe fn get_strings<S: Slave>(
+pub unsafe fn get_strings<S: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
@@ -71,7 +71,7 @@ pub unsafe fn get_strings<S: Slave>(
 ///
 /// # Safety
 /// As for [`get_reals`].
-pub unsafe fn set_values<S: Slave, T: Copy>(
+pub unsafe fn set_values<S: Model, T: Copy>(
     c: fmi2Component,
     call: Call,
     base: BaseType,
@@ -94,7 +94,7 @@ pub unsafe fn set_values<S: Slave, T: Copy>(
 ///
 /// # Safety
 /// As for [`get_reals`]; each string NULL or NUL-terminated.
-pub unsafe fn set_strings<S: Slave>(
+pub unsafe fn set_strings<S: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,

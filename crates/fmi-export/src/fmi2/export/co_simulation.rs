@@ -2,7 +2,7 @@
 //! derivatives, and the directional derivative (which serves Model Exchange too).
 
 use super::{array, array_mut, checked, value_refs};
-use crate::instance::{Call, Fault, Slave, Status};
+use crate::instance::{Call, Fault, Model, Status};
 use crate::variables::BaseType;
 use fmi_sys::fmi2::*;
 
@@ -11,7 +11,7 @@ use fmi_sys::fmi2::*;
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts); `value` NULL or valid.
-pub unsafe fn get_status<S: Slave, T>(
+pub unsafe fn get_status<S: Model, T>(
     c: fmi2Component,
     base: Option<BaseType>,
     kind: fmi2StatusKind,
@@ -42,7 +42,7 @@ pub unsafe fn get_status<S: Slave, T>(
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts); arrays NULL or valid for `n` elements.
-pub unsafe fn set_input_derivatives<S: Slave>(
+pub unsafe fn set_input_derivatives<S: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
@@ -67,7 +67,7 @@ pub unsafe fn set_input_derivatives<S: Slave>(
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts); arrays NULL or valid for `n` elements.
-pub unsafe fn get_output_derivatives<S: Slave>(
+pub unsafe fn get_output_derivatives<S: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
@@ -92,7 +92,7 @@ pub unsafe fn get_output_derivatives<S: Slave>(
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts); arrays NULL or valid for their lengths.
-pub unsafe fn directional_derivative<S: Slave>(
+pub unsafe fn directional_derivative<S: Model>(
     c: fmi2Component,
     unknowns: *const fmi2ValueReference,
     n_unknown: usize,

@@ -2,14 +2,14 @@
 //! fmi2Status.
 
 use crate::ffi::{fmu_state as shared, to_c};
-use crate::instance::Slave;
+use crate::instance::Model;
 use fmi_sys::fmi2::*;
 
 /// fmi2GetFMUstate ([`shared::get_fmu_state`]).
 ///
 /// # Safety
 /// As for [`shared::get_fmu_state`].
-pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, out: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn get_fmu_state<S: Model>(c: fmi2Component, out: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: by this function's contract.
     to_c(unsafe { shared::get_fmu_state::<S>(c, out) })
 }
@@ -18,7 +18,7 @@ pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, out: *mut fmi2FMUstate) 
 ///
 /// # Safety
 /// As for [`shared::set_fmu_state`].
-pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+pub unsafe fn set_fmu_state<S: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: by this function's contract.
     to_c(unsafe { shared::set_fmu_state::<S>(c, state) })
 }
@@ -27,7 +27,7 @@ pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> 
 ///
 /// # Safety
 /// As for [`shared::free_fmu_state`].
-pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn free_fmu_state<S: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: by this function's contract.
     to_c(unsafe { shared::free_fmu_state::<S>(c, state) })
 }
@@ -36,7 +36,7 @@ pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstat
 ///
 /// # Safety
 /// As for [`shared::serialized_size`].
-pub unsafe fn serialized_size<S: Slave>(
+pub unsafe fn serialized_size<S: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut usize,
@@ -49,7 +49,7 @@ pub unsafe fn serialized_size<S: Slave>(
 ///
 /// # Safety
 /// As for [`shared::serialize_fmu_state`].
-pub unsafe fn serialize_fmu_state<S: Slave>(
+pub unsafe fn serialize_fmu_state<S: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
     buffer: *mut fmi2Byte,
@@ -63,7 +63,7 @@ pub unsafe fn serialize_fmu_state<S: Slave>(
 ///
 /// # Safety
 /// As for [`shared::deserialize_fmu_state`].
-pub unsafe fn deserialize_fmu_state<S: Slave>(
+pub unsafe fn deserialize_fmu_state<S: Model>(
     c: fmi2Component,
     buffer: *const fmi2Byte,
     size: usize,

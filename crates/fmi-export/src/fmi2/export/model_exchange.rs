@@ -1,14 +1,14 @@
 //! The Model Exchange C functions: mode changes, time, the state vector, event indicators.
 
 use super::{array_mut, checked};
-use crate::instance::{Call, Fault, Slave, State, Status};
+use crate::instance::{Call, Fault, Model, State, Status};
 use fmi_sys::fmi2::*;
 
 /// fmi2EnterEventMode, fmi2EnterContinuousTimeMode: moves between the ME modes.
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts).
-pub unsafe fn transition<S: Slave>(c: fmi2Component, call: Call, to: State) -> fmi2Status {
+pub unsafe fn transition<S: Model>(c: fmi2Component, call: Call, to: State) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe { checked::<S>(c, call, |i| i.transition(call, to)) }
 }
@@ -18,7 +18,7 @@ pub unsafe fn transition<S: Slave>(c: fmi2Component, call: Call, to: State) -> f
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts); `info` NULL or valid.
-pub unsafe fn new_discrete_states<S: Slave>(
+pub unsafe fn new_discrete_states<S: Model>(
     c: fmi2Component,
     info: *mut fmi2EventInfo,
 ) -> fmi2Status {
@@ -42,7 +42,7 @@ pub unsafe fn new_discrete_states<S: Slave>(
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts); the flags NULL or valid.
-pub unsafe fn completed_integrator_step<S: Slave>(
+pub unsafe fn completed_integrator_step<S: Model>(
     c: fmi2Component,
     enter_event_mode: *mut fmi2Boolean,
     terminate: *mut fmi2Boolean,
@@ -64,7 +64,7 @@ pub unsafe fn completed_integrator_step<S: Slave>(
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts).
-pub unsafe fn set_time<S: Slave>(c: fmi2Component, t: fmi2Real) -> fmi2Status {
+pub unsafe fn set_time<S: Model>(c: fmi2Component, t: fmi2Real) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe { checked::<S>(c, Call::SetTime, |i| i.set_time(t)) }
 }
@@ -74,7 +74,7 @@ pub unsafe fn set_time<S: Slave>(c: fmi2Component, t: fmi2Real) -> fmi2Status {
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts); `x` NULL or valid for `n` elements.
-pub unsafe fn state_vector<S: Slave>(
+pub unsafe fn state_vector<S: Model>(
     c: fmi2Component,
     call: Call,
     x: *mut fmi2Real,
@@ -98,7 +98,7 @@ pub unsafe fn state_vector<S: Slave>(
 ///
 /// # Safety
 /// As for [`with_parts`](crate::ffi::with_parts); `z` NULL or valid for `n` elements.
-pub unsafe fn event_indicators<S: Slave>(
+pub unsafe fn event_indicators<S: Model>(
     c: fmi2Component,
     z: *mut fmi2Real,
     n: usize,

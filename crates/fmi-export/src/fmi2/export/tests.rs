@@ -3,12 +3,12 @@
 //! the input 13.
 
 use super::*;
-use crate::slave::{ModelError, ModelResult};
+use crate::model::{ModelError, ModelExchange, ModelExchangeCalls, ModelResult};
 use crate::values::{BooleanVariable, InputRates, RealVariable, StringVariable, Values};
 use crate::variables::{BaseType, Capabilities, FmuInfo, Kind, Value, ValueReference, Variable};
 use std::ffi::CStr;
 
-/// A slave that panics when asked to step with the input 13. Its output is the input while
+/// A model that panics when asked to step with the input 13. Its output is the input while
 /// `enabled`, else 0; its `label` must not be empty.
 #[derive(Clone)]
 struct Panicky {
@@ -20,7 +20,8 @@ fn label(info: &FmuInfo) -> Result<StringVariable, String> {
     info.string("label")
 }
 
-impl Slave for Panicky {
+impl Model for Panicky {
+    const MODEL_EXCHANGE: Option<ModelExchangeCalls<Self>> = Some(ModelExchangeCalls::of());
     fn info() -> FmuInfo {
         let real = Kind::Real {
             unit: "1",
@@ -74,12 +75,6 @@ impl Slave for Panicky {
     fn retune(&mut self, _: &FmuInfo, _: &Values) -> ModelResult<()> {
         Ok(())
     }
-    fn continuous(&self, vr: ValueReference, values: &Values) -> f64 {
-        self.output(vr, values)
-    }
-    fn continuous_partial(&self, _: ValueReference, _: ValueReference, _: &Values) -> f64 {
-        1.0
-    }
     fn save(&self) -> Vec<f64> {
         vec![]
     }
@@ -98,6 +93,15 @@ impl Slave for Panicky {
         } else {
             0.0
         }
+    }
+}
+
+impl ModelExchange for Panicky {
+    fn continuous(&self, vr: ValueReference, values: &Values) -> f64 {
+        self.output(vr, values)
+    }
+    fn continuous_partial(&self, _: ValueReference, _: ValueReference, _: &Values) -> f64 {
+        1.0
     }
 }
 
@@ -199,7 +203,7 @@ fn messages(name: &std::ffi::CStr) -> Vec<String> {
 
 #[test]
 fn undeclared_capabilities_are_refused_and_not_declared() {
-    let xml = crate::fmi2::description::model_description(&Panicky::info());
+    let xml = crate::fmi2::description::model_description(&crate::model::info_of::<Panicky>());
     for flag in [
         "canGetAndSetFMUstate=\"false\"",
         "canSerializeFMUstate=\"false\"",
@@ -381,7 +385,7 @@ fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
 
 #[test]
 fn boolean_and_string_variables_are_described_with_their_start_values() {
-    let xml = crate::fmi2::description::model_description(&Panicky::info());
+    let xml = crate::fmi2::description::model_description(&crate::model::info_of::<Panicky>());
     assert!(xml.contains("<Boolean start=\"true\"/>"), "{xml}");
     assert!(xml.contains("<String start=\"brake\"/>"), "{xml}");
 }

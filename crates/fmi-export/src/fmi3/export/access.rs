@@ -3,7 +3,7 @@
 
 use super::{Handle, checked};
 use crate::ffi::{self, array, array_mut, value_refs};
-use crate::instance::{Call, Fault, Instance, Outcome, Slave, Status};
+use crate::instance::{Call, Fault, Instance, Outcome, Model, Status};
 use crate::state::{OtherType, Unserved};
 use crate::variables::{BaseType, Kind, Value, ValueReference};
 use fmi_sys::fmi3::*;
@@ -11,7 +11,7 @@ use std::ffi::c_char;
 
 /// Checks that the Int32 calls name Int32 variables and the Int64 calls enumerations (FMI
 /// 3.0 reads and writes enumerations as Int64).
-fn expect_integers<S: Slave>(
+fn expect_integers<S: Model>(
     i: &Instance<S>,
     vrs: &[ValueReference],
     enumeration: bool,
@@ -85,7 +85,7 @@ impl Scalar {
         }
     }
 
-    fn check<S: Slave>(self, i: &Instance<S>, vrs: &[ValueReference]) -> Outcome {
+    fn check<S: Model>(self, i: &Instance<S>, vrs: &[ValueReference]) -> Outcome {
         match self {
             Scalar::Int32 => expect_integers(i, vrs, false),
             Scalar::Int64 => expect_integers(i, vrs, true),
@@ -98,7 +98,7 @@ impl Scalar {
 ///
 /// # Safety
 /// As for [`crate::ffi::with_parts`]; `vr` valid for `n_vr`, `value` for `n_values` elements.
-pub unsafe fn get_float64<S: Slave>(
+pub unsafe fn get_float64<S: Model>(
     c: Handle,
     vr: *const u32,
     n_vr: usize,
@@ -119,7 +119,7 @@ pub unsafe fn get_float64<S: Slave>(
 ///
 /// # Safety
 /// As for [`get_float64`].
-pub unsafe fn get_scalars<S: Slave, T>(
+pub unsafe fn get_scalars<S: Model, T>(
     c: Handle,
     scalar: Scalar,
     vr: *const u32,
@@ -148,7 +148,7 @@ pub unsafe fn get_scalars<S: Slave, T>(
 ///
 /// # Safety
 /// As for [`get_float64`].
-pub unsafe fn get_strings<S: Slave>(
+pub unsafe fn get_strings<S: Model>(
     c: Handle,
     vr: *const u32,
     n_vr: usize,
@@ -170,7 +170,7 @@ pub unsafe fn get_strings<S: Slave>(
 ///
 /// # Safety
 /// As for [`get_float64`], `value` readable.
-pub unsafe fn set_float64<S: Slave>(
+pub unsafe fn set_float64<S: Model>(
     c: Handle,
     vr: *const u32,
     n_vr: usize,
@@ -195,7 +195,7 @@ pub unsafe fn set_float64<S: Slave>(
 ///
 /// # Safety
 /// As for [`set_float64`].
-pub unsafe fn set_scalars<S: Slave, T: Copy>(
+pub unsafe fn set_scalars<S: Model, T: Copy>(
     c: Handle,
     scalar: Scalar,
     vr: *const u32,
@@ -225,7 +225,7 @@ pub unsafe fn set_scalars<S: Slave, T: Copy>(
 ///
 /// # Safety
 /// As for [`set_float64`]; each string NULL or NUL-terminated.
-pub unsafe fn set_strings<S: Slave>(
+pub unsafe fn set_strings<S: Model>(
     c: Handle,
     vr: *const u32,
     n_vr: usize,
@@ -255,7 +255,7 @@ pub unsafe fn set_strings<S: Slave>(
 ///
 /// # Safety
 /// As for [`crate::ffi::with_parts`]; `vr` valid for `n_vr` elements.
-pub unsafe fn absent<S: Slave>(c: Handle, call: Call, vr: *const u32, n_vr: usize) -> fmi3Status {
+pub unsafe fn absent<S: Model>(c: Handle, call: Call, vr: *const u32, n_vr: usize) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, call, |i| {
@@ -282,7 +282,7 @@ pub unsafe fn absent<S: Slave>(c: Handle, call: Call, vr: *const u32, n_vr: usiz
 ///
 /// # Safety
 /// As for [`crate::ffi::with_parts`].
-pub unsafe fn unserved<S: Slave>(c: Handle, function: Unserved, why: &str) -> fmi3Status {
+pub unsafe fn unserved<S: Model>(c: Handle, function: Unserved, why: &str) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, Call::Unserved(function), |_| {

@@ -4,7 +4,7 @@
 use super::access::expect_values;
 use super::{Flag, Handle, checked};
 use crate::ffi::{array, array_mut, value_refs};
-use crate::instance::{Call, Fault, Slave, Status};
+use crate::instance::{Call, Fault, Model, Status};
 use fmi_sys::fmi3::*;
 
 /// fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative: the seed has one value per
@@ -13,7 +13,7 @@ use fmi_sys::fmi3::*;
 /// # Safety
 /// As for [`crate::ffi::with_parts`]; arrays valid for their lengths.
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn derivative<S: Slave>(
+pub unsafe fn derivative<S: Model>(
     c: Handle,
     adjoint: bool,
     unknowns: *const u32,
@@ -65,7 +65,7 @@ pub unsafe fn derivative<S: Slave>(
 ///
 /// # Safety
 /// As for [`crate::ffi::with_parts`]; arrays valid for their lengths.
-pub unsafe fn get_output_derivatives<S: Slave>(
+pub unsafe fn get_output_derivatives<S: Model>(
     c: Handle,
     vr: *const u32,
     n_vr: usize,
@@ -96,7 +96,7 @@ pub unsafe fn get_output_derivatives<S: Slave>(
 /// # Safety
 /// As for [`crate::ffi::with_parts`]; the flag pointers NULL or valid.
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn do_step<S: Slave>(
+pub unsafe fn do_step<S: Model>(
     c: Handle,
     t: f64,
     h: f64,
@@ -124,7 +124,7 @@ pub unsafe fn do_step<S: Slave>(
             };
             // SAFETY: all four checked non-NULL above; valid by the contract.
             event_handling_needed.write(Flag::from(early));
-            terminate.write(0);
+            terminate.write(false);
             early_return.write(Flag::from(early));
             last_successful_time.write(time);
             end.map(|_| Status::Ok)

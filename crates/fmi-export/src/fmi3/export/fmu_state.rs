@@ -3,14 +3,14 @@
 
 use super::Handle;
 use crate::ffi::{fmu_state as shared, to_c};
-use crate::instance::Slave;
+use crate::instance::Model;
 use fmi_sys::fmi3::*;
 
 /// fmi3GetFMUState.
 ///
 /// # Safety
 /// As for [`shared::get_fmu_state`].
-pub unsafe fn get_fmu_state<S: Slave>(c: Handle, out: *mut fmi3FMUState) -> fmi3Status {
+pub unsafe fn get_fmu_state<S: Model>(c: Handle, out: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: by this function's contract.
     to_c(unsafe { shared::get_fmu_state::<S>(c, out) })
 }
@@ -19,7 +19,7 @@ pub unsafe fn get_fmu_state<S: Slave>(c: Handle, out: *mut fmi3FMUState) -> fmi3
 ///
 /// # Safety
 /// As for [`shared::set_fmu_state`].
-pub unsafe fn set_fmu_state<S: Slave>(c: Handle, state: fmi3FMUState) -> fmi3Status {
+pub unsafe fn set_fmu_state<S: Model>(c: Handle, state: fmi3FMUState) -> fmi3Status {
     // SAFETY: by this function's contract.
     to_c(unsafe { shared::set_fmu_state::<S>(c, state) })
 }
@@ -28,7 +28,7 @@ pub unsafe fn set_fmu_state<S: Slave>(c: Handle, state: fmi3FMUState) -> fmi3Sta
 ///
 /// # Safety
 /// As for [`shared::free_fmu_state`].
-pub unsafe fn free_fmu_state<S: Slave>(c: Handle, state: *mut fmi3FMUState) -> fmi3Status {
+pub unsafe fn free_fmu_state<S: Model>(c: Handle, state: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: by this function's contract.
     to_c(unsafe { shared::free_fmu_state::<S>(c, state) })
 }
@@ -37,7 +37,7 @@ pub unsafe fn free_fmu_state<S: Slave>(c: Handle, state: *mut fmi3FMUState) -> f
 ///
 /// # Safety
 /// As for [`shared::serialized_size`].
-pub unsafe fn serialized_size<S: Slave>(
+pub unsafe fn serialized_size<S: Model>(
     c: Handle,
     state: fmi3FMUState,
     size: *mut usize,
@@ -50,7 +50,7 @@ pub unsafe fn serialized_size<S: Slave>(
 ///
 /// # Safety
 /// As for [`shared::serialize_fmu_state`].
-pub unsafe fn serialize_fmu_state<S: Slave>(
+pub unsafe fn serialize_fmu_state<S: Model>(
     c: Handle,
     state: fmi3FMUState,
     buffer: *mut u8,
@@ -64,7 +64,7 @@ pub unsafe fn serialize_fmu_state<S: Slave>(
 ///
 /// # Safety
 /// As for [`shared::deserialize_fmu_state`].
-pub unsafe fn deserialize_fmu_state<S: Slave>(
+pub unsafe fn deserialize_fmu_state<S: Model>(
     c: Handle,
     buffer: *const u8,
     size: usize,

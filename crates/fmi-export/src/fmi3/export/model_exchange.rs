@@ -3,7 +3,7 @@
 
 use super::{Flag, Handle, checked};
 use crate::ffi::array_mut;
-use crate::instance::{Call, Fault, Interface, Slave, Status};
+use crate::instance::{Call, Fault, Interface, Model, Status};
 use fmi_sys::fmi3::*;
 
 /// fmi3UpdateDiscreteStates: Model Exchange's event update (the pads' mode, a sampled
@@ -12,7 +12,7 @@ use fmi_sys::fmi3::*;
 ///
 /// # Safety
 /// As for [`crate::ffi::with_parts`]; the pointers NULL or valid.
-pub unsafe fn update_discrete_states<S: Slave>(
+pub unsafe fn update_discrete_states<S: Model>(
     c: Handle,
     need_update: *mut Flag,
     terminate: *mut Flag,
@@ -44,10 +44,10 @@ pub unsafe fn update_discrete_states<S: Slave>(
             };
             // SAFETY: all checked non-NULL above; valid by the contract.
             for p in flags {
-                p.write(0);
+                p.write(false);
             }
             if let Some(t) = next {
-                next_defined.write(1);
+                next_defined.write(true);
                 next_time.write(t);
             }
             Ok(status)
@@ -59,7 +59,7 @@ pub unsafe fn update_discrete_states<S: Slave>(
 ///
 /// # Safety
 /// As for [`crate::ffi::with_parts`]; the flags NULL or valid.
-pub unsafe fn completed_integrator_step<S: Slave>(
+pub unsafe fn completed_integrator_step<S: Model>(
     c: Handle,
     enter_event_mode: *mut Flag,
     terminate: *mut Flag,
@@ -71,8 +71,8 @@ pub unsafe fn completed_integrator_step<S: Slave>(
                 return Err(Fault::null("enterEventMode or terminateSimulation"));
             }
             // SAFETY: both checked non-NULL; valid by the contract.
-            enter_event_mode.write(0);
-            terminate.write(0);
+            enter_event_mode.write(false);
+            terminate.write(false);
             Ok(Status::Ok)
         })
     }
@@ -84,7 +84,7 @@ pub unsafe fn completed_integrator_step<S: Slave>(
 ///
 /// # Safety
 /// As for [`crate::ffi::with_parts`]; `x` NULL or valid for `n` elements.
-pub unsafe fn vector<S: Slave>(c: Handle, call: Call, x: *mut f64, n: usize) -> fmi3Status {
+pub unsafe fn vector<S: Model>(c: Handle, call: Call, x: *mut f64, n: usize) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, call, |i| {
@@ -104,7 +104,7 @@ pub unsafe fn vector<S: Slave>(c: Handle, call: Call, x: *mut f64, n: usize) -> 
 ///
 /// # Safety
 /// As for [`crate::ffi::with_parts`]; `n` NULL or valid.
-pub unsafe fn count<S: Slave>(c: Handle, call: Call, n: *mut usize) -> fmi3Status {
+pub unsafe fn count<S: Model>(c: Handle, call: Call, n: *mut usize) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {
         checked::<S>(c, call, |i| {

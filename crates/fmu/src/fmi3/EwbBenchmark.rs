@@ -1,3 +1,3 @@
 //! The shared library of the EwbBenchmark FMI 3.0 FMU (built by build_fmu.sh).
 #![allow(non_snake_case)]
-ewb::export_fmu3!(ewb::brake_fmu::BrakeSlave<ewb::brake::Benchmark>);
+ewb::export_fmi3!(ewb::brake_fmu::BrakeFmu<ewb::brake::Benchmark>);

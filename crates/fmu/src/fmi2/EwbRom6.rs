@@ -1,3 +1,3 @@
 //! The shared library of the EwbRom6 FMU (built by build_fmu.sh).
 #![allow(non_snake_case)]
-ewb::export_fmu!(ewb::brake_fmu::BrakeSlave<ewb::brake::Rom6>);
+ewb::export_fmi2!(ewb::brake_fmu::BrakeFmu<ewb::brake::Rom6>);

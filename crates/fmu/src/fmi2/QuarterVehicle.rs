@@ -1,3 +1,3 @@
 //! The shared library of the QuarterVehicle FMU (built by build_fmu.sh).
 #![allow(non_snake_case)]
-ewb::export_fmu!(ewb::vehicle_fmu::VehicleSlave);
+ewb::export_fmi2!(ewb::vehicle_fmu::VehicleFmu);

@@ -1,4 +1,4 @@
-//! What a model provides to be served as an FMU: [`Slave`]. The model sees typed values and
+//! What a model provides to be served as an FMU: [`Model`]. The model sees typed values and
 //! value references, never FMI calls, states or pointers.
 
 use crate::fault::Fault;
@@ -55,11 +55,12 @@ impl From<ModelError> for Fault {
 /// What a model's methods answer.
 pub type ModelResult<T> = Result<T, ModelError>;
 
-/// A model served as an FMU (Co-Simulation, and Model Exchange if its info says so).
+/// A model served as an FMU: Co-Simulation, and Model Exchange where it also implements
+/// [`ModelExchange`] and says so in [`Model::MODEL_EXCHANGE`].
 /// Its Real outputs are computed on request; its Integer, Boolean and String variables are
 /// parameters, inputs or discrete outputs (`discrete_outputs`), which the layer keeps.
 /// A model finds its variables in `info` by name, once, in `check` and `new`.
-pub trait Slave: Sized + Clone {
+pub trait Model: Sized + Clone {
     /// The FMU's fixed facts and table of variables.
     fn info() -> FmuInfo;
     /// Checks a complete set of values (parameters and inputs) as a whole. Returns warnings
@@ -135,23 +136,6 @@ pub trait Slave: Sized + Clone {
             "this model has no tunable parameters".to_string(),
         ))
     }
-    /// Model Exchange: the output or state derivative `vr` for the continuous states and
-    /// inputs in `values`. Asked only of a model whose info declares Model Exchange; by
-    /// default NaN.
-    fn continuous(&self, _vr: ValueReference, _values: &Values) -> f64 {
-        f64::NAN
-    }
-    /// Model Exchange: the partial derivative of an output or state derivative with respect
-    /// to a continuous state or an input, at the point in `values`. Asked as `continuous`;
-    /// by default NaN.
-    fn continuous_partial(
-        &self,
-        _unknown: ValueReference,
-        _known: ValueReference,
-        _values: &Values,
-    ) -> f64 {
-        f64::NAN
-    }
     /// The model's exact state as numbers, for serialised FMU states.
     fn save(&self) -> Vec<f64>;
     /// The model for `values` in a state from `save`, for an instance of `interface` at
@@ -190,14 +174,66 @@ pub trait Slave: Sized + Clone {
         Vec::new()
     }
 
-    /// Model Exchange: the event indicators (`FmuInfo::event_indicators` of them) for the
-    /// continuous states and inputs in `values`; by default none.
-    fn event_indicators(&self, _values: &Values, _out: &mut [f64]) {}
+    /// Model Exchange, where the model offers it: `Some(ModelExchangeCalls::of())`, which
+    /// compiles only for a model that implements [`ModelExchange`]. By default the FMU
+    /// offers Co-Simulation only, and its modelDescription says so.
+    const MODEL_EXCHANGE: Option<ModelExchangeCalls<Self>> = None;
+}
 
-    /// Model Exchange, in Event Mode at `time`: updates the discrete state (a mode, a sampled
-    /// controller's output) for the continuous states in `values`, and returns the time of
-    /// the next time event, if any; by default there is no discrete state.
+/// What a model that offers Model Exchange provides besides [`Model`]: the importer
+/// integrates its continuous states.
+pub trait ModelExchange: Model {
+    /// The output or state derivative `vr` for the continuous states and inputs in `values`.
+    fn continuous(&self, vr: ValueReference, values: &Values) -> f64;
+    /// The partial derivative of an output or state derivative `unknown` with respect to a
+    /// continuous state or an input `known`, at the point in `values`. Asked only of a model
+    /// whose capabilities declare providesDirectionalDerivative.
+    fn continuous_partial(&self, unknown: ValueReference, known: ValueReference, values: &Values)
+    -> f64;
+    /// The event indicators (`FmuInfo::event_indicators` of them) for the continuous states
+    /// and inputs in `values`; by default none.
+    fn event_indicators(&self, _values: &Values, _out: &mut [f64]) {}
+    /// In Event Mode at `time`: updates the discrete state (a mode, a sampled controller's
+    /// output) for the continuous states in `values`, and returns the time of the next time
+    /// event, if any; by default there is no discrete state.
     fn update_discrete(&mut self, _values: &Values, _time: f64) -> Option<f64> {
         None
     }
+}
+
+/// A [`ModelExchange`] model's methods, as the layer calls them for a [`Model`]: made only by
+/// [`ModelExchangeCalls::of`], so that a model declares Model Exchange only by implementing it.
+pub struct ModelExchangeCalls<S> {
+    pub(crate) continuous: fn(&S, ValueReference, &Values) -> f64,
+    pub(crate) continuous_partial: fn(&S, ValueReference, ValueReference, &Values) -> f64,
+    pub(crate) event_indicators: fn(&S, &Values, &mut [f64]),
+    pub(crate) update_discrete: fn(&mut S, &Values, f64) -> Option<f64>,
+}
+
+impl<S: ModelExchange> ModelExchangeCalls<S> {
+    /// The calls of `S`'s [`ModelExchange`].
+    pub const fn of() -> Self {
+        ModelExchangeCalls {
+            continuous: S::continuous,
+            continuous_partial: S::continuous_partial,
+            event_indicators: S::event_indicators,
+            update_discrete: S::update_discrete,
+        }
+    }
+}
+
+impl<S> Clone for ModelExchangeCalls<S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S> Copy for ModelExchangeCalls<S> {}
+
+/// `S`'s facts as the layer serves them: [`Model::info`], with Model Exchange declared exactly
+/// when `S` implements it ([`Model::MODEL_EXCHANGE`]). What the modelDescription is written from.
+pub fn info_of<S: Model>() -> FmuInfo {
+    let mut info = S::info();
+    info.model_exchange = S::MODEL_EXCHANGE.is_some();
+    info
 }
