@@ -200,6 +200,19 @@ if [ "$fmi3" = 1 ]; then
         --binaries target/binaries3 --pages target/pages --out target/fmu3 "${baseline[@]}"
 fi
 
+# fmi-export's example FMUs (Dahlquist, BouncingBall; crates/fmi-export/src/examples), for
+# this machine's platform: target/examples/fmi2/ and target/examples/fmi3/.
+echo "build_fmu.sh: fmi-export's example FMUs (cargo build --release -p fmi-export --examples)"
+cargo build --release --quiet -p fmi-export --examples
+if [ "$fmi2" = 1 ]; then
+    target/release/ewb-pack --fmi 2 --examples --build x86_64-linux=target/release/examples \
+        --out target/examples/fmi2
+fi
+if [ "$fmi3" = 1 ]; then
+    target/release/ewb-pack --fmi 3 --examples --build x86_64-linux=target/release/examples \
+        --out target/examples/fmi3
+fi
+
 # The braking system descriptions (scripts/systems/) with these FMUs: an OSP folder for
 # libcosim and an SSP package.
 if [ "$fmi2" = 1 ]; then

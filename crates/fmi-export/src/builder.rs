@@ -138,6 +138,26 @@ impl FmuInfoBuilder {
         self
     }
 
+    /// For each state derivative, the states and inputs it depends on.
+    #[must_use]
+    pub fn derivative_dependencies(
+        mut self,
+        dependencies: Vec<(ValueReference, Vec<ValueReference>)>,
+    ) -> Self {
+        self.info.derivative_dependencies = dependencies;
+        self
+    }
+
+    /// For each initial unknown, what it depends on at initialization (`None`: everything).
+    #[must_use]
+    pub fn initial_dependencies(
+        mut self,
+        dependencies: Vec<(ValueReference, Option<Vec<ValueReference>>)>,
+    ) -> Self {
+        self.info.initial_dependencies = dependencies;
+        self
+    }
+
     /// The number of event indicators (Model Exchange).
     #[must_use]
     pub fn event_indicators(mut self, count: usize) -> Self {

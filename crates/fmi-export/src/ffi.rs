@@ -4,7 +4,7 @@
 //! objects (`fmu_state`). FMI 2.0 and 3.0 pass the same things (an opaque instance pointer,
 //! `u32` value references, NUL-terminated strings); only their loggers differ ([`Logger`]).
 
-use crate::instance::{Call, Fault, Instance, LogRecord, Outcome, Model, Status};
+use crate::instance::{Call, Fault, Instance, LogRecord, Model, Outcome, Status};
 use crate::variables::{Capabilities, FmuInfo, ValueReference};
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};

@@ -22,6 +22,7 @@
 
 pub mod builder;
 mod description_xml;
+pub mod examples;
 pub mod fault;
 pub mod ffi;
 pub mod fmi2;

@@ -188,17 +188,33 @@ pub trait ModelExchange: Model {
     /// The partial derivative of an output or state derivative `unknown` with respect to a
     /// continuous state or an input `known`, at the point in `values`. Asked only of a model
     /// whose capabilities declare providesDirectionalDerivative.
-    fn continuous_partial(&self, unknown: ValueReference, known: ValueReference, values: &Values)
-    -> f64;
+    fn continuous_partial(
+        &self,
+        unknown: ValueReference,
+        known: ValueReference,
+        values: &Values,
+    ) -> f64;
     /// The event indicators (`FmuInfo::event_indicators` of them) for the continuous states
     /// and inputs in `values`; by default none.
     fn event_indicators(&self, _values: &Values, _out: &mut [f64]) {}
     /// In Event Mode at `time`: updates the discrete state (a mode, a sampled controller's
-    /// output) for the continuous states in `values`, and returns the time of the next time
-    /// event, if any; by default there is no discrete state.
-    fn update_discrete(&mut self, _values: &Values, _time: f64) -> Option<f64> {
-        None
+    /// output) for the continuous states in `values`, and says what changed: the time of the
+    /// next time event, and new values of the continuous states where the event reinitialises
+    /// them (a bounce). By default there is no discrete state and nothing changes.
+    fn update_discrete(&mut self, _values: &Values, _time: f64) -> DiscreteUpdate {
+        DiscreteUpdate::default()
     }
+}
+
+/// What an event changed ([`ModelExchange::update_discrete`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DiscreteUpdate {
+    /// The time of the next time event, if any.
+    pub next_time_event: Option<f64>,
+    /// The continuous states after the event, all of them in [`FmuInfo::states`]' order,
+    /// where the event changed them (the importer then restarts its integrator); `None`
+    /// where it did not.
+    pub continuous_states: Option<Vec<f64>>,
 }
 
 /// A [`ModelExchange`] model's methods, as the layer calls them for a [`Model`]: made only by
@@ -207,7 +223,7 @@ pub struct ModelExchangeCalls<S> {
     pub(crate) continuous: fn(&S, ValueReference, &Values) -> f64,
     pub(crate) continuous_partial: fn(&S, ValueReference, ValueReference, &Values) -> f64,
     pub(crate) event_indicators: fn(&S, &Values, &mut [f64]),
-    pub(crate) update_discrete: fn(&mut S, &Values, f64) -> Option<f64>,
+    pub(crate) update_discrete: fn(&mut S, &Values, f64) -> DiscreteUpdate,
 }
 
 impl<S: ModelExchange> ModelExchangeCalls<S> {

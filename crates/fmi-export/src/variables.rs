@@ -87,6 +87,8 @@ impl Initial {
 /// FMI 2.0 variability.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variability {
+    /// Never changes, and cannot be set (a model's constant).
+    Constant,
     /// Set before initialization only.
     Fixed,
     /// May change between steps (in Event Mode in Model Exchange).
@@ -102,6 +104,7 @@ impl Variability {
     /// The variability's name in a modelDescription.
     pub fn name(self) -> &'static str {
         match self {
+            Variability::Constant => "constant",
             Variability::Fixed => "fixed",
             Variability::Tunable => "tunable",
             Variability::Discrete => "discrete",

@@ -6,7 +6,7 @@
 
 use crate::setting_variables::{parameter, real};
 use ewb_models::vehicle::{MANOEUVRE, Manoeuvre, QuarterVehicle};
-use fmi_export::model::{ModelError, ModelResult, Model};
+use fmi_export::model::{Model, ModelError, ModelResult};
 use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, RealVariable, Values};
 use fmi_export::variables::{
@@ -290,5 +290,8 @@ pub fn terminals_and_icons() -> Result<String, String> {
         description: "To the brake: the driver's request F_req out, the brake torque T_b in",
         members: vec![("F_req", "F_req"), ("T_b", "T_b")],
     };
-    fmi_export::fmi3::description::terminals_and_icons(&fmi_export::model::info_of::<VehicleFmu>(), &[terminal])
+    fmi_export::fmi3::description::terminals_and_icons(
+        &fmi_export::model::info_of::<VehicleFmu>(),
+        &[terminal],
+    )
 }

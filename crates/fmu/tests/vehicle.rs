@@ -21,12 +21,7 @@ fn vr(name: &str) -> u32 {
 }
 
 fn instance(fmu: &Fmu, name: &str, ty: fmi2Type) -> fmi2Component {
-    fmu.instantiate_with(
-        Some(name),
-        ty,
-        &VehicleFmu::info().guid,
-        Some(&callbacks()),
-    )
+    fmu.instantiate_with(Some(name), ty, &VehicleFmu::info().guid, Some(&callbacks()))
 }
 
 #[test]

@@ -13,6 +13,7 @@
 
 pub mod archive;
 pub mod binary;
+pub mod examples;
 pub mod versions;
 
 use archive::Entry;

@@ -23,11 +23,15 @@ struct Cli {
     #[arg(long = "build", value_name = "PLATFORM=DIR", value_parser = parse_build, required = true)]
     builds: Vec<(Target, PathBuf)>,
     /// Where the libraries are staged by platform folder (every folder found is packed).
-    #[arg(long, value_name = "DIR")]
-    binaries: PathBuf,
+    #[arg(long, value_name = "DIR", required_unless_present = "examples")]
+    binaries: Option<PathBuf>,
     /// The documentation pages and icons: DIR/<ID>/index.html and DIR/<ID>/icon.png.
-    #[arg(long, value_name = "DIR")]
-    pages: PathBuf,
+    #[arg(long, value_name = "DIR", required_unless_present = "examples")]
+    pages: Option<PathBuf>,
+    /// Packs fmi-export's example FMUs (Dahlquist, BouncingBall) instead, from the
+    /// x86_64-linux build of `cargo build -p fmi-export --examples`.
+    #[arg(long, conflicts_with_all = ["binaries", "pages", "glibc_baseline"])]
+    examples: bool,
     /// Where the FMUs are written (emptied first).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -61,11 +65,19 @@ fn main() -> ExitCode {
         for (target, _) in &cli.builds {
             layout.folder(*target)?;
         }
+        if cli.examples {
+            let (reference, _) = layout.reference();
+            let (_, dir) =
+                cli.builds.iter().find(|(t, _)| *t == reference).ok_or(
+                    "--examples packs the x86_64-linux build: give --build x86_64-linux=DIR",
+                )?;
+            return ewb_pack::examples::pack_examples(layout, dir, &cli.out);
+        }
         ewb_pack::pack(&ewb_pack::Request {
             layout,
             builds: cli.builds.clone(),
-            binaries: cli.binaries.clone(),
-            pages: cli.pages.clone(),
+            binaries: cli.binaries.clone().unwrap_or_default(),
+            pages: cli.pages.clone().unwrap_or_default(),
             out: cli.out.clone(),
             root: cli.root.clone(),
             glibc_baseline: cli.glibc_baseline.clone(),

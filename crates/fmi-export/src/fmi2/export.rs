@@ -6,7 +6,7 @@
 //! themselves are defined by [`export_fmi2!`] in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
-use crate::instance::{Call, Instance, Interface, Outcome, Model, State};
+use crate::instance::{Call, Instance, Interface, Model, Outcome, State};
 use fmi_sys::fmi2::*;
 use std::ffi::c_char;
 use std::panic::{AssertUnwindSafe, catch_unwind};

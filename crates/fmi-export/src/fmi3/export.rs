@@ -7,7 +7,7 @@
 //! Rust `bool`.
 
 use crate::ffi::{self, Logger, text, to_c};
-use crate::instance::{Call, EventUse, Fault, Instance, Interface, Outcome, Model, State};
+use crate::instance::{Call, EventUse, Fault, Instance, Interface, Model, Outcome, State};
 use fmi_sys::fmi3::*;
 use std::ffi::{c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};

@@ -2,8 +2,8 @@
 //! and the directional derivatives of A, B, C, D.
 
 use super::{Instance, Model};
-use crate::model::ModelExchangeCalls;
 use crate::fault::{Fault, Outcome};
+use crate::model::ModelExchangeCalls;
 use crate::state::{Call, State, Status};
 use crate::time::{ME_STOP_MARGIN, StopTime, time_tolerance};
 use crate::variables::{Causality, Value, ValueReference};
@@ -136,17 +136,39 @@ impl<S: Model> Instance<S> {
     }
 
     /// fmi2NewDiscreteStates: the model updates its discrete state (its mode, a sampled
-    /// controller) for the continuous states as they are, and says when its next time event
-    /// is; this layer's models need no further event iteration. Returns the status and the
-    /// next time event.
-    pub fn new_discrete_states(&mut self) -> Result<(Status, Option<f64>), Fault> {
+    /// controller) for the continuous states as they are, may reinitialise them, and says
+    /// when its next time event is; this layer's models need no further event iteration.
+    /// Returns the status, the next time event and whether the continuous states changed.
+    pub fn new_discrete_states(&mut self) -> Result<(Status, Option<f64>, bool), Fault> {
         let calls = self.exchange()?;
         self.model()?;
         let time = self.time;
-        let next = self
-            .model
+        let mut trial = self.model.clone();
+        let update = trial
             .as_mut()
-            .and_then(|model| (calls.update_discrete)(model, &self.values, time));
+            .map(|model| (calls.update_discrete)(model, &self.values, time))
+            .unwrap_or_default();
+        if let Some(x) = &update.continuous_states {
+            let nx = self.info.states.len();
+            if x.len() != nx {
+                return Err(Fault::Error(format!(
+                    "the model's event update gave {} continuous states, not its {nx}",
+                    x.len()
+                )));
+            }
+            if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+                return Err(Fault::Discard(format!(
+                    "the event update's state x[{k}] = {} is not a finite number",
+                    x[k]
+                )));
+            }
+            for (&vr, &v) in self.info.states.iter().zip(x) {
+                self.values.set(vr, Value::Real(v));
+            }
+        }
+        self.model = trial;
+        let next = update.next_time_event;
+        let changed = update.continuous_states.is_some();
         self.state = State::EventMode;
         self.event_time = time;
         self.debug(Call::NewDiscreteStates, || {
@@ -160,7 +182,7 @@ impl<S: Model> Instance<S> {
         } else {
             Status::Ok
         };
-        Ok((status, next))
+        Ok((status, next, changed))
     }
 
     /// Model Exchange directional derivatives: outputs and derivatives with respect to

@@ -24,7 +24,7 @@ use ewb_models::design::Design;
 use ewb_models::ecu::{Ecu, EcuError, GAINS, Gains, Reading};
 use ewb_models::hybrid::{ContactLaw, HybridStepper, drive};
 use fmi_export::model::{
-    Model as FmuModel, ModelError, ModelExchange, ModelExchangeCalls, ModelResult,
+    DiscreteUpdate, Model as FmuModel, ModelError, ModelExchange, ModelExchangeCalls, ModelResult,
 };
 use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, IntegerVariable, RealVariable, Values};
@@ -482,7 +482,18 @@ impl<M: Model> ModelExchange for BrakeFmu<M> {
         }
     }
 
-    fn update_discrete(&mut self, values: &Values, time: f64) -> Option<f64> {
+    fn update_discrete(&mut self, values: &Values, time: f64) -> DiscreteUpdate {
+        DiscreteUpdate {
+            next_time_event: self.brake_event_update(values, time),
+            continuous_states: None,
+        }
+    }
+}
+
+impl<M: Model> BrakeFmu<M> {
+    /// Model Exchange's event update: the pads' mode, and the ECU's instant where one is due;
+    /// returns the ECU's next instant.
+    fn brake_event_update(&mut self, values: &Values, time: f64) -> Option<f64> {
         if self.law == ContactLaw::Unilateral {
             self.update_pads(values);
         }

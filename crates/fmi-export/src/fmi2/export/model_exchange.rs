@@ -27,8 +27,9 @@ pub unsafe fn new_discrete_states<S: Model>(
     unsafe {
         checked::<S>(c, call, |i| {
             let info = info.as_mut().ok_or_else(|| Fault::null("fmi2EventInfo"))?;
-            let (status, next) = i.new_discrete_states()?;
+            let (status, next, changed) = i.new_discrete_states()?;
             *info = fmi2EventInfo::default();
+            info.valuesOfContinuousStatesChanged = fmi2Boolean::from(changed);
             if let Some(t) = next {
                 info.nextEventTimeDefined = 1;
                 info.nextEventTime = t;

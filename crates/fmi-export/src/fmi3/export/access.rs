@@ -3,7 +3,7 @@
 
 use super::{Handle, checked};
 use crate::ffi::{self, array, array_mut, value_refs};
-use crate::instance::{Call, Fault, Instance, Outcome, Model, Status};
+use crate::instance::{Call, Fault, Instance, Model, Outcome, Status};
 use crate::state::{OtherType, Unserved};
 use crate::variables::{BaseType, Kind, Value, ValueReference};
 use fmi_sys::fmi3::*;

@@ -8,7 +8,8 @@ use fmi_sys::fmi3::*;
 
 /// fmi3UpdateDiscreteStates: Model Exchange's event update (the pads' mode, a sampled
 /// controller), or Co-Simulation's at the event a step returned early at. No further
-/// iteration is ever needed, the continuous states and nominals do not change.
+/// iteration is ever needed; the nominals do not change, the continuous states where the
+/// model's update reinitialises them.
 ///
 /// # Safety
 /// As for [`crate::ffi::with_parts`]; the pointers NULL or valid.
@@ -38,14 +39,15 @@ pub unsafe fn update_discrete_states<S: Model>(
                      nextEventTimeDefined or nextEventTime",
                 ));
             }
-            let (status, next) = match i.interface() {
+            let (status, next, changed) = match i.interface() {
                 Interface::ModelExchange => i.new_discrete_states()?,
-                Interface::CoSimulation => (Status::Ok, i.update_at_event()?),
+                Interface::CoSimulation => (Status::Ok, i.update_at_event()?, false),
             };
             // SAFETY: all checked non-NULL above; valid by the contract.
             for p in flags {
                 p.write(false);
             }
+            values_changed.write(changed);
             if let Some(t) = next {
                 next_defined.write(true);
                 next_time.write(t);
