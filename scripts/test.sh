@@ -70,6 +70,11 @@ echo "test.sh: Rust tests (on the shipped libraries in $EWB_FMU_LIBRARIES)"
 cargo build --release --quiet -p ewb-fmu --examples
 cargo test --release
 
+# fmi-export as a crate for others (its README's example is a doctest of the run above).
+echo "test.sh: fmi-export's documentation without a warning, and cargo publish --dry-run"
+RUSTDOCFLAGS="-D warnings" cargo doc --quiet -p fmi-export --no-deps
+cargo publish --dry-run --quiet -p fmi-export --allow-dirty
+
 # fmusim, the Reference-FMUs' simulator, from its sources (tests/python/test_fmusim.py runs
 # the FMI 3.0 FMUs with it; without the sources those tests are skipped and say why).
 status=0

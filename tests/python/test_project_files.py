@@ -40,3 +40,17 @@ def test_no_source_file_is_over_600_lines():
             if n > 600:
                 long.append(f"{path}: {n} lines")
     assert not long, long
+
+
+def test_the_fmi_export_crate_knows_no_brake():
+    """fmi-export is a crate for any model (issue 35): no word of the brakes in its sources."""
+    import re
+    words = re.compile(r"\b(brakes?|pads?|wedges?|ewb)\b", re.IGNORECASE)
+    found = []
+    for path in tracked():
+        if path.startswith("crates/fmi-export/src/") and path.endswith(".rs"):
+            with open(os.path.join(ROOT, path), encoding="utf-8") as f:
+                for n, line in enumerate(f, 1):
+                    if words.search(line):
+                        found.append(f"{path}:{n}: {line.strip()}")
+    assert not found, "\n".join(found)

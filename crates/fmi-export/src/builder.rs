@@ -114,7 +114,7 @@ impl FmuInfoBuilder {
         self
     }
 
-    /// The default experiment: start and stop time and step size [s].
+    /// The default experiment: start and stop time and step size \[s\].
     #[must_use]
     pub fn default_experiment(mut self, start: f64, stop: f64, step: f64) -> Self {
         self.info.default_experiment = Experiment { start, stop, step };

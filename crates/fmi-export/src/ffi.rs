@@ -1,6 +1,6 @@
 //! The C boundary that every FMI version's front end shares: the object an instance pointer
 //! points to ([`Component`]), its marker, the runner that checks the pointer, catches panics
-//! and flushes the log ([`with_parts`]), C arrays and strings read safely, and the FMU-state
+//! and flushes the log (`with_parts`), C arrays and strings read safely, and the FMU-state
 //! objects (`fmu_state`). FMI 2.0 and 3.0 pass the same things (an opaque instance pointer,
 //! `u32` value references, NUL-terminated strings); only their loggers differ ([`Logger`]).
 
@@ -222,7 +222,7 @@ pub(crate) unsafe fn with_parts<S: Model>(
 /// once, then `body`; its fault is answered and logged there.
 ///
 /// # Safety
-/// As for [`with_parts`].
+/// As for `with_parts`.
 pub(crate) unsafe fn checked<S: Model>(
     c: *mut c_void,
     call: Call,
@@ -239,7 +239,7 @@ pub(crate) type Needs = (&'static str, fn(&Capabilities) -> bool);
 /// states beside the instance.
 ///
 /// # Safety
-/// As for [`with_parts`].
+/// As for `with_parts`.
 pub(crate) unsafe fn with_states<S: Model>(
     c: *mut c_void,
     call: Call,
@@ -260,7 +260,7 @@ pub(crate) unsafe fn with_states<S: Model>(
 /// Frees the component behind `c` with all its FMU states, after the state machine's check.
 ///
 /// # Safety
-/// As for [`with_parts`].
+/// As for `with_parts`.
 pub(crate) unsafe fn free<S: Model>(c: *mut c_void, call: Call) {
     if c.is_null() {
         return;

@@ -198,7 +198,7 @@ impl<S: Model> Instance<S> {
         self.interface
     }
 
-    /// The instance's time [s].
+    /// The instance's time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }

@@ -16,9 +16,9 @@ pub(crate) fn time_tolerance(t: f64, h: f64) -> f64 {
 /// The stopTime of fmi2SetupExperiment, with the startTime it was set with.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StopTime {
-    /// The stop time [s].
+    /// The stop time \[s\].
     pub stop: f64,
-    /// The start time [s] it was set with.
+    /// The start time \[s\] it was set with.
     pub start: f64,
 }
 

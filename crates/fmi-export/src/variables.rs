@@ -322,7 +322,7 @@ impl Variable {
         self
     }
 
-    /// The independent variable time [s] (FMI 3.0 only).
+    /// The independent variable time \[s\] (FMI 3.0 only).
     pub fn time(unit: &'static str) -> Variable {
         Variable {
             fmi3_only: true,
@@ -410,14 +410,14 @@ impl Variable {
     }
 }
 
-/// The default experiment: start and stop time and step size [s].
+/// The default experiment: start and stop time and step size \[s\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Experiment {
-    /// The start time [s].
+    /// The start time \[s\].
     pub start: f64,
-    /// The stop time [s].
+    /// The stop time \[s\].
     pub stop: f64,
-    /// The communication step size [s].
+    /// The communication step size \[s\].
     pub step: f64,
 }
 

@@ -99,7 +99,7 @@ unsafe fn resolve<'a, S: Model>(
 /// state of this instance, which is overwritten.
 ///
 /// # Safety
-/// As for [`with_parts`](super::with_parts); `out` NULL or valid.
+/// As for `with_parts`(super::with_parts); `out` NULL or valid.
 pub(crate) unsafe fn get_fmu_state<S: Model>(c: *mut c_void, out: *mut FmuState) -> Status {
     let call = Call::FmuState(StateCall::Get);
     // SAFETY: by this function's contract.
@@ -132,7 +132,7 @@ pub(crate) unsafe fn get_fmu_state<S: Model>(c: *mut c_void, out: *mut FmuState)
 /// Set an FMU state.
 ///
 /// # Safety
-/// As for [`with_parts`](super::with_parts); `state` as for [`resolve`].
+/// As for `with_parts`(super::with_parts); `state` as for [`resolve`].
 pub(crate) unsafe fn set_fmu_state<S: Model>(c: *mut c_void, state: FmuState) -> Status {
     let call = Call::FmuState(StateCall::Set);
     // SAFETY: by this function's contract.
@@ -150,7 +150,7 @@ pub(crate) unsafe fn set_fmu_state<S: Model>(c: *mut c_void, state: FmuState) ->
 /// Free an FMU state: only the instance that made a state frees it.
 ///
 /// # Safety
-/// As for [`with_parts`](super::with_parts); `state` NULL or valid, `*state` as for [`resolve`].
+/// As for `with_parts`(super::with_parts); `state` NULL or valid, `*state` as for [`resolve`].
 pub(crate) unsafe fn free_fmu_state<S: Model>(c: *mut c_void, state: *mut FmuState) -> Status {
     let call = Call::FmuState(StateCall::Free);
     // SAFETY: by this function's contract.
@@ -186,7 +186,7 @@ pub(crate) unsafe fn free_fmu_state<S: Model>(c: *mut c_void, state: *mut FmuSta
 /// The size of a serialised FMU state.
 ///
 /// # Safety
-/// As for [`with_parts`](super::with_parts); `state` as for [`resolve`]; `size` NULL or valid.
+/// As for `with_parts`(super::with_parts); `state` as for [`resolve`]; `size` NULL or valid.
 pub(crate) unsafe fn serialized_size<S: Model>(
     c: *mut c_void,
     state: FmuState,
@@ -209,7 +209,7 @@ pub(crate) unsafe fn serialized_size<S: Model>(
 /// Serialise an FMU state.
 ///
 /// # Safety
-/// As for [`with_parts`](super::with_parts); `state` as for [`resolve`]; `buffer` NULL or valid for `size` bytes.
+/// As for `with_parts`(super::with_parts); `state` as for [`resolve`]; `buffer` NULL or valid for `size` bytes.
 pub(crate) unsafe fn serialize_fmu_state<S: Model>(
     c: *mut c_void,
     state: FmuState,
@@ -239,7 +239,7 @@ pub(crate) unsafe fn serialize_fmu_state<S: Model>(
 /// `*out` is an output only: it is never read.
 ///
 /// # Safety
-/// As for [`with_parts`](super::with_parts); `buffer` NULL or valid for `size` bytes; `out` NULL or valid.
+/// As for `with_parts`(super::with_parts); `buffer` NULL or valid for `size` bytes; `out` NULL or valid.
 pub(crate) unsafe fn deserialize_fmu_state<S: Model>(
     c: *mut c_void,
     buffer: *const u8,

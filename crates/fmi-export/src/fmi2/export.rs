@@ -3,7 +3,7 @@
 //! This is the trust boundary. Each function checks every pointer, catches panics (a panic
 //! is answered with fmi2Fatal and never crosses `extern "C"`), passes the call to the safe
 //! [`Instance`] and hands the instance's log to the importer's logger. The unprefixed symbols
-//! themselves are defined by [`export_fmi2!`] in the crate that builds the
+//! themselves are defined by [`export_fmi2!`](crate::export_fmi2) in the crate that builds the
 //! shared library, so that each FMU's binary serves exactly one model.
 
 use crate::instance::{Call, Instance, Interface, Model, Outcome, State};
@@ -18,7 +18,7 @@ pub(crate) use crate::ffi::{array, array_mut, text, value_refs};
 /// Runs one call on the component behind `c` ([`ffi::checked`]), answered as an fmi2Status.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`].
+/// As for `ffi::with_parts`.
 unsafe fn checked<S: Model>(
     c: fmi2Component,
     call: Call,
@@ -86,7 +86,7 @@ pub unsafe fn instantiate<S: Model>(
 /// fmi2FreeInstance.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`].
+/// As for `ffi::with_parts`.
 pub unsafe fn free_instance<S: Model>(c: fmi2Component) {
     // SAFETY: by this function's contract.
     unsafe { ffi::free::<S>(c, Call::FreeInstance) }
@@ -108,7 +108,7 @@ macro_rules! forward {
 /// fmi2SetDebugLogging.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`]; `categories` NULL or `n` valid strings.
+/// As for `ffi::with_parts`; `categories` NULL or `n` valid strings.
 pub unsafe fn set_debug_logging<S: Model>(
     c: fmi2Component,
     on: fmi2Boolean,
@@ -140,7 +140,7 @@ forward!(do_step, Call::DoStep, (t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Bo
 /// An optional function that this FMU does not provide.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`].
+/// As for `ffi::with_parts`.
 pub unsafe fn unsupported<S: Model>(
     c: fmi2Component,
     call: Call,

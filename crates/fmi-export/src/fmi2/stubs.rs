@@ -10,6 +10,9 @@ macro_rules! export_fmi2 {
     ($model:ty) => {
         mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
+            // The model type as the caller names it, from the module the macro is used in.
+            #[allow(unused_imports)]
+            use super::*;
             use $crate::fmi2::export as x;
             use $crate::state::{Call, State, StateCall};
             use $crate::sys::*;

@@ -389,7 +389,7 @@ pub fn model_description(info: &FmuInfo) -> String {
 pub struct Terminal {
     /// The terminal's name.
     pub name: &'static str,
-    /// What it is, shared by the terminals that match (e.g. a brake's and a vehicle's).
+    /// What it is, shared by the terminals that match (e.g. a plug's and its socket's).
     pub kind: &'static str,
     /// What it is, in a sentence.
     pub description: &'static str,

@@ -20,7 +20,7 @@ pub type Flag = fmi3Boolean;
 /// Runs one call ([`ffi::checked`]), answered as an fmi3Status.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`].
+/// As for `ffi::with_parts`.
 unsafe fn checked<S: Model>(
     c: Handle,
     call: Call,
@@ -104,7 +104,7 @@ pub unsafe fn instantiate_scheduled<S: Model>(
 /// fmi3FreeInstance.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`].
+/// As for `ffi::with_parts`.
 pub unsafe fn free_instance<S: Model>(c: Handle) {
     // SAFETY: by this function's contract.
     unsafe { ffi::free::<S>(c, Call::FreeInstance) }
@@ -113,7 +113,7 @@ pub unsafe fn free_instance<S: Model>(c: Handle) {
 /// fmi3SetDebugLogging.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`]; `categories` NULL or `n` valid strings.
+/// As for `ffi::with_parts`; `categories` NULL or `n` valid strings.
 pub unsafe fn set_debug_logging<S: Model>(
     c: Handle,
     on: Flag,
@@ -133,7 +133,7 @@ pub unsafe fn set_debug_logging<S: Model>(
 /// Initialization Mode; a refused experiment changes nothing.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`].
+/// As for `ffi::with_parts`.
 pub unsafe fn enter_initialization_mode<S: Model>(
     c: Handle,
     start: f64,
@@ -153,7 +153,7 @@ pub unsafe fn enter_initialization_mode<S: Model>(
 /// A call without arguments that moves the state machine, or does what `body` does.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`].
+/// As for `ffi::with_parts`.
 pub unsafe fn simple<S: Model>(
     c: Handle,
     call: Call,
@@ -166,7 +166,7 @@ pub unsafe fn simple<S: Model>(
 /// fmi3EnterEventMode: Model Exchange's, or Co-Simulation's when the importer uses it.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`].
+/// As for `ffi::with_parts`.
 pub unsafe fn enter_event_mode<S: Model>(c: Handle) -> fmi3Status {
     let call = Call::EnterEventMode;
     // SAFETY: by this function's contract.
@@ -178,10 +178,10 @@ pub unsafe fn enter_event_mode<S: Model>(c: Handle) -> fmi3Status {
     }
 }
 
-/// fmi3EnterConfigurationMode: refused, these FMUs have no structural parameters.
+/// fmi3EnterConfigurationMode: refused, this layer declares no structural parameters.
 ///
 /// # Safety
-/// As for [`ffi::with_parts`].
+/// As for `ffi::with_parts`.
 pub unsafe fn enter_configuration_mode<S: Model>(c: Handle) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {

@@ -10,6 +10,9 @@ macro_rules! export_fmi3 {
     ($model:ty) => {
         mod fmi3_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
+            // The model type as the caller names it, from the module the macro is used in.
+            #[allow(unused_imports)]
+            use super::*;
             use std::ffi::{c_char, c_void};
             use $crate::fmi3::export as x;
             use $crate::fmi3::export::{Flag, Handle, Scalar};

@@ -9,7 +9,7 @@ use fmi_sys::fmi2::*;
 /// fmi2GetReal.
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts); `vr` and `value` NULL or valid for `n` elements.
+/// As for `with_parts`; `vr` and `value` NULL or valid for `n` elements.
 pub unsafe fn get_reals<S: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,

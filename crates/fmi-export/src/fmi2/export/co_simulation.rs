@@ -10,7 +10,7 @@ use fmi_sys::fmi2::*;
 /// answers are the last successful time and "not terminated".
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts); `value` NULL or valid.
+/// As for `with_parts`; `value` NULL or valid.
 pub unsafe fn get_status<S: Model, T>(
     c: fmi2Component,
     base: Option<BaseType>,
@@ -41,7 +41,7 @@ pub unsafe fn get_status<S: Model, T>(
 /// fmi2SetRealInputDerivatives.
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts); arrays NULL or valid for `n` elements.
+/// As for `with_parts`; arrays NULL or valid for `n` elements.
 pub unsafe fn set_input_derivatives<S: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -66,7 +66,7 @@ pub unsafe fn set_input_derivatives<S: Model>(
 /// fmi2GetRealOutputDerivatives.
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts); arrays NULL or valid for `n` elements.
+/// As for `with_parts`; arrays NULL or valid for `n` elements.
 pub unsafe fn get_output_derivatives<S: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -91,7 +91,7 @@ pub unsafe fn get_output_derivatives<S: Model>(
 /// fmi2GetDirectionalDerivative.
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts); arrays NULL or valid for their lengths.
+/// As for `with_parts`; arrays NULL or valid for their lengths.
 pub unsafe fn directional_derivative<S: Model>(
     c: fmi2Component,
     unknowns: *const fmi2ValueReference,

@@ -7,7 +7,7 @@ use fmi_sys::fmi2::*;
 /// fmi2EnterEventMode, fmi2EnterContinuousTimeMode: moves between the ME modes.
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts).
+/// As for `with_parts`.
 pub unsafe fn transition<S: Model>(c: fmi2Component, call: Call, to: State) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe { checked::<S>(c, call, |i| i.transition(call, to)) }
@@ -17,7 +17,7 @@ pub unsafe fn transition<S: Model>(c: fmi2Component, call: Call, to: State) -> f
 /// model's next time event, if it has one.
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts); `info` NULL or valid.
+/// As for `with_parts`; `info` NULL or valid.
 pub unsafe fn new_discrete_states<S: Model>(
     c: fmi2Component,
     info: *mut fmi2EventInfo,
@@ -42,7 +42,7 @@ pub unsafe fn new_discrete_states<S: Model>(
 /// fmi2CompletedIntegratorStep: never asks for an event or the end.
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts); the flags NULL or valid.
+/// As for `with_parts`; the flags NULL or valid.
 pub unsafe fn completed_integrator_step<S: Model>(
     c: fmi2Component,
     enter_event_mode: *mut fmi2Boolean,
@@ -64,7 +64,7 @@ pub unsafe fn completed_integrator_step<S: Model>(
 /// fmi2SetTime.
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts).
+/// As for `with_parts`.
 pub unsafe fn set_time<S: Model>(c: fmi2Component, t: fmi2Real) -> fmi2Status {
     // SAFETY: by this function's contract.
     unsafe { checked::<S>(c, Call::SetTime, |i| i.set_time(t)) }
@@ -74,7 +74,7 @@ pub unsafe fn set_time<S: Model>(c: fmi2Component, t: fmi2Real) -> fmi2Status {
 /// fmi2GetDerivatives, fmi2GetNominalsOfContinuousStates.
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts); `x` NULL or valid for `n` elements.
+/// As for `with_parts`; `x` NULL or valid for `n` elements.
 pub unsafe fn state_vector<S: Model>(
     c: fmi2Component,
     call: Call,
@@ -98,7 +98,7 @@ pub unsafe fn state_vector<S: Model>(
 /// fmi2GetEventIndicators.
 ///
 /// # Safety
-/// As for [`with_parts`](crate::ffi::with_parts); `z` NULL or valid for `n` elements.
+/// As for `with_parts`; `z` NULL or valid for `n` elements.
 pub unsafe fn event_indicators<S: Model>(
     c: fmi2Component,
     z: *mut fmi2Real,

@@ -40,7 +40,7 @@ impl Model for Panicky {
                 Variable::input("u", real, Value::Real(0.0)),
                 Variable::output("y", real),
                 Variable::parameter("enabled", Kind::Boolean, Value::Boolean(true)),
-                Variable::parameter("label", Kind::String, Value::String("brake".into())),
+                Variable::parameter("label", Kind::String, Value::String("lamp".into())),
             ])
             .default_experiment(0.0, 1.0, 0.1)
             .build()
@@ -387,7 +387,7 @@ fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
 fn boolean_and_string_variables_are_described_with_their_start_values() {
     let xml = crate::fmi2::description::model_description(&crate::model::info_of::<Panicky>());
     assert!(xml.contains("<Boolean start=\"true\"/>"), "{xml}");
-    assert!(xml.contains("<String start=\"brake\"/>"), "{xml}");
+    assert!(xml.contains("<String start=\"lamp\"/>"), "{xml}");
 }
 
 /// The value reference of a variable of the mock, by name.
@@ -441,7 +441,7 @@ fn boolean_and_string_values_round_trip_and_a_refused_set_changes_nothing() {
     unsafe {
         let c = instantiated(c"typed");
         initialise(c);
-        assert_eq!(read_flag_and_label(c), (1, "brake".to_string()));
+        assert_eq!(read_flag_and_label(c), (1, "lamp".to_string()));
         let set_flag = |c, b: fmi2Boolean| {
             set_values::<Panicky, fmi2Boolean>(
                 c,
@@ -458,12 +458,12 @@ fn boolean_and_string_values_round_trip_and_a_refused_set_changes_nothing() {
         assert_eq!(read_flag_and_label(c).0, 0);
         assert_eq!(set_flag(c, 42), fmi2Status_fmi2OK);
         assert_eq!(read_flag_and_label(c).0, 1);
-        let names = [c"disc brake".as_ptr()];
+        let names = [c"desk lamp".as_ptr()];
         assert_eq!(
             set_strings::<Panicky>(c, &vr("label"), 1, names.as_ptr()),
             fmi2Status_fmi2OK
         );
-        assert_eq!(read_flag_and_label(c).1, "disc brake");
+        assert_eq!(read_flag_and_label(c).1, "desk lamp");
         // The model refuses an empty label: nothing changes and the message says why.
         let empty = [c"".as_ptr()];
         assert_eq!(
@@ -476,10 +476,10 @@ fn boolean_and_string_values_round_trip_and_a_refused_set_changes_nothing() {
                 .any(|m| m.contains("fmi2SetString: label = \"\" is not allowed"))
         );
         // The Get functions still answer in the Error state.
-        assert_eq!(read_flag_and_label(c), (1, "disc brake".to_string()));
+        assert_eq!(read_flag_and_label(c), (1, "desk lamp".to_string()));
         assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2OK);
         initialise(c);
-        assert_eq!(read_flag_and_label(c), (1, "brake".to_string()));
+        assert_eq!(read_flag_and_label(c), (1, "lamp".to_string()));
         free_instance::<Panicky>(c);
     }
 }
@@ -508,7 +508,7 @@ fn typed_calls_refuse_other_types_and_null_strings() {
         }
         assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2OK);
         initialise(c);
-        assert_eq!(read_flag_and_label(c), (1, "brake".to_string()));
+        assert_eq!(read_flag_and_label(c), (1, "lamp".to_string()));
         free_instance::<Panicky>(c);
     }
 }

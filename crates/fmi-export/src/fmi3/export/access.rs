@@ -97,7 +97,7 @@ impl Scalar {
 /// fmi3GetFloat64.
 ///
 /// # Safety
-/// As for [`crate::ffi::with_parts`]; `vr` valid for `n_vr`, `value` for `n_values` elements.
+/// As for `crate::ffi::with_parts`; `vr` valid for `n_vr`, `value` for `n_values` elements.
 pub unsafe fn get_float64<S: Model>(
     c: Handle,
     vr: *const u32,
@@ -254,7 +254,7 @@ pub unsafe fn set_strings<S: Model>(
 /// references, else an error that names the first and the types the FMU has.
 ///
 /// # Safety
-/// As for [`crate::ffi::with_parts`]; `vr` valid for `n_vr` elements.
+/// As for `crate::ffi::with_parts`; `vr` valid for `n_vr` elements.
 pub unsafe fn absent<S: Model>(c: Handle, call: Call, vr: *const u32, n_vr: usize) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {
@@ -281,7 +281,7 @@ pub unsafe fn absent<S: Model>(c: Handle, call: Call, vr: *const u32, n_vr: usiz
 /// A function of a feature these FMUs do not serve: refused with the reason.
 ///
 /// # Safety
-/// As for [`crate::ffi::with_parts`].
+/// As for `crate::ffi::with_parts`.
 pub unsafe fn unserved<S: Model>(c: Handle, function: Unserved, why: &str) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {

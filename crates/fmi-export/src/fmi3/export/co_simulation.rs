@@ -11,7 +11,7 @@ use fmi_sys::fmi3::*;
 /// known (per unknown for the adjoint), the sensitivity one per unknown (per known).
 ///
 /// # Safety
-/// As for [`crate::ffi::with_parts`]; arrays valid for their lengths.
+/// As for `crate::ffi::with_parts`; arrays valid for their lengths.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn derivative<S: Model>(
     c: Handle,
@@ -64,7 +64,7 @@ pub unsafe fn derivative<S: Model>(
 /// fmi3GetOutputDerivatives.
 ///
 /// # Safety
-/// As for [`crate::ffi::with_parts`]; arrays valid for their lengths.
+/// As for `crate::ffi::with_parts`; arrays valid for their lengths.
 pub unsafe fn get_output_derivatives<S: Model>(
     c: Handle,
     vr: *const u32,
@@ -94,7 +94,7 @@ pub unsafe fn get_output_derivatives<S: Model>(
 /// the step fails (lastSuccessfulTime is then the unchanged time).
 ///
 /// # Safety
-/// As for [`crate::ffi::with_parts`]; the flag pointers NULL or valid.
+/// As for `crate::ffi::with_parts`; the flag pointers NULL or valid.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn do_step<S: Model>(
     c: Handle,

@@ -9,7 +9,7 @@ use fmi_sys::fmi3::*;
 /// fmi3GetFMUState.
 ///
 /// # Safety
-/// As for [`shared::get_fmu_state`].
+/// As for `shared::get_fmu_state`.
 pub unsafe fn get_fmu_state<S: Model>(c: Handle, out: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: by this function's contract.
     to_c(unsafe { shared::get_fmu_state::<S>(c, out) })
@@ -18,7 +18,7 @@ pub unsafe fn get_fmu_state<S: Model>(c: Handle, out: *mut fmi3FMUState) -> fmi3
 /// fmi3SetFMUState.
 ///
 /// # Safety
-/// As for [`shared::set_fmu_state`].
+/// As for `shared::set_fmu_state`.
 pub unsafe fn set_fmu_state<S: Model>(c: Handle, state: fmi3FMUState) -> fmi3Status {
     // SAFETY: by this function's contract.
     to_c(unsafe { shared::set_fmu_state::<S>(c, state) })
@@ -27,7 +27,7 @@ pub unsafe fn set_fmu_state<S: Model>(c: Handle, state: fmi3FMUState) -> fmi3Sta
 /// fmi3FreeFMUState.
 ///
 /// # Safety
-/// As for [`shared::free_fmu_state`].
+/// As for `shared::free_fmu_state`.
 pub unsafe fn free_fmu_state<S: Model>(c: Handle, state: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: by this function's contract.
     to_c(unsafe { shared::free_fmu_state::<S>(c, state) })
@@ -36,7 +36,7 @@ pub unsafe fn free_fmu_state<S: Model>(c: Handle, state: *mut fmi3FMUState) -> f
 /// fmi3SerializedFMUStateSize.
 ///
 /// # Safety
-/// As for [`shared::serialized_size`].
+/// As for `shared::serialized_size`.
 pub unsafe fn serialized_size<S: Model>(
     c: Handle,
     state: fmi3FMUState,
@@ -49,7 +49,7 @@ pub unsafe fn serialized_size<S: Model>(
 /// fmi3SerializeFMUState.
 ///
 /// # Safety
-/// As for [`shared::serialize_fmu_state`].
+/// As for `shared::serialize_fmu_state`.
 pub unsafe fn serialize_fmu_state<S: Model>(
     c: Handle,
     state: fmi3FMUState,
@@ -63,7 +63,7 @@ pub unsafe fn serialize_fmu_state<S: Model>(
 /// fmi3DeserializeFMUState.
 ///
 /// # Safety
-/// As for [`shared::deserialize_fmu_state`].
+/// As for `shared::deserialize_fmu_state`.
 pub unsafe fn deserialize_fmu_state<S: Model>(
     c: Handle,
     buffer: *const u8,

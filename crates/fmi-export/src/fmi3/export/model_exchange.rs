@@ -6,13 +6,13 @@ use crate::ffi::array_mut;
 use crate::instance::{Call, Fault, Interface, Model, Status};
 use fmi_sys::fmi3::*;
 
-/// fmi3UpdateDiscreteStates: Model Exchange's event update (the pads' mode, a sampled
+/// fmi3UpdateDiscreteStates: Model Exchange's event update (a mode, a sampled
 /// controller), or Co-Simulation's at the event a step returned early at. No further
 /// iteration is ever needed; the nominals do not change, the continuous states where the
 /// model's update reinitialises them.
 ///
 /// # Safety
-/// As for [`crate::ffi::with_parts`]; the pointers NULL or valid.
+/// As for `crate::ffi::with_parts`; the pointers NULL or valid.
 pub unsafe fn update_discrete_states<S: Model>(
     c: Handle,
     need_update: *mut Flag,
@@ -60,7 +60,7 @@ pub unsafe fn update_discrete_states<S: Model>(
 /// fmi3CompletedIntegratorStep: never asks for an event or the end.
 ///
 /// # Safety
-/// As for [`crate::ffi::with_parts`]; the flags NULL or valid.
+/// As for `crate::ffi::with_parts`; the flags NULL or valid.
 pub unsafe fn completed_integrator_step<S: Model>(
     c: Handle,
     enter_event_mode: *mut Flag,
@@ -85,7 +85,7 @@ pub unsafe fn completed_integrator_step<S: Model>(
 /// fmi3GetNominalsOfContinuousStates, fmi3GetEventIndicators.
 ///
 /// # Safety
-/// As for [`crate::ffi::with_parts`]; `x` NULL or valid for `n` elements.
+/// As for `crate::ffi::with_parts`; `x` NULL or valid for `n` elements.
 pub unsafe fn vector<S: Model>(c: Handle, call: Call, x: *mut f64, n: usize) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {
@@ -105,7 +105,7 @@ pub unsafe fn vector<S: Model>(c: Handle, call: Call, x: *mut f64, n: usize) -> 
 /// fmi3GetNumberOfEventIndicators and fmi3GetNumberOfContinuousStates.
 ///
 /// # Safety
-/// As for [`crate::ffi::with_parts`]; `n` NULL or valid.
+/// As for `crate::ffi::with_parts`; `n` NULL or valid.
 pub unsafe fn count<S: Model>(c: Handle, call: Call, n: *mut usize) -> fmi3Status {
     // SAFETY: by this function's contract.
     unsafe {
