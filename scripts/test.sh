@@ -32,7 +32,7 @@ else
     echo "test.sh: WARNING: the FMUs carry no win64 binaries: the Windows tests do not run" >&2
 fi
 
-# The FMI 3.0 libraries of the other platforms: crates/fmu/tests/fmi3.rs on the Windows DLLs
+# The FMI 3.0 libraries of the other platforms: crates/fmu/tests/fmi3/ on the Windows DLLs
 # under Wine and on the aarch64 libraries under QEMU, each writing its trace, which the
 # native run compares bit for bit.
 traces3=()

@@ -6,8 +6,8 @@
 use ewb::brake_fmu::info;
 use ewb::fmi::sys::*;
 use ewb::{ModelId, Parameters};
-use ewb_test_support::ffi::*;
-use std::ffi::{c_char, c_void};
+use ewb_test_support::fmi2::*;
+use std::ffi::c_void;
 
 #[test]
 fn only_fmi2_functions_are_exported() {
@@ -17,7 +17,7 @@ fn only_fmi2_functions_are_exported() {
         assert!(fmu.lib.get::<*const c_void>(b"callback_log").is_err());
         assert!(fmu.lib.get::<*const c_void>(b"fmi2DoStep").is_ok());
     }
-    let v: unsafe extern "C" fn() -> *const c_char = fmu.sym("fmi2GetVersion");
+    let v: Version = fmu.sym("fmi2GetVersion");
     // SAFETY: returns a static string.
     assert_eq!(
         unsafe { std::ffi::CStr::from_ptr(v()) }.to_str().unwrap(),
@@ -289,8 +289,7 @@ fn reset_restores_start_values() {
 #[test]
 fn logging_honours_set_debug_logging_and_never_formats_messages() {
     let fmu = Fmu::load(ModelId::Rom2);
-    let f: unsafe extern "C" fn(fmi2Component, i32, usize, *const fmi2String) -> fmi2Status =
-        fmu.sym("fmi2SetDebugLogging");
+    let f: DebugLogging = fmu.sym("fmi2SetDebugLogging");
     let name = "logging";
     let c = fmu.instantiate(name);
     // SAFETY: valid arrays.
@@ -342,8 +341,7 @@ fn last_successful_time_is_the_fmu_time() {
     let c = fmu.instantiate("status");
     fmu.initialize(c);
     fmu.run(c, 7);
-    let f: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut f64) -> fmi2Status =
-        fmu.sym("fmi2GetRealStatus");
+    let f: RealStatus = fmu.sym("fmi2GetRealStatus");
     let mut t = 0.0;
     // SAFETY: valid pointer.
     assert_eq!(

@@ -5,19 +5,9 @@
 
 use ewb::fmi::sys::*;
 use ewb::{ModelId, Pads, Parameters};
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 
-type EventIndicators = unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> fmi2Status;
-type NewDiscrete = unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status;
-type DirDeriv = unsafe extern "C" fn(
-    fmi2Component,
-    *const u32,
-    usize,
-    *const u32,
-    usize,
-    *const f64,
-    *mut f64,
-) -> fmi2Status;
+type DirDeriv = DirectionalDerivative;
 
 /// Applies the brake for 0.1 s, then retracts at -12 V until the pads have lifted.
 /// Returns the time reached.

@@ -5,7 +5,7 @@
 use ewb::brake::OUTPUTS;
 use ewb::fmi::sys::*;
 use ewb::{ModelId, Parameters};
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 use ewb_test_support::reference::{big, big_output, big_step, test_designs};
 
 /// F_c and the model outputs after T_b, in the order of `OUTPUTS`.
@@ -13,19 +13,9 @@ fn model_outputs() -> Vec<u32> {
     vrs(&OUTPUTS)
 }
 
-type Derivs =
-    unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32, *const f64) -> fmi2Status;
-type OutDerivs =
-    unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32, *mut f64) -> fmi2Status;
-type DirDeriv = unsafe extern "C" fn(
-    fmi2Component,
-    *const u32,
-    usize,
-    *const u32,
-    usize,
-    *const f64,
-    *mut f64,
-) -> fmi2Status;
+type Derivs = SetInputDerivatives;
+type OutDerivs = GetOutputDerivatives;
+type DirDeriv = DirectionalDerivative;
 
 /// F_c, T_b and the model outputs after each of `n` steps of 1 ms from time t0.
 fn steps(fmu: &Fmu, c: fmi2Component, t0: f64, n: usize) -> Vec<Vec<f64>> {
@@ -157,8 +147,7 @@ fn rollback_and_serialised_states_continue_bit_for_bit() {
                     assert_eq!(fmu.get(victim, &[vr("F_c")]).1, [0.0]);
                     fmu.free(victim);
                 }
-                let free: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status =
-                    fmu.sym("fmi2FreeFMUstate");
+                let free: FreeState = fmu.sym("fmi2FreeFMUstate");
                 assert_eq!(free(c, &mut state), OK);
                 assert_eq!(free(other, &mut restored), OK);
                 assert!(state.is_null() && restored.is_null());
@@ -348,12 +337,7 @@ fn pad_friction_can_change_between_steps() {
             let name = format!("mu-{design}-{id}");
             let c = fmu.instantiate(&name);
             fmu.set_design(c, &p1);
-            let f: unsafe extern "C" fn(
-                fmi2Component,
-                i32,
-                usize,
-                *const fmi2String,
-            ) -> fmi2Status = fmu.sym("fmi2SetDebugLogging");
+            let f: DebugLogging = fmu.sym("fmi2SetDebugLogging");
             // SAFETY: valid arguments.
             unsafe { assert_eq!(f(c, 1, 1, [c"logAll".as_ptr()].as_ptr()), OK) };
             fmu.initialize(c);

@@ -8,9 +8,7 @@
 
 use ewb::ModelId;
 use ewb::fmi::sys::*;
-use ewb_test_support::ffi::*;
-
-type EventIndicators = unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> fmi2Status;
+use ewb_test_support::fmi2::*;
 
 /// Every Real output of the brake table, the states included.
 const OUTPUTS: [&str; 9] = [
@@ -92,8 +90,7 @@ fn brake_trace(id: ModelId, lines: &mut Vec<String>) {
 
     let me = fmu.instantiate_me(&format!("trace-me-{id}"));
     fmu.initialize(me);
-    let new_discrete: unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status =
-        fmu.sym("fmi2NewDiscreteStates");
+    let new_discrete: NewDiscrete = fmu.sym("fmi2NewDiscreteStates");
     let indicators: EventIndicators = fmu.sym("fmi2GetEventIndicators");
     let mut info = fmi2EventInfo::default();
     // SAFETY: a valid event info.

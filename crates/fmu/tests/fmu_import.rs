@@ -2,7 +2,7 @@
 //! importer besides fmpy: instantiate, set parameters, step, compare with the library.
 
 use ewb::{ModelId, Parameters, Stepper};
-use ewb_test_support::ffi::vr;
+use ewb_test_support::fmi2::vr;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::FmiImport;

@@ -5,9 +5,7 @@
 
 use ewb::ModelId;
 use ewb::fmi::sys::*;
-use ewb_test_support::ffi::*;
-
-type NewDiscrete = unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status;
+use ewb_test_support::fmi2::*;
 
 /// An instance in force-request mode, initialised with the request `f_req`.
 fn force_instance(fmu: &Fmu, name: &str, f_req: f64) -> fmi2Component {

@@ -3,7 +3,7 @@
 
 use ewb::ModelId;
 use ewb::brake::parameters::{REAL_PARAMETERS, Range};
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 
 /// F_c of one instance with its own design (K_a differs by instance) over 2000 steps.
 fn run_design(fmu: &Fmu, name: &str, k: usize) -> Vec<f64> {

@@ -4,13 +4,13 @@
 
 use ewb::ModelId;
 use ewb::fmi::sys::*;
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 use ewb_test_support::heap::heap_in_use;
 
-type StepFn = unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status;
-type GetFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;
-type SetFn = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
-type StatusFn = unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut f64) -> fmi2Status;
+type StepFn = DoStep;
+type GetFn = Get;
+type SetFn = Set;
+type StatusFn = RealStatus;
 
 #[test]
 fn long_runs_keep_time_memory_and_outputs_in_order() {

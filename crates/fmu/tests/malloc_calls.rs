@@ -9,7 +9,7 @@
 mod scenarios;
 
 use ewb::ModelId;
-use ewb_test_support::ffi::Fmu;
+use ewb_test_support::fmi2::Fmu;
 use scenarios::Calls;
 use std::process::Command;
 

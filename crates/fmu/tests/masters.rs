@@ -15,9 +15,9 @@
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 use ewb::ModelId;
-use ewb::fmi::sys::{fmi2Component, fmi2EventInfo, fmi2Status};
-use ewb_test_support::ffi::{self, Fmu, vr, vrs};
-use ewb_test_support::ffi3::{self, Fmu3};
+use ewb::fmi::sys::{fmi2Component, fmi2EventInfo};
+use ewb_test_support::fmi2::{self, Fmu, vr, vrs};
+use ewb_test_support::fmi3::{self, Fmu3};
 
 const H: f64 = 1e-3;
 const STEPS: u32 = 12_000;
@@ -81,17 +81,17 @@ impl Cuts {
 fn setup2(fmu: &Fmu, name: &str, control: Control) -> fmi2Component {
     let c = fmu.instantiate(name);
     if control == Control::Force {
-        assert_eq!(fmu.set_int(c, &[vr("control")], &[2]), ffi::OK);
+        assert_eq!(fmu.set_int(c, &[vr("control")], &[2]), fmi2::OK);
     }
     let (input_name, u) = input(control, 0);
-    assert_eq!(fmu.set(c, &[vr(input_name)], &[u]), ffi::OK);
+    assert_eq!(fmu.set(c, &[vr(input_name)], &[u]), fmi2::OK);
     fmu.initialize(c);
     c
 }
 
 fn outputs2(fmu: &Fmu, c: fmi2Component) -> [f64; 6] {
     let (status, y) = fmu.get(c, &vrs(&OUTPUTS));
-    assert_eq!(status, ffi::OK);
+    assert_eq!(status, fmi2::OK);
     y.try_into().unwrap()
 }
 
@@ -121,7 +121,7 @@ fn schedule(clock: Clock, k: u32, t: &mut f64, cuts: &mut Cuts) -> Vec<(f64, f64
 
 /// Whether this platform has the FMI 2.0 libraries (aarch64 ships FMI 3.0 alone).
 fn has_fmi2() -> bool {
-    ffi::library(ModelId::Benchmark.name()).exists()
+    fmi2::library(ModelId::Benchmark.name()).exists()
 }
 
 /// Steps k = from .. to of an FMI 2.0 Co-Simulation instance under `clock`.
@@ -136,9 +136,9 @@ fn steps2(
     let (mut t, mut cuts) = (f64::from(ks.start) * H, Cuts(0x9e37_79b9_7f4a_7c15));
     for k in ks {
         let (name, u) = input(control, k);
-        assert_eq!(fmu.set(c, &[vr(name)], &[u]), ffi::OK);
+        assert_eq!(fmu.set(c, &[vr(name)], &[u]), fmi2::OK);
         for (t, h) in schedule(clock, k, &mut t, &mut cuts) {
-            assert_eq!(fmu.step(c, t, h), ffi::OK, "{}: {clock:?} at {t}", fmu.id);
+            assert_eq!(fmu.step(c, t, h), fmi2::OK, "{}: {clock:?} at {t}", fmu.id);
         }
         trace.push(outputs2(fmu, c));
     }
@@ -155,33 +155,32 @@ fn run2(id: ModelId, control: Control, clock: Clock) -> Trace {
 
 // ---- FMI 3.0 ----
 
-type SetI64 = unsafe extern "C" fn(ffi3::Instance, *const u32, usize, *const i64, usize) -> u32;
-type SetVector = unsafe extern "C" fn(ffi3::Instance, *const f64, usize) -> u32;
+use fmi3::{SetI64, SetVector};
 
-fn set_control3(fmu: &Fmu3, c: ffi3::Instance, control: Control) {
+fn set_control3(fmu: &Fmu3, c: fmi3::Instance, control: Control) {
     if control == Control::Force {
         let vr = fmu.vr("control");
         // SAFETY: arrays of one.
         let s = unsafe { fmu.sym::<SetI64>("fmi3SetInt64")(c, &vr, 1, &2, 1) };
-        assert_eq!(s, ffi3::OK);
+        assert_eq!(s, fmi3::OK);
     }
 }
 
-fn outputs3(fmu: &Fmu3, c: ffi3::Instance) -> [f64; 6] {
+fn outputs3(fmu: &Fmu3, c: fmi3::Instance) -> [f64; 6] {
     let (status, y) = fmu.get(c, &OUTPUTS);
-    assert_eq!(status, ffi3::OK);
+    assert_eq!(status, fmi3::OK);
     y.try_into().unwrap()
 }
 
 /// Enters Event Mode (unless `in_it` already: after initialization), lets `set` set inputs
 /// there, updates, and returns to Step Mode.
-fn event3(fmu: &Fmu3, c: ffi3::Instance, in_it: bool, set: impl FnOnce()) {
+fn event3(fmu: &Fmu3, c: fmi3::Instance, in_it: bool, set: impl FnOnce()) {
     if !in_it {
-        assert_eq!(fmu.one(c, "fmi3EnterEventMode"), ffi3::OK);
+        assert_eq!(fmu.one(c, "fmi3EnterEventMode"), fmi3::OK);
     }
     set();
-    assert_eq!(fmu.update(c).0, ffi3::OK);
-    assert_eq!(fmu.one(c, "fmi3EnterStepMode"), ffi3::OK);
+    assert_eq!(fmu.update(c).0, fmi3::OK);
+    assert_eq!(fmu.one(c, "fmi3EnterStepMode"), fmi3::OK);
 }
 
 /// How an FMI 3.0 master steps.
@@ -200,34 +199,34 @@ fn run3(id: ModelId, control: Control, master: Master3) -> Trace {
     let events = master == Master3::Events;
     let key = 1000 + id as usize * 100 + usize::from(control == Control::Force);
     let c = fmu.cs(key, events, None);
-    assert!(!c.is_null(), "{:?}", ffi3::messages(key));
+    assert!(!c.is_null(), "{:?}", fmi3::messages(key));
     set_control3(&fmu, c, control);
-    assert_eq!(fmu.enter_init(c, 0.0), ffi3::OK);
+    assert_eq!(fmu.enter_init(c, 0.0), fmi3::OK);
     let (name, u) = input(control, 0);
     if events {
-        assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), ffi3::OK);
-        event3(&fmu, c, true, || assert_eq!(fmu.set(c, name, u), ffi3::OK));
+        assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), fmi3::OK);
+        event3(&fmu, c, true, || assert_eq!(fmu.set(c, name, u), fmi3::OK));
     } else {
-        assert_eq!(fmu.set(c, name, u), ffi3::OK);
-        assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), ffi3::OK);
+        assert_eq!(fmu.set(c, name, u), fmi3::OK);
+        assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), fmi3::OK);
     }
     let (mut t, mut trace, mut cuts) = (0.0, Vec::new(), Cuts(0x9e37_79b9_7f4a_7c15));
     for k in 0..STEPS {
         let (name, u) = input(control, k);
         if let Master3::Clocked(clock) = master {
-            assert_eq!(fmu.set(c, name, u), ffi3::OK);
+            assert_eq!(fmu.set(c, name, u), fmi3::OK);
             for (at, h) in schedule(clock, k, &mut t, &mut cuts) {
                 let s = fmu.do_step(c, at, h);
-                assert_eq!(s.status, ffi3::OK, "{id} {:?}", ffi3::messages(key));
+                assert_eq!(s.status, fmi3::OK, "{id} {:?}", fmi3::messages(key));
             }
         } else {
             if k > 0 && u != input(control, k - 1).1 {
-                event3(&fmu, c, false, || assert_eq!(fmu.set(c, name, u), ffi3::OK));
+                event3(&fmu, c, false, || assert_eq!(fmu.set(c, name, u), fmi3::OK));
             }
             let target = f64::from(k + 1) * H;
             for _ in 0..64 {
                 let s = fmu.do_step(c, t, target - t);
-                assert_eq!(s.status, ffi3::OK, "{id} at {t}: {:?}", ffi3::messages(key));
+                assert_eq!(s.status, fmi3::OK, "{id} at {t}: {:?}", fmi3::messages(key));
                 assert!(s.time > t, "{id}: an early return at {t} without progress");
                 t = s.time;
                 if s.event {
@@ -358,14 +357,14 @@ fn a_co_simulation_state_crosses_between_fmi_versions() {
             let c3 = fmu3.cs(key, false, None);
             assert_eq!(
                 fmu3.restore(c3, &blob),
-                ffi3::OK,
+                fmi3::OK,
                 "{id}: {:?}",
-                ffi3::messages(key)
+                fmi3::messages(key)
             );
             for k in half..STEPS {
                 let (name, u) = input(control, k);
-                assert_eq!(fmu3.set(c3, name, u), ffi3::OK);
-                assert_eq!(fmu3.do_step(c3, f64::from(k) * H, H).status, ffi3::OK);
+                assert_eq!(fmu3.set(c3, name, u), fmi3::OK);
+                assert_eq!(fmu3.do_step(c3, f64::from(k) * H, H).status, fmi3::OK);
                 trace.push(outputs3(&fmu3, c3));
             }
             assert_same_bits(
@@ -376,15 +375,15 @@ fn a_co_simulation_state_crosses_between_fmi_versions() {
             // FMI 3.0, then FMI 2.0.
             let back = fmu3.cs(key + 500, false, None);
             set_control3(&fmu3, back, control);
-            assert_eq!(fmu3.enter_init(back, 0.0), ffi3::OK);
+            assert_eq!(fmu3.enter_init(back, 0.0), fmi3::OK);
             let (name, u) = input(control, 0);
-            assert_eq!(fmu3.set(back, name, u), ffi3::OK);
-            assert_eq!(fmu3.one(back, "fmi3ExitInitializationMode"), ffi3::OK);
+            assert_eq!(fmu3.set(back, name, u), fmi3::OK);
+            assert_eq!(fmu3.one(back, "fmi3ExitInitializationMode"), fmi3::OK);
             let mut trace = Vec::new();
             for k in 0..half {
                 let (name, u) = input(control, k);
-                assert_eq!(fmu3.set(back, name, u), ffi3::OK);
-                assert_eq!(fmu3.do_step(back, f64::from(k) * H, H).status, ffi3::OK);
+                assert_eq!(fmu3.set(back, name, u), fmi3::OK);
+                assert_eq!(fmu3.do_step(back, f64::from(k) * H, H).status, fmi3::OK);
                 trace.push(outputs3(&fmu3, back));
             }
             let blob = fmu3.serialize(back);
@@ -394,9 +393,9 @@ fn a_co_simulation_state_crosses_between_fmi_versions() {
             let c2 = fmu2.instantiate(&name);
             assert_eq!(
                 fmu2.restore(c2, &blob),
-                ffi::OK,
+                fmi2::OK,
                 "{:?}",
-                ffi::messages(&name)
+                fmi2::messages(&name)
             );
             trace.extend(steps2(&fmu2, c2, control, Clock::Multiplied, half..STEPS));
             fmu2.free(c2);
@@ -414,8 +413,7 @@ fn a_co_simulation_state_crosses_between_fmi_versions() {
 /// outputs, bit for bit, and the same next event at its next Event Mode; both ways.
 #[test]
 fn a_model_exchange_state_crosses_between_fmi_versions() {
-    type NewDiscrete = unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status;
-    type Indicators = unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> fmi2Status;
+    type Indicators = fmi2::EventIndicators;
     if !has_fmi2() {
         println!("skipped: this platform has no FMI 2.0 libraries");
         return;
@@ -428,17 +426,17 @@ fn a_model_exchange_state_crosses_between_fmi_versions() {
             let name = format!("me-handover-{id}-{control:?}");
             let c2 = fmu2.instantiate_me(&name);
             if control == Control::Force {
-                assert_eq!(fmu2.set_int(c2, &[vr("control")], &[2]), ffi::OK);
+                assert_eq!(fmu2.set_int(c2, &[vr("control")], &[2]), fmi2::OK);
             }
             let (input_name, u) = input(control, 0);
-            assert_eq!(fmu2.set(c2, &[vr(input_name)], &[u]), ffi::OK);
+            assert_eq!(fmu2.set(c2, &[vr(input_name)], &[u]), fmi2::OK);
             fmu2.initialize(c2);
-            let new_discrete: NewDiscrete = fmu2.sym("fmi2NewDiscreteStates");
+            let new_discrete: fmi2::NewDiscrete = fmu2.sym("fmi2NewDiscreteStates");
             let indicators2: Indicators = fmu2.sym("fmi2GetEventIndicators");
             let mut info = fmi2EventInfo::default();
             // SAFETY: a valid event info.
-            assert_eq!(unsafe { new_discrete(c2, &mut info) }, ffi::OK);
-            assert_eq!(fmu2.one("fmi2EnterContinuousTimeMode", c2), ffi::OK);
+            assert_eq!(unsafe { new_discrete(c2, &mut info) }, fmi2::OK);
+            assert_eq!(fmu2.one("fmi2EnterContinuousTimeMode", c2), fmi2::OK);
             // Lifted (theta_m < 0, X_w < 0), moving; at 0.4 ms.
             let mut x = vec![0.0; n];
             for (k, s) in id.states().iter().enumerate() {
@@ -450,39 +448,39 @@ fn a_model_exchange_state_crosses_between_fmi_versions() {
                     _ => 1.5,
                 };
             }
-            assert_eq!(fmu2.set_time(c2, 4e-4), ffi::OK);
-            assert_eq!(fmu2.set_states(c2, &x), ffi::OK);
+            assert_eq!(fmu2.set_time(c2, 4e-4), fmi2::OK);
+            assert_eq!(fmu2.set_states(c2, &x), fmi2::OK);
             let blob = blob2(&fmu2, c2);
             let key = 3000 + id as usize * 2 + usize::from(control == Control::Force);
             let c3 = fmu3.me(key);
             assert_eq!(
                 fmu3.restore(c3, &blob),
-                ffi3::OK,
+                fmi3::OK,
                 "{id}: {:?}",
-                ffi3::messages(key)
+                fmi3::messages(key)
             );
             let seen2 = |c: fmi2Component| {
                 let (s, dx) = fmu2.derivatives(c);
-                assert_eq!(s, ffi::OK);
+                assert_eq!(s, fmi2::OK);
                 let mut z = [f64::NAN];
                 // SAFETY: an array of one.
-                assert_eq!(unsafe { indicators2(c, z.as_mut_ptr(), 1) }, ffi::OK);
+                assert_eq!(unsafe { indicators2(c, z.as_mut_ptr(), 1) }, fmi2::OK);
                 let (s, y) = fmu2.get(c, &vrs(&OUTPUTS));
-                assert_eq!(s, ffi::OK);
+                assert_eq!(s, fmi2::OK);
                 (dx, z[0], y)
             };
-            let seen3 = |c: ffi3::Instance| {
+            let seen3 = |c: fmi3::Instance| {
                 let mut dx = vec![f64::NAN; n];
                 let mut z = [f64::NAN];
                 // SAFETY: arrays of n and of one.
                 unsafe {
-                    let d: ffi3::Vector = fmu3.sym("fmi3GetContinuousStateDerivatives");
-                    assert_eq!(d(c, dx.as_mut_ptr(), n), ffi3::OK);
-                    let e: ffi3::Vector = fmu3.sym("fmi3GetEventIndicators");
-                    assert_eq!(e(c, z.as_mut_ptr(), 1), ffi3::OK);
+                    let d: fmi3::Vector = fmu3.sym("fmi3GetContinuousStateDerivatives");
+                    assert_eq!(d(c, dx.as_mut_ptr(), n), fmi3::OK);
+                    let e: fmi3::Vector = fmu3.sym("fmi3GetEventIndicators");
+                    assert_eq!(e(c, z.as_mut_ptr(), 1), fmi3::OK);
                 }
                 let (s, y) = fmu3.get(c, &OUTPUTS);
-                assert_eq!(s, ffi3::OK);
+                assert_eq!(s, fmi3::OK);
                 (dx, z[0], y)
             };
             let bits = |(dx, z, y): (Vec<f64>, f64, Vec<f64>)| {
@@ -495,33 +493,33 @@ fn a_model_exchange_state_crosses_between_fmi_versions() {
             let what = format!("{id}, {control:?}");
             assert_eq!(bits(seen3(c3)), bits(seen2(c2)), "{what}: FMI 2.0 -> 3.0");
             // Both at their next event: the same next time event.
-            assert_eq!(fmu2.one("fmi2EnterEventMode", c2), ffi::OK);
+            assert_eq!(fmu2.one("fmi2EnterEventMode", c2), fmi2::OK);
             // SAFETY: a valid event info.
-            assert_eq!(unsafe { new_discrete(c2, &mut info) }, ffi::OK);
-            assert_eq!(fmu3.one(c3, "fmi3EnterEventMode"), ffi3::OK);
+            assert_eq!(unsafe { new_discrete(c2, &mut info) }, fmi2::OK);
+            assert_eq!(fmu3.one(c3, "fmi3EnterEventMode"), fmi3::OK);
             let (s, next3) = fmu3.update(c3);
-            assert_eq!(s, ffi3::OK);
+            assert_eq!(s, fmi3::OK);
             let next2 = (info.nextEventTimeDefined != 0).then_some(info.nextEventTime);
             assert_eq!(next3, next2, "{what}: the next time event");
             assert_eq!(bits(seen3(c3)), bits(seen2(c2)), "{what}: after the event");
             // And back: FMI 3.0's state into a fresh FMI 2.0 instance.
-            assert_eq!(fmu3.one(c3, "fmi3EnterContinuousTimeMode"), ffi3::OK);
-            assert_eq!(fmu2.one("fmi2EnterContinuousTimeMode", c2), ffi::OK);
+            assert_eq!(fmu3.one(c3, "fmi3EnterContinuousTimeMode"), fmi3::OK);
+            assert_eq!(fmu2.one("fmi2EnterContinuousTimeMode", c2), fmi2::OK);
             let moved: Vec<f64> = x.iter().map(|v| v * 0.5).collect();
             // SAFETY: an array of n.
             unsafe {
                 let set: SetVector = fmu3.sym("fmi3SetContinuousStates");
-                assert_eq!(set(c3, moved.as_ptr(), n), ffi3::OK);
+                assert_eq!(set(c3, moved.as_ptr(), n), fmi3::OK);
             }
-            assert_eq!(fmu2.set_states(c2, &moved), ffi::OK);
+            assert_eq!(fmu2.set_states(c2, &moved), fmi2::OK);
             let blob = fmu3.serialize(c3);
             let name = format!("me-handover-back-{id}-{control:?}");
             let back = fmu2.instantiate_me(&name);
             assert_eq!(
                 fmu2.restore(back, &blob),
-                ffi::OK,
+                fmi2::OK,
                 "{:?}",
-                ffi::messages(&name)
+                fmi2::messages(&name)
             );
             assert_eq!(bits(seen2(back)), bits(seen2(c2)), "{what}: FMI 3.0 -> 2.0");
             for c in [c2, back] {

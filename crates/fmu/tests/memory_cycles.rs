@@ -8,7 +8,7 @@
 
 use ewb::ModelId;
 use ewb::fmi::sys::*;
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 
 #[test]
 #[ignore = "run by scripts/memcheck.sh under valgrind"]
@@ -19,12 +19,7 @@ fn thousand_cycles_per_model() {
         .unwrap_or(1000);
     for id in ModelId::ALL {
         let fmu = Fmu::load(id);
-        let debug: unsafe extern "C" fn(
-            fmi2Component,
-            i32,
-            usize,
-            *const fmi2String,
-        ) -> fmi2Status = fmu.sym("fmi2SetDebugLogging");
+        let debug: DebugLogging = fmu.sym("fmi2SetDebugLogging");
         for k in 0..cycles {
             let name = format!("cycle-{id}");
             let c = fmu.instantiate(&name);

@@ -7,17 +7,9 @@ use ewb::brake::OUTPUTS;
 use ewb::brake_fmu::info;
 use ewb::fmi::sys::*;
 use ewb::{ModelId, Parameters, Stepper};
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 
-type DirDeriv = unsafe extern "C" fn(
-    fmi2Component,
-    *const u32,
-    usize,
-    *const u32,
-    usize,
-    *const f64,
-    *mut f64,
-) -> fmi2Status;
+type DirDeriv = DirectionalDerivative;
 
 #[test]
 fn derivatives_and_matrices_come_from_the_fmu() {
@@ -39,8 +31,7 @@ fn derivatives_and_matrices_come_from_the_fmu() {
         assert_eq!(fmu.one("fmi2Reset", c), OK);
         fmu.initialize(c);
         let mut event = fmi2EventInfo::default();
-        let nds: unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status =
-            fmu.sym("fmi2NewDiscreteStates");
+        let nds: NewDiscrete = fmu.sym("fmi2NewDiscreteStates");
         // SAFETY: a valid pointer.
         unsafe { assert_eq!(nds(c, &mut event), OK) };
         assert_eq!(
@@ -162,8 +153,7 @@ fn the_initial_state_can_be_set_in_co_simulation_too() {
 #[test]
 fn continuous_time_mode_takes_continuous_inputs_only() {
     let fmu = Fmu::load(ModelId::Rom6);
-    let nds: unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status =
-        fmu.sym("fmi2NewDiscreteStates");
+    let nds: NewDiscrete = fmu.sym("fmi2NewDiscreteStates");
     // Each refusal in an instance of its own (a refused call ends in the Error state).
     for (name, refused, message) in [
         ("ct-mode-n_faces", "n_faces", "fmi2SetInteger"),

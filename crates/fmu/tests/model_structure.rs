@@ -6,11 +6,10 @@
 
 use ewb::ModelId;
 use ewb::brake_fmu::described_info as info;
-use ewb::fmi::sys::*;
 use ewb::fmi::variables::{Causality, FmuInfo, Kind, Value, ValueReference};
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 
-type SetB = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status;
+type SetB = SetI;
 
 fn real_outputs(info: &FmuInfo) -> Vec<u32> {
     info.with_causality(Causality::Output)

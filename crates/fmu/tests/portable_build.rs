@@ -3,7 +3,7 @@
 //! Co-Simulation run, Model Exchange derivatives and serialised FMU state.
 
 use ewb::ModelId;
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 
 /// Outputs of a 12 V / -4 V run, ME derivatives at a few states, and a state blob.
 fn behaviour(fmu: &Fmu) -> (Vec<u64>, Vec<u64>, Vec<u8>) {
@@ -46,9 +46,7 @@ fn the_shipped_libraries_behave_bit_for_bit_like_the_native_build() {
             path.display()
         );
         let (native, shipped) = (Fmu::load_native(id), Fmu::load_from(id, &path));
-        let version = |f: &Fmu| {
-            f.sym::<unsafe extern "C" fn() -> *const std::ffi::c_char>("fmi2GetVersion") as usize
-        };
+        let version = |f: &Fmu| f.sym::<Version>("fmi2GetVersion") as usize;
         assert_ne!(
             version(&native),
             version(&shipped),

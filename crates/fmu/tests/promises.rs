@@ -8,25 +8,23 @@
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 use ewb::ModelId;
-use ewb::fmi::sys::{fmi2Component, fmi2EventInfo, fmi2Status};
-use ewb_test_support::ffi::{self, Fmu, logged, messages, vr, vrs};
-use ewb_test_support::ffi3::{self, Fmu3};
-
-type NewDiscrete = unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status;
-type SetRates =
-    unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32, *const f64) -> fmi2Status;
+use ewb::fmi::sys::fmi2EventInfo;
+use ewb_test_support::fmi2::{
+    self, Fmu, GetI, NewDiscrete, SetI, SetInputDerivatives as SetRates, logged, messages, vr, vrs,
+};
+use ewb_test_support::fmi3::{self, Fmu3};
 
 fn logged3(key: usize, text: &str) -> bool {
-    ffi3::messages(key).iter().any(|m| m.contains(text))
+    fmi3::messages(key).iter().any(|m| m.contains(text))
 }
 
 /// An FMI 3.0 Model Exchange instance in Continuous-Time Mode.
-fn me3_running(fmu: &Fmu3, key: usize) -> ffi3::Instance {
+fn me3_running(fmu: &Fmu3, key: usize) -> fmi3::Instance {
     let c = fmu.me(key);
-    assert_eq!(fmu.enter_init(c, 0.0), ffi3::OK);
-    assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), ffi3::OK);
-    assert_eq!(fmu.update(c).0, ffi3::OK);
-    assert_eq!(fmu.one(c, "fmi3EnterContinuousTimeMode"), ffi3::OK);
+    assert_eq!(fmu.enter_init(c, 0.0), fmi3::OK);
+    assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), fmi3::OK);
+    assert_eq!(fmu.update(c).0, fmi3::OK);
+    assert_eq!(fmu.one(c, "fmi3EnterContinuousTimeMode"), fmi3::OK);
     c
 }
 
@@ -42,24 +40,24 @@ fn fmi3_sets_a_continuous_state_by_its_variable() {
         let theta = fmu.vr("theta_m");
         let value = 0.25;
         // SAFETY: arrays of one.
-        let s = unsafe { fmu.sym::<ffi3::SetF64>("fmi3SetFloat64")(c, &theta, 1, &value, 1) };
-        assert_eq!(s, ffi3::OK, "{id}: {:?}", ffi3::messages(key));
+        let s = unsafe { fmu.sym::<fmi3::SetF64>("fmi3SetFloat64")(c, &theta, 1, &value, 1) };
+        assert_eq!(s, fmi3::OK, "{id}: {:?}", fmi3::messages(key));
         let n = id.order();
         let mut x = vec![f64::NAN; n];
         // SAFETY: an array of n.
-        let s = unsafe { fmu.sym::<ffi3::Vector>("fmi3GetContinuousStates")(c, x.as_mut_ptr(), n) };
-        assert_eq!(s, ffi3::OK);
+        let s = unsafe { fmu.sym::<fmi3::Vector>("fmi3GetContinuousStates")(c, x.as_mut_ptr(), n) };
+        assert_eq!(s, fmi3::OK);
         let k = id.states().iter().position(|s| *s == "theta_m").unwrap();
         assert_eq!(x[k], value, "{id}");
         // A NaN state is refused with a message, and nothing changes.
         let nan = f64::NAN;
         // SAFETY: arrays of one.
-        let s = unsafe { fmu.sym::<ffi3::SetF64>("fmi3SetFloat64")(c, &theta, 1, &nan, 1) };
-        assert_eq!(s, ffi3::ERROR);
+        let s = unsafe { fmu.sym::<fmi3::SetF64>("fmi3SetFloat64")(c, &theta, 1, &nan, 1) };
+        assert_eq!(s, fmi3::ERROR);
         assert!(
             logged3(key, "it must be finite"),
             "{:?}",
-            ffi3::messages(key)
+            fmi3::messages(key)
         );
         fmu.free(c);
     }
@@ -70,9 +68,9 @@ fn fmi3_sets_a_continuous_state_by_its_variable() {
     let new_discrete: NewDiscrete = fmu.sym("fmi2NewDiscreteStates");
     let mut info = fmi2EventInfo::default();
     // SAFETY: a valid event info.
-    assert_eq!(unsafe { new_discrete(c, &mut info) }, ffi::OK);
-    assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", c), ffi::OK);
-    assert_eq!(fmu.set(c, &[vr("theta_m")], &[0.25]), ffi::ERROR);
+    assert_eq!(unsafe { new_discrete(c, &mut info) }, fmi2::OK);
+    assert_eq!(fmu.one("fmi2EnterContinuousTimeMode", c), fmi2::OK);
+    assert_eq!(fmu.set(c, &[vr("theta_m")], &[0.25]), fmi2::ERROR);
     fmu.free(c);
 }
 
@@ -98,26 +96,26 @@ fn forces_stay_physical_a_hair_off_the_disc() {
                 let c = fmu2.instantiate(&name);
                 assert_eq!(
                     fmu2.set(c, &[vr("X_w"), vr("V_m")], &[x0, v]),
-                    ffi::OK,
+                    fmi2::OK,
                     "{name}"
                 );
                 fmu2.initialize(c);
                 let key = 200;
                 let c3 = fmu3.cs(key, true, None);
-                assert_eq!(fmu3.set(c3, "X_w", x0), ffi3::OK);
-                assert_eq!(fmu3.set(c3, "V_m", v), ffi3::OK);
-                assert_eq!(fmu3.enter_init(c3, 0.0), ffi3::OK);
-                assert_eq!(fmu3.one(c3, "fmi3ExitInitializationMode"), ffi3::OK);
-                assert_eq!(fmu3.update(c3).0, ffi3::OK);
-                assert_eq!(fmu3.one(c3, "fmi3EnterStepMode"), ffi3::OK);
+                assert_eq!(fmu3.set(c3, "X_w", x0), fmi3::OK);
+                assert_eq!(fmu3.set(c3, "V_m", v), fmi3::OK);
+                assert_eq!(fmu3.enter_init(c3, 0.0), fmi3::OK);
+                assert_eq!(fmu3.one(c3, "fmi3ExitInitializationMode"), fmi3::OK);
+                assert_eq!(fmu3.update(c3).0, fmi3::OK);
+                assert_eq!(fmu3.one(c3, "fmi3EnterStepMode"), fmi3::OK);
                 let (mut t3, mut returns) = (0.0, 0);
                 for k in 0..20 {
-                    assert_eq!(fmu2.step(c, f64::from(k) * 1e-4, 1e-4), ffi::OK, "{name}");
+                    assert_eq!(fmu2.step(c, f64::from(k) * 1e-4, 1e-4), fmi2::OK, "{name}");
                     let (_, y) = fmu2.get(c, &vrs(&["F_c", "T_b"]));
                     let target = f64::from(k + 1) * 1e-4;
                     while t3 < target && returns < 200 {
                         let s = fmu3.do_step(c3, t3, target - t3);
-                        assert_eq!(s.status, ffi3::OK, "{name}");
+                        assert_eq!(s.status, fmi3::OK, "{name}");
                         assert!(
                             s.time > t3,
                             "{name}: an early return at {t3} without progress"
@@ -152,9 +150,9 @@ fn no_output_is_negative_zero() {
         let fmu = Fmu::load(id);
         let name = format!("zero-{id}");
         let c = fmu.instantiate(&name);
-        assert_eq!(fmu.set_int(c, &[vr("control")], &[2]), ffi::OK);
+        assert_eq!(fmu.set_int(c, &[vr("control")], &[2]), fmi2::OK);
         fmu.initialize(c);
-        assert_eq!(fmu.step(c, 0.0, 1e-3), ffi::OK);
+        assert_eq!(fmu.step(c, 0.0, 1e-3), fmi2::OK);
         let drive = fmu.get(c, &[vr("V_drive")]).1[0];
         assert_eq!(drive.to_bits(), 0, "{id}: V_drive = {drive:e} at rest");
         fmu.free(c);
@@ -163,8 +161,8 @@ fn no_output_is_negative_zero() {
         // Release: the pads lift within 0.6 s of -12 V.
         for k in 0..600 {
             let u = if k < 100 { 12.0 } else { -12.0 };
-            assert_eq!(fmu.set(c, &[vr("V_m")], &[u]), ffi::OK);
-            assert_eq!(fmu.step(c, f64::from(k) * 1e-3, 1e-3), ffi::OK);
+            assert_eq!(fmu.set(c, &[vr("V_m")], &[u]), fmi2::OK);
+            assert_eq!(fmu.step(c, f64::from(k) * 1e-3, 1e-3), fmi2::OK);
         }
         let (_, y) = fmu.get(c, &vrs(&["F_c", "T_b", "X_w"]));
         assert!(y[2] < 0.0, "{id}: not lifted");
@@ -182,7 +180,7 @@ fn messages_name_the_callers_numbers_briefly() {
     let name = "huge-voltage";
     let c = fmu.instantiate(name);
     fmu.initialize(c);
-    assert!(fmu.set(c, &[vr("V_m")], &[1e300]) <= ffi::WARNING);
+    assert!(fmu.set(c, &[vr("V_m")], &[1e300]) <= fmi2::WARNING);
     assert!(
         logged(
             name,
@@ -200,27 +198,27 @@ fn messages_name_the_callers_numbers_briefly() {
     let fmu3 = Fmu3::load(ModelId::Rom5);
     let key = 300;
     let c = fmu3.cs(key, false, None);
-    assert_eq!(fmu3.enter_init(c, 0.0), ffi3::OK);
-    assert_eq!(fmu3.one(c, "fmi3ExitInitializationMode"), ffi3::OK);
+    assert_eq!(fmu3.enter_init(c, 0.0), fmi3::OK);
+    assert_eq!(fmu3.one(c, "fmi3ExitInitializationMode"), fmi3::OK);
     let s = fmu3.do_step(c, 0.0, 5e-324);
-    if s.status != ffi3::OK {
-        assert!(logged3(key, "5e-324"), "{:?}", ffi3::messages(key));
+    if s.status != fmi3::OK {
+        assert!(logged3(key, "5e-324"), "{:?}", fmi3::messages(key));
     }
     assert!(
-        ffi3::messages(key).iter().all(|m| !m.contains("h = 0e0")),
+        fmi3::messages(key).iter().all(|m| !m.contains("h = 0e0")),
         "{:?}",
-        ffi3::messages(key)
+        fmi3::messages(key)
     );
     fmu3.free(c);
     let key = 301;
     let c = fmu3.cs(key, false, None);
-    assert_eq!(fmu3.enter_init(c, 0.0), ffi3::OK);
-    assert_eq!(fmu3.one(c, "fmi3ExitInitializationMode"), ffi3::OK);
+    assert_eq!(fmu3.enter_init(c, 0.0), fmi3::OK);
+    assert_eq!(fmu3.one(c, "fmi3ExitInitializationMode"), fmi3::OK);
     let (unknown, known, seed) = (fmu3.vr("F_c"), fmu3.vr("V_m"), [f64::NAN]);
     let mut out = [0.0];
     // SAFETY: arrays of one.
     let s = unsafe {
-        fmu3.sym::<ffi3::Derivative>("fmi3GetDirectionalDerivative")(
+        fmu3.sym::<fmi3::Derivative>("fmi3GetDirectionalDerivative")(
             c,
             &unknown,
             1,
@@ -232,11 +230,11 @@ fn messages_name_the_callers_numbers_briefly() {
             1,
         )
     };
-    assert_eq!(s, ffi3::ERROR);
+    assert_eq!(s, fmi3::ERROR);
     assert!(
         logged3(key, "seed[0] = NaN is not allowed"),
         "{:?}",
-        ffi3::messages(key)
+        fmi3::messages(key)
     );
     fmu3.free(c);
 }
@@ -251,11 +249,11 @@ fn nonsense_is_refused_with_a_message() {
     let fmu3 = Fmu3::load(id);
     let key = 400;
     let c = me3_running(&fmu3, key);
-    let set_time: ffi3::SetTime = fmu3.sym("fmi3SetTime");
+    let set_time: fmi3::SetTime = fmu3.sym("fmi3SetTime");
     // SAFETY: a live instance.
     unsafe {
-        assert_eq!(set_time(c, 1e-3), ffi3::OK);
-        assert_eq!(set_time(c, -1e300), ffi3::ERROR);
+        assert_eq!(set_time(c, 1e-3), fmi3::OK);
+        assert_eq!(set_time(c, -1e300), fmi3::ERROR);
     }
     assert!(
         logged3(
@@ -263,7 +261,7 @@ fn nonsense_is_refused_with_a_message() {
             "time = -1e300 s is before the last event or the start, at 0.0 s"
         ),
         "{:?}",
-        ffi3::messages(key)
+        fmi3::messages(key)
     );
     fmu3.free(c);
     // Force mode: a jump past nine instants, then the event.
@@ -271,21 +269,21 @@ fn nonsense_is_refused_with_a_message() {
     let c = fmu3.me(key);
     let control = fmu3.vr("control");
     // SAFETY: arrays of one.
-    let s = unsafe { fmu3.sym::<ffi3::SetI64>("fmi3SetInt64")(c, &control, 1, &2, 1) };
-    assert_eq!(s, ffi3::OK);
-    assert_eq!(fmu3.enter_init(c, 0.0), ffi3::OK);
-    assert_eq!(fmu3.one(c, "fmi3ExitInitializationMode"), ffi3::OK);
-    assert_eq!(fmu3.update(c).0, ffi3::OK);
-    assert_eq!(fmu3.one(c, "fmi3EnterContinuousTimeMode"), ffi3::OK);
+    let s = unsafe { fmu3.sym::<fmi3::SetI64>("fmi3SetInt64")(c, &control, 1, &2, 1) };
+    assert_eq!(s, fmi3::OK);
+    assert_eq!(fmu3.enter_init(c, 0.0), fmi3::OK);
+    assert_eq!(fmu3.one(c, "fmi3ExitInitializationMode"), fmi3::OK);
+    assert_eq!(fmu3.update(c).0, fmi3::OK);
+    assert_eq!(fmu3.one(c, "fmi3EnterContinuousTimeMode"), fmi3::OK);
     // SAFETY: a live instance.
-    assert_eq!(unsafe { set_time(c, 0.0105) }, ffi3::OK);
-    assert_eq!(fmu3.one(c, "fmi3EnterEventMode"), ffi3::OK);
+    assert_eq!(unsafe { set_time(c, 0.0105) }, fmi3::OK);
+    assert_eq!(fmu3.one(c, "fmi3EnterEventMode"), fmi3::OK);
     let (status, next) = fmu3.update(c);
     assert_eq!(status, 1, "fmi3Warning");
     assert!(
         logged3(key, "9 later instants of T_ctrl were passed and skipped"),
         "{:?}",
-        ffi3::messages(key)
+        fmi3::messages(key)
     );
     assert!(next.is_some_and(|t| t > 0.0105), "{next:?}");
     fmu3.free(c);
@@ -297,31 +295,30 @@ fn nonsense_is_refused_with_a_message() {
     let set_rates: SetRates = fmu2.sym("fmi2SetRealInputDerivatives");
     let (v_m, order, rate) = (vr("V_m"), 1, 50.0);
     // SAFETY: arrays of one.
-    assert_eq!(unsafe { set_rates(c2, &v_m, 1, &order, &rate) }, ffi::OK);
+    assert_eq!(unsafe { set_rates(c2, &v_m, 1, &order, &rate) }, fmi2::OK);
     let state = fmu2.new_state(c2);
     let blob = fmu2.serialize(c2, state).unwrap();
     fmu2.free(c2);
     let key = 402;
     let c = fmu3.cs(key, false, None);
-    assert_eq!(fmu3.restore(c, &blob), ffi3::ERROR);
+    assert_eq!(fmu3.restore(c, &blob), fmi3::ERROR);
     assert!(
         logged3(key, "FMI 3 has no input derivatives"),
         "{:?}",
-        ffi3::messages(key)
+        fmi3::messages(key)
     );
     fmu3.free(c);
     // One setting, two views.
     let name = "control-views";
     let c2 = fmu2.instantiate(name);
     let (control, flag) = (vr("control"), vr("force_control"));
-    type SetB = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status;
+    type SetB = SetI;
     let set_bool: SetB = fmu2.sym("fmi2SetBoolean");
     // SAFETY: arrays of one.
-    assert_eq!(unsafe { set_bool(c2, &flag, 1, &1) }, ffi::OK);
-    assert_eq!(fmu2.setup(c2), ffi::OK);
-    assert_eq!(fmu2.one("fmi2EnterInitializationMode", c2), ffi::OK);
+    assert_eq!(unsafe { set_bool(c2, &flag, 1, &1) }, fmi2::OK);
+    assert_eq!(fmu2.setup(c2), fmi2::OK);
+    assert_eq!(fmu2.one("fmi2EnterInitializationMode", c2), fmi2::OK);
     let (_, read) = {
-        type GetI = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut i32) -> fmi2Status;
         let get: GetI = fmu2.sym("fmi2GetInteger");
         let mut v = [0];
         // SAFETY: arrays of one.
@@ -333,15 +330,15 @@ fn nonsense_is_refused_with_a_message() {
         "force_control = true reads control = force: {:?}",
         messages(name)
     );
-    type SetIB = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status;
+    type SetIB = SetI;
     let set_int: SetIB = fmu2.sym("fmi2SetInteger");
     // SAFETY: arrays of one.
-    assert_eq!(unsafe { set_int(c2, &control, 1, &1) }, ffi::OK);
+    assert_eq!(unsafe { set_int(c2, &control, 1, &1) }, fmi2::OK);
     let mut on = [7];
-    type GetB = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut i32) -> fmi2Status;
+    type GetB = GetI;
     let get_bool: GetB = fmu2.sym("fmi2GetBoolean");
     // SAFETY: arrays of one.
-    assert_eq!(unsafe { get_bool(c2, &flag, 1, on.as_mut_ptr()) }, ffi::OK);
+    assert_eq!(unsafe { get_bool(c2, &flag, 1, on.as_mut_ptr()) }, fmi2::OK);
     assert_eq!(on[0], 0, "control = voltage reads force_control = false");
     fmu2.free(c2);
 }

@@ -3,7 +3,7 @@
 //! whole process (glibc's mallinfo2), so nothing else may run beside it.
 
 use ewb::ModelId;
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 use ewb_test_support::heap::heap_in_use;
 
 #[test]

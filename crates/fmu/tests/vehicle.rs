@@ -6,9 +6,9 @@ use ewb::ModelId;
 use ewb::fmi::model::Model;
 use ewb::fmi::sys::*;
 use ewb::vehicle_fmu::VehicleFmu;
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 
-type GetB = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut i32) -> fmi2Status;
+type GetB = GetI;
 
 /// The vehicle's library, found as the brakes' are (`Fmu::load`).
 fn vehicle() -> Fmu {

@@ -12,7 +12,7 @@
 use ewb::fmi::sys::*;
 use ewb::hybrid::{ContactLaw, HybridStepper};
 use ewb::{ModelId, Parameters, Stepper, discretize};
-use ewb_test_support::ffi::{DoStep, Fmu, Free, Get, Instantiate, One, Set, SetI, Setup};
+use ewb_test_support::fmi2::{DoStep, Fmu, Free, Get, Instantiate, One, Set, SetI, Setup};
 use std::ffi::CString;
 use std::fmt::Write as _;
 use std::hint::black_box;

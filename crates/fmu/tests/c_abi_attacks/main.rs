@@ -7,7 +7,7 @@ use ewb::brake::OUTPUTS;
 use ewb::brake_fmu::info;
 use ewb::fmi::sys::*;
 use ewb::{ModelId, Parameters};
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -68,8 +68,7 @@ fn any_finite_step_size_returns_promptly() {
 
 /// Event Mode, then Continuous-Time Mode at t = 0.5 with some state and input.
 fn into_continuous_time(fmu: &Fmu, c: fmi2Component) {
-    let nds: unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status =
-        fmu.sym("fmi2NewDiscreteStates");
+    let nds: NewDiscrete = fmu.sym("fmi2NewDiscreteStates");
     let mut event = fmi2EventInfo::default();
     // SAFETY: a valid pointer.
     assert_eq!(unsafe { nds(c, &mut event) }, OK);

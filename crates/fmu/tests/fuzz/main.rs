@@ -14,7 +14,7 @@
 use ewb::ModelId;
 use ewb::brake_fmu::info;
 use ewb::fmi::sys::*;
-use ewb_test_support::ffi::*;
+use ewb_test_support::fmi2::*;
 use proptest::prelude::*;
 
 mod donors;

@@ -249,12 +249,7 @@ impl<'a> Sequence<'a> {
                 }
             }
             Op::DebugLogging { on, categories } => {
-                let f: unsafe extern "C" fn(
-                    fmi2Component,
-                    i32,
-                    usize,
-                    *const fmi2String,
-                ) -> fmi2Status = self.fmu.sym("fmi2SetDebugLogging");
+                let f: DebugLogging = self.fmu.sym("fmi2SetDebugLogging");
                 let c_strings: Vec<std::ffi::CString> = categories
                     .iter()
                     .map(|s| std::ffi::CString::new(*s).unwrap())
@@ -277,8 +272,7 @@ impl<'a> Sequence<'a> {
                 s
             }
             Op::LastSuccessfulTime => {
-                let f: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut f64) -> fmi2Status =
-                    self.fmu.sym("fmi2GetRealStatus");
+                let f: RealStatus = self.fmu.sym("fmi2GetRealStatus");
                 let mut t = f64::NAN;
                 // SAFETY: a valid pointer.
                 let s = unsafe { f(self.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t) };
@@ -307,8 +301,7 @@ impl<'a> Sequence<'a> {
                 self.fmu.one("fmi2EnterEventMode", self.c)
             }
             Op::NewDiscreteStates => {
-                let nds: unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status =
-                    self.fmu.sym("fmi2NewDiscreteStates");
+                let nds: NewDiscrete = self.fmu.sym("fmi2NewDiscreteStates");
                 let mut event = fmi2EventInfo::default();
                 expected = Some(OK);
                 // SAFETY: a valid pointer.
@@ -320,8 +313,7 @@ impl<'a> Sequence<'a> {
                 self.fmu.one("fmi2EnterContinuousTimeMode", self.c)
             }
             Op::CompletedIntegratorStep => {
-                let f: unsafe extern "C" fn(fmi2Component, i32, *mut i32, *mut i32) -> fmi2Status =
-                    self.fmu.sym("fmi2CompletedIntegratorStep");
+                let f: CompletedIntegratorStep = self.fmu.sym("fmi2CompletedIntegratorStep");
                 let (mut event, mut terminate) = (1, 1);
                 expected = Some(OK);
                 // SAFETY: valid pointers.

@@ -4,29 +4,21 @@
 
 use ewb::ModelId;
 use ewb::fmi::sys::*;
+use ewb_test_support::fmi2::{DoStep, Free, Get, Instantiate, One, Set, SetI, Setup};
 
 /// The FMI 2.0 calls of a Co-Simulation master, as C function pointers: from the shipped
 /// library (`Library`) or the same generic functions linked in-process.
 #[derive(Clone, Copy)]
 pub struct Calls {
-    pub instantiate: unsafe extern "C" fn(
-        fmi2String,
-        fmi2Type,
-        fmi2String,
-        fmi2String,
-        *const fmi2CallbackFunctions,
-        fmi2Boolean,
-        fmi2Boolean,
-    ) -> fmi2Component,
-    pub setup: unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status,
-    pub enter_init: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub exit_init: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub set_real: unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status,
-    pub set_integer:
-        unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status,
-    pub get_real: unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status,
-    pub do_step: unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status,
-    pub free: unsafe extern "C" fn(fmi2Component),
+    pub instantiate: Instantiate,
+    pub setup: Setup,
+    pub enter_init: One,
+    pub exit_init: One,
+    pub set_real: Set,
+    pub set_integer: SetI,
+    pub get_real: Get,
+    pub do_step: DoStep,
+    pub free: Free,
 }
 
 /// How a scenario commands the brake.
@@ -162,7 +154,7 @@ pub fn run(calls: Calls, id: ModelId, scenario: Scenario, count: &dyn Fn(bool) -
     let (contact, control, x_gap) = (vr("contact"), vr("control"), vr("x_gap"));
     let name = std::ffi::CString::new(format!("real-time {id}")).unwrap();
     let guid = std::ffi::CString::new(info.guid.clone()).unwrap();
-    let callbacks = ewb_test_support::ffi::callbacks();
+    let callbacks = ewb_test_support::fmi2::callbacks();
     let force = matches!(scenario.drive, Drive::Force);
     // SAFETY: valid strings and callbacks; the component is used only while it lives, with
     // arrays of the lengths given.

@@ -6,8 +6,10 @@
 // The helpers pass the instances the FMU made back to its functions.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
+use crate::Function;
 use ewb::ModelId;
 use ewb::brake_fmu::info;
+use fmi_sys::fmi3::*;
 use libloading::Library;
 use std::collections::BTreeMap;
 use std::ffi::{CStr, CString, c_char, c_void};
@@ -73,49 +75,34 @@ pub fn library(id: &str) -> std::path::PathBuf {
     }
 }
 
-pub type InstantiateCs = unsafe extern "C" fn(
-    *const c_char,
-    *const c_char,
-    *const c_char,
-    u8,
-    u8,
-    u8,
-    u8,
-    *const u32,
-    usize,
-    *mut c_void,
-    Option<unsafe extern "C" fn(*mut c_void, Status, *const c_char, *const c_char)>,
-    *const c_void,
-) -> Instance;
-pub type InstantiateMe = unsafe extern "C" fn(
-    *const c_char,
-    *const c_char,
-    *const c_char,
-    u8,
-    u8,
-    *mut c_void,
-    Option<unsafe extern "C" fn(*mut c_void, Status, *const c_char, *const c_char)>,
-) -> Instance;
-pub type One = unsafe extern "C" fn(Instance) -> Status;
-pub type EnterInit = unsafe extern "C" fn(Instance, u8, f64, f64, u8, f64) -> Status;
-pub type GetF64 = unsafe extern "C" fn(Instance, *const u32, usize, *mut f64, usize) -> Status;
-pub type SetF64 = unsafe extern "C" fn(Instance, *const u32, usize, *const f64, usize) -> Status;
-pub type GetI32 = unsafe extern "C" fn(Instance, *const u32, usize, *mut i32, usize) -> Status;
-pub type SetI64 = unsafe extern "C" fn(Instance, *const u32, usize, *const i64, usize) -> Status;
-pub type GetI64 = unsafe extern "C" fn(Instance, *const u32, usize, *mut i64, usize) -> Status;
-pub type DoStep =
-    unsafe extern "C" fn(Instance, f64, f64, u8, *mut u8, *mut u8, *mut u8, *mut f64) -> Status;
-pub type Update =
-    unsafe extern "C" fn(Instance, *mut u8, *mut u8, *mut u8, *mut u8, *mut u8, *mut f64) -> Status;
-pub type Completed = unsafe extern "C" fn(Instance, u8, *mut u8, *mut u8) -> Status;
-pub type SetTime = unsafe extern "C" fn(Instance, f64) -> Status;
-pub type Vector = unsafe extern "C" fn(Instance, *mut f64, usize) -> Status;
-pub type GetState = unsafe extern "C" fn(Instance, *mut *mut c_void) -> Status;
-pub type SetState = unsafe extern "C" fn(Instance, *mut c_void) -> Status;
-pub type Size = unsafe extern "C" fn(Instance, *mut c_void, *mut usize) -> Status;
-pub type Serialize = unsafe extern "C" fn(Instance, *mut c_void, *mut u8, usize) -> Status;
-pub type Deserialize = unsafe extern "C" fn(Instance, *const u8, usize, *mut *mut c_void) -> Status;
-pub type Free = unsafe extern "C" fn(Instance);
+// Every function as the standard's header declares it (fmi-sys's bindings).
+/// A byte as an fmi3Boolean output argument (C's bool is a byte): the tests fill the byte
+/// with a value that is neither false nor true first, to see that the FMU writes it.
+pub fn flag(byte: &mut u8) -> *mut bool {
+    (byte as *mut u8).cast::<bool>()
+}
+
+pub type InstantiateCs = Function<fmi3InstantiateCoSimulationTYPE>;
+pub type InstantiateMe = Function<fmi3InstantiateModelExchangeTYPE>;
+pub type One = Function<fmi3EnterEventModeTYPE>;
+pub type EnterInit = Function<fmi3EnterInitializationModeTYPE>;
+pub type GetF64 = Function<fmi3GetFloat64TYPE>;
+pub type SetF64 = Function<fmi3SetFloat64TYPE>;
+pub type GetI32 = Function<fmi3GetInt32TYPE>;
+pub type SetI64 = Function<fmi3SetInt64TYPE>;
+pub type GetI64 = Function<fmi3GetInt64TYPE>;
+pub type DoStep = Function<fmi3DoStepTYPE>;
+pub type Update = Function<fmi3UpdateDiscreteStatesTYPE>;
+pub type Completed = Function<fmi3CompletedIntegratorStepTYPE>;
+pub type SetTime = Function<fmi3SetTimeTYPE>;
+pub type Vector = Function<fmi3GetContinuousStatesTYPE>;
+pub type SetVector = Function<fmi3SetContinuousStatesTYPE>;
+pub type GetState = Function<fmi3GetFMUStateTYPE>;
+pub type SetState = Function<fmi3SetFMUStateTYPE>;
+pub type Size = Function<fmi3SerializedFMUStateSizeTYPE>;
+pub type Serialize = Function<fmi3SerializeFMUStateTYPE>;
+pub type Deserialize = Function<fmi3DeserializeFMUStateTYPE>;
+pub type Free = Function<fmi3FreeInstanceTYPE>;
 
 /// What `do_step` answered: status, eventHandlingNeeded, earlyReturn, lastSuccessfulTime.
 #[derive(Debug)]
@@ -169,22 +156,21 @@ impl Fmu3 {
         let f: InstantiateCs = self.sym("fmi3InstantiateCoSimulation");
         let token = CString::new(token.map_or_else(|| info(self.id).guid, str::to_string)).unwrap();
         let name = CString::new(format!("fmi3-{key}")).unwrap();
-        let (e, r) = (u8::from(event_mode), u8::from(event_mode));
         // SAFETY: valid strings, a valid logger, no intermediate update.
         unsafe {
             f(
                 name.as_ptr(),
                 token.as_ptr(),
                 std::ptr::null(),
-                0,
-                0,
-                e,
-                r,
+                false,
+                false,
+                event_mode,
+                event_mode,
                 std::ptr::null(),
                 0,
                 key as *mut c_void,
                 Some(log_message),
-                std::ptr::null(),
+                None,
             )
         }
     }
@@ -199,8 +185,8 @@ impl Fmu3 {
                 name.as_ptr(),
                 token.as_ptr(),
                 std::ptr::null(),
-                0,
-                0,
+                false,
+                false,
                 key as *mut c_void,
                 Some(log_message),
             )
@@ -214,7 +200,9 @@ impl Fmu3 {
 
     pub fn enter_init(&self, c: Instance, start: f64) -> Status {
         // SAFETY: as for `one`.
-        unsafe { self.sym::<EnterInit>("fmi3EnterInitializationMode")(c, 0, 0.0, start, 0, 0.0) }
+        unsafe {
+            self.sym::<EnterInit>("fmi3EnterInitializationMode")(c, false, 0.0, start, false, 0.0)
+        }
     }
 
     pub fn get(&self, c: Instance, names: &[&str]) -> (Status, Vec<f64>) {
@@ -240,17 +228,18 @@ impl Fmu3 {
     }
 
     pub fn do_step(&self, c: Instance, t: f64, h: f64) -> Stepped {
+        // Bytes that are neither false nor true, so that a flag the FMU does not write shows.
         let (mut event, mut terminate, mut early, mut time) = (7u8, 7u8, 7u8, f64::NAN);
-        // SAFETY: four valid output pointers.
+        // SAFETY: four valid output pointers; the FMU only writes the flags (a bool is a byte).
         let status = unsafe {
             self.sym::<DoStep>("fmi3DoStep")(
                 c,
                 t,
                 h,
-                0,
-                &mut event,
-                &mut terminate,
-                &mut early,
+                false,
+                flag(&mut event),
+                flag(&mut terminate),
+                flag(&mut early),
                 &mut time,
             )
         };
@@ -270,10 +259,16 @@ impl Fmu3 {
     /// fmi3UpdateDiscreteStates: (status, nextEventTime if defined).
     pub fn update(&self, c: Instance) -> (Status, Option<f64>) {
         let (mut a, mut b, mut n, mut v, mut d, mut t) = (7u8, 7u8, 7u8, 7u8, 7u8, f64::NAN);
-        // SAFETY: six valid output pointers.
+        // SAFETY: six valid output pointers; the FMU only writes the flags.
         let s = unsafe {
             self.sym::<Update>("fmi3UpdateDiscreteStates")(
-                c, &mut a, &mut b, &mut n, &mut v, &mut d, &mut t,
+                c,
+                flag(&mut a),
+                flag(&mut b),
+                flag(&mut n),
+                flag(&mut v),
+                flag(&mut d),
+                &mut t,
             )
         };
         if s == OK {
@@ -344,19 +339,8 @@ impl Fmu3 {
     }
 }
 
-pub type Derivative = unsafe extern "C" fn(
-    Instance,
-    *const u32,
-    usize,
-    *const u32,
-    usize,
-    *const f64,
-    usize,
-    *mut f64,
-    usize,
-) -> Status;
-pub type OutputDerivatives =
-    unsafe extern "C" fn(Instance, *const u32, usize, *const i32, *mut f64, usize) -> Status;
+pub type Derivative = Function<fmi3GetDirectionalDerivativeTYPE>;
+pub type OutputDerivatives = Function<fmi3GetOutputDerivativesTYPE>;
 
 impl Fmu3 {
     /// fmi3GetDirectionalDerivative (`adjoint` false) or fmi3GetAdjointDerivative.

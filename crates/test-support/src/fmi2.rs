@@ -4,6 +4,7 @@
 // subject is what the FMU does with them, NULL and foreign pointers included.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
+use crate::Function;
 use ewb::ModelId;
 use ewb::brake_fmu::info;
 use ewb::fmi::sys::*;
@@ -98,33 +99,36 @@ pub struct Fmu {
     pub id: ModelId,
 }
 
-pub type Get = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;
-pub type Set = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
-pub type SetI = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const i32) -> fmi2Status;
-pub type One = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-pub type GetState = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
-pub type SetState = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status;
-pub type FreeState = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
-pub type Size = unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status;
-pub type Serialize =
-    unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> fmi2Status;
-pub type Deserialize =
-    unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> fmi2Status;
-pub type Vector = unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> fmi2Status;
-pub type SetVector = unsafe extern "C" fn(fmi2Component, *const f64, usize) -> fmi2Status;
-pub type SetTime = unsafe extern "C" fn(fmi2Component, f64) -> fmi2Status;
-pub type Instantiate = unsafe extern "C" fn(
-    fmi2String,
-    fmi2Type,
-    fmi2String,
-    fmi2String,
-    *const fmi2CallbackFunctions,
-    i32,
-    i32,
-) -> fmi2Component;
-pub type Setup = unsafe extern "C" fn(fmi2Component, i32, f64, f64, i32, f64) -> fmi2Status;
-pub type DoStep = unsafe extern "C" fn(fmi2Component, f64, f64, i32) -> fmi2Status;
-pub type Free = unsafe extern "C" fn(fmi2Component);
+// Every function as the standard's header declares it (fmi-sys's bindings).
+pub type Get = Function<fmi2GetRealTYPE>;
+pub type Set = Function<fmi2SetRealTYPE>;
+pub type SetI = Function<fmi2SetIntegerTYPE>;
+pub type GetI = Function<fmi2GetIntegerTYPE>;
+pub type One = Function<fmi2EnterInitializationModeTYPE>;
+pub type GetState = Function<fmi2GetFMUstateTYPE>;
+pub type SetState = Function<fmi2SetFMUstateTYPE>;
+pub type FreeState = Function<fmi2FreeFMUstateTYPE>;
+pub type Size = Function<fmi2SerializedFMUstateSizeTYPE>;
+pub type Serialize = Function<fmi2SerializeFMUstateTYPE>;
+pub type Deserialize = Function<fmi2DeSerializeFMUstateTYPE>;
+pub type Vector = Function<fmi2GetDerivativesTYPE>;
+pub type SetVector = Function<fmi2SetContinuousStatesTYPE>;
+pub type SetTime = Function<fmi2SetTimeTYPE>;
+pub type Instantiate = Function<fmi2InstantiateTYPE>;
+pub type Setup = Function<fmi2SetupExperimentTYPE>;
+pub type DoStep = Function<fmi2DoStepTYPE>;
+pub type Free = Function<fmi2FreeInstanceTYPE>;
+pub type EventIndicators = Function<fmi2GetEventIndicatorsTYPE>;
+pub type NewDiscrete = Function<fmi2NewDiscreteStatesTYPE>;
+pub type RealStatus = Function<fmi2GetRealStatusTYPE>;
+pub type Version = Function<fmi2GetVersionTYPE>;
+pub type DebugLogging = Function<fmi2SetDebugLoggingTYPE>;
+pub type CompletedIntegratorStep = Function<fmi2CompletedIntegratorStepTYPE>;
+pub type DirectionalDerivative = Function<fmi2GetDirectionalDerivativeTYPE>;
+pub type SetInputDerivatives = Function<fmi2SetRealInputDerivativesTYPE>;
+pub type GetOutputDerivatives = Function<fmi2GetRealOutputDerivativesTYPE>;
+pub type SetB = Function<fmi2SetBooleanTYPE>;
+pub type GetB = Function<fmi2GetBooleanTYPE>;
 
 impl Fmu {
     /// The FMU's library: the shipped one from the directory `EWB_FMU_LIBRARIES` names (as
@@ -346,7 +350,7 @@ impl Fmu {
         }
     }
 
-    /// fmi2DeSerializeFMUstate and fmi2SetFMUstate (as `ffi3::Fmu3::restore`); the status of
+    /// fmi2DeSerializeFMUstate and fmi2SetFMUstate (as `fmi3::Fmu3::restore`); the status of
     /// the first that fails.
     pub fn restore(&self, c: fmi2Component, bytes: &[u8]) -> fmi2Status {
         let mut state = std::ptr::null_mut();
