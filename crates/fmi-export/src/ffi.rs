@@ -5,7 +5,8 @@
 //! `u32` value references, NUL-terminated strings); only their loggers differ ([`Logger`]).
 
 use crate::instance::{Call, Fault, Instance, LogRecord, Model, Outcome, Status};
-use crate::variables::{Capabilities, FmuInfo, ValueReference};
+use crate::state::Capability;
+use crate::variables::{FmuInfo, ValueReference};
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -232,9 +233,6 @@ pub(crate) unsafe fn checked<S: Model>(
     unsafe { with_parts::<S>(c, call, |i, _| i.run(call, body)) }
 }
 
-/// A capability a call needs: its flag's name, and where the description declares it.
-pub(crate) type Needs = (&'static str, fn(&Capabilities) -> bool);
-
 /// Like [`checked`], with the capability the call `needs` checked too, and the instance's FMU
 /// states beside the instance.
 ///
@@ -243,14 +241,14 @@ pub(crate) type Needs = (&'static str, fn(&Capabilities) -> bool);
 pub(crate) unsafe fn with_states<S: Model>(
     c: *mut c_void,
     call: Call,
-    (flag, declared): Needs,
+    needs: Capability,
     body: impl FnOnce(&mut Instance<S>, &mut Vec<Box<StateBox<S>>>) -> Outcome,
 ) -> Status {
     // SAFETY: by this function's contract.
     unsafe {
         with_parts::<S>(c, call, |i, states| {
             i.run(call, |i| {
-                i.require(flag, declared)?;
+                i.require(needs)?;
                 body(i, states)
             })
         })

@@ -18,8 +18,9 @@ pub use crate::snapshot::Snapshot;
 pub use crate::state::{Call, Interface, Standard, State, Status};
 pub use crate::time::{ME_STOP_MARGIN, StopTime, TIME_ULPS};
 
+use crate::state::Capability;
 use crate::values::{InputRates, Values};
-use crate::variables::{Capabilities, FmuInfo, ValueReference};
+use crate::variables::{FmuInfo, ValueReference};
 
 /// A message for the importer's logger.
 #[derive(Clone, Debug, PartialEq)]
@@ -307,14 +308,15 @@ impl<S: Model> Instance<S> {
         }
     }
 
-    /// Refuses a call whose capability (`flag`, picked by `declared`) the description does
-    /// not declare.
-    pub fn require(&self, flag: &str, declared: impl Fn(&Capabilities) -> bool) -> Outcome {
-        if declared(&self.info.capabilities) {
+    /// Refuses a call whose capability the description does not declare, naming the
+    /// version's attribute.
+    pub fn require(&self, capability: Capability) -> Outcome {
+        if capability.declared(&self.info.capabilities) {
             Ok(Status::Ok)
         } else {
             Err(Fault::Error(format!(
-                "not supported by this FMU ({flag} = false)"
+                "not supported by this FMU ({} = false)",
+                (self.standard.attribute)(capability)
             )))
         }
     }

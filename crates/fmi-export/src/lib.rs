@@ -16,6 +16,9 @@ pub mod time;
 pub mod values;
 pub mod variables;
 
+#[cfg(test)]
+mod test_model;
+
 /// The FMI 2.0 C types (from the standard's headers, by fmi-sys).
 pub use fmi_sys::fmi2 as sys;
 /// The FMI 3.0 C types (from the standard's headers, by fmi-sys).

@@ -254,6 +254,35 @@ pub struct Standard {
     /// Whether the description declares the continuous states' nominals, which
     /// GetNominalsOfContinuousStates then answers (FMI 2.0's FMUs answer 1).
     pub nominals: bool,
+    /// The version's attribute of a capability, for messages (FMI 3.0 writes
+    /// canGetAndSetFMUState where FMI 2.0 writes canGetAndSetFMUstate).
+    pub attribute: fn(Capability) -> &'static str,
+}
+
+/// An optional capability a call needs, named by what it offers (each version's description
+/// spells its attribute its own way: [`Standard::attribute`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Capability {
+    /// Getting, setting and freeing FMU states.
+    GetAndSetFmuState,
+    /// Serialising FMU states.
+    SerializeFmuState,
+    /// Directional (and, in FMI 3.0, adjoint) derivatives.
+    DirectionalDerivative,
+    /// Input derivatives (FMI 2.0 Co-Simulation).
+    InterpolateInputs,
+}
+
+impl Capability {
+    /// Whether `capabilities` declares it.
+    pub fn declared(self, capabilities: &crate::variables::Capabilities) -> bool {
+        match self {
+            Capability::GetAndSetFmuState => capabilities.can_get_and_set_fmu_state,
+            Capability::SerializeFmuState => capabilities.can_serialize_fmu_state,
+            Capability::DirectionalDerivative => capabilities.provides_directional_derivative,
+            Capability::InterpolateInputs => capabilities.can_interpolate_inputs,
+        }
+    }
 }
 
 impl State {

@@ -3,16 +3,17 @@
 //! until the instance is freed, so that a stale pointer is refused without reading freed
 //! memory. Messages name the functions of the instance's version.
 
-use super::{Header, Needs, array, array_mut, header, library_tag, with_states};
+use super::{Header, array, array_mut, header, library_tag, with_states};
 use crate::instance::{Call, Fault, Model, Snapshot, Status};
+use crate::state::Capability;
 use crate::state::StateCall;
 use std::ffi::c_void;
 
 type FmuState = *mut c_void;
 
 /// The capabilities the state functions need.
-const FMU_STATE: Needs = ("canGetAndSetFMUstate", |c| c.can_get_and_set_fmu_state);
-const SERIALIZE: Needs = ("canSerializeFMUstate", |c| c.can_serialize_fmu_state);
+const FMU_STATE: Capability = Capability::GetAndSetFmuState;
+const SERIALIZE: Capability = Capability::SerializeFmuState;
 
 /// Marks a live FMU state, and one that was freed (and is kept until reused or until its
 /// instance is freed), so that a pointer that is neither is refused.

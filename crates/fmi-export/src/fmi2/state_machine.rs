@@ -1,7 +1,7 @@
 //! The FMI 2.0 state machines as one table: which call the standard allows in which state of
 //! which interface, and the C function of each call.
 
-use crate::state::{Call, Interface, Standard, State, StateCall};
+use crate::state::{Call, Capability, Interface, Standard, State, StateCall};
 use crate::variables::BaseType;
 
 /// What the FMI 2.0 front end tells an instance.
@@ -13,7 +13,18 @@ pub const FMI2: Standard = Standard {
     state_name: State::name,
     co_simulation_events: false,
     nominals: false,
+    attribute,
 };
+
+/// FMI 2.0's attribute of a capability.
+pub fn attribute(capability: Capability) -> &'static str {
+    match capability {
+        Capability::GetAndSetFmuState => "canGetAndSetFMUstate",
+        Capability::SerializeFmuState => "canSerializeFMUstate",
+        Capability::DirectionalDerivative => "providesDirectionalDerivative",
+        Capability::InterpolateInputs => "canInterpolateInputs",
+    }
+}
 
 /// The FMI 2.0 C function that makes `call`.
 pub fn function(call: Call) -> &'static str {

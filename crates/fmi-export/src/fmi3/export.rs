@@ -210,3 +210,6 @@ pub use fmu_state::{
     deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state, serialized_size,
     set_fmu_state,
 };
+
+#[cfg(test)]
+mod tests;

@@ -7,7 +7,7 @@
 //! when the importer uses it). Configuration Mode is never entered: these FMUs have no
 //! structural parameters.
 
-use crate::state::{Call, Interface, OtherType, Standard, State, StateCall, Unserved};
+use crate::state::{Call, Capability, Interface, OtherType, Standard, State, StateCall, Unserved};
 use crate::variables::BaseType;
 
 /// What the FMI 3.0 front end tells an instance.
@@ -19,7 +19,19 @@ pub const FMI3: Standard = Standard {
     state_name,
     co_simulation_events: true,
     nominals: true,
+    attribute,
 };
+
+/// FMI 3.0's attribute of a capability (FMI 3.0 has no input derivatives: the one FMI 2.0
+/// name is kept for it).
+pub fn attribute(capability: Capability) -> &'static str {
+    match capability {
+        Capability::GetAndSetFmuState => "canGetAndSetFMUState",
+        Capability::SerializeFmuState => "canSerializeFMUState",
+        Capability::DirectionalDerivative => "providesDirectionalDerivatives",
+        Capability::InterpolateInputs => "canInterpolateInputs",
+    }
+}
 
 /// FMI 3.0's name of a state.
 pub fn state_name(state: State) -> &'static str {

@@ -4,7 +4,7 @@
 use super::{Instance, Model, directional};
 use crate::fault::{Fault, Outcome};
 use crate::model::ModelError;
-use crate::state::{Call, Interface, State, Status};
+use crate::state::{Call, Capability, Interface, State, Status};
 use crate::time::{StopTime, time_tolerance};
 use crate::values::Values;
 use crate::variables::{Causality, ValueReference};
@@ -193,7 +193,7 @@ impl<S: Model> Instance<S> {
         orders: &[i32],
         values: &[f64],
     ) -> Outcome {
-        self.require("canInterpolateInputs", |c| c.can_interpolate_inputs)?;
+        self.require(Capability::InterpolateInputs)?;
         self.expect_causality(vrs, Causality::Input)?;
         self.expect_first_order(orders)?;
         if let Some((vr, v)) = vrs.iter().zip(values).find(|(_, v)| !v.is_finite()) {
@@ -241,9 +241,7 @@ impl<S: Model> Instance<S> {
         seed: &[f64],
         out: &mut [f64],
     ) -> Outcome {
-        self.require("providesDirectionalDerivative", |c| {
-            c.provides_directional_derivative
-        })?;
+        self.require(Capability::DirectionalDerivative)?;
         finite_seed(seed)?;
         if self.interface == Interface::ModelExchange {
             return self.me_directional_derivative(unknowns, knowns, seed, out);
