@@ -58,9 +58,15 @@ pub fn messages(key: usize) -> Vec<String> {
 
 pub struct Fmu3 {
     pub lib: Library,
+    /// The brake whose table the library answers by (for fmi-export's examples, which are no
+    /// brake, only a name in messages: their table is `vrs`).
     pub id: ModelId,
     /// The value references by name, read off the table once.
     vrs: std::collections::HashMap<&'static str, u32>,
+    /// The instantiationToken the library accepts.
+    pub token: String,
+    /// The number of continuous states (Model Exchange).
+    pub states: usize,
 }
 
 pub fn library(id: &str) -> std::path::PathBuf {
@@ -125,13 +131,44 @@ impl Fmu3 {
         // SAFETY: our own FMU library; its initialisers do nothing.
         let lib =
             unsafe { Library::new(&path) }.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let vrs = info(id)
+        Fmu3::with_table(lib, id, &info(id))
+    }
+
+    /// An example of fmi-export (`fmi_export::examples`) from cargo's build beside the test
+    /// executable, with its own table; `None` (said on stderr) where it was not built, as in
+    /// a cross build of this crate's tests alone (`cargo test` of the workspace builds it).
+    pub fn load_example(name: &str, table: &ewb::fmi::variables::FmuInfo) -> Option<Fmu3> {
+        let exe = std::env::current_exe().unwrap();
+        let dir = exe.parent().unwrap().parent().unwrap().join("examples");
+        let (prefix, suffix) = (std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX);
+        let path = dir.join(format!("{prefix}fmi3_{name}{suffix}"));
+        if !path.exists() {
+            eprintln!(
+                "{} is not built (cargo build -p fmi-export --examples): its tests are skipped",
+                path.display()
+            );
+            return None;
+        }
+        // SAFETY: fmi-export's example library; its initialisers do nothing.
+        let lib =
+            unsafe { Library::new(&path) }.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        Some(Fmu3::with_table(lib, ModelId::Benchmark, table))
+    }
+
+    fn with_table(lib: Library, id: ModelId, table: &ewb::fmi::variables::FmuInfo) -> Fmu3 {
+        let vrs = table
             .variables
             .iter()
             .enumerate()
             .map(|(k, v)| (v.name, k as u32))
             .collect();
-        Fmu3 { lib, id, vrs }
+        Fmu3 {
+            lib,
+            id,
+            vrs,
+            token: table.guid.clone(),
+            states: table.states.len(),
+        }
     }
 
     pub fn sym<T: Copy>(&self, name: &str) -> T {
@@ -154,7 +191,7 @@ impl Fmu3 {
     /// A Co-Simulation instance; `key` tells its messages apart.
     pub fn cs(&self, key: usize, event_mode: bool, token: Option<&str>) -> Instance {
         let f: InstantiateCs = self.sym("fmi3InstantiateCoSimulation");
-        let token = CString::new(token.map_or_else(|| info(self.id).guid, str::to_string)).unwrap();
+        let token = CString::new(token.unwrap_or(&self.token)).unwrap();
         let name = CString::new(format!("fmi3-{key}")).unwrap();
         // SAFETY: valid strings, a valid logger, no intermediate update.
         unsafe {
@@ -177,7 +214,7 @@ impl Fmu3 {
 
     pub fn me(&self, key: usize) -> Instance {
         let f: InstantiateMe = self.sym("fmi3InstantiateModelExchange");
-        let token = CString::new(info(self.id).guid).unwrap();
+        let token = CString::new(self.token.as_str()).unwrap();
         let name = CString::new(format!("fmi3-{key}")).unwrap();
         // SAFETY: valid strings and logger.
         unsafe {

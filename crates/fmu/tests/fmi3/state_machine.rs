@@ -1,6 +1,9 @@
-//! The state machine against an independent table of the standard (random call sequences).
+//! The state machine against an independent table of the standard (random call sequences),
+//! on the brakes and on fmi-export's examples.
 
 use ewb::ModelId;
+use ewb::fmi::examples::{BouncingBall, Dahlquist};
+use ewb::fmi::model::info_of;
 use ewb_test_support::fmi3::{self, *};
 
 /// The calls of the random sequences.
@@ -15,8 +18,8 @@ enum Op {
     Completed,
     SetTime,
     GetStates,
-    SetVm,
-    GetFc,
+    SetInput,
+    GetOutput,
     DoStep,
     Terminate,
     Reset,
@@ -32,8 +35,8 @@ const OPS: [Op; 14] = [
     Op::Completed,
     Op::SetTime,
     Op::GetStates,
-    Op::SetVm,
-    Op::GetFc,
+    Op::SetInput,
+    Op::GetOutput,
     Op::DoStep,
     Op::Terminate,
     Op::Reset,
@@ -71,10 +74,10 @@ fn oracle(mode: Mode, op: Op, me: bool, event_mode: bool) -> Result<Mode, ()> {
         (Op::GetStates, Initialization | Event | ContinuousTime | Terminated | Error) if me => {
             ok(mode)
         }
-        (Op::SetVm, Instantiated | Initialization | Event | ContinuousTime | Step) => ok(mode),
+        (Op::SetInput, Instantiated | Initialization | Event | ContinuousTime | Step) => ok(mode),
         // FMI 3.0.2 lets an importer get values in Instantiated too.
         (
-            Op::GetFc,
+            Op::GetOutput,
             Instantiated | Initialization | Event | ContinuousTime | Step | Terminated | Error,
         ) => ok(mode),
         (Op::DoStep, Step) if !me => ok(Step),
@@ -83,8 +86,17 @@ fn oracle(mode: Mode, op: Op, me: bool, event_mode: bool) -> Result<Mode, ()> {
     }
 }
 
+/// What the sequences run on: a library, and the names of a continuous input (if it has one)
+/// and of an output.
+struct Subject {
+    fmu: Fmu3,
+    input: Option<&'static str>,
+    output: &'static str,
+}
+
 /// Runs one call; returns its status and, for a step, the time reached.
-fn run(fmu: &Fmu3, c: Instance, op: Op, time: &mut f64) -> Status {
+fn run(subject: &Subject, c: Instance, op: Op, time: &mut f64) -> Status {
+    let fmu = &subject.fmu;
     match op {
         Op::EnterInit => fmu.enter_init(c, *time),
         Op::ExitInit => fmu.one(c, "fmi3ExitInitializationMode"),
@@ -113,12 +125,12 @@ fn run(fmu: &Fmu3, c: Instance, op: Op, time: &mut f64) -> Status {
             s
         }
         Op::GetStates => {
-            let mut x = vec![0.0; fmu.id.order()];
+            let mut x = vec![0.0; fmu.states];
             // SAFETY: an array of the model's order.
             unsafe { fmu.sym::<Vector>("fmi3GetContinuousStates")(c, x.as_mut_ptr(), x.len()) }
         }
-        Op::SetVm => fmu.set(c, "V_m", 6.0),
-        Op::GetFc => fmu.get(c, &["F_c"]).0,
+        Op::SetInput => fmu.set(c, subject.input.unwrap_or(subject.output), 6.0),
+        Op::GetOutput => fmu.get(c, &[subject.output]).0,
         Op::DoStep => {
             let s = fmu.do_step(c, *time, 1e-3);
             if s.status == OK {
@@ -145,13 +157,34 @@ fn random_call_sequences_follow_the_standards_state_machine() {
         seed ^= seed << 17;
         seed
     };
+    let brake = |id| Subject {
+        fmu: Fmu3::load(id),
+        input: Some("V_m"),
+        output: "F_c",
+    };
+    // fmi-export's examples (no input), from the build beside this test.
+    let example = |name, info, output| {
+        Fmu3::load_example(name, &info).map(|fmu| Subject {
+            fmu,
+            input: None,
+            output,
+        })
+    };
+    let mut subjects = vec![
+        ("EwbBenchmark", brake(ModelId::Benchmark), false, false),
+        ("EwbRom3", brake(ModelId::Rom3), false, true),
+        ("EwbRom5", brake(ModelId::Rom5), true, false),
+    ];
+    for (me, event_mode) in [(false, false), (true, false), (false, true)] {
+        let dahlquist = example("Dahlquist", info_of::<Dahlquist>(), "x");
+        let ball = example("BouncingBall", info_of::<BouncingBall>(), "h");
+        for (name, subject) in [("Dahlquist", dahlquist), ("BouncingBall", ball)] {
+            subjects.extend(subject.map(|s| (name, s, me, event_mode)));
+        }
+    }
     let mut checked = 0;
-    for (id, me, event_mode) in [
-        (ModelId::Benchmark, false, false),
-        (ModelId::Rom3, false, true),
-        (ModelId::Rom5, true, false),
-    ] {
-        let fmu = Fmu3::load(id);
+    for (id, subject, me, event_mode) in &subjects {
+        let (fmu, me, event_mode) = (&subject.fmu, *me, *event_mode);
         for sequence in 0..40 {
             let key = 2000 + sequence;
             let c = if me {
@@ -162,9 +195,13 @@ fn random_call_sequences_follow_the_standards_state_machine() {
             assert!(!c.is_null());
             let (mut mode, mut time) = (Mode::Instantiated, 0.0);
             for step in 0..60 {
-                let op = OPS[(next() % OPS.len() as u64) as usize];
+                let op = match OPS[(next() % OPS.len() as u64) as usize] {
+                    // An example has no input: its output is read instead.
+                    Op::SetInput if subject.input.is_none() => Op::GetOutput,
+                    op => op,
+                };
                 let expected = oracle(mode, op, me, event_mode);
-                let status = run(&fmu, c, op, &mut time);
+                let status = run(subject, c, op, &mut time);
                 let context = || {
                     format!(
                         "{id} me={me} events={event_mode} #{sequence}.{step}: {op:?} in {mode:?}"
@@ -185,5 +222,5 @@ fn random_call_sequences_follow_the_standards_state_machine() {
             fmu.free(c);
         }
     }
-    assert_eq!(checked, 3 * 40 * 60);
+    assert_eq!(checked, subjects.len() * 40 * 60);
 }
