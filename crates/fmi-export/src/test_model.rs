@@ -14,7 +14,7 @@ pub(crate) struct Panicky {
     enabled: BooleanVariable,
 }
 
-fn label(info: &FmuInfo) -> Result<StringVariable, String> {
+fn label(info: &FmuInfo) -> ModelResult<StringVariable> {
     info.string("label")
 }
 

@@ -5,6 +5,7 @@
 //! its type. A model finds its variables by name once ([`FmuInfo::real`] and its siblings) and
 //! reads them through the handles at every step, with neither a search nor a type test.
 
+use crate::model::{ModelError, ModelResult};
 use crate::variables::{BaseType, FmuInfo, Kind, Value, ValueReference};
 use std::ffi::{CStr, CString};
 use std::sync::Arc;
@@ -51,18 +52,18 @@ macro_rules! handle {
 
         impl FmuInfo {
             #[doc = concat!("The ", stringify!($base), " variable `name`, or an error naming it.")]
-            pub fn $find(&self, name: &str) -> Result<$name, String> {
+            pub fn $find(&self, name: &str) -> ModelResult<$name> {
                 let vr = self.value_reference(name).ok_or_else(|| {
-                    format!("{} has no variable {name:?}", self.model_identifier)
+                    ModelError::Refused(format!("{} has no variable {name:?}", self.model_identifier))
                 })?;
                 let slot = slots(self)[vr.index()];
                 if slot.base != BaseType::$base {
-                    return Err(format!(
+                    return Err(ModelError::Refused(format!(
                         "{} variable {name} is of type {}, not {}",
                         self.model_identifier,
                         slot.base.name(),
                         BaseType::$base.name()
-                    ));
+                    )));
                 }
                 Ok($name { vr, slot: slot.index })
             }

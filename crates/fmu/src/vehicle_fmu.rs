@@ -65,7 +65,7 @@ struct Layout {
 }
 
 impl Layout {
-    fn of(info: &FmuInfo) -> Result<Layout, String> {
+    fn of(info: &FmuInfo) -> ModelResult<Layout> {
         Ok(Layout {
             torque: info.real("T_b")?,
             stopped: info.boolean("stopped")?,
@@ -294,4 +294,5 @@ pub fn terminals_and_icons() -> Result<String, String> {
         &fmi_export::model::info_of::<VehicleFmu>(),
         &[terminal],
     )
+    .map_err(|e| e.to_string())
 }

@@ -436,19 +436,46 @@ struct Member<'a> {
     kind: &'a str,
 }
 
+/// A terminal's member that names no variable of the FMU.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownMember {
+    /// The terminal.
+    pub terminal: &'static str,
+    /// The FMU's model identifier.
+    pub model: &'static str,
+    /// The variable it names.
+    pub variable: &'static str,
+}
+
+impl std::fmt::Display for UnknownMember {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "terminal {}: {} has no variable {}",
+            self.terminal, self.model, self.variable
+        )
+    }
+}
+
+impl std::error::Error for UnknownMember {}
+
 /// terminalsAndIcons/terminalsAndIcons.xml for the terminals of an FMU (matched as plugs:
 /// members of the same name connect; every variable must be one of the table's).
-pub fn terminals_and_icons(info: &FmuInfo, terminals: &[Terminal]) -> Result<String, String> {
+pub fn terminals_and_icons(
+    info: &FmuInfo,
+    terminals: &[Terminal],
+) -> Result<String, UnknownMember> {
     for t in terminals {
-        if let Some((v, _)) = t
+        if let Some(&(variable, _)) = t
             .members
             .iter()
             .find(|(v, _)| info.value_reference(v).is_none())
         {
-            return Err(format!(
-                "terminal {}: {} has no variable {v}",
-                t.name, info.model_identifier
-            ));
+            return Err(UnknownMember {
+                terminal: t.name,
+                model: info.model_identifier,
+                variable,
+            });
         }
     }
     let doc = TerminalsAndIcons {

@@ -59,6 +59,7 @@ pub const BRAKE_VEHICLE_TERMINAL: &str = "ewb.BrakeVehicle";
 /// terminalsAndIcons.xml of a model's FMI 3.0 FMU.
 pub fn terminals_and_icons(id: ModelId) -> Result<String, String> {
     fmi_export::fmi3::description::terminals_and_icons(&info(id), &[vehicle_terminal()])
+        .map_err(|e| e.to_string())
 }
 
 /// The number of variables all seven FMUs share (the state derivatives of Model Exchange

@@ -42,7 +42,7 @@ pub(super) struct Layout {
 }
 
 impl Layout {
-    pub(super) fn of<M: Model>(info: &FmuInfo) -> Result<Layout, String> {
+    pub(super) fn of<M: Model>(info: &FmuInfo) -> ModelResult<Layout> {
         let states = M::STATES
             .iter()
             .map(|s| info.real(s))

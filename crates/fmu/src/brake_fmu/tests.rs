@@ -9,8 +9,8 @@ fn every_model_finds_its_layout() {
         let info = info(id);
         struct LayoutOf<'a>(&'a FmuInfo);
         impl ewb_models::brake::ModelVisitor for LayoutOf<'_> {
-            type Output = Result<Layout, String>;
-            fn visit<M: Model>(self) -> Result<Layout, String> {
+            type Output = ModelResult<Layout>;
+            fn visit<M: Model>(self) -> ModelResult<Layout> {
                 Layout::of::<M>(self.0)
             }
         }
