@@ -141,3 +141,12 @@ pub(crate) fn messages(name: &std::ffi::CStr) -> Vec<String> {
         .map(|(_, m)| m.clone())
         .collect()
 }
+
+/// Asserts that an instance named `name` logged a message containing `text`.
+pub(crate) fn assert_logged(name: &std::ffi::CStr, text: &str) {
+    let logged = messages(name);
+    assert!(
+        logged.iter().any(|m| m.contains(text)),
+        "{name:?} did not log {text:?}: {logged:?}"
+    );
+}

@@ -1,13 +1,13 @@
 //! A ball dropped from 1 m that bounces off the floor: the Reference-FMUs' `BouncingBall`.
 
-use super::{LOG_CATEGORIES, real, saved_value};
+use super::{facts, real, saved_value, time};
 use crate::model::{
     DiscreteUpdate, Model, ModelError, ModelExchange, ModelExchangeCalls, ModelResult,
 };
 use crate::state::Interface;
 use crate::values::{InputRates, RealVariable, Values};
 use crate::variables::{
-    Capabilities, Causality, FmuInfo, Kind, Unit, Value, ValueReference, Variability, Variable,
+    Causality, FmuInfo, Kind, Unit, Value, ValueReference, Variability, Variable,
 };
 
 /// The rebound speed below which the ball stays at rest [m/s] (the variable v_min).
@@ -135,61 +135,51 @@ impl Model for BouncingBall {
             base,
             display: vec![],
         };
-        FmuInfo::builder("BouncingBall", env!("CARGO_PKG_VERSION"), *b"BOUNCEB\0")
-            .description(
-                "This model calculates the trajectory, over time, of a ball dropped from a \
-                 height of 1 m",
-            )
-            .capabilities(Capabilities {
-                can_get_and_set_fmu_state: true,
-                can_serialize_fmu_state: true,
-                can_handle_variable_communication_step_size: true,
-                max_output_derivative_order: 1,
-                ..Capabilities::default()
-            })
-            .variables(vec![
-                Variable {
-                    fmi3_only: false,
-                    ..Variable::time("s")
-                },
-                Variable::state("h", real("m"), 1.0).described("Position of the ball"),
-                Variable::derivative_of("der(h)", real("m/s"), H).described("Derivative of h"),
-                Variable::state("v", real("m/s"), 0.0).described("Velocity of the ball"),
-                Variable::derivative_of("der(v)", real("m/s2"), V).described("Derivative of v"),
-                Variable::parameter("g", real("m/s2"), Value::Real(-9.81))
-                    .described("Gravity acting on the ball"),
-                Variable::parameter("e", restitution, Value::Real(0.7))
-                    .with_variability(Variability::Tunable)
-                    .described("Coefficient of restitution"),
-                Variable {
-                    start: Some(Value::Real(V_MIN)),
-                    ..Variable::new(
-                        "v_min",
-                        Causality::Local,
-                        Variability::Constant,
-                        real("m/s"),
-                    )
-                }
-                .described("Velocity below which the ball stops bouncing"),
-                Variable::new("z", Causality::Local, Variability::Continuous, real("m"))
-                    .described("The event indicator: the height, crossing 0 at an impact")
-                    .fmi3_only(),
-            ])
-            .units(vec![
-                unit("1", [0; 8]),
-                unit("m", [0, 1, 0, 0, 0, 0, 0, 0]),
-                unit("m/s", [0, 1, -1, 0, 0, 0, 0, 0]),
-                unit("m/s2", [0, 1, -2, 0, 0, 0, 0, 0]),
-                unit("s", [0, 0, 1, 0, 0, 0, 0, 0]),
-            ])
-            .log_categories(&LOG_CATEGORIES)
-            .default_experiment(0.0, 3.0, 1e-2)
-            .states(vec![H, V])
-            .event_indicators(1)
-            .output_dependencies(vec![(H, vec![]), (V, vec![])])
-            .derivative_dependencies(vec![(DER_H, vec![V]), (DER_V, vec![])])
-            .initial_dependencies(vec![(DER_H, Some(vec![V])), (DER_V, Some(vec![G]))])
-            .build()
+        facts(
+            "BouncingBall",
+            *b"BOUNCEB\0",
+            "This model calculates the trajectory, over time, of a ball dropped from a height \
+             of 1 m",
+        )
+        .variables(vec![
+            time(),
+            Variable::state("h", real("m"), 1.0).described("Position of the ball"),
+            Variable::derivative_of("der(h)", real("m/s"), H).described("Derivative of h"),
+            Variable::state("v", real("m/s"), 0.0).described("Velocity of the ball"),
+            Variable::derivative_of("der(v)", real("m/s2"), V).described("Derivative of v"),
+            Variable::parameter("g", real("m/s2"), Value::Real(-9.81))
+                .described("Gravity acting on the ball"),
+            Variable::parameter("e", restitution, Value::Real(0.7))
+                .with_variability(Variability::Tunable)
+                .described("Coefficient of restitution"),
+            Variable {
+                start: Some(Value::Real(V_MIN)),
+                ..Variable::new(
+                    "v_min",
+                    Causality::Local,
+                    Variability::Constant,
+                    real("m/s"),
+                )
+            }
+            .described("Velocity below which the ball stops bouncing"),
+            Variable::new("z", Causality::Local, Variability::Continuous, real("m"))
+                .described("The event indicator: the height, crossing 0 at an impact")
+                .fmi3_only(),
+        ])
+        .units(vec![
+            unit("1", [0; 8]),
+            unit("m", [0, 1, 0, 0, 0, 0, 0, 0]),
+            unit("m/s", [0, 1, -1, 0, 0, 0, 0, 0]),
+            unit("m/s2", [0, 1, -2, 0, 0, 0, 0, 0]),
+            unit("s", [0, 0, 1, 0, 0, 0, 0, 0]),
+        ])
+        .default_experiment(0.0, 3.0, 1e-2)
+        .states(vec![H, V])
+        .event_indicators(1)
+        .output_dependencies(vec![(H, vec![]), (V, vec![])])
+        .derivative_dependencies(vec![(DER_H, vec![V]), (DER_V, vec![])])
+        .initial_dependencies(vec![(DER_H, Some(vec![V])), (DER_V, Some(vec![G]))])
+        .build()
     }
 
     fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>> {

@@ -1,10 +1,10 @@
 //! The Dahlquist test equation x' = -k x, x(0) = 1: the Reference-FMUs' `Dahlquist`.
 
-use super::{LOG_CATEGORIES, real, saved_value};
+use super::{facts, real, saved_value, time};
 use crate::model::{Model, ModelExchange, ModelExchangeCalls, ModelResult};
 use crate::state::Interface;
 use crate::values::{InputRates, RealVariable, Values};
-use crate::variables::{Capabilities, FmuInfo, Unit, Value, ValueReference, Variable};
+use crate::variables::{FmuInfo, Unit, Value, ValueReference, Variable};
 
 /// x' = -k x. Co-Simulation steps it exactly: x(t) = x(t_0) e^(-k (t - t_0)) from the start
 /// t_0, so that no rounding adds up over the steps; Model Exchange gives x' to the
@@ -31,43 +31,35 @@ impl Model for Dahlquist {
 
     fn info() -> FmuInfo {
         let x = ValueReference(1);
-        FmuInfo::builder("Dahlquist", env!("CARGO_PKG_VERSION"), *b"DAHLQST\0")
-            .description("This model implements the Dahlquist test equation")
-            .capabilities(Capabilities {
-                can_get_and_set_fmu_state: true,
-                can_serialize_fmu_state: true,
-                can_handle_variable_communication_step_size: true,
-                max_output_derivative_order: 1,
-                ..Capabilities::default()
-            })
-            .variables(vec![
-                Variable {
-                    fmi3_only: false,
-                    ..Variable::time("s")
-                },
-                Variable::state("x", real("1"), 1.0).described("the only state"),
-                Variable::derivative_of("der(x)", real("1"), x),
-                Variable::parameter("k", real("1"), Value::Real(1.0)),
-            ])
-            .units(vec![
-                Unit {
-                    name: "1",
-                    base: [0; 8],
-                    display: vec![],
-                },
-                Unit {
-                    name: "s",
-                    base: [0, 0, 1, 0, 0, 0, 0, 0],
-                    display: vec![],
-                },
-            ])
-            .log_categories(&LOG_CATEGORIES)
-            .default_experiment(0.0, 10.0, 0.1)
-            .states(vec![x])
-            .output_dependencies(vec![(x, vec![])])
-            .derivative_dependencies(vec![(ValueReference(2), vec![x])])
-            .initial_dependencies(vec![(ValueReference(2), Some(vec![x, ValueReference(3)]))])
-            .build()
+        facts(
+            "Dahlquist",
+            *b"DAHLQST\0",
+            "This model implements the Dahlquist test equation",
+        )
+        .variables(vec![
+            time(),
+            Variable::state("x", real("1"), 1.0).described("the only state"),
+            Variable::derivative_of("der(x)", real("1"), x),
+            Variable::parameter("k", real("1"), Value::Real(1.0)),
+        ])
+        .units(vec![
+            Unit {
+                name: "1",
+                base: [0; 8],
+                display: vec![],
+            },
+            Unit {
+                name: "s",
+                base: [0, 0, 1, 0, 0, 0, 0, 0],
+                display: vec![],
+            },
+        ])
+        .default_experiment(0.0, 10.0, 0.1)
+        .states(vec![x])
+        .output_dependencies(vec![(x, vec![])])
+        .derivative_dependencies(vec![(ValueReference(2), vec![x])])
+        .initial_dependencies(vec![(ValueReference(2), Some(vec![x, ValueReference(3)]))])
+        .build()
     }
 
     fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>> {

@@ -14,7 +14,8 @@ mod dahlquist;
 pub use bouncing_ball::BouncingBall;
 pub use dahlquist::Dahlquist;
 
-use crate::variables::Kind;
+use crate::builder::FmuInfoBuilder;
+use crate::variables::{Capabilities, FmuInfo, Kind, Variable};
 
 /// A Real of `unit`, with no declared range.
 const fn real(unit: &'static str) -> Kind {
@@ -23,6 +24,29 @@ const fn real(unit: &'static str) -> Kind {
         display_unit: None,
         min: None,
         max: None,
+    }
+}
+
+/// What both examples declare: FMU states (serialised too), any step size, first output
+/// derivatives, the Reference-FMUs' log categories.
+fn facts(identifier: &'static str, magic: [u8; 8], description: &str) -> FmuInfoBuilder {
+    FmuInfo::builder(identifier, env!("CARGO_PKG_VERSION"), magic)
+        .description(description)
+        .capabilities(Capabilities {
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            can_handle_variable_communication_step_size: true,
+            max_output_derivative_order: 1,
+            ..Capabilities::default()
+        })
+        .log_categories(&LOG_CATEGORIES)
+}
+
+/// The independent variable at value reference 0, in both versions (as the Reference-FMUs).
+fn time() -> Variable {
+    Variable {
+        fmi3_only: false,
+        ..Variable::time("s")
     }
 }
 

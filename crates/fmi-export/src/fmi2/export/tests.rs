@@ -2,7 +2,7 @@
 //! counterpart: `fmi3/export/tests.rs`).
 
 use super::*;
-use crate::test_model::{Panicky, capture_log, messages};
+use crate::test_model::{Panicky, assert_logged, capture_log, messages};
 use crate::variables::{BaseType, Value, ValueReference};
 use std::ffi::CStr;
 
@@ -171,11 +171,7 @@ fn log_categories_are_the_descriptions() {
             set_debug_logging::<Panicky>(c, 1, 1, categories.as_ptr()),
             fmi2Status_fmi2Error
         );
-        assert!(
-            messages(c"categories")
-                .iter()
-                .any(|m| m.contains("unknown log category \"logAll\""))
-        );
+        assert_logged(c"categories", "unknown log category \"logAll\"");
         free_instance::<Panicky>(c);
     }
 }
@@ -239,11 +235,7 @@ fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
             fmi2Status_fmi2OK
         );
         assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 1), fmi2Status_fmi2Fatal);
-        assert!(
-            messages(c"panics")
-                .iter()
-                .any(|m| m.contains("internal error: unlucky input"))
-        );
+        assert_logged(c"panics", "internal error: unlucky input");
         let component = &*(c as *const Component<Panicky>);
         assert_eq!(component.instance.state(), crate::instance::State::Fatal);
         // After fmi2Fatal only fmi2FreeInstance is allowed.
@@ -339,11 +331,7 @@ fn boolean_and_string_values_round_trip_and_a_refused_set_changes_nothing() {
             set_strings::<Panicky>(c, &vr("label"), 1, empty.as_ptr()),
             fmi2Status_fmi2Error
         );
-        assert!(
-            messages(c"typed")
-                .iter()
-                .any(|m| m.contains("fmi2SetString: label = \"\" is not allowed"))
-        );
+        assert_logged(c"typed", "fmi2SetString: label = \"\" is not allowed");
         // The Get functions still answer in the Error state.
         assert_eq!(read_flag_and_label(c), (1, "desk lamp".to_string()));
         assert_eq!(reset::<Panicky>(c), fmi2Status_fmi2OK);

@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::fmi3::export::access::Scalar;
-use crate::test_model::{Panicky, capture_log, messages};
+use crate::test_model::{Panicky, assert_logged, capture_log, messages};
 use crate::variables::Value;
 use std::ffi::CStr;
 
@@ -148,11 +148,7 @@ fn log_categories_are_the_descriptions() {
             set_debug_logging::<Panicky>(c, true, 1, categories.as_ptr()),
             fmi3Status_fmi3Error
         );
-        assert!(
-            messages(c"fmi3-categories")
-                .iter()
-                .any(|m| m.contains("unknown log category \"logAll\""))
-        );
+        assert_logged(c"fmi3-categories", "unknown log category \"logAll\"");
         free_instance::<Panicky>(c);
     }
 }
@@ -164,11 +160,7 @@ fn a_discarded_step_is_fmi3discard_and_keeps_the_values() {
         let c = stepping(c"fmi3-discards");
         assert_eq!(set_u(c, 7.0), fmi3Status_fmi3OK);
         assert_eq!(step(c, 0.0), fmi3Status_fmi3Discard);
-        assert!(
-            messages(c"fmi3-discards")
-                .iter()
-                .any(|m| m.contains("fmi3DoStep: u = 7 needs a shorter step"))
-        );
+        assert_logged(c"fmi3-discards", "fmi3DoStep: u = 7 needs a shorter step");
         let mut y = f64::NAN;
         assert_eq!(
             get_float64::<Panicky>(c, [1].as_ptr(), 1, &mut y, 1),
@@ -186,11 +178,7 @@ fn a_panic_is_answered_with_fatal_and_freezes_the_instance() {
         let c = stepping(c"fmi3-panics");
         assert_eq!(set_u(c, 13.0), fmi3Status_fmi3OK);
         assert_eq!(step(c, 0.0), fmi3Status_fmi3Fatal);
-        assert!(
-            messages(c"fmi3-panics")
-                .iter()
-                .any(|m| m.contains("internal error: unlucky input"))
-        );
+        assert_logged(c"fmi3-panics", "internal error: unlucky input");
         // After fmi3Fatal only fmi3FreeInstance is allowed.
         assert_eq!(
             simple::<Panicky>(c, Call::Reset, Instance::reset),
