@@ -100,6 +100,9 @@ fn fmi2_dahlquist_co_simulation_is_the_exponential_and_refuses_misuse() {
             fmi2::fmi2Status_fmi2Error
         );
     }
+    let free: fmi2::fmi2FreeInstanceTYPE = function(&lib, "fmi2FreeInstance");
+    // SAFETY: the library's own instance, freed once.
+    unsafe { free.unwrap()(c) };
     let c = fmi2_instance(&lib, fmi2::fmi2Type_fmi2CoSimulation);
     fmi2_start(&lib, c);
     let mut t = 0.0;
@@ -113,6 +116,8 @@ fn fmi2_dahlquist_co_simulation_is_the_exponential_and_refuses_misuse() {
         let x = fmi2_real(&lib, c, 1);
         assert!((x / (-t).exp() - 1.0).abs() < 1e-13, "x({t}) = {x}");
     }
+    // SAFETY: the library's own instance, freed once.
+    unsafe { free.unwrap()(c) };
 }
 
 #[test]
@@ -149,6 +154,9 @@ fn fmi2_bouncing_ball_model_exchange_rebounds_in_event_mode() {
         assert_eq!(get.unwrap()(c, x.as_mut_ptr(), 2), fmi2::fmi2Status_fmi2OK);
     }
     assert_eq!(x, [f64::MIN_POSITIVE, 0.7 * 4.0], "v = -e v on the floor");
+    let free: fmi2::fmi2FreeInstanceTYPE = function(&lib, "fmi2FreeInstance");
+    // SAFETY: the library's own instance, freed once.
+    unsafe { free.unwrap()(c) };
 }
 
 #[test]
@@ -232,5 +240,75 @@ fn fmi3_bouncing_ball_returns_early_at_the_exact_impact_and_rebounds_in_event_mo
         let v_1 = (2.0 * G).sqrt();
         assert_eq!(hv[0], 0.0);
         assert!((hv[1] - 0.7 * v_1).abs() < 1e-13, "rebound {} m/s", hv[1]);
+        let free: fmi3::fmi3FreeInstanceTYPE = function(&lib, "fmi3FreeInstance");
+        free.unwrap()(c);
+    }
+}
+
+/// A master that adds up its time (t += h), a step of any length, a state that continues bit
+/// for bit: what ordinary importers do to BouncingBall in FMI 2.0 Co-Simulation.
+#[test]
+fn fmi2_bouncing_ball_under_an_ordinary_master() {
+    let lib = library("BouncingBall");
+    let step: fmi2::fmi2DoStepTYPE = function(&lib, "fmi2DoStep");
+    let set: fmi2::fmi2SetRealTYPE = function(&lib, "fmi2SetReal");
+    let free: fmi2::fmi2FreeInstanceTYPE = function(&lib, "fmi2FreeInstance");
+    let get_state: fmi2::fmi2GetFMUstateTYPE = function(&lib, "fmi2GetFMUstate");
+    let set_state: fmi2::fmi2SetFMUstateTYPE = function(&lib, "fmi2SetFMUstate");
+    let free_state: fmi2::fmi2FreeFMUstateTYPE = function(&lib, "fmi2FreeFMUstate");
+    let size: fmi2::fmi2SerializedFMUstateSizeTYPE = function(&lib, "fmi2SerializedFMUstateSize");
+    let serialize: fmi2::fmi2SerializeFMUstateTYPE = function(&lib, "fmi2SerializeFMUstate");
+    let deserialize: fmi2::fmi2DeSerializeFMUstateTYPE = function(&lib, "fmi2DeSerializeFMUstate");
+    let ok = fmi2::fmi2Status_fmi2OK;
+    let (t_1, v_1) = ((2.0 / G).sqrt(), (2.0 * G).sqrt());
+    // SAFETY: the instances are the library's own; every pointer is valid for its call.
+    unsafe {
+        // An added-up clock: 0.01 s a hundred times, through the first impact.
+        let c = fmi2_instance(&lib, fmi2::fmi2Type_fmi2CoSimulation);
+        fmi2_start(&lib, c);
+        let mut t = 0.0;
+        for _ in 0..100 {
+            assert_eq!(step.unwrap()(c, t, 0.01, 1), ok);
+            t += 0.01;
+            let h = fmi2_real(&lib, c, 1);
+            let s = t - t_1;
+            let exact = if s < 0.0 {
+                1.0 - G * t * t / 2.0
+            } else {
+                0.7 * v_1 * s - G * s * s / 2.0
+            };
+            assert!((h - exact).abs() < 1e-12, "h({t}) = {h}, exact {exact}");
+        }
+        // A state, serialised and read back, continues bit for bit.
+        let mut state = null_mut();
+        assert_eq!(get_state.unwrap()(c, &mut state), ok);
+        let mut n = 0;
+        assert_eq!(size.unwrap()(c, state, &mut n), ok);
+        let mut blob = vec![0; n];
+        assert_eq!(serialize.unwrap()(c, state, blob.as_mut_ptr(), n), ok);
+        assert_eq!(step.unwrap()(c, t, 0.9, 1), ok);
+        let later = fmi2_real(&lib, c, 1);
+        let mut restored = null_mut();
+        assert_eq!(deserialize.unwrap()(c, blob.as_ptr(), n, &mut restored), ok);
+        assert_eq!(set_state.unwrap()(c, restored), ok);
+        assert_eq!(step.unwrap()(c, t, 0.9, 1), ok);
+        assert_eq!(fmi2_real(&lib, c, 1).to_bits(), later.to_bits());
+        assert_eq!(free_state.unwrap()(c, &mut state), ok);
+        assert_eq!(free_state.unwrap()(c, &mut restored), ok);
+        // Any step length: after 1e300 s the ball rests on the floor.
+        assert_eq!(step.unwrap()(c, t + 0.9, 1e300, 1), ok);
+        assert_eq!((fmi2_real(&lib, c, 1), fmi2_real(&lib, c, 3)), (0.0, 0.0));
+        free.unwrap()(c);
+        // e = 1 never rests: a step of more than 100,000 impacts is discarded, not looped.
+        let c = fmi2_instance(&lib, fmi2::fmi2Type_fmi2CoSimulation);
+        assert_eq!(set.unwrap()(c, &6, 1, &1.0), ok);
+        fmi2_start(&lib, c);
+        assert_eq!(step.unwrap()(c, 0.0, 1e9, 1), fmi2::fmi2Status_fmi2Discard);
+        assert_eq!(
+            fmi2_real(&lib, c, 1),
+            1.0,
+            "a discarded step changes nothing"
+        );
+        free.unwrap()(c);
     }
 }
