@@ -3,6 +3,7 @@
 at t_1 = sqrt(2 h_0 / |g|) and every later flight 2 e^n v_1 / |g| long, its height the
 parabola between them; in FMI 2.0 Co-Simulation, FMI 3.0 with and without Event Mode (early
 return), and Model Exchange with fmpy's CVODE."""
+import functools
 import math
 import os
 
@@ -22,6 +23,7 @@ def example(version, name):
     return path
 
 
+@functools.cache
 def impacts():
     """The closed form: each impact's time and the rebound speed after it (0 at rest)."""
     v1 = math.sqrt(2 * G * H0)
@@ -31,7 +33,7 @@ def impacts():
         rebound = E**n * v1
         if rebound < V_MIN:
             speeds.append(0.0)
-            return times, speeds
+            return tuple(times), tuple(speeds)
         speeds.append(rebound)
         times.append(times[-1] + 2 * rebound / G)
         n += 1

@@ -3,6 +3,8 @@
 //! standard's headers, against the exact solutions: Dahlquist's e^(-t), BouncingBall's first
 //! impact at sqrt(2 h_0 / |g|) and its rebound, in both versions and both interfaces.
 
+use fmi_export::examples::{BouncingBall, Dahlquist};
+use fmi_export::model::{Model, info_of};
 use fmi_sys::{fmi2, fmi3};
 use libloading::Library;
 use std::ffi::CString;
@@ -31,9 +33,8 @@ fn function<T: Copy>(lib: &Library, name: &str) -> T {
     }
 }
 
-fn fmi2_instance(lib: &Library, kind: fmi2::fmi2Type) -> fmi2::fmi2Component {
-    let guid = fmi_export::model::info_of::<fmi_export::examples::Dahlquist>().guid;
-    let bouncing = fmi_export::model::info_of::<fmi_export::examples::BouncingBall>().guid;
+/// An instance of model `M`'s FMI 2.0 library.
+fn fmi2_instance<M: Model>(lib: &Library, kind: fmi2::fmi2Type) -> fmi2::fmi2Component {
     let callbacks = fmi2::fmi2CallbackFunctions {
         logger: None,
         allocateMemory: None,
@@ -42,19 +43,16 @@ fn fmi2_instance(lib: &Library, kind: fmi2::fmi2Type) -> fmi2::fmi2Component {
         componentEnvironment: null_mut(),
     };
     let instantiate: fmi2::fmi2InstantiateTYPE = function(lib, "fmi2Instantiate");
-    let name = CString::new("example").unwrap();
-    // Either GUID: the library refuses the other one's, which the first try shows.
-    [guid, bouncing]
-        .into_iter()
-        .map(|g| {
-            let g = CString::new(g).unwrap();
-            // SAFETY: valid strings and callbacks that live during the call.
-            unsafe {
-                instantiate.unwrap()(name.as_ptr(), kind, g.as_ptr(), null(), &callbacks, 0, 0)
-            }
-        })
-        .find(|c| !c.is_null())
-        .expect("the library accepts its own GUID")
+    let (name, guid) = (
+        CString::new("example").unwrap(),
+        CString::new(info_of::<M>().guid).unwrap(),
+    );
+    // SAFETY: valid strings and callbacks that live during the call.
+    let c = unsafe {
+        instantiate.unwrap()(name.as_ptr(), kind, guid.as_ptr(), null(), &callbacks, 0, 0)
+    };
+    assert!(!c.is_null(), "the library accepts its own GUID");
+    c
 }
 
 fn fmi2_start(lib: &Library, c: fmi2::fmi2Component) {
@@ -86,7 +84,7 @@ fn fmi2_real(lib: &Library, c: fmi2::fmi2Component, vr: u32) -> f64 {
 #[test]
 fn fmi2_dahlquist_co_simulation_is_the_exponential_and_refuses_misuse() {
     let lib = library("Dahlquist");
-    let c = fmi2_instance(&lib, fmi2::fmi2Type_fmi2CoSimulation);
+    let c = fmi2_instance::<Dahlquist>(&lib, fmi2::fmi2Type_fmi2CoSimulation);
     let step: fmi2::fmi2DoStepTYPE = function(&lib, "fmi2DoStep");
     // SAFETY: c is the library's own instance; NULL is refused, not read.
     unsafe {
@@ -103,7 +101,7 @@ fn fmi2_dahlquist_co_simulation_is_the_exponential_and_refuses_misuse() {
     let free: fmi2::fmi2FreeInstanceTYPE = function(&lib, "fmi2FreeInstance");
     // SAFETY: the library's own instance, freed once.
     unsafe { free.unwrap()(c) };
-    let c = fmi2_instance(&lib, fmi2::fmi2Type_fmi2CoSimulation);
+    let c = fmi2_instance::<Dahlquist>(&lib, fmi2::fmi2Type_fmi2CoSimulation);
     fmi2_start(&lib, c);
     let mut t = 0.0;
     for _ in 0..100 {
@@ -123,7 +121,7 @@ fn fmi2_dahlquist_co_simulation_is_the_exponential_and_refuses_misuse() {
 #[test]
 fn fmi2_bouncing_ball_model_exchange_rebounds_in_event_mode() {
     let lib = library("BouncingBall");
-    let c = fmi2_instance(&lib, fmi2::fmi2Type_fmi2ModelExchange);
+    let c = fmi2_instance::<BouncingBall>(&lib, fmi2::fmi2Type_fmi2ModelExchange);
     fmi2_start(&lib, c);
     let set: fmi2::fmi2SetContinuousStatesTYPE = function(&lib, "fmi2SetContinuousStates");
     let der: fmi2::fmi2GetDerivativesTYPE = function(&lib, "fmi2GetDerivatives");
@@ -162,9 +160,7 @@ fn fmi2_bouncing_ball_model_exchange_rebounds_in_event_mode() {
 #[test]
 fn fmi3_bouncing_ball_returns_early_at_the_exact_impact_and_rebounds_in_event_mode() {
     let lib = library("fmi3_BouncingBall");
-    let token =
-        CString::new(fmi_export::model::info_of::<fmi_export::examples::BouncingBall>().guid)
-            .unwrap();
+    let token = CString::new(info_of::<BouncingBall>().guid).unwrap();
     let name = CString::new("ball").unwrap();
     let instantiate: fmi3::fmi3InstantiateCoSimulationTYPE =
         function(&lib, "fmi3InstantiateCoSimulation");
@@ -264,7 +260,7 @@ fn fmi2_bouncing_ball_under_an_ordinary_master() {
     // SAFETY: the instances are the library's own; every pointer is valid for its call.
     unsafe {
         // An added-up clock: 0.01 s a hundred times, through the first impact.
-        let c = fmi2_instance(&lib, fmi2::fmi2Type_fmi2CoSimulation);
+        let c = fmi2_instance::<BouncingBall>(&lib, fmi2::fmi2Type_fmi2CoSimulation);
         fmi2_start(&lib, c);
         let mut t = 0.0;
         for _ in 0..100 {
@@ -300,7 +296,7 @@ fn fmi2_bouncing_ball_under_an_ordinary_master() {
         assert_eq!((fmi2_real(&lib, c, 1), fmi2_real(&lib, c, 3)), (0.0, 0.0));
         free.unwrap()(c);
         // e = 1 never rests: a step of more than 100,000 impacts is discarded, not looped.
-        let c = fmi2_instance(&lib, fmi2::fmi2Type_fmi2CoSimulation);
+        let c = fmi2_instance::<BouncingBall>(&lib, fmi2::fmi2Type_fmi2CoSimulation);
         assert_eq!(set.unwrap()(c, &6, 1, &1.0), ok);
         fmi2_start(&lib, c);
         assert_eq!(step.unwrap()(c, 0.0, 1e9, 1), fmi2::fmi2Status_fmi2Discard);

@@ -70,23 +70,35 @@ pub struct Fmu3 {
 }
 
 pub fn library(id: &str) -> std::path::PathBuf {
-    let suffix = std::env::consts::DLL_SUFFIX;
     match std::env::var_os("EWB_FMU3_LIBRARIES") {
-        Some(dir) => std::path::Path::new(&dir).join(format!("{id}{suffix}")),
-        None => {
-            let exe = std::env::current_exe().unwrap();
-            let dir = exe.parent().unwrap().parent().unwrap().join("examples");
-            dir.join(format!("{}fmi3_{id}{suffix}", std::env::consts::DLL_PREFIX))
+        Some(dir) => {
+            std::path::Path::new(&dir).join(format!("{id}{}", std::env::consts::DLL_SUFFIX))
         }
+        None => built_library(id),
     }
 }
 
-// Every function as the standard's header declares it (fmi-sys's bindings).
+/// The FMI 3.0 library `fmi3_<name>` as cargo builds it beside the test executable.
+fn built_library(name: &str) -> std::path::PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let dir = exe.parent().unwrap().parent().unwrap().join("examples");
+    let (prefix, suffix) = (std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX);
+    dir.join(format!("{prefix}fmi3_{name}{suffix}"))
+}
+
+/// Opens an FMU library of this workspace.
+fn open(path: &std::path::Path) -> Library {
+    // SAFETY: one of the workspace's FMU libraries; their initialisers do nothing.
+    unsafe { Library::new(path) }.unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 /// A byte as an fmi3Boolean output argument (C's bool is a byte): the tests fill the byte
 /// with a value that is neither false nor true first, to see that the FMU writes it.
 pub fn flag(byte: &mut u8) -> *mut bool {
     (byte as *mut u8).cast::<bool>()
 }
+
+// Every function as the standard's header declares it (fmi-sys's bindings).
 
 pub type InstantiateCs = Function<fmi3InstantiateCoSimulationTYPE>;
 pub type InstantiateMe = Function<fmi3InstantiateModelExchangeTYPE>;
@@ -127,21 +139,14 @@ impl Fmu3 {
     /// The library of the FMU `name` (the vehicle's too), with the brake table of `id` for
     /// its value references.
     pub fn load_named(name: &str, id: ModelId) -> Fmu3 {
-        let path = library(name);
-        // SAFETY: our own FMU library; its initialisers do nothing.
-        let lib =
-            unsafe { Library::new(&path) }.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        Fmu3::with_table(lib, id, &info(id))
+        Fmu3::with_table(open(&library(name)), id, &info(id))
     }
 
     /// An example of fmi-export (`fmi_export::examples`) from cargo's build beside the test
     /// executable, with its own table; `None` (said on stderr) where it was not built, as in
     /// a cross build of this crate's tests alone (`cargo test` of the workspace builds it).
     pub fn load_example(name: &str, table: &ewb::fmi::variables::FmuInfo) -> Option<Fmu3> {
-        let exe = std::env::current_exe().unwrap();
-        let dir = exe.parent().unwrap().parent().unwrap().join("examples");
-        let (prefix, suffix) = (std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX);
-        let path = dir.join(format!("{prefix}fmi3_{name}{suffix}"));
+        let path = built_library(name);
         if !path.exists() {
             eprintln!(
                 "{} is not built (cargo build -p fmi-export --examples): its tests are skipped",
@@ -149,10 +154,7 @@ impl Fmu3 {
             );
             return None;
         }
-        // SAFETY: fmi-export's example library; its initialisers do nothing.
-        let lib =
-            unsafe { Library::new(&path) }.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        Some(Fmu3::with_table(lib, ModelId::Benchmark, table))
+        Some(Fmu3::with_table(open(&path), ModelId::Benchmark, table))
     }
 
     fn with_table(lib: Library, id: ModelId, table: &ewb::fmi::variables::FmuInfo) -> Fmu3 {
