@@ -241,6 +241,9 @@
     <ScalarVariable name="der(omega_m)" valueReference="41" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="rad/s2" derivative="7"/>
     </ScalarVariable>
+    <ScalarVariable name="prepared_step_size" valueReference="42" description="Prepares this communication step size: an importer that declares the step size it will use here has it prepared at the exit of Initialization Mode, so that even the first step at it makes no heap call; 0 (the default) prepares none, and the first step prepares its own. Any other size is stepped exactly too" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

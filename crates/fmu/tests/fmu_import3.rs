@@ -144,6 +144,8 @@ fn every_fmu_steps_like_the_library_with_and_without_event_mode() {
         assert_eq!(none, 0, "{id}: no early return without Event Mode");
         // The library: the same exact hybrid step, F_c and X_w (rows 0 and 1 of OUTPUTS).
         let mut reference = HybridStepper::new(id, &p, ContactLaw::Unilateral, 12.0).unwrap();
+        // As the FMU steps it: with its design's shared ladders.
+        reference.share_ladders();
         for (k, row) in plain.iter().enumerate() {
             // The master's steps: from one point to the next, as `run` takes them.
             let (t, end) = (k as f64 * 1e-3, (k + 1) as f64 * 1e-3);

@@ -180,3 +180,12 @@ fn the_counter_sees_an_allocation() {
 fn no_step_touches_the_heap_after_the_first() {
     scenarios::assert_no_heap_calls(&calls_of, 30.0, 100_000, &count);
 }
+
+/// A thousand instances of one design share its ladders: none of their steps after the first
+/// touches the heap, and every instance after the first is made with half the first one's
+/// heap calls at most. (That the last instance's free releases them: ewb-models'
+/// ladder_sharing test, and memcheck's 0 bytes lost.)
+#[test]
+fn a_thousand_instances_share_one_design() {
+    scenarios::assert_fleet_shares(calls_of(ModelId::Benchmark), &count);
+}

@@ -87,6 +87,7 @@ fn child() {
         "fmi2Instantiate made no counted heap call: the count is blind"
     );
     scenarios::assert_no_heap_calls(&calls_of(&libraries), 30.0, 100_000, &count);
+    scenarios::assert_fleet_shares(calls_of(&libraries)(ModelId::Benchmark), &count);
 }
 
 /// Run by the test below in a child process with the interposed heap; on its own it

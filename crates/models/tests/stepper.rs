@@ -172,7 +172,7 @@ fn a_part_step_by_halvings_is_the_exact_step() {
             for tau in [0.37 * h, h / 3.0, 1e-7, h * (1.0 - 1e-6)] {
                 let (mut direct, mut halves) = (warm.clone(), warm.clone());
                 direct.step(-6.0, 2000.0, tau).unwrap();
-                halves.step_within(-6.0, 2000.0, tau, h).unwrap();
+                halves.step_part(-6.0, 2000.0, tau).unwrap();
                 let (a, b) = (direct.outputs(0.0), halves.outputs(0.0));
                 // Each output against its own size (the warm state's).
                 let scale = warm.outputs(0.0);
@@ -183,8 +183,8 @@ fn a_part_step_by_halvings_is_the_exact_step() {
                 let mut whole = warm.clone();
                 whole.step(-6.0, 0.0, h).unwrap();
                 halves = warm.clone();
-                halves.step_within(-6.0, 0.0, tau, h).unwrap();
-                halves.step_within(-6.0, 0.0, h - tau, h).unwrap();
+                halves.step_part(-6.0, 0.0, tau).unwrap();
+                halves.step_part(-6.0, 0.0, h - tau).unwrap();
                 // (V_w of the models with wedge mass carries the rounding of its barely damped
                 // 50,000 rad/s mode at about 1e-11 of itself; see the README.)
                 for (i, (x, y)) in whole
@@ -199,4 +199,82 @@ fn a_part_step_by_halvings_is_the_exact_step() {
             }
         }
     }
+}
+
+/// With its model's ladder, a stepper steps any length after its first step as the sum of
+/// the exact steps of the length's binary digits, with no discretisation: the result equals
+/// the exact step of that length (320-bit arithmetic) to the roundings of the sum, as does
+/// the step by the length's own discretisation, for lengths from below the ladder's shortest
+/// rung (2^-70 s) to beyond its longest (1 s; 100 s is discretised).
+#[test]
+fn a_length_composed_from_the_ladder_is_the_exact_step() {
+    use ewb_test_support::reference::{big, big_output, big_step};
+    let (mut worst, mut worst_direct) = (0f64, 0f64);
+    for (design, p) in test_designs() {
+        for id in ModelId::ALL {
+            let mut warm = Stepper::new(id.realization(&p));
+            warm.share_ladder();
+            assert!(warm.has_ladder(), "{design} {id}");
+            // Each output's scale: its peak in the first 0.3 s of the paper's 12 V step.
+            let mut scale = [0f64; ewb_models::brake::OUTPUTS.len()];
+            for _ in 0..300 {
+                warm.step(12.0, 0.0, 1e-3).unwrap();
+                for (s, y) in scale.iter_mut().zip(warm.outputs(12.0)) {
+                    *s = s.max(y.abs());
+                }
+            }
+            assert_eq!(warm.discretizations(), 1);
+            let model = warm.model().clone();
+            let saved = warm.save();
+            let n = model.order();
+            // The warm state exactly, hi + lo.
+            let z: Vec<_> = (0..n).map(|i| big(saved[i]) + big(saved[n + i])).collect();
+            for tau in [
+                3.7e-4,
+                1e-3 * (1.0 + 1e-6),
+                0.37,
+                1e-9,
+                3e-20,
+                1e-25,
+                1.9,
+                100.0,
+            ] {
+                let (u, du) = (-6.0, if tau < 1.0 { 2000.0 } else { 0.0 });
+                let (mut composed, mut direct) = (warm.clone(), Stepper::new(id.realization(&p)));
+                composed.step(u, du, tau).unwrap();
+                assert_eq!(
+                    composed.discretizations(),
+                    1 + u64::from(tau >= 2.0),
+                    "{id} {tau}"
+                );
+                direct.restore(&saved).unwrap();
+                direct.step(u, du, tau).unwrap();
+                let exact = big_step(&model, tau).advance(&z, u, du);
+                for (i, (x, y)) in composed
+                    .outputs(0.0)
+                    .iter()
+                    .zip(direct.outputs(0.0))
+                    .enumerate()
+                {
+                    let reference = big_output(&model, i, &exact);
+                    let size = scale[i].abs().max(reference.abs());
+                    let (err, err_direct) =
+                        ((x - reference).abs() / size, (y - reference).abs() / size);
+                    worst = worst.max(err);
+                    worst_direct = worst_direct.max(err_direct);
+                    // (V_w of the models with wedge mass carries the rounding of its barely
+                    // damped 50,000 rad/s mode at about 1e-11 of itself, see the README.)
+                    assert!(
+                        err <= 2e-11,
+                        "{design} {id} tau = {tau} output {i}: {x} against {reference} \
+                         (its own discretisation: {y})"
+                    );
+                }
+            }
+        }
+    }
+    eprintln!(
+        "worst relative error: composed {worst:e}, by the length's own discretisation \
+         {worst_direct:e}"
+    );
 }

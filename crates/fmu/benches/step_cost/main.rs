@@ -253,6 +253,7 @@ fn contact_step_costs(id: ModelId) -> (f64, u64, f64, u64, f64, f64) {
         }
     };
     let mut template = HybridStepper::new(id, &p, ContactLaw::Unilateral, 12.0).unwrap();
+    template.share_ladders();
     let mut first = [0.0; 5];
     manoeuvre(&mut template, &mut first);
     template.set_state(&vec![0.0; id.order()]);
@@ -275,6 +276,7 @@ fn contact_step_costs(id: ModelId) -> (f64, u64, f64, u64, f64, f64) {
 fn hybrid_ns(id: ModelId) -> f64 {
     let mut s =
         HybridStepper::new(id, &Parameters::default(), ContactLaw::Unilateral, 12.0).unwrap();
+    s.share_ladders();
     let steps = 2_000_000;
     ns_per(steps, || {
         let mut y = 0.0;

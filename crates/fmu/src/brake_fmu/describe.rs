@@ -62,12 +62,13 @@ pub fn terminals_and_icons(id: ModelId) -> Result<String, String> {
         .map_err(|e| e.to_string())
 }
 
-/// The number of variables all seven FMUs share (the state derivatives of Model Exchange
-/// follow them, one per state of the model).
+/// The number of variables all seven FMUs share at the start of their tables (the state
+/// derivatives of Model Exchange follow them, one per state of the model, then
+/// `prepared_step_size` and the variables of FMI 3.0 only).
 pub fn common_variables() -> usize {
     info(ModelId::Benchmark)
         .variables
         .iter()
-        .filter(|v| v.causality != Causality::Local && !v.fmi3_only)
+        .take_while(|v| v.causality != Causality::Local && !v.fmi3_only)
         .count()
 }

@@ -35,6 +35,8 @@ pub(super) struct Layout {
     pub(super) contact: IntegerVariable,
     pub(super) x_gap: RealVariable,
     pub(super) v_max: RealVariable,
+    /// The step size the importer declared (0: none).
+    pub(super) prepared_step_size: RealVariable,
     /// The model's states, in its order.
     pub(super) states: Vec<RealVariable>,
     /// The role of each variable, by value reference.
@@ -84,6 +86,7 @@ impl Layout {
             contact: info.integer("contact")?,
             x_gap: info.real("x_gap")?,
             v_max: info.real("V_max")?,
+            prepared_step_size: info.real(table::PREPARED_STEP_SIZE)?,
             states,
             roles,
         })

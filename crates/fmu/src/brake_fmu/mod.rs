@@ -247,6 +247,18 @@ impl<M: Model> FmuModel for BrakeFmu<M> {
         if x0.iter().any(|&x| x != 0.0) {
             stepper.set_state(&x0);
         }
+        // Every instance of this design shares its ladders: no step after the first
+        // discretises, whatever its size; a declared step size is prepared now.
+        stepper.share_ladders();
+        let h = values.real(layout.prepared_step_size);
+        if h > 0.0 {
+            stepper.prepare_step_size(h).map_err(|e| {
+                format!(
+                    "{} = {h:?} s cannot be prepared: {e}",
+                    table::PREPARED_STEP_SIZE
+                )
+            })?;
+        }
         Ok(BrakeFmu {
             pads: stepper.pads(),
             stepper,
@@ -350,6 +362,11 @@ impl<M: Model> FmuModel for BrakeFmu<M> {
         debug_assert_eq!(info.variables.len(), self.layout.roles.len());
         let mut stepper = self.stepper.clone();
         stepper.retarget(M::ID, &p).map_err(|e| e.to_string())?;
+        let h = values.real(self.layout.prepared_step_size);
+        if h > 0.0 {
+            // As `new` does; a size that cannot be prepared is then discretised at its step.
+            stepper.prepare_step_size(h).ok();
+        }
         self.stepper = stepper;
         self.paper = [
             M::state_space_in(&p, Pads::Contact),

@@ -228,6 +228,22 @@ pub fn variables<M: Model>() -> Vec<Variable> {
                 .described(format!("Time derivative of {state} (Model Exchange)")),
         );
     }
+    // Issue 33, after everything FMI 2.0 had (whose value references stay), before the
+    // variables of FMI 3.0 only, which the layer keeps last.
+    v.push(
+        Variable::parameter(
+            PREPARED_STEP_SIZE,
+            real("s", Some(0.0), None),
+            Value::Real(0.0),
+        )
+        .described(
+            "Prepares this communication step size: an importer that declares the step \
+                 size it will use here has it prepared at the exit of Initialization Mode, so \
+                 that even the first step at it makes no heap call; 0 (the default) prepares \
+                 none, and the first step prepares its own. Any other size is stepped \
+                 exactly too",
+        ),
+    );
     // FMI 3.0 only, after everything FMI 2.0 has: time, and the event indicator FMI 3.0
     // declares as a variable.
     v.push(Variable::time("s"));
@@ -246,6 +262,9 @@ pub fn variables<M: Model>() -> Vec<Variable> {
     );
     v
 }
+
+/// The name of the parameter by which an importer declares its step size.
+pub const PREPARED_STEP_SIZE: &str = "prepared_step_size";
 
 /// The name of the FMI 3.0 event indicator variable.
 pub const CONTACT_INDICATOR: &str = "contact_indicator";

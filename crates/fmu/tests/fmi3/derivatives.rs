@@ -71,6 +71,8 @@ fn output_derivatives_are_the_steppers() {
         assert_eq!(fmu.one(c, "fmi3ExitInitializationMode"), OK);
         let mut reference =
             ewb::HybridStepper::new(id, &p, ewb::ContactLaw::Unilateral, 12.0).unwrap();
+        // As the FMU steps it: with its design's shared ladders.
+        reference.share_ladders();
         let mut t = 0.0;
         for k in 0..50 {
             assert_eq!(fmu.set(c, "V_m", 12.0), OK);

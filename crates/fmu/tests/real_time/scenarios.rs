@@ -45,6 +45,9 @@ pub enum Clock {
     Added,
     /// t = n h moved by -2 ... 2 ulps, each step's size the difference of two such points.
     Jittered,
+    /// A step size that changes every step (issue 33): h (0.5 + frac(n phi)), phi the golden
+    /// ratio, from 0.5 h to 1.5 h, t += that.
+    Changing,
 }
 
 impl Clock {
@@ -53,12 +56,21 @@ impl Clock {
         let exact = n as f64 * h;
         match self {
             Clock::Multiplied => exact,
-            Clock::Added if n == 0 => 0.0,
-            Clock::Added => previous + last_h,
+            Clock::Added | Clock::Changing if n == 0 => 0.0,
+            Clock::Added | Clock::Changing => previous + last_h,
             Clock::Jittered => {
                 let ulp = exact.next_up() - exact;
                 exact + ((n % 5) as f64 - 2.0) * ulp
             }
+        }
+    }
+
+    /// The size of step n of a master whose steps are nominally h long.
+    fn size(self, n: u64, h: f64, t: f64) -> f64 {
+        match self {
+            Clock::Jittered => self.point(n + 1, h, t, h) - t,
+            Clock::Changing => h * (0.5 + (n as f64 * 0.618_033_988_749_895).fract()),
+            Clock::Multiplied | Clock::Added => h,
         }
     }
 }
@@ -73,6 +85,9 @@ pub struct Scenario {
     /// Simulated time [s].
     pub duration: f64,
     pub clock: Clock,
+    /// Whether the importer declares h (`prepared_step_size`, issue 33): then its first step
+    /// is counted too.
+    pub declared: bool,
 }
 
 impl Scenario {
@@ -88,9 +103,14 @@ impl Scenario {
             }
             Drive::Force => format!("force 4 kN / 0 every 0.7 s, {law}, h = {} s", self.h),
         };
-        match self.clock {
+        let drive = match self.clock {
             Clock::Multiplied => drive,
             clock => format!("{drive}, clock {clock:?}"),
+        };
+        if self.declared {
+            format!("{drive}, declared")
+        } else {
+            drive
         }
     }
 
@@ -108,6 +128,11 @@ pub fn scenarios(duration: f64) -> Vec<Scenario> {
         h,
         duration,
         clock,
+        declared: false,
+    };
+    let declared = |drive, contact, h, clock| Scenario {
+        declared: true,
+        ..on(drive, contact, h, clock)
     };
     let s = |drive, contact, h| on(drive, contact, h, Clock::Multiplied);
     vec![
@@ -124,10 +149,24 @@ pub fn scenarios(duration: f64) -> Vec<Scenario> {
         on(Drive::Force, 2, 2.5e-4, Clock::Added),
         on(Drive::Force, 2, 1e-3, Clock::Jittered),
         on(Drive::Voltage { amplitude: 12.0 }, 2, 1e-3, Clock::Added),
+        // Issue 33: force mode at an h that is neither a divisor nor a multiple of T_ctrl (its
+        // pieces between instants change from step to step), a step size that changes every
+        // step, and a declared step size, counted from the first step.
+        s(Drive::Force, 2, 3.7e-4),
+        on(Drive::Voltage { amplitude: 12.0 }, 2, 1e-3, Clock::Changing),
+        on(Drive::Force, 2, 1e-3, Clock::Changing),
+        declared(
+            Drive::Voltage { amplitude: 12.0 },
+            2,
+            1e-3,
+            Clock::Multiplied,
+        ),
+        declared(Drive::Force, 2, 3.7e-4, Clock::Added),
     ]
 }
 
-/// What a run saw: heap calls after the first step, steps taken, contact switches seen.
+/// What a run saw: heap calls after the first step (from the first, with a declared step
+/// size), the steps counted, contact switches seen.
 #[derive(Debug)]
 pub struct Run {
     pub heap_calls: u64,
@@ -152,6 +191,7 @@ pub fn run(calls: Calls, id: ModelId, scenario: Scenario, count: &dyn Fn(bool) -
     let (v_m, f_req, x_w, f_c, v_drive) =
         (vr("V_m"), vr("F_req"), vr("X_w"), vr("F_c"), vr("V_drive"));
     let (contact, control, x_gap) = (vr("contact"), vr("control"), vr("x_gap"));
+    let prepared = vr("prepared_step_size");
     let name = std::ffi::CString::new(format!("real-time {id}")).unwrap();
     let guid = std::ffi::CString::new(info.guid.clone()).unwrap();
     let callbacks = ewb_test_support::fmi2::callbacks();
@@ -178,6 +218,9 @@ pub fn run(calls: Calls, id: ModelId, scenario: Scenario, count: &dyn Fn(bool) -
         if force && scenario.contact == 2 {
             assert_eq!((calls.set_real)(c, &x_gap, 1, &1e-4), ok);
         }
+        if scenario.declared {
+            assert_eq!((calls.set_real)(c, &prepared, 1, &scenario.h), ok);
+        }
         assert_eq!((calls.setup)(c, 0, 0.0, 0.0, 0, 0.0), ok);
         assert_eq!((calls.enter_init)(c), ok);
         assert_eq!((calls.exit_init)(c), ok);
@@ -187,17 +230,13 @@ pub fn run(calls: Calls, id: ModelId, scenario: Scenario, count: &dyn Fn(bool) -
         let (mut crossings, mut saturated, mut last_x) = (0, 0, 0.0f64);
         let mut pushing = true;
         let (mut t, mut last_h) = (0.0, scenario.h);
+        let first_counted = u64::from(!scenario.declared);
         for n in 0..steps {
-            if n == 1 {
+            if n == first_counted {
                 count(true);
             }
             t = scenario.clock.point(n, scenario.h, t, last_h);
-            let next = scenario.clock.point(n + 1, scenario.h, t, scenario.h);
-            let h = if scenario.clock == Clock::Jittered {
-                next - t
-            } else {
-                scenario.h
-            };
+            let h = scenario.clock.size(n, scenario.h, t);
             last_h = h;
             let u = match scenario.drive {
                 Drive::Voltage { amplitude } => {
@@ -221,7 +260,7 @@ pub fn run(calls: Calls, id: ModelId, scenario: Scenario, count: &dyn Fn(bool) -
         (calls.free)(c);
         Run {
             heap_calls,
-            steps,
+            steps: steps - first_counted,
             crossings,
             saturated,
         }
@@ -244,7 +283,7 @@ pub fn assert_no_heap_calls(
         for scenario in scenarios(duration) {
             let r = run(calls, id, scenario, count);
             println!("{id}, {}: {r:?}", scenario.name());
-            counted += r.steps - 1;
+            counted += r.steps;
             if scenario.contact == 2 {
                 assert!(
                     r.crossings >= 2,
@@ -264,11 +303,115 @@ pub fn assert_no_heap_calls(
                     "{id}, {}: {} heap calls in {} steps",
                     scenario.name(),
                     r.heap_calls,
-                    r.steps - 1
+                    r.steps
                 ));
             }
         }
     }
     assert!(counted >= min_steps, "only {counted} steps counted");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// What a fleet of instances of one design did (issue 33): the heap calls of the first
+/// instance's instantiation and initialisation (which make the design's ladders), the most of
+/// any later one's, and those of every step after each instance's first.
+#[derive(Debug)]
+pub struct Fleet {
+    pub first: u64,
+    pub later: u64,
+    pub stepping: u64,
+    pub steps: u64,
+    /// Steps that ended with the pads lifted.
+    pub lifted: u64,
+}
+
+/// `size` instances of brake `id` (the default design), stepped in turn at 1 ms, each by the
+/// bang-bang master of [`Drive::Voltage`] at ±12 V, switching at ±0.01 mm (lift-off and
+/// re-contact), `rounds` steps each.
+pub fn fleet(
+    calls: Calls,
+    id: ModelId,
+    size: usize,
+    rounds: u64,
+    count: &dyn Fn(bool) -> u64,
+) -> Fleet {
+    let info = ewb::brake_fmu::info(id);
+    let vr = |name: &str| {
+        info.variables
+            .iter()
+            .position(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable {name}")) as u32
+    };
+    let (v_m, x_w) = (vr("V_m"), vr("X_w"));
+    let guid = std::ffi::CString::new(info.guid.clone()).unwrap();
+    let callbacks = ewb_test_support::fmi2::callbacks();
+    let ok = fmi2Status_fmi2OK;
+    let (mut first, mut later) = (0, 0);
+    let h = 1e-3;
+    // SAFETY: valid strings and callbacks; each component is used only while it lives.
+    unsafe {
+        let mut fleet = Vec::with_capacity(size);
+        for k in 0..size {
+            let name = std::ffi::CString::new(format!("fleet {id} {k}")).unwrap();
+            count(true);
+            let c = (calls.instantiate)(
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                c"file:///nowhere".as_ptr(),
+                &callbacks,
+                0,
+                0,
+            );
+            assert!(!c.is_null(), "{id}: instantiation {k} failed");
+            assert_eq!((calls.setup)(c, 0, 0.0, 0.0, 0, 0.0), ok);
+            assert_eq!((calls.enter_init)(c), ok);
+            assert_eq!((calls.exit_init)(c), ok);
+            let made = count(false);
+            if k == 0 {
+                first = made;
+            } else {
+                later = later.max(made);
+            }
+            assert_eq!((calls.set_real)(c, &v_m, 1, &12.0), ok);
+            assert_eq!((calls.do_step)(c, 0.0, h, 1), ok);
+            fleet.push(c);
+        }
+        // Each instance's X_w and whether it is pushing.
+        let mut state = vec![(0.0f64, true); size];
+        let mut lifted = 0;
+        count(true);
+        for n in 1..rounds {
+            for (&c, (x, pushing)) in fleet.iter().zip(state.iter_mut()) {
+                *pushing = (*pushing && *x < 1e-5) || *x < -1e-5;
+                let u = if *pushing { 12.0 } else { -12.0 };
+                assert_eq!((calls.set_real)(c, &v_m, 1, &u), ok);
+                assert_eq!((calls.do_step)(c, n as f64 * h, h, 1), ok);
+                assert_eq!((calls.get_real)(c, &x_w, 1, x), ok);
+                lifted += u64::from(*x < 0.0);
+            }
+        }
+        let stepping = count(false);
+        for c in fleet {
+            (calls.free)(c);
+        }
+        Fleet {
+            first,
+            later,
+            stepping,
+            steps: (rounds - 1) * size as u64,
+            lifted,
+        }
+    }
+}
+
+/// A thousand instances of one design: every step after each one's first free of heap calls,
+/// and every instance after the first made with at most half the first one's heap calls (it
+/// shares the design's ladders instead of making them; without the sharing they are equal).
+pub fn assert_fleet_shares(calls: Calls, count: &dyn Fn(bool) -> u64) {
+    let f = fleet(calls, ModelId::Benchmark, 1000, 1000, count);
+    println!("1000 instances of EwbBenchmark: {f:?}");
+    assert!(f.lifted > 0, "the fleet's pads never lifted off: {f:?}");
+    assert_eq!(f.stepping, 0, "heap calls in {} steps: {f:?}", f.steps);
+    assert!(2 * f.later <= f.first, "the instances do not share: {f:?}");
 }

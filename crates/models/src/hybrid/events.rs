@@ -114,7 +114,6 @@ impl HybridStepper {
         du: f64,
         t: f64,
         rest: f64,
-        h: f64,
         close: bool,
     ) -> Result<(Trial, bool), HybridError> {
         let leaving = self.pads == Pads::Contact;
@@ -122,7 +121,7 @@ impl HybridStepper {
         let work = &mut self.active_mut().stepper;
         let mut at = t;
         for _ in 0..8 {
-            let trial = work.state_within(u, du, at, h)?;
+            let trial = work.state_after_part(u, du, at)?;
             let travel = work.output_of(&trial, TRAVEL, 0.0);
             let rate = work.output_derivative_of(&trial, TRAVEL, u + du * at, du);
             if on_other_side(travel) {
@@ -135,7 +134,7 @@ impl HybridStepper {
                     f64::NAN
                 };
                 if back.is_finite() && back > 0.0 && back < at && at - back <= 0.1 * at {
-                    let refined = work.state_within(u, du, back, h)?;
+                    let refined = work.state_after_part(u, du, back)?;
                     if on_other_side(work.output_of(&refined, TRAVEL, 0.0)) {
                         return Ok((
                             Trial {
@@ -171,7 +170,7 @@ impl HybridStepper {
             }
             at = next;
         }
-        let trial = work.state_within(u, du, at, h)?;
+        let trial = work.state_after_part(u, du, at)?;
         Ok((
             Trial {
                 state: trial,

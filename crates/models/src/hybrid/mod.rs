@@ -13,9 +13,9 @@
 //! period of the fastest oscillation and at least 16 per piece, and each crossing found is
 //! placed on the exact solution: the stepper steps exactly to it, corrects it by Newton's
 //! method on the exact X_w and its rate, and continues in the other mode from there. Those
-//! part-steps are sums of exact steps of h/2, h/4, ... (the binary digits of the time),
-//! made with the step matrices of both modes at the first step of a step size h
-//! ([`Stepper::step_within`], `prepare`), so that no later step of h allocates. A dip
+//! part-steps are sums of the exact steps of 2^k s (the binary digits of the time) that
+//! each mode's model shares between all its steppers ([`Stepper::step_part`],
+//! [`HybridStepper::share_ladders`]), so that no step after the first allocates. A dip
 //! through zero and back within less than 1/64 of the fastest period can be missed: such a
 //! dip moves F_c by less than 1e-12 of its peak on the designs tested.
 
@@ -129,8 +129,8 @@ pub struct HybridStepper {
     switches: u64,
     /// How many pieces of steps the modal bound could not clear and were scanned.
     scans: u64,
-    /// The step size both modes were last prepared for (unilateral law): a step of another
-    /// size first makes both modes' step matrices and halvings (see [`Self::prepare`]).
+    /// The step size both modes were prepared for (see [`Self::prepare`]); NaN until the
+    /// first step or [`Self::prepare_step_size`].
     prepared: f64,
 }
 
@@ -184,12 +184,8 @@ impl HybridStepper {
                     Modal::new(&r.ss, TRAVEL).ok_or(HybridError::NotDiagonalisable(pads))?,
                 )),
             };
-            let stepper = match law {
-                ContactLaw::Linear => Stepper::new(r),
-                ContactLaw::Unilateral => Stepper::new(r).with_halvings_up_front(),
-            };
             Ok(Mode {
-                stepper,
+                stepper: Stepper::new(r),
                 modal,
                 bound: None,
             })
@@ -229,22 +225,35 @@ impl HybridStepper {
         self.scans = c.scans;
     }
 
-    /// Under the unilateral law, the first step of a step size h makes what any later step
-    /// of h may need, so that none of them allocates or discretises: the step matrices of h
-    /// in both modes with their halvings (a switch steps to its time and on from it by them)
-    /// and both modes' bounds. A no-op for h prepared last. Only the current mode's failure
-    /// fails the step: the other mode may overflow over a step it is never entered in (a
-    /// free wedge's ramp over 1e18 s); a switch into it then makes its matrices, and fails
-    /// there if they overflow.
+    /// Under the unilateral law, the first step makes both modes' step matrices of its size h
+    /// (a switch into the other mode then steps on exactly as in this one) and their bounds.
+    /// Any later size is composed from the shared ladders (see [`Self::share_ladders`]).
     fn prepare(&mut self, h: f64) -> Result<(), HybridError> {
-        if self.law == ContactLaw::Linear || h.to_bits() == self.prepared.to_bits() {
+        if self.law == ContactLaw::Linear || !self.prepared.is_nan() {
             return Ok(());
         }
+        self.prepare_step_size(h)
+    }
+
+    /// Makes both modes' step matrices of h (the contact mode's only, under the linear law)
+    /// and their bounds now, as a first step of h would: for an importer that declares its
+    /// step size, so that even its first step allocates nothing. Only the current mode's
+    /// failure fails: the other mode may overflow over a step it is never entered in (a free
+    /// wedge's ramp over 1e18 s); a switch into it then steps by its own discretisation, and
+    /// fails there if that overflows.
+    pub fn prepare_step_size(&mut self, h: f64) -> Result<(), HybridError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(DiscretizeError::BadStep(h).into());
+        }
         let active = self.pads;
+        let law = self.law;
         for (pads, mode) in [
             (Pads::Contact, &mut self.contact),
             (Pads::Lifted, &mut self.lifted),
         ] {
+            if law == ContactLaw::Linear && pads == Pads::Lifted {
+                continue;
+            }
             match mode.stepper.prepare_step(h) {
                 Err(e) if pads == active => return Err(e.into()),
                 Err(_) => continue,
@@ -256,6 +265,18 @@ impl HybridStepper {
         }
         self.prepared = h;
         Ok(())
+    }
+
+    /// Takes both modes' ladders of exact steps of 2^k s (shared with every other stepper of
+    /// this design, or made now), so that no step after the first discretises or allocates,
+    /// whatever its size: a new size, a piece between ECU instants and the part of a step up
+    /// to a switch are all sums of them. Without this they are made at the first part of a
+    /// step, and a new step size is discretised.
+    pub fn share_ladders(&mut self) {
+        self.contact.stepper.share_ladder();
+        if self.law == ContactLaw::Unilateral {
+            self.lifted.stepper.share_ladder();
+        }
     }
 
     pub fn pads(&self) -> Pads {
@@ -324,18 +345,33 @@ impl HybridStepper {
         self.stepper().state()
     }
 
-    /// The exact state and mode: the mode (0 contact, 1 lifted) and the stepper's state.
+    /// The exact state and mode: the mode (0 contact, 1 lifted) and the stepper's state;
+    /// then what the bits of later steps depend on besides: the size both modes were
+    /// prepared for (0: none yet) and each mode's discretised sizes (their count, then the
+    /// sizes, contact first).
     pub fn save(&self) -> Vec<f64> {
         let mut saved = vec![match self.pads {
             Pads::Contact => 0.0,
             Pads::Lifted => 1.0,
         }];
         saved.extend(self.stepper().save());
+        saved.push(if self.prepared.is_nan() {
+            0.0
+        } else {
+            self.prepared
+        });
+        for mode in [&self.contact, &self.lifted] {
+            let sizes = mode.stepper.cached_sizes();
+            saved.push(sizes.len() as f64);
+            saved.extend(sizes);
+        }
         saved
     }
 
     /// Restores a state from `save`: refuses an unknown mode and a mode the state does not
-    /// belong to (lifted with X_w >= 0, in contact with X_w < 0, lifted under the linear law).
+    /// belong to (lifted with X_w >= 0, in contact with X_w < 0, lifted under the linear law),
+    /// and step sizes that are not finite and > 0, or more than a stepper keeps. The sizes
+    /// are discretised again.
     pub fn restore(&mut self, saved: &[f64]) -> Result<(), String> {
         let (&code, rest) = saved
             .split_first()
@@ -349,9 +385,11 @@ impl HybridStepper {
                 "the saved mode {code:?} is neither 0 (pads in contact) nor 1 (lifted)"
             ));
         };
+        let state_len = 2 * self.contact.stepper.model().order();
+        let (state, sizes) = rest.split_at(state_len.min(rest.len()));
         let mut trial = self.clone();
         trial.pads = pads;
-        trial.active_mut().stepper.restore(rest)?;
+        trial.active_mut().stepper.restore(state)?;
         let travel = trial.stepper().output(TRAVEL, 0.0);
         if trial.pads_for(travel) != pads {
             return Err(format!(
@@ -364,7 +402,65 @@ impl HybridStepper {
                 }
             ));
         }
+        trial.restore_sizes(sizes)?;
         *self = trial;
+        Ok(())
+    }
+
+    /// The step-size part of a saved state (see [`Self::save`]).
+    fn restore_sizes(&mut self, saved: &[f64]) -> Result<(), String> {
+        let size = |what: &str, h: f64| -> Result<f64, String> {
+            if h.is_finite() && h > 0.0 {
+                Ok(h)
+            } else {
+                Err(format!(
+                    "the saved {what} {h:?} s is not allowed: it must be finite and > 0"
+                ))
+            }
+        };
+        let (&prepared, mut rest) = saved
+            .split_first()
+            .ok_or("a saved state holds its step sizes after its state")?;
+        self.prepared = if prepared == 0.0 {
+            f64::NAN
+        } else {
+            size("prepared step size", prepared)?
+        };
+        for pads in [Pads::Contact, Pads::Lifted] {
+            let (&count, after) = rest
+                .split_first()
+                .ok_or("a saved state holds the count of each mode's step sizes")?;
+            let most = Stepper::CACHED_SIZES;
+            if !(count >= 0.0 && count <= most as f64 && count.fract() == 0.0) {
+                return Err(format!(
+                    "the saved count of step sizes {count:?} is not allowed: it must be a whole \
+                     number from 0 to {most}"
+                ));
+            }
+            let (sizes, after) = after.split_at((count as usize).min(after.len()));
+            if sizes.len() < count as usize {
+                return Err(format!(
+                    "the saved state ends within its {count} step sizes"
+                ));
+            }
+            for &h in sizes {
+                size("step size", h)?;
+            }
+            let mode = match pads {
+                Pads::Contact => &mut self.contact,
+                Pads::Lifted => &mut self.lifted,
+            };
+            mode.stepper
+                .prepare_sizes(sizes)
+                .map_err(|e| format!("a saved step size cannot be prepared: {e}"))?;
+            rest = after;
+        }
+        if !rest.is_empty() {
+            return Err(format!(
+                "the saved state has {} numbers after its step sizes: it must end there",
+                rest.len()
+            ));
+        }
         Ok(())
     }
 
@@ -373,6 +469,9 @@ impl HybridStepper {
         let mut next = HybridStepper::new(id, p, self.law, self.v_max)?;
         next.pads = self.pads;
         next.switches = self.switches;
+        if self.contact.stepper.has_ladder() {
+            next.share_ladders();
+        }
         let (from, to) = (self.stepper(), &mut next.active_mut().stepper);
         to.carry_state_from(from);
         *self = next;
@@ -527,8 +626,8 @@ impl HybridStepper {
             };
             self.scans += u64::from(scanned);
             let Some(t) = crossing else {
-                // The rest of a step after a switch or a cut: by the halvings of h.
-                self.active_mut().stepper.step_within(u_now, du, rest, h)?;
+                // The rest of a step after a switch or a cut: by the ladder's steps.
+                self.active_mut().stepper.step_part(u_now, du, rest)?;
                 return Ok(None);
             };
             events.found += 1;
@@ -539,7 +638,7 @@ impl HybridStepper {
                 });
             }
             let (trial, confirmed) =
-                self.step_to_crossing(u_now, du, t, rest, h, to_switch.is_some())?;
+                self.step_to_crossing(u_now, du, t, rest, to_switch.is_some())?;
             let at = trial.h;
             self.active_mut().stepper.set_dd_state(trial.state);
             done += at;

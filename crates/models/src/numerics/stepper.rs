@@ -10,14 +10,12 @@
 //! What remains is the rounding of each increment, about 1e-16 of the change it makes.
 
 use crate::brake::{MAX_ORDER, OUTPUTS, Realization, StateSpace};
-use crate::numerics::discretize::{
-    Discretization, DiscretizeError, discretize, discretize_with_halvings,
-};
+use crate::numerics::discretize::{Discretization, DiscretizeError, discretize};
 use crate::numerics::double_double;
 use nalgebra::DVector;
 
-/// How many step sizes are kept. A co-simulation master uses one or two step sizes (the
-/// regular one and a shorter last step); a few more cover event-driven steps.
+/// How many step sizes are kept. A stepper discretises its first step size and those it is
+/// asked to prepare (a declared step size); any other length is composed from the ladder.
 const CACHE_SIZE: usize = 8;
 
 /// A cached discretisation may serve a step size h that differs from its own h_c by at most
@@ -73,20 +71,10 @@ struct Continuous {
     d: [f64; OUTPUTS.len()],
 }
 
-/// How many halvings of a step are kept: any time in (0, h] is a sum of h/2, h/4, ...,
-/// h/2^64 (its binary digits), to below an ulp of it.
-const HALVINGS: usize = 64;
-
-/// A cached step size: its exact step, and the exact steps of its halvings h/2, h/4, ...,
-/// h/2^64 once made. A switch at an arbitrary time within a step is stepped to, and from, by
-/// sums of the halvings (multiplications), not by a new discretisation each time. They are
-/// made all at once (`discretize_with_halvings`), at the step size's first step where the
-/// stepper makes them up front (a mode with contact switches), else at the first switch or
-/// cut; shared by copies of the stepper.
+/// A cached step size: its exact step matrices.
 #[derive(Clone, Debug, PartialEq)]
 struct Cached {
     step: Step,
-    halvings: Option<std::sync::Arc<[Step]>>,
 }
 
 /// A state in double-double, x = hi + lo: what a trial step returns without changing the
@@ -114,8 +102,9 @@ pub struct Stepper {
     cache: Vec<Cached>,
     uses: u64,
     discretizations: u64,
-    /// Whether a new step size's first step also makes its halvings (see [`Cached`]).
-    halvings_up_front: bool,
+    /// The exact steps of 2^k s of this model, shared by every stepper of it (see
+    /// [`ladder`]): a length that is not cached is stepped as the sum of its binary digits.
+    ladder: Option<ladder::SharedLadder>,
     /// P^-1 (P_o - P) for the other contact mode's stepping coordinates P_o where they
     /// differ from these (ROM 3): made once, so that a switch carries the state over without
     /// a factorisation (or an allocation).
@@ -159,17 +148,25 @@ impl Stepper {
             cache: Vec::new(),
             uses: 0,
             discretizations: 0,
-            halvings_up_front: false,
+            ladder: None,
             carry: None,
         }
     }
 
-    /// Makes each new step size's halvings at its first step (for a mode with contact
-    /// switches: its first switch then costs no discretisation, and no step after the first
-    /// at a step size allocates).
-    pub fn with_halvings_up_front(mut self) -> Stepper {
-        self.halvings_up_front = true;
-        self
+    /// Takes its model's ladder (shared, or made now: see [`ladder`]), so that from now on
+    /// a step of a size that is not cached, after the first, is composed from it rather than
+    /// discretised: no step after the first allocates. Without it (the default, for the
+    /// analyses, which step at one size) every new size is discretised. A model whose every
+    /// rung overflows keeps discretising.
+    pub fn share_ladder(&mut self) {
+        if self.ladder.is_none() {
+            self.ladder = ladder::SharedLadder::of(&self.model.a, &self.model.b);
+        }
+    }
+
+    /// Whether the stepper composes lengths from a shared ladder.
+    pub fn has_ladder(&self) -> bool {
+        self.ladder.is_some()
     }
 
     /// The model in its stepping coordinates.
@@ -275,11 +272,13 @@ impl Stepper {
                 *x += d;
             }
         }
-        let (x, x_lo, up_front) = (self.x, self.x_lo, self.halvings_up_front);
+        let (x, x_lo, shares) = (self.x, self.x_lo, self.ladder.is_some());
         *self = Stepper::new(realization);
         self.x = x;
         self.x_lo = x_lo;
-        self.halvings_up_front = up_front;
+        if shares {
+            self.share_ladder();
+        }
     }
 
     /// Takes over the state of `other`, a stepper of the same model in other stepping
@@ -354,7 +353,7 @@ impl Stepper {
         }
     }
 
-    /// Continues from a state `dd_state` or `state_within` gave.
+    /// Continues from a state `dd_state` or `state_after_part` gave.
     pub fn set_dd_state(&mut self, s: DdState) {
         self.x = s.hi;
         self.x_lo = s.lo;
@@ -365,36 +364,30 @@ impl Stepper {
         self.discretizations
     }
 
-    /// Makes sure the step matrices for h are cached, computing them if needed (with
-    /// `halvings`, its halvings with them), and returns the index of the cached entry.
-    /// Nothing changes on error.
-    fn prepare(&mut self, h: f64, halvings: bool) -> Result<usize, DiscretizeError> {
+    /// The cached step size that serves h (within [`STEP_TOLERANCE`]), marked as used.
+    fn cached(&mut self, h: f64) -> Option<usize> {
+        self.uses += 1;
+        let i = self
+            .cache
+            .iter()
+            .position(|c| (h - c.step.h).abs() <= STEP_TOLERANCE * c.step.h)?;
+        self.cache[i].step.last_use = self.uses;
+        Some(i)
+    }
+
+    /// Makes sure the step matrices for h are cached, computing them if needed, and returns
+    /// the index of the cached entry. Nothing changes on error.
+    fn prepare(&mut self, h: f64) -> Result<usize, DiscretizeError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(DiscretizeError::BadStep(h));
         }
-        self.uses += 1;
-        if let Some(i) = self
-            .cache
-            .iter()
-            .position(|c| (h - c.step.h).abs() <= STEP_TOLERANCE * c.step.h)
-        {
-            self.cache[i].step.last_use = self.uses;
+        if let Some(i) = self.cached(h) {
             return Ok(i);
         }
-        let entry = if halvings {
-            let (d, made) = discretize_with_halvings(&self.model.a, &self.model.b, h, HALVINGS)?;
-            self.discretizations += 1 + HALVINGS as u64;
-            Cached {
-                step: Step::new(&d, self.uses),
-                halvings: Some(made.iter().map(|d| Step::new(d, 0)).collect()),
-            }
-        } else {
-            let d = discretize(&self.model.a, &self.model.b, h)?;
-            self.discretizations += 1;
-            Cached {
-                step: Step::new(&d, self.uses),
-                halvings: None,
-            }
+        let d = discretize(&self.model.a, &self.model.b, h)?;
+        self.discretizations += 1;
+        let entry = Cached {
+            step: Step::new(&d, self.uses),
         };
         if self.cache.len() < CACHE_SIZE {
             self.cache.push(entry);
@@ -411,77 +404,112 @@ impl Stepper {
         }
     }
 
-    /// Makes the step matrices of h (and its halvings, where this stepper makes them up
-    /// front) now, as its first step would.
+    /// The step sizes it has discretised, least recently used first: with the state, what
+    /// the bits of its later steps depend on (a cached size is one exact step, any other a
+    /// sum of the ladder's), so a saved state carries them.
+    pub fn cached_sizes(&self) -> Vec<f64> {
+        let mut entries: Vec<&Cached> = self.cache.iter().collect();
+        entries.sort_by_key(|c| c.step.last_use);
+        entries.iter().map(|c| c.step.h).collect()
+    }
+
+    /// Discretises the sizes [`cached_sizes`](Self::cached_sizes) gave, in their order (a
+    /// restored state then steps on bit for bit); at most the cache's size of them.
+    pub fn prepare_sizes(&mut self, sizes: &[f64]) -> Result<(), DiscretizeError> {
+        for &h in sizes.iter().take(CACHE_SIZE) {
+            self.prepare(h)?;
+        }
+        Ok(())
+    }
+
+    /// How many step sizes a stepper keeps discretised.
+    pub const CACHED_SIZES: usize = CACHE_SIZE;
+
+    /// Makes the step matrices of h now, as a first step of h would (a declared step size:
+    /// its steps are then single exact steps, not sums of the ladder's).
     pub fn prepare_step(&mut self, h: f64) -> Result<(), DiscretizeError> {
-        self.prepare(h, self.halvings_up_front).map(|_| ())
+        self.prepare(h).map(|_| ())
     }
 
     /// Advances the state over h for the input u + du (t - t_k): a zero-order hold when
-    /// du = 0, a first-order hold otherwise. On error the state is unchanged.
+    /// du = 0, a first-order hold otherwise. A cached size is one exact step; the first step
+    /// of a stepper discretises its size; any other size is composed from the shared ladder
+    /// where the stepper has one (see [`Stepper::share_ladder`]), else discretised. On error
+    /// the state is unchanged.
     pub fn step(&mut self, u: f64, du: f64, h: f64) -> Result<(), DiscretizeError> {
-        let i = self.prepare(h, self.halvings_up_front)?;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(DiscretizeError::BadStep(h));
+        }
+        let i = match self.cached(h) {
+            Some(i) => i,
+            None if self.cache.is_empty() || !self.composes(h) => self.prepare(h)?,
+            None => return self.step_part(u, du, h),
+        };
         let (hi, lo) = self.advanced_state(&self.cache[i].step, u, du, h)?;
         self.x = hi;
         self.x_lo = lo;
         Ok(())
     }
 
-    /// Advances the state over tau, a part of a step of h (0 < tau <= h), by the exact steps
-    /// of the binary digits of tau/h (h/2, h/4, ...; each made once per h): exact for any
-    /// tau, at the cost of a few dozen multiplications of the state once the halvings of h
-    /// exist. On error the state is unchanged.
-    pub fn step_within(
-        &mut self,
-        u: f64,
-        du: f64,
-        tau: f64,
-        h: f64,
-    ) -> Result<(), DiscretizeError> {
-        if !(tau.is_finite() && tau > 0.0 && tau <= h) {
+    /// Whether the shared ladder composes a length tau.
+    fn composes(&self, tau: f64) -> bool {
+        self.ladder
+            .as_ref()
+            .and_then(ladder::SharedLadder::ladder)
+            .is_some_and(|l| l.composes(tau))
+    }
+
+    /// Advances the state over tau, a part of a step (up to a contact switch, or between two
+    /// ECU instants): one exact step where tau is a cached size, else the sum of the exact
+    /// steps of tau's binary digits from the shared ladder (taken now if the stepper has none
+    /// yet), else (a time of 128 s or more, or a model without a ladder) its own
+    /// discretisation. Exact for any tau, at the cost of a few dozen multiplications of the
+    /// state. On error the state is unchanged.
+    pub fn step_part(&mut self, u: f64, du: f64, tau: f64) -> Result<(), DiscretizeError> {
+        if !(tau.is_finite() && tau > 0.0) {
             return Err(DiscretizeError::BadStep(tau));
         }
-        if (h - tau).abs() <= STEP_TOLERANCE * h {
-            return self.step(u, du, tau);
-        }
-        let table = self.halvings_of(h)?;
-        let (mut hi, mut lo) = (self.x, self.x_lo);
-        let (mut rest, mut at) = (tau, 0.0);
-        for step in table.iter() {
-            if rest <= 0.0 {
-                break;
+        self.share_ladder();
+        let (hi, lo) = match self.cached(tau) {
+            Some(i) => self.advanced_state(&self.cache[i].step, u, du, tau)?,
+            None if self.composes(tau) => self.composed_state(u, du, tau)?,
+            None => {
+                let i = self.prepare(tau)?;
+                self.advanced_state(&self.cache[i].step, u, du, tau)?
             }
-            let piece = step.h;
-            if rest < piece {
-                continue;
-            }
-            let (x, x_lo) = (self.x, self.x_lo);
-            self.x = hi;
-            self.x_lo = lo;
-            let advanced = self.advanced_state(step, u + du * at, du, piece);
-            self.x = x;
-            self.x_lo = x_lo;
-            (hi, lo) = advanced?;
-            rest -= piece;
-            at += piece;
-        }
+        };
         self.x = hi;
         self.x_lo = lo;
         Ok(())
     }
 
-    /// The halvings of the cached step size that serves h, made now if they are not yet.
-    fn halvings_of(&mut self, h: f64) -> Result<std::sync::Arc<[Step]>, DiscretizeError> {
-        let i = self.prepare(h, true)?;
-        if let Some(table) = &self.cache[i].halvings {
-            return Ok(table.clone());
+    /// The state after tau (below twice the ladder's top) as the sum of the ladder's rungs
+    /// of tau's binary digits, longest first: tau - (the rungs taken so far) is exact at
+    /// every rung, and what is left below the shortest rung is stepped by the first-order
+    /// correction of the shortest. The stepper is unchanged.
+    fn composed_state(
+        &self,
+        u: f64,
+        du: f64,
+        tau: f64,
+    ) -> Result<([f64; MAX_ORDER], [f64; MAX_ORDER]), DiscretizeError> {
+        let Some(ladder) = self.ladder.as_ref().and_then(ladder::SharedLadder::ladder) else {
+            return Err(DiscretizeError::BadStep(tau));
+        };
+        let mut state = (self.x, self.x_lo);
+        let (mut rest, mut at) = (tau, 0.0);
+        for rung in &ladder.rungs {
+            if rest >= rung.h {
+                state = self.advanced_from(state, rung, u + du * at, du, rung.h)?;
+                rest -= rung.h;
+                at += rung.h;
+            }
         }
-        let h_c = self.cache[i].step.h;
-        let (_, made) = discretize_with_halvings(&self.model.a, &self.model.b, h_c, HALVINGS)?;
-        self.discretizations += HALVINGS as u64;
-        let table: std::sync::Arc<[Step]> = made.iter().map(|d| Step::new(d, 0)).collect();
-        self.cache[i].halvings = Some(table.clone());
-        Ok(table)
+        if let Some(shortest) = ladder.rungs.last().filter(|_| rest > 0.0) {
+            // Below 2^-70 s: the shortest rung, corrected to the rest (dh = rest - its h).
+            state = self.advanced_from(state, shortest, u + du * at, du, rest)?;
+        }
+        Ok(state)
     }
 
     /// The state after the cached step `s` serves a step of h (within the cache's tolerance
@@ -494,14 +522,27 @@ impl Stepper {
         du: f64,
         h: f64,
     ) -> Result<([f64; MAX_ORDER], [f64; MAX_ORDER]), DiscretizeError> {
+        self.advanced_from((self.x, self.x_lo), s, u, du, h)
+    }
+
+    /// The state (hi, lo) after the step `s` serves a step of h from it.
+    #[inline]
+    fn advanced_from(
+        &self,
+        (x, x_lo): ([f64; MAX_ORDER], [f64; MAX_ORDER]),
+        s: &Step,
+        u: f64,
+        du: f64,
+        h: f64,
+    ) -> Result<([f64; MAX_ORDER], [f64; MAX_ORDER]), DiscretizeError> {
         let n = self.n;
         // The increment over the cached step h_c: (e^{A h_c} - I) x + B_hold u + B_ramp du.
         let mut delta = [0.0; MAX_ORDER];
         for (r, out) in delta.iter_mut().enumerate().take(n) {
             let mut acc = s.b_hold[r] * u + s.b_ramp[r] * du;
-            for j in 0..n {
+            for (a, xj) in s.a_d_minus_identity[r].iter().zip(&x).take(n) {
                 // x_lo's share (below half an ulp of x) is below this sum's own rounding.
-                acc += s.a_d_minus_identity[r][j] * self.x[j];
+                acc += a * xj;
             }
             *out = acc;
         }
@@ -509,7 +550,7 @@ impl Stepper {
         if dh != 0.0 {
             // Exact first-order correction for the small difference in step size: the
             // derivative of the exact step with respect to h is dx/dt at the step's end.
-            let mut end = self.x;
+            let mut end = x;
             for (x, d) in end.iter_mut().zip(&delta).take(n) {
                 *x += d;
             }
@@ -518,8 +559,7 @@ impl Stepper {
                 *d += dh * v;
             }
         }
-        let mut hi = self.x;
-        let mut lo = self.x_lo;
+        let (mut hi, mut lo) = (x, x_lo);
         for r in 0..n {
             (hi[r], lo[r]) = double_double::add(hi[r], lo[r], delta[r]);
         }
@@ -529,17 +569,16 @@ impl Stepper {
         Ok((hi, lo))
     }
 
-    /// The state after a step over tau within a step of h (see [`Stepper::step_within`]),
-    /// leaving this stepper's state as it is (but keeping the step matrices it made).
-    pub fn state_within(
+    /// The state after a part of a step over tau (see [`Stepper::step_part`]), leaving this
+    /// stepper's state as it is (but keeping the step matrices it made).
+    pub fn state_after_part(
         &mut self,
         u: f64,
         du: f64,
         tau: f64,
-        h: f64,
     ) -> Result<DdState, DiscretizeError> {
         let before = self.dd_state();
-        let stepped = self.step_within(u, du, tau, h).map(|()| self.dd_state());
+        let stepped = self.step_part(u, du, tau).map(|()| self.dd_state());
         self.set_dd_state(before);
         stepped
     }
@@ -547,3 +586,5 @@ impl Stepper {
 
 // The outputs and their rates of the stepper's state: an `impl Stepper` block of its own.
 mod outputs;
+
+pub mod ladder;
