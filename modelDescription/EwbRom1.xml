@@ -229,20 +229,20 @@
     <ScalarVariable name="T_ctrl" valueReference="37" description="Force-request mode: the controller's sample period" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.000001" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="der(X_w)" valueReference="38" description="Time derivative of X_w (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="prepared_step_size" valueReference="38" description="Prepares this communication step size: an importer that declares the step size it will use here has it prepared at the exit of Initialization Mode, so that even the first step at it makes no heap call; 0 (the default) prepares none, and the first step prepares its own. Any other size is stepped exactly too" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(X_w)" valueReference="39" description="Time derivative of X_w (Model Exchange)" causality="local" variability="continuous">
       <Real unit="m/s" derivative="4"/>
     </ScalarVariable>
-    <ScalarVariable name="der(V_w)" valueReference="39" description="Time derivative of V_w (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(V_w)" valueReference="40" description="Time derivative of V_w (Model Exchange)" causality="local" variability="continuous">
       <Real unit="m/s2" derivative="5"/>
     </ScalarVariable>
-    <ScalarVariable name="der(theta_m)" valueReference="40" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(theta_m)" valueReference="41" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="rad/s" derivative="6"/>
     </ScalarVariable>
-    <ScalarVariable name="der(omega_m)" valueReference="41" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
+    <ScalarVariable name="der(omega_m)" valueReference="42" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous">
       <Real unit="rad/s2" derivative="7"/>
-    </ScalarVariable>
-    <ScalarVariable name="prepared_step_size" valueReference="42" description="Prepares this communication step size: an importer that declares the step size it will use here has it prepared at the exit of Initialization Mode, so that even the first step at it makes no heap call; 0 (the default) prepares none, and the first step prepares its own. Any other size is stepped exactly too" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -257,20 +257,20 @@
       <Unknown index="9" dependencies="1"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="39" dependencies="5"/>
-      <Unknown index="40" dependencies="4 5 6 7"/>
-      <Unknown index="41" dependencies="7"/>
-      <Unknown index="42" dependencies="1 4 5 6 7"/>
+      <Unknown index="40" dependencies="5"/>
+      <Unknown index="41" dependencies="4 5 6 7"/>
+      <Unknown index="42" dependencies="7"/>
+      <Unknown index="43" dependencies="1 4 5 6 7"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="2" dependencies="4 22 23 28 29"/>
       <Unknown index="3" dependencies="4 22 23 24 25 26 28 29"/>
       <Unknown index="8" dependencies="1 4 6 7 10 12 16 19 22 23 27 28 29 30 31 32 33 34 35 36 37 38"/>
       <Unknown index="9" dependencies="1 4 6 7 16 19 22 23 27 28 29 30 31 32 33 34 35 36 37 38"/>
-      <Unknown index="39" dependencies="5 28 29"/>
-      <Unknown index="40" dependencies="4 5 6 7 16 17 18 19 21 22 23 24 27 28 29"/>
-      <Unknown index="41" dependencies="7 28 29"/>
-      <Unknown index="42" dependencies="1 4 5 6 7 10 12 13 14 15 16 17 18 19 20 22 23 27 28 29 30 31 32 33 34 35 36 37 38"/>
+      <Unknown index="40" dependencies="5 28 29"/>
+      <Unknown index="41" dependencies="4 5 6 7 16 17 18 19 21 22 23 24 27 28 29"/>
+      <Unknown index="42" dependencies="7 28 29"/>
+      <Unknown index="43" dependencies="1 4 5 6 7 10 12 13 14 15 16 17 18 19 20 22 23 27 28 29 30 31 32 33 34 35 36 37 38"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

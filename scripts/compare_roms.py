@@ -108,10 +108,14 @@ def item_name(variable, value):
     return {i: n for n, i in enumeration_items(variable).items()}[int(value)]
 
 
+# Parameters of the simulation, not of the design: how the FMUs are stepped.
+SIMULATION_SETTINGS = ("prepared_step_size",)
+
 def read_design(args, variables):
     """The design as {FMU parameter name: value}, from --design and --set, checked against the
     FMU's parameters."""
-    parameters = {v.name: v for v in variables if v.causality == "parameter"}
+    parameters = {v.name: v for v in variables
+                  if v.causality == "parameter" and v.name not in SIMULATION_SETTINGS}
     raw = {}
     if args.design:
         try:

@@ -147,10 +147,10 @@
     <Float64 name="Kw" valueReference="35" description="Force-request mode: motor-speed damping" causality="parameter" variability="fixed" initial="exact" unit="V.s/rad" min="0" start="2"/>
     <Float64 name="K_theta" valueReference="36" description="Force-request mode: gain holding the motor at its rest angle on release (F_req &lt;= 0)" causality="parameter" variability="fixed" initial="exact" unit="V/rad" min="0" start="7"/>
     <Float64 name="T_ctrl" valueReference="37" description="Force-request mode: the controller's sample period" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.000001" start="0.001"/>
-    <Float64 name="der(theta_m)" valueReference="38" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous" unit="rad/s" derivative="5"/>
-    <Float64 name="der(omega_m)" valueReference="39" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous" unit="rad/s2" derivative="6"/>
-    <Float64 name="der(I_m)" valueReference="40" description="Time derivative of I_m (Model Exchange)" causality="local" variability="continuous" unit="A/s" derivative="7"/>
-    <Float64 name="prepared_step_size" valueReference="41" description="Prepares this communication step size: an importer that declares the step size it will use here has it prepared at the exit of Initialization Mode, so that even the first step at it makes no heap call; 0 (the default) prepares none, and the first step prepares its own. Any other size is stepped exactly too" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="0"/>
+    <Float64 name="prepared_step_size" valueReference="38" description="Prepares this communication step size: an importer that declares the step size it will use here has it prepared at the exit of Initialization Mode, so that even the first step at it makes no heap call; 0 (the default) prepares none, and the first step prepares its own. Any other size is stepped exactly too" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="0"/>
+    <Float64 name="der(theta_m)" valueReference="39" description="Time derivative of theta_m (Model Exchange)" causality="local" variability="continuous" unit="rad/s" derivative="5"/>
+    <Float64 name="der(omega_m)" valueReference="40" description="Time derivative of omega_m (Model Exchange)" causality="local" variability="continuous" unit="rad/s2" derivative="6"/>
+    <Float64 name="der(I_m)" valueReference="41" description="Time derivative of I_m (Model Exchange)" causality="local" variability="continuous" unit="A/s" derivative="7"/>
     <Float64 name="time" valueReference="42" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="contact_indicator" valueReference="43" description="Event indicator of the contact switch (Model Exchange): -X_w (-g theta_m in ROMs 5 and 6), &gt; 0 exactly while the pads are lifted; -1 under the linear contact law" causality="local" variability="continuous" unit="m"/>
   </ModelVariables>
@@ -163,17 +163,17 @@
     <Output valueReference="6" dependencies="6"/>
     <Output valueReference="7" dependencies="7"/>
     <Output valueReference="8" dependencies="0"/>
-    <ContinuousStateDerivative valueReference="38" dependencies="6"/>
-    <ContinuousStateDerivative valueReference="39" dependencies="5 6 7"/>
-    <ContinuousStateDerivative valueReference="40" dependencies="0 6 7"/>
+    <ContinuousStateDerivative valueReference="39" dependencies="6"/>
+    <ContinuousStateDerivative valueReference="40" dependencies="5 6 7"/>
+    <ContinuousStateDerivative valueReference="41" dependencies="0 6 7"/>
     <InitialUnknown valueReference="1" dependencies="5 15 16 18 21 22 23 26 27 28"/>
     <InitialUnknown valueReference="2" dependencies="5 15 16 18 21 22 23 24 25 26 27 28"/>
     <InitialUnknown valueReference="3" dependencies="5 15 16 18 21 22 23 26 27 28"/>
     <InitialUnknown valueReference="4" dependencies="6 15 16 18 21 22 23 26 27 28"/>
     <InitialUnknown valueReference="8" dependencies="0 5 6 15 16 18 21 22 23 26 27 28 29 30 31 32 33 34 35 36 37"/>
-    <InitialUnknown valueReference="38" dependencies="6 27 28"/>
-    <InitialUnknown valueReference="39" dependencies="5 6 7 12 13 14 15 16 18 19 21 22 23 26 27 28"/>
-    <InitialUnknown valueReference="40" dependencies="0 5 6 7 9 10 11 15 16 18 21 22 23 26 27 28 29 30 31 32 33 34 35 36 37"/>
+    <InitialUnknown valueReference="39" dependencies="6 27 28"/>
+    <InitialUnknown valueReference="40" dependencies="5 6 7 12 13 14 15 16 18 19 21 22 23 26 27 28"/>
+    <InitialUnknown valueReference="41" dependencies="0 5 6 7 9 10 11 15 16 18 21 22 23 26 27 28 29 30 31 32 33 34 35 36 37"/>
     <EventIndicator valueReference="43"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -161,7 +161,8 @@ def test_the_shipped_designs_are_what_they_say():
     from types import SimpleNamespace
     variables = read_model_description(compare_roms.fmu_path(
         os.path.join(ROOT, "target", "fmu"), "EwbBenchmark")).modelVariables
-    starts = {v.name: v.start for v in variables if v.causality == "parameter"}
+    starts = {v.name: v.start for v in variables if v.causality == "parameter"
+              and v.name not in compare_roms.SIMULATION_SETTINGS}
     designs = os.path.join(ROOT, "scripts", "designs")
     paper, _ = compare_roms.read_design(
         SimpleNamespace(design=os.path.join(designs, "paper.toml"), set=[]), variables)

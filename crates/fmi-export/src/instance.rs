@@ -84,7 +84,8 @@ pub struct Instance<S: Model> {
     interface: Interface,
     /// The FMI version's function names and state machine.
     standard: Standard,
-    info: FmuInfo,
+    /// Shared by every instance of this model and FMI version in the library.
+    info: crate::shared::SharedInfo,
     state: State,
     values: Values,
     /// The rates of the inputs over the next step (fmi2SetRealInputDerivatives).
@@ -131,10 +132,7 @@ impl EventUse {
 impl<S: Model> Instance<S> {
     /// An instance of `S` in state Instantiated, with the start values, for the version's `standard`.
     pub fn new(name: &str, interface: Interface, logging_on: bool, standard: Standard) -> Self {
-        let mut info = crate::model::info_of::<S>();
-        if standard.version < 3 {
-            info.variables.retain(|v| !v.fmi3_only);
-        }
+        let info = crate::shared::SharedInfo::of::<S>(standard.version);
         let values = Values::start(&info);
         let rates = InputRates::hold(&info);
         let categories = vec![true; info.log_categories.len()];

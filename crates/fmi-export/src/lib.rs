@@ -10,6 +10,7 @@ pub mod fmi2;
 pub mod fmi3;
 pub mod instance;
 pub mod model;
+pub mod shared;
 pub mod snapshot;
 pub mod state;
 pub mod time;

@@ -60,7 +60,7 @@ pub type ModelResult<T> = Result<T, ModelError>;
 /// Its Real outputs are computed on request; its Integer, Boolean and String variables are
 /// parameters, inputs or discrete outputs (`discrete_outputs`), which the layer keeps.
 /// A model finds its variables in `info` by name, once, in `check` and `new`.
-pub trait Model: Sized + Clone {
+pub trait Model: Sized + Clone + 'static {
     /// The FMU's fixed facts and table of variables.
     fn info() -> FmuInfo;
     /// Checks a complete set of values (parameters and inputs) as a whole. Returns warnings

@@ -27,16 +27,11 @@ fn all_seven_share_one_interface() {
     for id in ModelId::ALL {
         let i = info(id);
         assert_eq!(i.model_identifier, id.name());
-        // The common table; after it, each model's state derivatives (ME), then the declared
-        // step size (issue 33, after the variables earlier versions had), then FMI 3.0's time
-        // and event indicator.
+        // The common table, the declared step size last (issue 33); after it, each model's
+        // state derivatives (ME), then FMI 3.0's time and event indicator.
         let common = ewb::brake_fmu::common_variables();
-        assert_eq!(i.variables.len(), common + id.order() + 3);
-        assert_eq!(
-            i.variables[common + id.order()].name,
-            "prepared_step_size",
-            "{id}"
-        );
+        assert_eq!(i.variables.len(), common + id.order() + 2);
+        assert_eq!(i.variables[common - 1].name, "prepared_step_size", "{id}");
         let fmi3: Vec<_> = i
             .variables
             .iter()

@@ -49,7 +49,8 @@ pub unsafe fn instantiate<S: Model>(
         let logger = callbacks.map_or(Logger::Fmi2(None, std::ptr::null_mut()), |f| {
             Logger::Fmi2(f.logger, f.componentEnvironment)
         });
-        let info = crate::model::info_of::<S>();
+        // The table the instance will share (built here for the first instance only).
+        let info = crate::shared::SharedInfo::of::<S>(2);
         let refuse = |why: String| ffi::refuse(logger, name.unwrap_or(""), "fmi2Instantiate", &why);
         if callbacks.is_none() {
             return refuse("functions is NULL".into());

@@ -57,7 +57,8 @@ pub unsafe fn instantiate<S: Model>(
         // SAFETY: by this function's contract.
         let (name, token) = unsafe { (text(instance_name), text(token)) };
         let logger = Logger::Fmi3(log, environment);
-        let info = crate::model::info_of::<S>();
+        // The table the instance will share (built here for the first instance only).
+        let info = crate::shared::SharedInfo::of::<S>(3);
         let refuse = |why: String| ffi::refuse(logger, name.unwrap_or(""), function, &why);
         let name = match ffi::instance_name(name) {
             Ok(n) => n,

@@ -223,8 +223,8 @@ fn held_step_ns(api: &Api, contact: i32) -> f64 {
 
 /// The cost of the unilateral law's steps, in process: every step of an apply, retract,
 /// apply manoeuvre (12 V to 0.1 s, -12 V to 0.35 s, 12 V to 1 s; the pads leave the disc and
-/// touch it again), classified by what it did. The first run makes the halvings of h in both
-/// modes (its switches are reported apart); five more from rest measure the steps. Returns
+/// touch it again), classified by what it did. The first run makes the step matrices of h in
+/// both modes (its switches are reported apart); five more from rest measure the steps. Returns
 /// (the first run's slowest switch [us]; scanned steps without a switch: count, mean us;
 /// steps with a switch: count, mean us, max us).
 fn contact_step_costs(id: ModelId) -> (f64, u64, f64, u64, f64, f64) {
@@ -356,33 +356,33 @@ fn main() {
         .unwrap_or(1);
     println!("machine: {machine}, {cores} cores");
 
-    writeln!(md, "| model | FMU step [ns] | h changing every step [us] | instantiate + initialise + free [us] | memory / instance [KiB] | library step [ns] | bare recurrence [ns] | FMU / bare | RK4 sub-steps per ms | RK4 per 1 ms step [ns] | RK4 / FMU |").unwrap();
-    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(md, "| model | FMU step [ns] | h changing every step, median / worst [us] | instantiate + initialise + free [us] | the same, first instance of the design [us] | memory / instance [KiB] | library step [ns] | bare recurrence [ns] | FMU / bare | RK4 sub-steps per ms | RK4 per 1 ms step [ns] | RK4 / FMU |").unwrap();
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut fleet = String::new();
-    // (model, FMU / bare, RK4 / FMU, new discretisation [us]) for the goals.
-    let mut ratios: Vec<(ModelId, f64, Option<f64>, f64)> = Vec::new();
+    // (model, FMU / bare, RK4 / FMU, h changing every step: median and worst [us]) for the
+    // goals.
+    let mut ratios: Vec<(ModelId, f64, Option<f64>, f64, f64)> = Vec::new();
+    let mut bares = Vec::new();
     let (mut fmu_ns, mut fleet_10k) = (Vec::new(), 0.0);
     for id in ModelId::ALL {
         let api = Api::load(id);
         let h = 1e-3;
         // 1. Warm cache, fixed h.
         let fixed = fixed_step_ns(&api, h);
-        // 2. h changing every step beyond the cache's tolerance: a new discretisation each.
-        let n_var = 400;
-        let c = api.start();
-        let mut t = 0.0;
-        let mut k1 = 0usize;
-        let varying = ns_per(n_var, || {
-            for _ in 0..n_var {
-                let hk = 1e-3 * (1.0 + 1e-6 * (k1 % 997) as f64);
-                black_box(api.step(c, t, hk, 12.0));
-                t += hk;
-                k1 += 1;
-            }
-        }) / 1e3;
-        // SAFETY: a component from start().
-        unsafe { (api.free)(c) };
-        // 3. Instantiate + initialise + free.
+        // 2. h changing every step (0.5 to 1.5 ms): each step composed from the ladders.
+        let (varying_max, _, varying_median, _, _) = real_time::worst_case(
+            &api,
+            id,
+            real_time::Drive::Voltage,
+            real_time::Steps {
+                changing: true,
+                ..real_time::Steps::fixed(h)
+            },
+        );
+        let varying_median = varying_median / 1e3;
+        // 3. Instantiate + initialise + free, with another instance of the design alive (its
+        // ladders shared); and the first instance of a design, which makes them.
+        let keeper = api.start();
         let n_inst = 20_000;
         let inst = ns_per(n_inst, || {
             for _ in 0..n_inst {
@@ -390,6 +390,13 @@ fn main() {
                 // SAFETY: a component from start().
                 unsafe { (api.free)(c) };
             }
+        }) / 1e3;
+        // SAFETY: a component from start().
+        unsafe { (api.free)(keeper) };
+        let first_instance = ns_per(1, || {
+            let c = api.start();
+            // SAFETY: a component from start().
+            unsafe { (api.free)(c) };
         }) / 1e3;
         // 4. Memory per instance (initialised and stepped once, so its cache holds h).
         let before = heap_in_use();
@@ -432,11 +439,13 @@ fn main() {
         let library = library_ns(id);
         fmu_ns.push(fixed);
         let rk = rk4_at_equal_accuracy(id);
+        bares.push(bare);
         ratios.push((
             id,
             fixed / bare,
             rk.as_ref().ok().map(|(_, ns)| ns / fixed),
-            varying,
+            varying_median,
+            varying_max,
         ));
         let (rk_m, rk_ns, rk_ratio) = match rk {
             Ok((m, ns)) => (
@@ -447,7 +456,7 @@ fn main() {
             Err(why) => (why, "-".into(), "-".into()),
         };
         let row = format!(
-            "| {id} | {fixed:.0} | {varying:.1} | {inst:.2} | {per_instance:.1} | {library:.1} | {bare:.1} | {:.1} | {rk_m} | {rk_ns} | {rk_ratio} |",
+            "| {id} | {fixed:.0} | {varying_median:.1} / {varying_max:.1} | {inst:.2} | {first_instance:.0} | {per_instance:.1} | {library:.1} | {bare:.1} | {:.1} | {rk_m} | {rk_ns} | {rk_ratio} |",
             fixed / bare
         );
         println!("{row}");
@@ -489,7 +498,7 @@ fn main() {
 
     // 8. The contact law.
     let mut contact = String::new();
-    writeln!(contact, "\n## Unilateral contact\n\nThe FMUs' default law lifts the pads off the disc at X_w < 0 (issue 12). A step the modal bound proves free of crossings (a held brake, a brake far off the disc) costs one bound on top of the linear step; a step near X_w = 0 is scanned on the modal form; a step with a switch also steps exactly to the switch, corrects it by Newton's method and steps the rest of the step in the other mode, both by sums of the exact steps of h/2, h/4, ... (the binary digits of the times), which both modes make at the first step of a step size h (issue 26): the column *first switch* is the first manoeuvre's slowest switch, after that first step.\n").unwrap();
+    writeln!(contact, "\n## Unilateral contact\n\nThe FMUs' default law lifts the pads off the disc at X_w < 0 (issue 12). A step the modal bound proves free of crossings (a held brake, a brake far off the disc) costs one bound on top of the linear step; a step near X_w = 0 is scanned on the modal form; a step with a switch also steps exactly to the switch, corrects it by Newton's method and steps the rest of the step in the other mode, both by sums of the exact steps of 2^k s (the binary digits of the times) that each mode's model shares between all its instances (issue 33): the column *first switch* is the first manoeuvre's slowest switch, after its first step.\n").unwrap();
     writeln!(contact, "| model | held brake, linear law [ns] | held brake, unilateral law [ns] | unilateral / linear | scanned steps without a switch (per 1000 steps) | their mean [us] | steps with a switch | their mean [us] | their max [us] | first switch at a new h [us] |").unwrap();
     writeln!(contact, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let (mut worst_held, mut worst_switch) = (0f64, 0f64);
@@ -525,26 +534,53 @@ fn main() {
         writeln!(force, "{row}").unwrap();
     }
 
-    // 10. Real time (issue 26).
+    // 10. Real time (issues 26 and 33).
     let mut real = String::new();
-    writeln!(real, "\n## Real time\n\nIssue 26. *library step*: `HybridStepper::step` under the unilateral law + F_c in process, as the FMU steps it, with the FMU step's inputs; *FMU - library*: what the FMI layer adds (three C calls). *Worst step*: over 20,000 steps of 1 ms after the first, the largest of the least of three runs, step by step (three fresh instances run the same steps, so that preemption does not count); *voltage*: a bang-bang master on X_w (+-12 V, switching at +-0.05 mm: lift-off and re-contact in a limit cycle, as in the heap tests); *force*: control = force, x_gap = 0.1 mm, F_req 4 kN and 0 in turns of 0.7 s. *First step*: the first step at h = 1 ms of a fresh instance (the least of three), which makes both contact modes' step matrices and their 64 halvings. *Heap*: glibc's heap in use by 1000 instances, divided, before and after their first step. No step after the first allocates: tests heap_calls.rs and malloc_calls.rs count it.\n").unwrap();
-    writeln!(real, "| model | library step [ns] | FMU step [ns] | FMU - library [ns] | worst step, voltage [us] (at step) | worst step, force [us] (at step) | median step, voltage [ns] | first step, voltage [us] | first step, force [us] | switches per run, voltage / force | heap per instance, initialised / after the first step [KiB] |").unwrap();
-    writeln!(real, "|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
-    let (mut worst_all, mut first_all, mut worst_gap, mut heap_worst) = (0f64, 0f64, 0f64, 0f64);
+    writeln!(real, "\n## Real time\n\nIssues 26 and 33. *library step*: `HybridStepper::step` under the unilateral law + F_c in process, as the FMU steps it (with its design's shared ladders), with the FMU step's inputs; *FMU - library*: what the FMI layer adds (three C calls). *Worst step*: over 20,000 steps after the first, the largest of the least of three runs, step by step (three fresh instances run the same steps, so that preemption does not count); *voltage*: a bang-bang master on X_w (+-12 V, switching at +-0.05 mm: lift-off and re-contact in a limit cycle, as in the heap tests) at h = 1 ms; *force*: control = force, x_gap = 0.1 mm, F_req 4 kN and 0 in turns of 0.7 s, at h = T_ctrl = 1 ms and at h = 3.7e-4 s (neither a divisor nor a multiple of T_ctrl: the pieces between the ECU's instants change length every step). *First step*: the first step at h = 1 ms of a fresh instance (the least of three), which makes both contact modes' step matrices of h, or, *declared* (`prepared_step_size` = 1 ms), finds them made at fmi2ExitInitializationMode. *Heap*: glibc's heap in use by 1000 instances, divided, before and after their first step. No step after the first allocates (none at all with a declared step size): tests heap_calls.rs and malloc_calls.rs count it.\n").unwrap();
+    writeln!(real, "| model | library step [ns] | FMU step [ns] | FMU - library [ns] | worst step, voltage [us] (at step) | worst step, force [us] (at step) | force at h = 3.7e-4 s, mean / worst [us] | median step, voltage [ns] | first step, voltage [us] | first step, declared [us] | first step, force [us] | switches per run, voltage / force | heap per instance, initialised / after the first step [KiB] |").unwrap();
+    writeln!(
+        real,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    )
+    .unwrap();
+    let (mut worst_all, mut first_all, mut worst_gap, mut heap_worst, mut heap_stepped_worst) =
+        (0f64, 0f64, 0f64, 0f64, 0f64);
+    let (mut odd_force_worst, mut declared_worst) = (0f64, 0f64);
     for (k, id) in ModelId::ALL.into_iter().enumerate() {
         let api = Api::load(id);
         let library = hybrid_ns(id);
         let fixed = fmu_ns[k];
+        let ms = real_time::Steps::fixed(1e-3);
         let (wv, at_v, median_v, first_v, sw_v) =
-            real_time::worst_case(&api, id, real_time::Drive::Voltage);
-        let (wf, at_f, _, first_f, sw_f) = real_time::worst_case(&api, id, real_time::Drive::Force);
+            real_time::worst_case(&api, id, real_time::Drive::Voltage, ms);
+        let (wf, at_f, _, first_f, sw_f) =
+            real_time::worst_case(&api, id, real_time::Drive::Force, ms);
+        let (w_odd, _, _, _, _) = real_time::worst_case(
+            &api,
+            id,
+            real_time::Drive::Force,
+            real_time::Steps::fixed(3.7e-4),
+        );
+        let mean_odd = real_time::mean_step(&api, id, real_time::Drive::Force, 3.7e-4) / 1e3;
+        let (_, _, _, first_declared, _) = real_time::worst_case(
+            &api,
+            id,
+            real_time::Drive::Voltage,
+            real_time::Steps {
+                declared: true,
+                ..ms
+            },
+        );
         let (initialised, stepped) = real_time::heap_per_instance(&api);
         worst_all = worst_all.max(wv).max(wf);
         first_all = first_all.max(first_v).max(first_f);
         worst_gap = worst_gap.max(fixed - library);
         heap_worst = heap_worst.max(initialised);
+        heap_stepped_worst = heap_stepped_worst.max(stepped);
+        odd_force_worst = odd_force_worst.max(w_odd);
+        declared_worst = declared_worst.max(first_declared);
         let row = format!(
-            "| {id} | {library:.0} | {fixed:.0} | {:.0} | {wv:.1} ({at_v}) | {wf:.1} ({at_f}) | {median_v:.0} | {first_v:.0} | {first_f:.0} | {sw_v} / {sw_f} | {initialised:.1} / {stepped:.1} |",
+            "| {id} | {library:.0} | {fixed:.0} | {:.0} | {wv:.1} ({at_v}) | {wf:.1} ({at_f}) | {mean_odd:.2} / {w_odd:.1} | {median_v:.0} | {first_v:.0} | {first_declared:.1} | {first_f:.0} | {sw_v} / {sw_f} | {initialised:.1} / {stepped:.1} |",
             fixed - library
         );
         println!("{row}");
@@ -552,26 +588,23 @@ fn main() {
     }
     let verdict = |met: bool| if met { "met" } else { "not met" };
     let benchmark_fmu = fmu_ns[0];
-    let benchmark_new_h = ratios[0].3;
-    writeln!(real, "\nGoals of issue 26, as measured in this run:\n").unwrap();
-    writeln!(real, "- No heap call after the first step: tested (heap_calls.rs with a counting global allocator, malloc_calls.rs with an interposed malloc, both over every mode), not timed here.").unwrap();
-    writeln!(real, "- Worst step at a fixed h after the first at most 50 us: **{worst_all:.1} us at worst, {}**.", verdict(worst_all <= 50.0)).unwrap();
-    writeln!(
-        real,
-        "- First step at a new h under 5 ms: **{:.2} ms at worst, {}**.",
-        first_all / 1e3,
-        verdict(first_all < 5e3)
-    )
-    .unwrap();
-    writeln!(real, "- FMU step within 20 ns of the library step: **{worst_gap:.0} ns at worst, {}**; at most 70 ns for EwbBenchmark: **{benchmark_fmu:.0} ns, {}**.", verdict(worst_gap <= 20.0), verdict(benchmark_fmu <= 70.0)).unwrap();
-    writeln!(real, "- At most 12 KiB per initialised instance: **{heap_worst:.1} KiB at worst, {}**; 10,000 instances at least 4e6 steps/s: **{fleet_10k:.2e}, {}**.", verdict(heap_worst <= 12.0), verdict(fleet_10k >= 4e6)).unwrap();
-    writeln!(real, "- A new step size under 20 us for EwbBenchmark (the column *h changing every step*): **{benchmark_new_h:.0} us, {}**.", verdict(benchmark_new_h < 20.0)).unwrap();
+    let benchmark_bare = bares[0];
+    let changing_median = ratios.iter().fold(0f64, |m, r| m.max(r.3));
+    let changing_worst = ratios.iter().fold(0f64, |m, r| m.max(r.4));
+    writeln!(real, "\nGoals of issue 33, as measured in this run (the step's figures are those of the tables above):\n").unwrap();
+    writeln!(real, "- FMU step within 25 ns of the library step: **{worst_gap:.0} ns at worst, {}**; EwbBenchmark at most 6x its bare recurrence: **{:.1}x ({benchmark_fmu:.0} ns against {benchmark_bare:.1} ns), {}**. The FMI layer's fast path (item 1 of the issue) is not built: see *Where the time goes*.", verdict(worst_gap <= 25.0), benchmark_fmu / benchmark_bare, verdict(benchmark_fmu <= 6.0 * benchmark_bare)).unwrap();
+    writeln!(real, "- What the order buys shows through: EwbRom6's FMU step is **{:.2}x** EwbBenchmark's, where their bare recurrences are {:.2}x: **not met** while the layer's cost dominates.", fmu_ns[6] / fmu_ns[0], bares[6] / bares[0]).unwrap();
+    writeln!(real, "- At most 8 KiB per initialised instance and 12 KiB after the first step: **{heap_worst:.1} / {heap_stepped_worst:.1} KiB at worst, {} / {}**.", verdict(heap_worst <= 8.0), verdict(heap_stepped_worst <= 12.0)).unwrap();
+    writeln!(real, "- 10,000 instances of one design stepped in turn at least 3e6 steps/s: **{fleet_10k:.2e}, {}**.", verdict(fleet_10k >= 3e6)).unwrap();
+    writeln!(real, "- A step size that changes every step: median at most 100 us and none over 400 us: **{changing_median:.1} us median and {changing_worst:.1} us worst, at worst over the models, {}**.", verdict(changing_median <= 100.0 && changing_worst <= 400.0)).unwrap();
+    writeln!(real, "- Force mode at h = 3.7e-4 s as at h = T_ctrl: no heap call (tested, heap_calls.rs and malloc_calls.rs) and the worst step at most 50 us: **{odd_force_worst:.1} us, {}**.", verdict(odd_force_worst <= 50.0)).unwrap();
+    writeln!(real, "- The first step at a declared step size bounded as the others (50 us), with no heap call (tested): **{declared_worst:.1} us at worst, {}**.", verdict(declared_worst <= 50.0)).unwrap();
+    writeln!(real, "- Kept from issue 26: the worst step at a fixed h after the first at most 50 us: **{worst_all:.1} us at worst, {}**; the first step at a new h, undeclared, under 5 ms: **{:.2} ms at worst, {}**.", verdict(worst_all <= 50.0), first_all / 1e3, verdict(first_all < 5e3)).unwrap();
     println!("{real}");
 
     let worst_ratio = ratios.iter().map(|r| r.1).fold(0f64, f64::max);
     let best_ratio = ratios.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
     let rk_benchmark = ratios[0].2.unwrap_or(f64::NAN);
-    let slowest = ratios.iter().fold(0f64, |m, r| m.max(r.3));
     let mut goals = String::new();
     writeln!(
         goals,
@@ -586,7 +619,7 @@ fn main() {
         "- The cost independent of h once cached: **met** (see the step sizes above)."
     )
     .unwrap();
-    writeln!(goals, "- A new discretisation under 20 us: **met for ROMs 5 and 6 only, {slowest:.0} us at worst (ROM 3)**. What stands in the way: the double-double Taylor series and squarings of the augmented 6x6 or 7x7 matrix (the first-order-hold column included); twofloat's arithmetic calls the C library's fma, which is not inlined in a portable x86-64 build: built with `-C target-feature=+fma` the benchmark model's discretisation measured 36 us instead of 57 us (once, on this machine). Masters re-discretise only when h changes by more than 1e-9 (relative).").unwrap();
+    writeln!(goals, "- A new step size without a new discretisation: **met** since issue 33 (every size after the first is composed from the design's ladders: the column *h changing every step*). The first step size of an instance is discretised at its first step, or at fmi2ExitInitializationMode when declared.").unwrap();
     writeln!(goals, "- A step with no switch within 1.5x of the linear step (a held brake): **{worst_held:.2}x at worst, {}**.", if worst_held <= 1.5 { "met" } else { "not met" }).unwrap();
     writeln!(goals, "- A step with a switch under 50 us: **{worst_switch:.0} us at worst, {}** (one timing per step here; the section *Real time* takes the least of three runs, so that preemption does not count). Steps near X_w = 0 that the bound cannot clear are scanned without a switch (the column *scanned steps*); they are neither, and cost what the table says.", if worst_switch < 50.0 { "met" } else { "not met" }).unwrap();
     let rustc = std::process::Command::new("rustc")
@@ -601,12 +634,16 @@ fn main() {
          best of 5 repetitions, one core unless stated.\n\n\
          - **FMU step**: fmi2SetReal(V_m) + fmi2DoStep(h = 1 ms) + fmi2GetReal(F_c) through the \
          C ABI of the built library, warm cache, the paper design.\n\
-         - **h changing every step**: each step size differs from all cached ones by more than \
-         the reuse tolerance (1e-9), so every step computes a new discretisation (double-double \
-         Taylor series).\n\
-         - **memory / instance**: heap in use (glibc mallinfo2) by 10,000 instances, initialised \
-         and stepped once (their first step makes both contact modes' step matrices and \
-         halvings), divided.\n\
+         - **h changing every step**: h = 1 ms (0.5 + frac(k phi)), phi the golden ratio, under \
+         the bang-bang master of the section *Real time*: every step of a new size, composed from \
+         the design's exact steps of 2^k s (issue 33); the median and the worst of the least of \
+         three runs, step by step.\n\
+         - **instantiate + initialise + free**: with another instance of the design alive, whose \
+         ladders it shares; *first instance*: with none, so that it makes them (and its free \
+         releases them).\n\
+         - **memory / instance**: heap in use (glibc mallinfo2) by 10,000 instances of one \
+         design, initialised and stepped once (their first step makes both contact modes' step \
+         matrices of h; the ladders are shared), divided.\n\
          - **library step**: `Stepper::step` + `Stepper::outputs` in process, no FMI layer.\n\
          - **bare recurrence**: x <- A_d x + B_d u, y = C x + D u on the same matrices, plain f64 \
          (the limit of the approach; the FMU additionally keeps its state in double-double).\n\

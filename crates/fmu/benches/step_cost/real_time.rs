@@ -1,5 +1,7 @@
-//! The real-time figures of issue 26: the worst step at a fixed step size after the first,
-//! the first step at a new step size, and the heap of an instance before and after it.
+//! The real-time figures of issues 26 and 33: the worst step at a fixed step size after the
+//! first, at a step size that changes every step and in force mode at an h that does not fit
+//! T_ctrl, the first step at a new or a declared step size, and the heap of an instance
+//! before and after it.
 
 use super::Api;
 use ewb::ModelId;
@@ -17,14 +19,39 @@ pub enum Drive {
     Force,
 }
 
+/// How a run's master takes its steps.
+#[derive(Clone, Copy)]
+pub struct Steps {
+    /// The nominal step size [s].
+    pub h: f64,
+    /// Whether each step's size changes: h (0.5 + frac(k phi)), phi the golden ratio, as in
+    /// tests/real_time/scenarios.rs (`Clock::Changing`); t += that.
+    pub changing: bool,
+    /// Whether the importer declares h (`prepared_step_size`) before initialisation.
+    pub declared: bool,
+}
+
+impl Steps {
+    pub fn fixed(h: f64) -> Steps {
+        Steps {
+            h,
+            changing: false,
+            declared: false,
+        }
+    }
+}
+
 /// Per step of one run, ns; and the number of contact switches seen (sign changes of X_w).
-fn run(api: &Api, id: ModelId, drive: Drive, h: f64, steps: usize) -> (Vec<f64>, u64) {
+fn run(api: &Api, id: ModelId, drive: Drive, how: Steps, steps: usize) -> (Vec<f64>, u64) {
     let info = ewb::brake_fmu::info(id);
     let vr = |name| info.value_reference(name).unwrap().0;
     let force = matches!(drive, Drive::Force);
     let c = api.start_configured(
         &[("control", if force { 2 } else { 1 })],
-        &[("x_gap", if force { 1e-4 } else { 0.0 })],
+        &[
+            ("x_gap", if force { 1e-4 } else { 0.0 }),
+            ("prepared_step_size", if how.declared { how.h } else { 0.0 }),
+        ],
     );
     let (input, x_w, f_c) = (
         vr(if force { "F_req" } else { "V_m" }),
@@ -35,8 +62,16 @@ fn run(api: &Api, id: ModelId, drive: Drive, h: f64, steps: usize) -> (Vec<f64>,
     let mut times = Vec::with_capacity(steps);
     let (mut last_x, mut pushing, mut crossings) = (0.0f64, true, 0);
     let mut y = [0.0; 2];
+    let mut t = 0.0;
     for k in 0..steps {
-        let t = k as f64 * h;
+        let h = if how.changing {
+            how.h * (0.5 + (k as f64 * 0.618_033_988_749_895).fract())
+        } else {
+            how.h
+        };
+        if !how.changing {
+            t = k as f64 * h;
+        }
         let u = match drive {
             Drive::Voltage => {
                 pushing = (pushing && last_x < 5e-5) || last_x < -5e-5;
@@ -53,6 +88,7 @@ fn run(api: &Api, id: ModelId, drive: Drive, h: f64, steps: usize) -> (Vec<f64>,
             assert_eq!((api.get_real)(c, outputs.as_ptr(), 2, y.as_mut_ptr()), 0);
         }
         times.push(start.elapsed().as_secs_f64() * 1e9);
+        t += if how.changing { h } else { 0.0 };
         if k > 0 && (y[1] < 0.0) != (last_x < 0.0) {
             crossings += 1;
         }
@@ -65,9 +101,9 @@ fn run(api: &Api, id: ModelId, drive: Drive, h: f64, steps: usize) -> (Vec<f64>,
 
 /// One model's figures: (worst step after the first [us], the step at which it was, median
 /// step [ns], first step [us], switches per run), the least of three runs step by step.
-pub fn worst_case(api: &Api, id: ModelId, drive: Drive) -> (f64, usize, f64, f64, u64) {
-    let (h, steps) = (1e-3, 20_000);
-    let runs: Vec<(Vec<f64>, u64)> = (0..3).map(|_| run(api, id, drive, h, steps)).collect();
+pub fn worst_case(api: &Api, id: ModelId, drive: Drive, how: Steps) -> (f64, usize, f64, f64, u64) {
+    let steps = 20_000;
+    let runs: Vec<(Vec<f64>, u64)> = (0..3).map(|_| run(api, id, drive, how, steps)).collect();
     let least: Vec<f64> = (0..steps)
         .map(|k| runs.iter().map(|r| r.0[k]).fold(f64::INFINITY, f64::min))
         .collect();
@@ -103,4 +139,10 @@ pub fn heap_per_instance(api: &Api) -> (f64, f64) {
     }
     let kib = |bytes: usize| bytes as f64 / count as f64 / 1024.0;
     (kib(initialised - before), kib(stepped - before))
+}
+
+/// The mean step [ns] of one run of 20,000 steps at h (no least of three: a mean).
+pub fn mean_step(api: &Api, id: ModelId, drive: Drive, h: f64) -> f64 {
+    let (times, _) = run(api, id, drive, Steps::fixed(h), 20_000);
+    times[1..].iter().sum::<f64>() / (times.len() - 1) as f64
 }

@@ -62,9 +62,8 @@ pub fn terminals_and_icons(id: ModelId) -> Result<String, String> {
         .map_err(|e| e.to_string())
 }
 
-/// The number of variables all seven FMUs share at the start of their tables (the state
-/// derivatives of Model Exchange follow them, one per state of the model, then
-/// `prepared_step_size` and the variables of FMI 3.0 only).
+/// The number of variables all seven FMUs share (the state derivatives of Model Exchange
+/// follow them, one per state of the model, then the variables of FMI 3.0 only).
 pub fn common_variables() -> usize {
     info(ModelId::Benchmark)
         .variables

@@ -216,20 +216,8 @@ pub fn variables<M: Model>() -> Vec<Variable> {
     for gain in &GAINS {
         v.push(parameter(gain, &design.gains));
     }
-    // Model Exchange: the derivative of each state of this model, after the common table.
-    for &state in M::STATES {
-        // Every state is an output of the table above.
-        let Some(of) = v.iter().position(|x| x.name == state) else {
-            continue;
-        };
-        let (name, unit, _) = DERIVATIVES[output_index(state)];
-        v.push(
-            Variable::derivative_of(name, real(unit, None, None), ValueReference::at(of))
-                .described(format!("Time derivative of {state} (Model Exchange)")),
-        );
-    }
-    // Issue 33, after everything FMI 2.0 had (whose value references stay), before the
-    // variables of FMI 3.0 only, which the layer keeps last.
+    // Issue 33: at the end of the table the seven share, so that its value reference is the
+    // same in all of them (the state derivatives after it move by one).
     v.push(
         Variable::parameter(
             PREPARED_STEP_SIZE,
@@ -244,6 +232,18 @@ pub fn variables<M: Model>() -> Vec<Variable> {
                  exactly too",
         ),
     );
+    // Model Exchange: the derivative of each state of this model, after the common table.
+    for &state in M::STATES {
+        // Every state is an output of the table above.
+        let Some(of) = v.iter().position(|x| x.name == state) else {
+            continue;
+        };
+        let (name, unit, _) = DERIVATIVES[output_index(state)];
+        v.push(
+            Variable::derivative_of(name, real(unit, None, None), ValueReference::at(of))
+                .described(format!("Time derivative of {state} (Model Exchange)")),
+        );
+    }
     // FMI 3.0 only, after everything FMI 2.0 has: time, and the event indicator FMI 3.0
     // declares as a variable.
     v.push(Variable::time("s"));

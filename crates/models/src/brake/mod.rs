@@ -137,7 +137,7 @@ pub const COEFFICIENTS: &[&str] = &[
 ];
 
 /// One of the seven EWB models.
-pub trait Model {
+pub trait Model: 'static {
     /// The FMI modelIdentifier and command-line ID.
     const ID: ModelId;
     /// Names of the state variables, in the order of A's rows.
