@@ -80,8 +80,12 @@ def test_ewb_compare_equals_compare_roms(tmp_path, case):
         assert (r["id"], r["order"], r["neglects"]) == (p["id"], p["order"], p["neglects"])
         if p["rmse_resolved"]:
             resolved += 1
-            assert close(r["rmse_N"], p["rmse_N"], 1e-9), (r["id"], r["rmse_N"], p["rmse_N"])
-            assert close(r["rmse_pct"], p["rmse_pct"], 1e-9)
+            # Each side is exact to 5e-15 of the peak, the FMUs composing a new step length
+            # from their design's exact steps of 2^k s where the library discretises it
+            # (issue 33): two RMSEs agree to 1e-9 of themselves or to that resolution.
+            assert close(r["rmse_N"], p["rmse_N"], 1e-9, resolution), \
+                (r["id"], r["rmse_N"], p["rmse_N"])
+            assert close(r["rmse_pct"], p["rmse_pct"], 1e-9, 100 * resolution / peak)
         else:
             assert r["rmse_N"] <= resolution and p["rmse_N"] <= resolution
         assert close(r["max_abs_err_N"], p["max_abs_err_N"], 1e-9, resolution)

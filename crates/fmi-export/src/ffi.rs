@@ -211,11 +211,13 @@ pub(crate) unsafe fn with_parts<S: Model>(
             Status::Fatal
         }
     };
-    let records = component.instance.take_log();
-    // The flush, too, must not unwind into the caller.
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        send(component.logger, &component.name, records);
-    }));
+    if component.instance.has_log() {
+        let records = component.instance.take_log();
+        // The flush, too, must not unwind into the caller.
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            send(component.logger, &component.name, records);
+        }));
+    }
     status
 }
 

@@ -108,8 +108,6 @@ pub struct Instance<S: Model> {
     derivative_vrs: Vec<ValueReference>,
     /// FMI 3.0 Co-Simulation: what the importer asked for at instantiation.
     events: EventUse,
-    /// Each variable's base type, by value reference (what every get and set checks first).
-    base_types: Vec<crate::variables::BaseType>,
 }
 
 /// FMI 3.0 Co-Simulation: whether the importer uses Event Mode, and lets a step return early
@@ -137,7 +135,6 @@ impl<S: Model> Instance<S> {
         let rates = InputRates::hold(&info);
         let categories = vec![true; info.log_categories.len()];
         let derivative_vrs = info.derivatives();
-        let base_types = info.variables.iter().map(|v| v.kind.base_type()).collect();
         let mut instance = Instance {
             name: name.to_string(),
             interface,
@@ -156,7 +153,6 @@ impl<S: Model> Instance<S> {
             log: Vec::new(),
             derivative_vrs,
             events: EventUse::default(),
-            base_types,
         };
         instance.debug(Call::Instantiate, || ": instantiated".to_string());
         instance
@@ -210,6 +206,11 @@ impl<S: Model> Instance<S> {
     /// Takes the messages queued since the last call.
     pub fn take_log(&mut self) -> Vec<LogRecord> {
         std::mem::take(&mut self.log)
+    }
+
+    /// Whether the log holds messages (most calls log none).
+    pub fn has_log(&self) -> bool {
+        !self.log.is_empty()
     }
 
     /// Runs one call: checks once that the state allows it, then runs `body`. A fault is

@@ -9,26 +9,83 @@
 //! never by the calls between.
 
 use crate::model::{Model, info_of};
-use crate::variables::FmuInfo;
+use crate::variables::{BaseType, Causality, FmuInfo, Kind, ValueReference, Variability};
 use std::any::TypeId;
 use std::sync::{Arc, Mutex, PoisonError, Weak};
 
 /// A model type and an FMI version (2 or 3).
 type Key = (TypeId, u32);
 
-/// The tables in use.
-static SHARED: Mutex<Vec<(Key, Weak<FmuInfo>)>> = Mutex::new(Vec::new());
+/// A model's facts for one FMI version, with what every get and set asks of a value
+/// reference decided once.
+pub struct Table {
+    /// The facts and variables.
+    pub info: FmuInfo,
+    /// Each variable's base type, by value reference (one byte each: what every get and set
+    /// checks first).
+    base_types: Vec<BaseType>,
+    /// Whether a value reference is a continuous Real input without bounds: what fmi2SetReal
+    /// of a master's input sets at every step, in any state that allows the call, checked
+    /// only for being finite.
+    free_input: Vec<bool>,
+}
 
-fn registry() -> std::sync::MutexGuard<'static, Vec<(Key, Weak<FmuInfo>)>> {
+impl Table {
+    fn new(info: FmuInfo) -> Table {
+        let base_types = info.variables.iter().map(|v| v.kind.base_type()).collect();
+        let free_input = info
+            .variables
+            .iter()
+            .map(|v| {
+                v.causality == Causality::Input
+                    && v.variability == Variability::Continuous
+                    && matches!(
+                        v.kind,
+                        Kind::Real {
+                            min: None,
+                            max: None,
+                            ..
+                        }
+                    )
+            })
+            .collect();
+        Table {
+            info,
+            base_types,
+            free_input,
+        }
+    }
+
+    /// Whether every value reference is a variable of this base type.
+    pub fn all_of(&self, vrs: &[ValueReference], base: BaseType) -> bool {
+        vrs.iter()
+            .all(|vr| self.base_types.get(vr.index()) == Some(&base))
+    }
+
+    /// Whether every value reference is a free input (see [`Table::free_input`]).
+    pub fn all_free_inputs(&self, vrs: &[ValueReference]) -> bool {
+        vrs.iter()
+            .all(|vr| self.free_input.get(vr.index()) == Some(&true))
+    }
+}
+
+/// The tables in use.
+static SHARED: Mutex<Vec<(Key, Weak<Table>)>> = Mutex::new(Vec::new());
+
+fn registry() -> std::sync::MutexGuard<'static, Vec<(Key, Weak<Table>)>> {
     // Nothing under the lock panics; a poisoned list is still a valid list.
     SHARED.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
-/// An instance's share of its model's facts for its FMI version.
+/// An instance's share of its model's table for its FMI version. Its fields drop in their
+/// order: the share first, then the entry of a table that has no user left.
 pub struct SharedInfo {
-    key: Key,
-    info: Option<Arc<FmuInfo>>,
+    table: Arc<Table>,
+    _release: Release,
 }
+
+/// Removes its key's entry from the registry once the table has no user.
+struct Release(Key);
 
 impl SharedInfo {
     /// `S`'s facts as FMI `version` serves them ([`info_of`], without the variables of FMI 3.0
@@ -36,27 +93,29 @@ impl SharedInfo {
     pub fn of<S: Model>(version: u32) -> SharedInfo {
         let key = (TypeId::of::<S>(), version);
         let mut shared = registry();
-        if let Some(info) = shared
+        let live = shared
             .iter()
             .find(|(k, _)| *k == key)
-            .and_then(|(_, w)| w.upgrade())
-        {
-            return SharedInfo {
-                key,
-                info: Some(info),
-            };
-        }
-        let mut info = info_of::<S>();
-        if version < 3 {
-            info.variables.retain(|v| !v.fmi3_only);
-        }
-        let info = Arc::new(info);
-        shared.retain(|(k, w)| *k != key && w.strong_count() > 0);
-        shared.push((key, Arc::downgrade(&info)));
+            .and_then(|(_, w)| w.upgrade());
+        let table = live.unwrap_or_else(|| {
+            let mut info = info_of::<S>();
+            if version < 3 {
+                info.variables.retain(|v| !v.fmi3_only);
+            }
+            let table = Arc::new(Table::new(info));
+            shared.retain(|(k, _)| *k != key);
+            shared.push((key, Arc::downgrade(&table)));
+            table
+        });
         SharedInfo {
-            key,
-            info: Some(info),
+            table,
+            _release: Release(key),
         }
+    }
+
+    /// The table with its per-reference facts.
+    pub fn table(&self) -> &Table {
+        &self.table
     }
 }
 
@@ -64,41 +123,19 @@ impl std::ops::Deref for SharedInfo {
     type Target = FmuInfo;
 
     fn deref(&self) -> &FmuInfo {
-        // Some until the drop.
-        self.info
-            .as_deref()
-            .expect("a shared table is held until it is dropped")
+        &self.table.info
     }
 }
 
-impl Clone for SharedInfo {
-    fn clone(&self) -> Self {
-        SharedInfo {
-            key: self.key,
-            info: self.info.clone(),
-        }
-    }
-}
-
-impl Drop for SharedInfo {
-    /// The last share removes the table from the registry (and the registry's allocation with
-    /// its last entry); any other share only counts down, without the lock.
+impl Drop for Release {
+    /// After the share it belongs to: the entry of a table left without users goes (and the
+    /// registry's allocation with its last entry). Taken at an instance's free only.
     fn drop(&mut self) {
-        let Some(share) = self.info.take() else {
-            return;
-        };
-        let Some(info) = Arc::into_inner(share) else {
-            return;
-        };
         let mut shared = registry();
-        // Another instance may have built a new table of this key since: only a dead entry
-        // is this one's.
-        shared.retain(|(k, w)| *k != self.key || w.strong_count() > 0);
+        shared.retain(|(k, w)| *k != self.0 || w.strong_count() > 0);
         if shared.is_empty() {
             *shared = Vec::new();
         }
-        drop(shared);
-        drop(info);
     }
 }
 

@@ -12,12 +12,10 @@ use std::ffi::CStr;
 impl<S: Model> Instance<S> {
     /// Checks value references against the table and the base type of the call.
     pub(super) fn lookup(&self, vrs: &[ValueReference], base: BaseType) -> Outcome {
-        // The common case, checked on the instance's compact array of base types (one byte
-        // per variable, not the table's variables): every value reference known and of `base`.
-        if vrs
-            .iter()
-            .all(|vr| self.base_types.get(vr.index()) == Some(&base))
-        {
+        // The common case, checked on the shared table's compact array of base types (one
+        // byte per variable, not the table's variables): every value reference known and of
+        // `base`.
+        if self.info.table().all_of(vrs, base) {
             return Ok(Status::Ok);
         }
         for &vr in vrs {
@@ -138,6 +136,19 @@ impl<S: Model> Instance<S> {
         value: impl Fn(usize) -> Value,
         call: Call,
     ) -> Outcome {
+        // The per-step call: finite values of continuous Real inputs without bounds, which
+        // the state (checked by `run`) allows to set and which change nothing but themselves.
+        if base == BaseType::Real
+            && self.info.table().all_free_inputs(vrs)
+            && (0..vrs.len()).all(|k| matches!(value(k), Value::Real(x) if x.is_finite()))
+        {
+            for (k, &vr) in vrs.iter().enumerate() {
+                self.values.set(vr, value(k));
+            }
+            self.take_notes(call);
+            self.debug(call, || format!(": {} value(s) set", vrs.len()));
+            return Ok(Status::Ok);
+        }
         self.lookup(vrs, base)?;
         let new = || vrs.iter().enumerate().map(|(k, &vr)| (vr, value(k)));
         // First every value on its own; nothing is taken yet.
