@@ -5,8 +5,8 @@
 //! The tables live in a registry of weak references, keyed by the model's type and the FMI
 //! version; the last instance to go removes its table, and the registry's allocation with
 //! the last entry, so that nothing is left after the last fmi2FreeInstance and the library's
-//! unloading. Its lock is taken at instantiation and when a table's last user drops it,
-//! never by the calls between.
+//! unloading. Its lock is taken at instantiation and at an instance's free, never by the
+//! calls between.
 
 use crate::model::{Model, info_of};
 use crate::variables::{BaseType, Causality, FmuInfo, Kind, ValueReference, Variability};
@@ -62,7 +62,8 @@ impl Table {
             .all(|vr| self.base_types.get(vr.index()) == Some(&base))
     }
 
-    /// Whether every value reference is a free input (see [`Table::free_input`]).
+    /// Whether every value reference is a free input: a continuous Real input without
+    /// bounds.
     pub fn all_free_inputs(&self, vrs: &[ValueReference]) -> bool {
         vrs.iter()
             .all(|vr| self.free_input.get(vr.index()) == Some(&true))
@@ -137,14 +138,6 @@ impl Drop for Release {
             *shared = Vec::new();
         }
     }
-}
-
-/// How many tables are in use (for tests of the sharing).
-pub fn tables_in_use() -> usize {
-    registry()
-        .iter()
-        .filter(|(_, w)| w.strong_count() > 0)
-        .count()
 }
 
 #[cfg(test)]

@@ -462,7 +462,7 @@ impl Stepper {
     /// Advances the state over tau, a part of a step (up to a contact switch, or between two
     /// ECU instants): one exact step where tau is a cached size, else the sum of the exact
     /// steps of tau's binary digits from the shared ladder (taken now if the stepper has none
-    /// yet), else (a time of 128 s or more, or a model without a ladder) its own
+    /// yet), else (a time of 2 s or more, or a model without a ladder) its own
     /// discretisation. Exact for any tau, at the cost of a few dozen multiplications of the
     /// state. On error the state is unchanged.
     pub fn step_part(&mut self, u: f64, du: f64, tau: f64) -> Result<(), DiscretizeError> {
