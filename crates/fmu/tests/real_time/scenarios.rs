@@ -21,6 +21,40 @@ pub struct Calls {
     pub free: Free,
 }
 
+impl Calls {
+    /// A Co-Simulation instance named `name` of the FMU whose GUID is `guid`; the strings
+    /// are made by the caller, outside any count of heap calls.
+    ///
+    /// # Safety
+    /// The calls are one FMU library's; the instance is freed by `free`.
+    unsafe fn instantiate_cs(
+        &self,
+        name: &std::ffi::CStr,
+        guid: &std::ffi::CStr,
+        callbacks: &fmi2CallbackFunctions,
+    ) -> fmi2Component {
+        // SAFETY: valid strings and callbacks, as fmi2Instantiate takes them.
+        unsafe {
+            (self.instantiate)(
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                c"file:///nowhere".as_ptr(),
+                callbacks,
+                0,
+                0,
+            )
+        }
+    }
+}
+
+/// The value reference of the variable `name` of brake `info`.
+fn value_reference(info: &ewb::fmi::variables::FmuInfo, name: &str) -> u32 {
+    info.value_reference(name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .0
+}
+
 /// How a scenario commands the brake.
 #[derive(Clone, Copy, Debug)]
 pub enum Drive {
@@ -182,12 +216,7 @@ pub struct Run {
 /// every value reference and buffer is made before.
 pub fn run(calls: Calls, id: ModelId, scenario: Scenario, count: &dyn Fn(bool) -> u64) -> Run {
     let info = ewb::brake_fmu::info(id);
-    let vr = |name: &str| {
-        info.variables
-            .iter()
-            .position(|v| v.name == name)
-            .unwrap_or_else(|| panic!("no variable {name}")) as u32
-    };
+    let vr = |name: &str| value_reference(&info, name);
     let (v_m, f_req, x_w, f_c, v_drive) =
         (vr("V_m"), vr("F_req"), vr("X_w"), vr("F_c"), vr("V_drive"));
     let (contact, control, x_gap) = (vr("contact"), vr("control"), vr("x_gap"));
@@ -199,15 +228,7 @@ pub fn run(calls: Calls, id: ModelId, scenario: Scenario, count: &dyn Fn(bool) -
     // SAFETY: valid strings and callbacks; the component is used only while it lives, with
     // arrays of the lengths given.
     unsafe {
-        let c = (calls.instantiate)(
-            name.as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            c"file:///nowhere".as_ptr(),
-            &callbacks,
-            0,
-            0,
-        );
+        let c = calls.instantiate_cs(&name, &guid, &callbacks);
         assert!(!c.is_null(), "{id}: instantiation failed");
         let ok = fmi2Status_fmi2OK;
         assert_eq!((calls.set_integer)(c, &contact, 1, &scenario.contact), ok);
@@ -336,12 +357,7 @@ pub fn fleet(
     count: &dyn Fn(bool) -> u64,
 ) -> Fleet {
     let info = ewb::brake_fmu::info(id);
-    let vr = |name: &str| {
-        info.variables
-            .iter()
-            .position(|v| v.name == name)
-            .unwrap_or_else(|| panic!("no variable {name}")) as u32
-    };
+    let vr = |name: &str| value_reference(&info, name);
     let (v_m, x_w) = (vr("V_m"), vr("X_w"));
     let guid = std::ffi::CString::new(info.guid.clone()).unwrap();
     let callbacks = ewb_test_support::fmi2::callbacks();
@@ -354,15 +370,7 @@ pub fn fleet(
         for k in 0..size {
             let name = std::ffi::CString::new(format!("fleet {id} {k}")).unwrap();
             count(true);
-            let c = (calls.instantiate)(
-                name.as_ptr(),
-                fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                c"file:///nowhere".as_ptr(),
-                &callbacks,
-                0,
-                0,
-            );
+            let c = calls.instantiate_cs(&name, &guid, &callbacks);
             assert!(!c.is_null(), "{id}: instantiation {k} failed");
             assert_eq!((calls.setup)(c, 0, 0.0, 0.0, 0, 0.0), ok);
             assert_eq!((calls.enter_init)(c), ok);
