@@ -440,12 +440,15 @@ impl Stepper {
         if !(h.is_finite() && h > 0.0) {
             return Err(DiscretizeError::BadStep(h));
         }
-        let i = match self.cached(h) {
-            Some(i) => i,
-            None if self.cache.is_empty() || !self.composes(h) => self.prepare(h)?,
-            None => return self.step_part(u, du, h),
+        let (hi, lo) = match self.cached(h) {
+            Some(i) => self.advanced_state(&self.cache[i].step, u, du, h)?,
+            None if self.cache.is_empty() || !self.composes(h) => {
+                let i = self.prepare(h)?;
+                self.advanced_state(&self.cache[i].step, u, du, h)?
+            }
+            // Looked up once: not again through `step_part`.
+            None => self.composed_state(u, du, h)?,
         };
-        let (hi, lo) = self.advanced_state(&self.cache[i].step, u, du, h)?;
         self.x = hi;
         self.x_lo = lo;
         Ok(())

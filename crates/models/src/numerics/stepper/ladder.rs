@@ -9,7 +9,7 @@
 //! registry's lock is taken when a ladder is shared and when its last user drops it, never
 //! on a step.
 
-use super::{MAX_ORDER, Step};
+use super::Step;
 use crate::numerics::discretize::{DiscretizeError, discretize_with_halvings};
 use nalgebra::{DMatrix, DVector};
 use std::collections::BTreeMap;
@@ -99,8 +99,6 @@ fn rungs(a: &DMatrix<f64>, b: &DVector<f64>) -> Option<Box<[Step]>> {
         let count = (top - BOTTOM) as usize;
         match discretize_with_halvings(a, b, h, count) {
             Ok((whole, halvings)) => {
-                let n = whole.a_d.nrows();
-                debug_assert!(n <= MAX_ORDER);
                 return Some(
                     std::iter::once(&whole)
                         .chain(&halvings)
