@@ -126,6 +126,16 @@ impl<S: Model> Instance<S> {
         Ok(Status::Ok)
     }
 
+    /// Takes values that change nothing but themselves (inputs, and FMI 3.0's states in
+    /// Continuous-Time Mode), checked already: the model's notes on them follow.
+    fn take_inputs(&mut self, vrs: &[ValueReference], value: &impl Fn(usize) -> Value, call: Call) {
+        for (k, &vr) in vrs.iter().enumerate() {
+            self.values.set(vr, value(k));
+        }
+        self.take_notes(call);
+        self.debug(call, || format!(": {} value(s) set", vrs.len()));
+    }
+
     /// fmi2SetReal, fmi2SetInteger, fmi2SetBoolean and fmi2SetString: all values are checked
     /// before any is taken, so that a refused call changes nothing. `value(k)` is the new
     /// value of `vrs[k]`, of the call's base type.
@@ -142,11 +152,7 @@ impl<S: Model> Instance<S> {
             && self.info.table().all_free_inputs(vrs)
             && (0..vrs.len()).all(|k| matches!(value(k), Value::Real(x) if x.is_finite()))
         {
-            for (k, &vr) in vrs.iter().enumerate() {
-                self.values.set(vr, value(k));
-            }
-            self.take_notes(call);
-            self.debug(call, || format!(": {} value(s) set", vrs.len()));
+            self.take_inputs(vrs, &value, call);
             return Ok(Status::Ok);
         }
         self.lookup(vrs, base)?;
@@ -221,11 +227,7 @@ impl<S: Model> Instance<S> {
         if !parameters_changed {
             // Inputs alone cannot make the design invalid: the per-step fmi2SetReal of an
             // input costs no check of the design.
-            for (vr, value) in new() {
-                self.values.set(vr, value);
-            }
-            self.take_notes(call);
-            self.debug(call, || format!(": {} value(s) set", vrs.len()));
+            self.take_inputs(vrs, &value, call);
             return Ok(Status::Ok);
         }
         // Then the design as a whole, on a copy.
