@@ -168,6 +168,24 @@ impl Layout {
         p
     }
 
+    /// Prepares the step size the importer declared (`prepared_step_size`; none if 0).
+    pub(super) fn prepare_declared(
+        &self,
+        stepper: &mut HybridStepper,
+        values: &Values,
+    ) -> Result<(), String> {
+        let h = values.real(self.prepared_step_size);
+        if h > 0.0 {
+            stepper.prepare_step_size(h).map_err(|e| {
+                format!(
+                    "{} = {h:?} s cannot be prepared: {e}",
+                    table::PREPARED_STEP_SIZE
+                )
+            })?;
+        }
+        Ok(())
+    }
+
     /// n_faces * mu * r_eff [m]: T_b per unit F_c.
     pub(super) fn torque_per_force(&self, values: &Values, p: &Parameters) -> f64 {
         f64::from(values.integer(self.n_faces)) * p.mu * values.real(self.r_eff)

@@ -250,15 +250,7 @@ impl<M: Model> FmuModel for BrakeFmu<M> {
         // Every instance of this design shares its ladders: no step after the first
         // discretises, whatever its size; a declared step size is prepared now.
         stepper.share_ladders();
-        let h = values.real(layout.prepared_step_size);
-        if h > 0.0 {
-            stepper.prepare_step_size(h).map_err(|e| {
-                format!(
-                    "{} = {h:?} s cannot be prepared: {e}",
-                    table::PREPARED_STEP_SIZE
-                )
-            })?;
-        }
+        layout.prepare_declared(&mut stepper, values)?;
         Ok(BrakeFmu {
             pads: stepper.pads(),
             stepper,
@@ -362,11 +354,8 @@ impl<M: Model> FmuModel for BrakeFmu<M> {
         debug_assert_eq!(info.variables.len(), self.layout.roles.len());
         let mut stepper = self.stepper.clone();
         stepper.retarget(M::ID, &p).map_err(|e| e.to_string())?;
-        let h = values.real(self.layout.prepared_step_size);
-        if h > 0.0 {
-            // As `new` does; a size that cannot be prepared is then discretised at its step.
-            stepper.prepare_step_size(h).ok();
-        }
+        // As `new` does; a size that cannot be prepared is then discretised at its step.
+        self.layout.prepare_declared(&mut stepper, values).ok();
         self.stepper = stepper;
         self.paper = [
             M::state_space_in(&p, Pads::Contact),
