@@ -64,14 +64,13 @@ fn run(api: &Api, id: ModelId, drive: Drive, how: Steps, steps: usize) -> (Vec<f
     let mut y = [0.0; 2];
     let mut t = 0.0;
     for k in 0..steps {
+        // A changing step adds up its time; a fixed one is at k h.
         let h = if how.changing {
             how.h * (0.5 + (k as f64 * 0.618_033_988_749_895).fract())
         } else {
+            t = k as f64 * how.h;
             how.h
         };
-        if !how.changing {
-            t = k as f64 * h;
-        }
         let u = match drive {
             Drive::Voltage => {
                 pushing = (pushing && last_x < 5e-5) || last_x < -5e-5;
@@ -88,7 +87,9 @@ fn run(api: &Api, id: ModelId, drive: Drive, how: Steps, steps: usize) -> (Vec<f
             assert_eq!((api.get_real)(c, outputs.as_ptr(), 2, y.as_mut_ptr()), 0);
         }
         times.push(start.elapsed().as_secs_f64() * 1e9);
-        t += if how.changing { h } else { 0.0 };
+        if how.changing {
+            t += h;
+        }
         if k > 0 && (y[1] < 0.0) != (last_x < 0.0) {
             crossings += 1;
         }
