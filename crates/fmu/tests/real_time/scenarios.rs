@@ -346,7 +346,7 @@ pub struct Fleet {
     pub lifted: u64,
 }
 
-/// `size` instances of brake `id` (the default design), stepped in turn at 1 ms, each by the
+/// `size` instances of brake `id` (the default design with D_m 0.1 % up), stepped in turn at 1 ms, each by the
 /// bang-bang master of [`Drive::Voltage`] at ±12 V, switching at ±0.01 mm (lift-off and
 /// re-contact), `rounds` steps each.
 pub fn fleet(
@@ -358,7 +358,7 @@ pub fn fleet(
 ) -> Fleet {
     let info = ewb::brake_fmu::info(id);
     let vr = |name: &str| value_reference(&info, name);
-    let (v_m, x_w) = (vr("V_m"), vr("X_w"));
+    let (v_m, x_w, d_m) = (vr("V_m"), vr("X_w"), vr("D_m"));
     let guid = std::ffi::CString::new(info.guid.clone()).unwrap();
     let callbacks = ewb_test_support::fmi2::callbacks();
     let ok = fmi2Status_fmi2OK;
@@ -374,6 +374,12 @@ pub fn fleet(
             assert!(!c.is_null(), "{id}: instantiation {k} failed");
             assert_eq!((calls.setup)(c, 0, 0.0, 0.0, 0, 0.0), ok);
             assert_eq!((calls.enter_init)(c), ok);
+            // A design of the fleet's own, so that no other test of the process holds its
+            // ladders (tests run in parallel threads): the motor's friction 0.1 % up.
+            let mut friction = 0.0;
+            assert_eq!((calls.get_real)(c, &d_m, 1, &mut friction), ok);
+            friction *= 1.001;
+            assert_eq!((calls.set_real)(c, &d_m, 1, &friction), ok);
             assert_eq!((calls.exit_init)(c), ok);
             let made = count(false);
             if k == 0 {
