@@ -25,6 +25,7 @@ pub mod ecu;
 pub mod hybrid;
 pub mod numerics;
 pub mod settings;
+pub mod shared;
 pub mod vehicle;
 
 pub use brake::parameters::{Actuation, Pads, Parameters};

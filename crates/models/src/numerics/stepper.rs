@@ -12,6 +12,7 @@
 use crate::brake::{MAX_ORDER, OUTPUTS, Realization, StateSpace};
 use crate::numerics::discretize::{Discretization, DiscretizeError, discretize};
 use crate::numerics::double_double;
+use crate::shared::{Registry, Shared};
 use nalgebra::DVector;
 
 /// How many step sizes are kept. A stepper discretises its first step size and those it is
@@ -38,18 +39,16 @@ struct Step {
     a_d_minus_identity: [[f64; MAX_ORDER]; MAX_ORDER],
     b_hold: [f64; MAX_ORDER],
     b_ramp: [f64; MAX_ORDER],
-    last_use: u64,
 }
 
 impl Step {
-    fn new(d: &Discretization, last_use: u64) -> Step {
+    fn new(d: &Discretization) -> Step {
         let n = d.a_d.nrows();
         let mut s = Step {
             h: d.h,
             a_d_minus_identity: [[0.0; MAX_ORDER]; MAX_ORDER],
             b_hold: [0.0; MAX_ORDER],
             b_ramp: [0.0; MAX_ORDER],
-            last_use,
         };
         for i in 0..n {
             for j in 0..n {
@@ -71,10 +70,23 @@ struct Continuous {
     d: [f64; OUTPUTS.len()],
 }
 
-/// A cached step size: its exact step matrices.
+/// The step matrices of a model (the bits of its A and B, as the ladders') and a step size
+/// (its bits), shared by every stepper that has discretised that size (issue 33): the
+/// instances of one design in a library make them once.
+type StepKey = (ladder::Key, u64);
+
+static STEPS: Registry<StepKey, Step> = Registry::new();
+
+/// How many step sizes of models have their matrices in use (for tests of the sharing).
+pub fn steps_in_use() -> usize {
+    STEPS.in_use()
+}
+
+/// A cached step size: its exact step matrices, and when the stepper last used them.
 #[derive(Clone, Debug, PartialEq)]
 struct Cached {
-    step: Step,
+    step: Shared<StepKey, Step>,
+    last_use: u64,
 }
 
 /// A state in double-double, x = hi + lo: what a trial step returns without changing the
@@ -91,7 +103,9 @@ pub struct Stepper {
     /// Shared by copies (a hybrid step copies the stepper to try a crossing).
     model: std::sync::Arc<StateSpace>,
     to_state: Option<std::sync::Arc<nalgebra::DMatrix<f64>>>,
-    continuous: Continuous,
+    /// Shared by copies, as the model: every instance of a design steps a copy of one
+    /// stepper, so that a fleet's steps read one copy of these from the cache.
+    continuous: std::sync::Arc<Continuous>,
     n: usize,
     /// The state in double-double: x = x + x_lo, |x_lo| <= ulp(x) / 2.
     x: [f64; MAX_ORDER],
@@ -108,7 +122,7 @@ pub struct Stepper {
     /// P^-1 (P_o - P) for the other contact mode's stepping coordinates P_o where they
     /// differ from these (ROM 3): made once, so that a switch carries the state over without
     /// a factorisation (or an allocation).
-    carry: Option<[[f64; MAX_ORDER]; MAX_ORDER]>,
+    carry: Option<std::sync::Arc<[[f64; MAX_ORDER]; MAX_ORDER]>>,
 }
 
 impl Stepper {
@@ -141,7 +155,7 @@ impl Stepper {
         Stepper {
             model: std::sync::Arc::new(model),
             to_state: to_state.map(std::sync::Arc::new),
-            continuous: c,
+            continuous: std::sync::Arc::new(c),
             n,
             x: [0.0; MAX_ORDER],
             x_lo: [0.0; MAX_ORDER],
@@ -160,7 +174,7 @@ impl Stepper {
     /// rung overflows keeps discretising.
     pub fn share_ladder(&mut self) {
         if self.ladder.is_none() {
-            self.ladder = ladder::SharedLadder::of(&self.model.a, &self.model.b);
+            self.ladder = Some(ladder::SharedLadder::of(&self.model.a, &self.model.b));
         }
     }
 
@@ -299,7 +313,8 @@ impl Stepper {
         self.x = other.x;
         self.x_lo = other.x_lo;
         // None where the coordinates are the same (or P is singular), as `correction_from`.
-        if let Some(correction) = self.carry {
+        // A copy, not a clone of the shared Arc: no count touched on a switch.
+        if let Some(correction) = self.carry.as_deref().copied() {
             self.correct_by(&correction, &other.x);
         }
     }
@@ -307,7 +322,7 @@ impl Stepper {
     /// Makes the correction [`switch_from`](Self::switch_from) applies to states of `other`
     /// (the other contact mode's stepper) once, here.
     pub fn expect_states_from(&mut self, other: &Stepper) {
-        self.carry = self.correction_from(other);
+        self.carry = self.correction_from(other).map(std::sync::Arc::new);
     }
 
     /// x += correction z: dz summed in the column order of a matrix-vector product.
@@ -371,7 +386,7 @@ impl Stepper {
             .cache
             .iter()
             .position(|c| (h - c.step.h).abs() <= STEP_TOLERANCE * c.step.h)?;
-        self.cache[i].step.last_use = self.uses;
+        self.cache[i].last_use = self.uses;
         Some(i)
     }
 
@@ -384,10 +399,16 @@ impl Stepper {
         if let Some(i) = self.cached(h) {
             return Ok(i);
         }
-        let d = discretize(&self.model.a, &self.model.b, h)?;
+        // Exactly h's bits: a size within the tolerance of another's would step other bits
+        // than the stepper's own discretisation, depending on which instances came first.
+        let (a, b) = (&self.model.a, &self.model.b);
+        let step = STEPS.share((ladder::key_of(a, b), h.to_bits()), || {
+            discretize(a, b, h).map(|d| Step::new(&d))
+        })?;
         self.discretizations += 1;
         let entry = Cached {
-            step: Step::new(&d, self.uses),
+            step,
+            last_use: self.uses,
         };
         if self.cache.len() < CACHE_SIZE {
             self.cache.push(entry);
@@ -397,7 +418,7 @@ impl Stepper {
                 .cache
                 .iter()
                 .enumerate()
-                .min_by_key(|(_, c)| c.step.last_use)
+                .min_by_key(|(_, c)| c.last_use)
                 .expect("the cache is full, so not empty");
             self.cache[i] = entry;
             Ok(i)
@@ -409,7 +430,7 @@ impl Stepper {
     /// sum of the ladder's), so a saved state carries them.
     pub fn cached_sizes(&self) -> Vec<f64> {
         let mut entries: Vec<&Cached> = self.cache.iter().collect();
-        entries.sort_by_key(|c| c.step.last_use);
+        entries.sort_by_key(|c| c.last_use);
         entries.iter().map(|c| c.step.h).collect()
     }
 

@@ -3,17 +3,15 @@
 //! a piece between two ECU instants or the part of a step up to a contact switch is a sum of
 //! these steps, made with no discretisation and no allocation.
 //!
-//! The ladders live in a registry of weak references, keyed by the model's matrices bit for
-//! bit: the steppers of every instance of one design (in one library) share one ladder, and
-//! the last of them to go removes it, so that nothing is left once no stepper needs it. The
-//! registry's lock is taken when a ladder is shared and when its last user drops it, never
-//! on a step.
+//! The ladders live in a [`Registry`], keyed by the model's matrices bit for bit: the
+//! steppers of every instance of one design (in one library) share one ladder, and the last
+//! of them to go removes it. The registry's lock is taken when a ladder is shared and when
+//! its last user drops it, never on a step.
 
 use super::Step;
 use crate::numerics::discretize::{DiscretizeError, discretize_with_halvings};
+use crate::shared::{Registry, Shared};
 use nalgebra::{DMatrix, DVector};
-use std::collections::BTreeMap;
-use std::sync::{Arc, Mutex, PoisonError, Weak};
 
 /// The longest rung: 1 s. A time of 2 s or more is not composed from the ladder (it is
 /// discretised on its own): over many seconds the roundings of the rungs of a barely damped
@@ -33,7 +31,6 @@ const TOP_DROP: i32 = 8;
 /// The exact steps of 2^top, 2^(top-1), ..., 2^BOTTOM s of one model.
 #[derive(Debug)]
 pub(super) struct Ladder {
-    key: Key,
     /// Longest first.
     pub(super) rungs: Box<[Step]>,
 }
@@ -45,48 +42,37 @@ impl Ladder {
     }
 }
 
-/// The bits of n, A and B: two models share a ladder only if these are equal.
-type Key = Vec<u64>;
+/// The bits of n, A and B: two models share a ladder (and step matrices) only if these are
+/// equal.
+pub(super) type Key = Vec<u64>;
 
-fn key_of(a: &DMatrix<f64>, b: &DVector<f64>) -> Key {
+pub(super) fn key_of(a: &DMatrix<f64>, b: &DVector<f64>) -> Key {
     std::iter::once(a.nrows() as u64)
         .chain(a.iter().chain(b.iter()).map(|v| v.to_bits()))
         .collect()
 }
 
-/// The ladders in use, by model. Empty (and holding no allocation) when none is.
-static SHARED: Mutex<BTreeMap<Key, Weak<Ladder>>> = Mutex::new(BTreeMap::new());
-
-fn registry() -> std::sync::MutexGuard<'static, BTreeMap<Key, Weak<Ladder>>> {
-    // Nothing under the lock panics; a poisoned map is still a valid map.
-    SHARED.lock().unwrap_or_else(PoisonError::into_inner)
-}
+/// The ladders in use, by model.
+static LADDERS: Registry<Key, Option<Ladder>> = Registry::new();
 
 /// A stepper's share of its model's ladder.
-#[derive(Debug)]
-pub(super) struct SharedLadder(Option<Arc<Ladder>>);
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct SharedLadder(Shared<Key, Option<Ladder>>);
 
 impl SharedLadder {
     /// The ladder of the model (A, B): the one in use, or made now (about as long as one
-    /// step size's discretisation with its halvings). `None` if even its shortest rungs
-    /// overflow (a model whose matrices are not finite).
-    pub(super) fn of(a: &DMatrix<f64>, b: &DVector<f64>) -> Option<SharedLadder> {
-        let key = key_of(a, b);
-        let mut shared = registry();
-        if let Some(ladder) = shared.get(&key).and_then(Weak::upgrade) {
-            return Some(SharedLadder(Some(ladder)));
-        }
-        let rungs = rungs(a, b)?;
-        let ladder = Arc::new(Ladder {
-            key: key.clone(),
-            rungs,
+    /// step size's discretisation with its halvings).
+    pub(super) fn of(a: &DMatrix<f64>, b: &DVector<f64>) -> SharedLadder {
+        let made: Result<_, std::convert::Infallible> = LADDERS.share(key_of(a, b), || {
+            Ok(rungs(a, b).map(|rungs| Ladder { rungs }))
         });
-        shared.insert(key, Arc::downgrade(&ladder));
-        Some(SharedLadder(Some(ladder)))
+        let Ok(shared) = made;
+        SharedLadder(shared)
     }
 
+    /// `None` if even its shortest rungs overflow (a model whose matrices are not finite).
     pub(super) fn ladder(&self) -> Option<&Ladder> {
-        self.0.as_deref()
+        self.0.as_ref()
     }
 }
 
@@ -102,7 +88,7 @@ fn rungs(a: &DMatrix<f64>, b: &DVector<f64>) -> Option<Box<[Step]>> {
                 return Some(
                     std::iter::once(&whole)
                         .chain(&halvings)
-                        .map(|d| Step::new(d, 0))
+                        .map(Step::new)
                         .collect(),
                 );
             }
@@ -113,49 +99,7 @@ fn rungs(a: &DMatrix<f64>, b: &DVector<f64>) -> Option<Box<[Step]>> {
     None
 }
 
-impl Clone for SharedLadder {
-    fn clone(&self) -> Self {
-        SharedLadder(self.0.clone())
-    }
-}
-
-impl PartialEq for SharedLadder {
-    /// One model, one ladder: equal models have equal rungs.
-    fn eq(&self, other: &Self) -> bool {
-        match (&self.0, &other.0) {
-            (Some(a), Some(b)) => a.key == b.key,
-            (None, None) => true,
-            _ => false,
-        }
-    }
-}
-
-impl Drop for SharedLadder {
-    /// The last share removes the ladder from the registry (and the registry's allocation
-    /// with its last entry); any other share only counts down, without the lock.
-    fn drop(&mut self) {
-        let Some(share) = self.0.take() else {
-            return;
-        };
-        let Some(ladder) = Arc::into_inner(share) else {
-            return;
-        };
-        let mut shared = registry();
-        // Another stepper may have made a new ladder of this model since: only a dead entry
-        // is this one's.
-        if shared
-            .get(&ladder.key)
-            .is_some_and(|w| w.strong_count() == 0)
-        {
-            shared.remove(&ladder.key);
-        }
-        if shared.is_empty() {
-            *shared = BTreeMap::new();
-        }
-    }
-}
-
 /// How many ladders are in use (for tests of the sharing).
 pub fn ladders_in_use() -> usize {
-    registry().values().filter(|w| w.strong_count() > 0).count()
+    LADDERS.in_use()
 }
