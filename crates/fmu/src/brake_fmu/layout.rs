@@ -1,6 +1,7 @@
 //! The variables the glue uses, found by name in the table once, and the design they give.
 
 use super::*;
+use ewb_models::shared::{Registry, Shared};
 
 /// What a variable of the table is to the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,7 +44,20 @@ pub(super) struct Layout {
     pub(super) roles: Vec<Role>,
 }
 
+/// The layouts in use, by model and table (FMI 3.0's has variables of its own): one per
+/// library and FMI version, whatever the number of instances.
+static LAYOUTS: Registry<(&'static str, usize), Layout> = Registry::new();
+
+pub(super) type SharedLayout = Shared<(&'static str, usize), Layout>;
+
 impl Layout {
+    /// The layout of model M's table `info`: the one in use, or found now.
+    pub(super) fn shared<M: Model>(info: &FmuInfo) -> ModelResult<SharedLayout> {
+        LAYOUTS.share((info.model_identifier, info.variables.len()), || {
+            Layout::of::<M>(info)
+        })
+    }
+
     pub(super) fn of<M: Model>(info: &FmuInfo) -> ModelResult<Layout> {
         let states = M::STATES
             .iter()

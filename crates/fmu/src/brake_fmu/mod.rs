@@ -7,6 +7,7 @@ mod describe;
 mod layout;
 mod model_exchange;
 mod saved;
+mod shared_design;
 mod structure;
 mod table;
 
@@ -14,7 +15,9 @@ pub use describe::{
     BRAKE_VEHICLE_TERMINAL, common_variables, described_info, info, model_description,
     model_description3, terminals_and_icons, vehicle_terminal,
 };
-use layout::{Layout, Role};
+use layout::{Layout, Role, SharedLayout};
+pub use shared_design::designs_in_use;
+use shared_design::{SharedDesign, shared_design};
 
 pub use table::{ACTUATIONS, CONTACTS, CONTROLS, Control, DEFAULT_R_EFF, DEFAULT_V_MAX};
 
@@ -30,23 +33,23 @@ use fmi_export::state::Interface;
 use fmi_export::values::{BooleanVariable, InputRates, IntegerVariable, RealVariable, Values};
 use fmi_export::variables::{Capabilities, Causality, FmuInfo, Value, ValueReference, stable_guid};
 use std::marker::PhantomData;
-use std::sync::Arc;
 
 /// An EWB model served as an FMU's model, for FMI 2.0 and FMI 3.0 alike (Co-Simulation and
 /// Model Exchange).
 pub struct BrakeFmu<M: Model> {
     /// Co-Simulation: the model stepped exactly, across lift-off and re-contact.
     stepper: HybridStepper,
-    /// Model Exchange: the model in its own coordinates with the pads in contact and lifted,
-    /// and which of them holds (switched in Event Mode).
-    paper: [StateSpace; 2],
+    /// What every instance of this design shares: the stepper at rest, and for Model
+    /// Exchange the model in its own coordinates with the pads in contact and lifted.
+    design: SharedDesign,
+    /// Model Exchange: which contact mode holds (switched in Event Mode).
     pads: Pads,
     law: ContactLaw,
     /// The supply limit [V].
     v_max: f64,
     /// Whether the instance has warned that V_m exceeds the supply limit (once).
     warned: bool,
-    layout: Arc<Layout>,
+    layout: SharedLayout,
     /// n_faces * mu * r_eff [m]
     torque_per_force: f64,
     /// Force-request mode: the brake ECU that drives the motor.
@@ -62,7 +65,7 @@ impl<M: Model> Clone for BrakeFmu<M> {
     fn clone(&self) -> Self {
         BrakeFmu {
             stepper: self.stepper.clone(),
-            paper: self.paper.clone(),
+            design: self.design.clone(),
             pads: self.pads,
             law: self.law,
             v_max: self.v_max,
@@ -180,7 +183,7 @@ impl<M: Model> FmuModel for BrakeFmu<M> {
     }
 
     fn check(info: &FmuInfo, values: &Values) -> ModelResult<Vec<String>> {
-        let layout = Layout::of::<M>(info)?;
+        let layout = Layout::shared::<M>(info)?;
         if let Some(conflict) = layout.control_conflict(values) {
             return Err(conflict.into());
         }
@@ -215,7 +218,7 @@ impl<M: Model> FmuModel for BrakeFmu<M> {
     }
 
     fn check_start(info: &FmuInfo, values: &Values) -> ModelResult<()> {
-        let layout = Layout::of::<M>(info)?;
+        let layout = Layout::shared::<M>(info)?;
         let x_gap = values.real(layout.x_gap);
         if x_gap > 0.0 {
             // One rule for the start: the clearance defines it, or the start values do.
@@ -237,34 +240,31 @@ impl<M: Model> FmuModel for BrakeFmu<M> {
     }
 
     fn new(info: &FmuInfo, values: &Values) -> ModelResult<Self> {
-        let layout = Layout::of::<M>(info)?;
+        let layout = Layout::shared::<M>(info)?;
         let p = layout.parameters(values);
         M::validate(&p).map_err(|e| e.to_string())?;
         let (law, v_max) = (layout.law(values), values.real(layout.v_max));
-        let mut stepper = HybridStepper::new(M::ID, &p, law, v_max).map_err(|e| e.to_string())?;
+        let design = shared_design::<M>(&p, law, v_max).map_err(|e| e.to_string())?;
+        let mut stepper = design.stepper.clone();
         // The start: the clearance, or the states' start values (0 unless set).
         let x0 = layout.start_state(M::STATES, values, &p);
         if x0.iter().any(|&x| x != 0.0) {
             stepper.set_state(&x0);
         }
-        // Every instance of this design shares its ladders: no step after the first
-        // discretises, whatever its size; a declared step size is prepared now.
-        stepper.share_ladders();
+        // A declared step size is prepared now (its matrices shared with the other
+        // instances of the design that declared it).
         layout.prepare_declared(&mut stepper, values)?;
         Ok(BrakeFmu {
             pads: stepper.pads(),
             stepper,
-            paper: [
-                M::state_space_in(&p, Pads::Contact),
-                M::state_space_in(&p, Pads::Lifted),
-            ],
+            design,
             law,
             v_max,
             warned: false,
             torque_per_force: layout.torque_per_force(values, &p),
             ecu: layout.ecu(values, &p),
             note: None,
-            layout: Arc::new(layout),
+            layout,
             model: PhantomData,
         })
     }
@@ -352,15 +352,14 @@ impl<M: Model> FmuModel for BrakeFmu<M> {
         let p = self.layout.parameters(values);
         M::validate(&p).map_err(|e| e.to_string())?;
         debug_assert_eq!(info.variables.len(), self.layout.roles.len());
+        let design =
+            shared_design::<M>(&p, self.stepper.law(), self.v_max).map_err(|e| e.to_string())?;
         let mut stepper = self.stepper.clone();
-        stepper.retarget(M::ID, &p).map_err(|e| e.to_string())?;
+        stepper.continue_in(design.stepper.clone());
         // As `new` does; a size that cannot be prepared is then discretised at its step.
         self.layout.prepare_declared(&mut stepper, values).ok();
         self.stepper = stepper;
-        self.paper = [
-            M::state_space_in(&p, Pads::Contact),
-            M::state_space_in(&p, Pads::Lifted),
-        ];
+        self.design = design;
         self.torque_per_force = self.layout.torque_per_force(values, &p);
         Ok(())
     }

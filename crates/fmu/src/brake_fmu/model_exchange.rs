@@ -7,7 +7,7 @@ use super::*;
 impl<M: Model> BrakeFmu<M> {
     /// Model Exchange: the model of the current mode.
     pub(super) fn me_model(&self) -> &StateSpace {
-        &self.paper[usize::from(self.pads == Pads::Lifted)]
+        &self.design.paper[usize::from(self.pads == Pads::Lifted)]
     }
 
     /// Model Exchange: what the ECU reads from the continuous states in `values`.

@@ -347,7 +347,14 @@ impl HybridStepper {
 
     /// Continues with a changed design (a tunable parameter), from the same state and mode.
     pub fn retarget(&mut self, id: ModelId, p: &Parameters) -> Result<(), HybridError> {
-        let mut next = HybridStepper::new(id, p, self.law, self.v_max)?;
+        let next = HybridStepper::new(id, p, self.law, self.v_max)?;
+        self.continue_in(next);
+        Ok(())
+    }
+
+    /// As [`retarget`](Self::retarget), in `next`: a stepper of the same model at rest, for
+    /// the changed design (a copy of a shared one, say).
+    pub fn continue_in(&mut self, mut next: HybridStepper) {
         next.pads = self.pads;
         next.switches = self.switches;
         if self.contact.stepper.has_ladder() {
@@ -356,7 +363,6 @@ impl HybridStepper {
         let (from, to) = (self.stepper(), &mut next.active_mut().stepper);
         to.carry_state_from(from);
         *self = next;
-        Ok(())
     }
 
     /// X_w from the exact state.
