@@ -19,11 +19,12 @@
 //! through zero and back within less than 1/64 of the fastest period can be missed: such a
 //! dip moves F_c by less than 1e-12 of its peak on the designs tested.
 
-use crate::brake::ModelId;
 use crate::brake::parameters::{Pads, Parameters};
+use crate::brake::{ModelId, StateSpace};
 use crate::numerics::discretize::DiscretizeError;
 use crate::numerics::modal::{Modal, PROPAGATOR_TOLERANCE, Propagator};
 use crate::numerics::stepper::{DdState, Stepper};
+use crate::shared::{Registry, Shared};
 use std::fmt;
 
 /// The output that decides contact: X_w (in ROMs 5 and 6 X_w = g theta_m with g > 0 in both
@@ -100,14 +101,31 @@ impl From<DiscretizeError> for HybridError {
     }
 }
 
-/// One mode: its exact stepper, its modal form, and the bound's factors for the last step
-/// size (computed once per step size, like the stepper's matrices).
+/// One mode: its exact stepper, its modal form, and the bound's factors for the prepared
+/// step size (shared by every stepper of the model that prepared it) and for the last other
+/// length it stepped.
 #[derive(Clone, Debug)]
 struct Mode {
     stepper: Stepper,
     /// Shared by copies: it does not change.
     modal: Option<std::sync::Arc<Modal>>,
+    prepared_bound: Option<Shared<BoundKey, Propagator>>,
     bound: Option<Propagator>,
+}
+
+/// The bits of a mode's A, B, C and D (its modal form's) and of a step size.
+type BoundKey = (Vec<u64>, u64);
+
+/// The bounds' factors of the prepared step sizes, shared as the step matrices are.
+static BOUNDS: Registry<BoundKey, Propagator> = Registry::new();
+
+fn bound_key(ss: &StateSpace, h: f64) -> BoundKey {
+    let bits = [&ss.a, &ss.c]
+        .into_iter()
+        .flat_map(|m| std::iter::once(m.nrows() as u64).chain(m.iter().map(|v| v.to_bits())))
+        .chain(ss.b.iter().chain(ss.d.iter()).map(|v| v.to_bits()))
+        .collect();
+    (bits, h.to_bits())
 }
 
 impl PartialEq for Mode {
@@ -187,6 +205,7 @@ impl HybridStepper {
             Ok(Mode {
                 stepper: Stepper::new(r),
                 modal,
+                prepared_bound: None,
                 bound: None,
             })
         };
@@ -260,7 +279,12 @@ impl HybridStepper {
                 Ok(()) => {}
             }
             if let Some(modal) = &mode.modal {
-                mode.bound = Some(modal.propagator(h));
+                let made: Result<_, std::convert::Infallible> = BOUNDS
+                    .share(bound_key(mode.stepper.model(), h), || {
+                        Ok(modal.propagator(h))
+                    });
+                let Ok(bound) = made;
+                mode.prepared_bound = Some(bound);
             }
         }
         self.prepared = h;
@@ -478,14 +502,13 @@ impl HybridStepper {
         let Some(modal) = &mode.modal else {
             return false;
         };
-        let cached = mode
-            .bound
-            .filter(|p| (h - p.dt).abs() <= PROPAGATOR_TOLERANCE * p.dt);
-        let bound = match cached {
-            Some(p) => p,
-            None => *mode.bound.insert(modal.propagator(h)),
+        let serves = |p: &Propagator| (h - p.dt).abs() <= PROPAGATOR_TOLERANCE * p.dt;
+        let bound = match (&mode.prepared_bound, &mode.bound) {
+            (Some(p), _) if serves(p) => &**p,
+            (_, Some(p)) if serves(p) => p,
+            _ => mode.bound.insert(modal.propagator(h)),
         };
-        modal.may_cross(mode.stepper.stepping_state(), u, du, &bound, pads)
+        modal.may_cross(mode.stepper.stepping_state(), u, du, bound, pads)
     }
 
     /// One piece of a step with the input u + du t over `length`, switching modes where the
