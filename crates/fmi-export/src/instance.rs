@@ -283,7 +283,7 @@ impl<S: Model> Instance<S> {
 
     /// Checks that `call` is allowed now; logs and fails otherwise.
     fn enter(&mut self, call: Call) -> Result<(), Status> {
-        if (self.standard.allows)(call, self.state, self.interface) {
+        if self.standard.allows(call, self.state, self.interface) {
             Ok(())
         } else if self.state == State::Fatal {
             // No state change out of Fatal, and no new error state.
@@ -320,13 +320,9 @@ impl<S: Model> Instance<S> {
         }
     }
 
-    /// Logs the model's notes on its inputs as warnings (the call's status is its own).
+    /// Logs the model's note on its inputs as a warning (the call's status is its own).
     fn take_notes(&mut self, call: Call) {
-        let notes = match &mut self.model {
-            Some(model) => model.notes(&self.values),
-            None => return,
-        };
-        for note in notes {
+        if let Some(note) = self.model.as_mut().and_then(|m| m.note(&self.values)) {
             self.warn(format!("{}: {note}", self.function(call)));
         }
     }

@@ -168,10 +168,12 @@ pub trait Model: Sized + Clone + 'static {
         Vec::new()
     }
 
-    /// Messages for the user about the inputs in `values` (logged as warnings, while the
-    /// call answers as it would without them); by default none.
-    fn notes(&mut self, _values: &Values) -> Vec<String> {
-        Vec::new()
+    /// A message for the user about the inputs in `values` (logged as a warning, while the
+    /// call answers as it would without it), asked after every call that takes inputs: at
+    /// most one per call, so that the call without one (nearly all) builds no list; by
+    /// default none.
+    fn note(&mut self, _values: &Values) -> Option<String> {
+        None
     }
 
     /// Model Exchange, where the model offers it: `Some(ModelExchangeCalls::of())`, which

@@ -28,6 +28,9 @@ pub struct Table {
     /// of a master's input sets at every step, in any state that allows the call, checked
     /// only for being finite.
     free_input: Vec<bool>,
+    /// Whether a value reference is a Real output: what fmi2GetReal of a master's outputs
+    /// asks at every step, each computed by the model.
+    real_output: Vec<bool>,
 }
 
 impl Table {
@@ -49,10 +52,16 @@ impl Table {
                     )
             })
             .collect();
+        let real_output = info
+            .variables
+            .iter()
+            .map(|v| v.causality == Causality::Output && v.kind.base_type() == BaseType::Real)
+            .collect();
         Table {
             info,
             base_types,
             free_input,
+            real_output,
         }
     }
 
@@ -67,6 +76,14 @@ impl Table {
     pub fn all_free_inputs(&self, vrs: &[ValueReference]) -> bool {
         vrs.iter()
             .all(|vr| self.free_input.get(vr.index()) == Some(&true))
+    }
+}
+
+impl Table {
+    /// Whether every value reference is a Real output.
+    pub fn all_real_outputs(&self, vrs: &[ValueReference]) -> bool {
+        vrs.iter()
+            .all(|vr| self.real_output.get(vr.index()) == Some(&true))
     }
 }
 

@@ -243,8 +243,6 @@ pub struct Standard {
     pub version: u32,
     /// The C function that makes a call, e.g. "fmi2DoStep".
     pub function: fn(Call) -> &'static str,
-    /// Whether the version's state machine allows a call in a state of an interface.
-    pub allows: fn(Call, State, Interface) -> bool,
     /// The interface a call belongs to in this version; `None` for the common ones.
     pub interface_of: fn(Call) -> Option<Interface>,
     /// The version's name of a state, for messages (FMI 3.0's Step Mode is StepComplete).
@@ -257,6 +255,20 @@ pub struct Standard {
     /// The version's attribute of a capability, for messages (FMI 3.0 writes
     /// canGetAndSetFMUState where FMI 2.0 writes canGetAndSetFMUstate).
     pub attribute: fn(Capability) -> &'static str,
+}
+
+impl Standard {
+    /// Whether the version's state machine allows a call in a state of an interface: the
+    /// check of every call, so a direct call of the version's table (which the compiler can
+    /// inline), not one through a function pointer as the names for messages are.
+    #[inline]
+    pub fn allows(&self, call: Call, state: State, interface: Interface) -> bool {
+        if self.version >= 3 {
+            crate::fmi3::state_machine::allows(call, state, interface)
+        } else {
+            crate::fmi2::state_machine::allows(call, state, interface)
+        }
+    }
 }
 
 /// An optional capability a call needs, named by what it offers (each version's description

@@ -8,7 +8,6 @@ use crate::variables::BaseType;
 pub const FMI2: Standard = Standard {
     version: 2,
     function,
-    allows,
     interface_of: Call::interface,
     state_name: State::name,
     co_simulation_events: false,

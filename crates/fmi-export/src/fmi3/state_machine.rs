@@ -14,7 +14,6 @@ use crate::variables::BaseType;
 pub const FMI3: Standard = Standard {
     version: 3,
     function,
-    allows,
     interface_of,
     state_name,
     co_simulation_events: true,

@@ -61,6 +61,17 @@ impl<S: Model> Instance<S> {
 
     /// fmi2GetReal: parameters and inputs as set, outputs and derivatives computed.
     pub fn get_reals(&mut self, vrs: &[ValueReference], out: &mut [f64]) -> Outcome {
+        // The per-step call of Co-Simulation: outputs of a built model, each the model's
+        // answer (what the general path below decides for them, decided from the table).
+        if self.interface == Interface::CoSimulation
+            && let Some(model) = &self.model
+            && self.info.table().all_real_outputs(vrs)
+        {
+            for (o, &vr) in out.iter_mut().zip(vrs) {
+                *o = model.output(vr, &self.values);
+            }
+            return self.all_finite(vrs, out, "");
+        }
         self.lookup(vrs, BaseType::Real)?;
         let computed = |c| matches!(c, Causality::Output | Causality::Local);
         if vrs

@@ -55,7 +55,7 @@ pub struct BrakeFmu<M: Model> {
     /// Force-request mode: the brake ECU that drives the motor.
     ecu: Option<Ecu>,
     /// Model Exchange: what the last event noticed (instants whose time events the
-    /// importer passed), said at the next notes.
+    /// importer passed), said at the next note.
     note: Option<String>,
     model: PhantomData<M>,
 }
@@ -399,23 +399,26 @@ impl<M: Model> FmuModel for BrakeFmu<M> {
             .collect()
     }
 
-    fn notes(&mut self, values: &Values) -> Vec<String> {
+    fn note(&mut self, values: &Values) -> Option<String> {
         if self.ecu.is_some() {
-            return self.note.take().into_iter().collect();
+            return self.note.take();
+        }
+        if self.warned {
+            return None;
         }
         let v_m = values.real(self.layout.v_m);
         // Beyond a rounding of the limit itself (an importer's interpolation of a 12 V input
         // may give 12.000000000000002 V): the clamp applies either way.
-        if self.warned || v_m.abs() <= self.v_max * (1.0 + SATURATION_NOTICE) {
-            return Vec::new();
+        if v_m.abs() <= self.v_max * (1.0 + SATURATION_NOTICE) {
+            return None;
         }
         self.warned = true;
-        vec![format!(
+        Some(format!(
             "V_m = {v_m:?} V exceeds the supply limit V_max = {:?} V: the motor sees {:?} V (the \
              driver saturates; said once per instance)",
             self.v_max,
             drive(v_m, self.v_max)
-        )]
+        ))
     }
 }
 
