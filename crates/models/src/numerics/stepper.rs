@@ -85,6 +85,8 @@ pub fn steps_in_use() -> usize {
 /// A cached step size: its exact step matrices, and when the stepper last used them.
 #[derive(Clone, Debug, PartialEq)]
 struct Cached {
+    /// The step's h, here so that the look-up of every step reads the stepper's own memory.
+    h: f64,
     step: Shared<StepKey, Step>,
     last_use: u64,
 }
@@ -385,7 +387,7 @@ impl Stepper {
         let i = self
             .cache
             .iter()
-            .position(|c| (h - c.step.h).abs() <= STEP_TOLERANCE * c.step.h)?;
+            .position(|c| (h - c.h).abs() <= STEP_TOLERANCE * c.h)?;
         self.cache[i].last_use = self.uses;
         Some(i)
     }
@@ -407,6 +409,7 @@ impl Stepper {
         })?;
         self.discretizations += 1;
         let entry = Cached {
+            h: step.h,
             step,
             last_use: self.uses,
         };
@@ -431,7 +434,7 @@ impl Stepper {
     pub fn cached_sizes(&self) -> Vec<f64> {
         let mut entries: Vec<&Cached> = self.cache.iter().collect();
         entries.sort_by_key(|c| c.last_use);
-        entries.iter().map(|c| c.step.h).collect()
+        entries.iter().map(|c| c.h).collect()
     }
 
     /// Discretises the sizes [`cached_sizes`](Self::cached_sizes) gave, in their order (a
