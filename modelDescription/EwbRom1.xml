@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EwbRom1" guid="{f6f037c9-a89d-3889-0178-c8022eb3d319}" description="EWB reduced-order model, case 1 of Che Hasan et al. 2023 (order 4): neglects motor inductance (L_m)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="1">
+<fmiModelDescription fmiVersion="2.0" modelName="EwbRom1" guid="{f6f03c67-c39d-3889-0178-c802309c6704}" description="EWB reduced-order model, case 1 of Che Hasan et al. 2023 (order 4): neglects motor inductance (L_m)" version="0.2.0" generationTool="ewb 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="1">
   <ModelExchange modelIdentifier="EwbRom1" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="EwbRom1" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EwbRom3" guid="{737d1415-269d-3889-0a64-e3f8b710937b}" description="EWB reduced-order model, case 3 of Che Hasan et al. 2023 (order 4): neglects wedge mass (M_w)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="1">
+<fmiModelDescription fmiVersion="2.0" modelName="EwbRom3" guid="{737d0674-e59d-3889-0a64-e3f8b179f312}" description="EWB reduced-order model, case 3 of Che Hasan et al. 2023 (order 4): neglects wedge mass (M_w)" version="0.2.0" generationTool="ewb 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="1">
   <ModelExchange modelIdentifier="EwbRom3" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="EwbRom3" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>

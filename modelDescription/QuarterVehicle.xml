@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuarterVehicle" guid="{f50b0d14-1fd0-500f-efd4-ee0b24cbae28}" description="A quarter vehicle braking on one wheel: Burckhardt tyre, wheel lock and standstill, and the driver's brake request" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuarterVehicle" guid="{f50b0875-84d0-500f-efd4-ee0b22e27cbd}" description="A quarter vehicle braking on one wheel: Burckhardt tyre, wheel lock and standstill, and the driver's brake request" version="0.2.0" generationTool="ewb 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuarterVehicle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N.m">

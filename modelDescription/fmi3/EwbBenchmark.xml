@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EwbBenchmark" instantiationToken="{60434c8f-abc9-3242-ba28-fbd506f54e95}" description="EWB benchmark model (order 5, eqs. 1-7 of Che Hasan et al. 2023): motor, lead screw and wedge dynamics, nothing neglected" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EwbBenchmark" instantiationToken="{60435041-a6c9-3242-ba28-fbd5084cb080}" description="EWB benchmark model (order 5, eqs. 1-7 of Che Hasan et al. 2023): motor, lead screw and wedge dynamics, nothing neglected" version="0.2.0" generationTool="ewb 0.2.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="EwbBenchmark" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="EwbBenchmark" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>

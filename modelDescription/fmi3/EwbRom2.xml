@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EwbRom2" instantiationToken="{bc85f260-3f9d-3889-0eb8-0f9b74592dc4}" description="EWB reduced-order model, case 2 of Che Hasan et al. 2023 (order 5): neglects lead-screw axial damping (D_a)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EwbRom2" instantiationToken="{bc85edc2-249d-3889-0eb8-0f9b727099d9}" description="EWB reduced-order model, case 2 of Che Hasan et al. 2023 (order 5): neglects lead-screw axial damping (D_a)" version="0.2.0" generationTool="ewb 0.2.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="EwbRom2" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="EwbRom2" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>

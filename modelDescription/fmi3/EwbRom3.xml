@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EwbRom3" instantiationToken="{737d1415-269d-3889-0a64-e3f8b710937b}" description="EWB reduced-order model, case 3 of Che Hasan et al. 2023 (order 4): neglects wedge mass (M_w)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EwbRom3" instantiationToken="{737d0674-e59d-3889-0a64-e3f8b179f312}" description="EWB reduced-order model, case 3 of Che Hasan et al. 2023 (order 4): neglects wedge mass (M_w)" version="0.2.0" generationTool="ewb 0.2.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="EwbRom3" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="EwbRom3" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>

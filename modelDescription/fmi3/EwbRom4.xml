@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EwbRom4" instantiationToken="{a5fbb63a-dd9d-3889-17a4-8541c6a2d506}" description="EWB reduced-order model, case 4 of Che Hasan et al. 2023 (order 4): neglects motor inductance (L_m) and lead-screw axial damping (D_a)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EwbRom4" instantiationToken="{a5fbc33d-be9d-3889-17a4-8541cbd8b68f}" description="EWB reduced-order model, case 4 of Che Hasan et al. 2023 (order 4): neglects motor inductance (L_m) and lead-screw axial damping (D_a)" version="0.2.0" generationTool="ewb 0.2.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="EwbRom4" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="EwbRom4" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EwbRom5" instantiationToken="{aac6aea7-f49d-3889-1334-864eefe120f5}" description="EWB reduced-order model, case 5 of Che Hasan et al. 2023 (order 3): neglects lead-screw axial damping (D_a) and wedge mass (M_w)" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EwbRom5" instantiationToken="{aac6b395-6f9d-3889-1334-864ef1faece0}" description="EWB reduced-order model, case 5 of Che Hasan et al. 2023 (order 3): neglects lead-screw axial damping (D_a) and wedge mass (M_w)" version="0.2.0" generationTool="ewb 0.2.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="EwbRom5" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="EwbRom5" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="QuarterVehicle" instantiationToken="{f50b0d14-1fd0-500f-efd4-ee0b24cbae28}" description="A quarter vehicle braking on one wheel: Burckhardt tyre, wheel lock and standstill, and the driver's brake request" version="0.1.0" generationTool="ewb 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="QuarterVehicle" instantiationToken="{f50b0875-84d0-500f-efd4-ee0b22e27cbd}" description="A quarter vehicle braking on one wheel: Burckhardt tyre, wheel lock and standstill, and the driver's brake request" version="0.2.0" generationTool="ewb 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="QuarterVehicle" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="N.m">
