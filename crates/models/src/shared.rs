@@ -35,8 +35,9 @@ impl<K: Ord + Clone, V> Registry<K, V> {
     }
 
     /// The value of `key`: the one in use, or `make`'s, which is then shared. `make` runs
-    /// under the registry's lock, so that two users of one key never make it twice; on its
-    /// error nothing is registered.
+    /// under the registry's lock, so that two users of one key never make it twice (it must
+    /// not share from this same registry; other registries are fine); on its error nothing
+    /// is registered.
     pub fn share<E>(
         &'static self,
         key: K,
