@@ -24,6 +24,17 @@ fn with_voltage(info: &FmuInfo, values: &Values, v_m: f64) -> Values {
     values
 }
 
+/// The master's voltage after `v` for X_w = `x`: +-12 V, switching at +-0.02 mm.
+fn bang_bang(x: f64, v: f64) -> f64 {
+    if x > 2e-5 {
+        -12.0
+    } else if x < -2e-5 {
+        12.0
+    } else {
+        v
+    }
+}
+
 /// X_w's bits after each of `steps` steps of 1 ms of a bang-bang master (+-12 V at +-0.02 mm:
 /// lift-off and re-contact).
 fn run(info: &FmuInfo, values: &Values, brake: &mut Brake, steps: u32) -> Vec<u64> {
@@ -31,12 +42,7 @@ fn run(info: &FmuInfo, values: &Values, brake: &mut Brake, steps: u32) -> Vec<u6
     let rates = InputRates::hold(info);
     let (mut v, mut trace) = (12.0, Vec::new());
     for k in 0..steps {
-        let x = brake.output(x_w, &with_voltage(info, values, v));
-        if x > 2e-5 {
-            v = -12.0;
-        } else if x < -2e-5 {
-            v = 12.0;
-        }
+        v = bang_bang(brake.output(x_w, &with_voltage(info, values, v)), v);
         let u = with_voltage(info, values, v);
         brake
             .do_step(&u, &rates, f64::from(k) * 1e-3, 1e-3)
@@ -59,12 +65,7 @@ fn run_alone(steps: u32) -> Vec<u64> {
     s.share_ladders();
     let (mut v, mut trace) = (12.0f64, Vec::new());
     for _ in 0..steps {
-        let x = s.output(1, v);
-        if x > 2e-5 {
-            v = -12.0;
-        } else if x < -2e-5 {
-            v = 12.0;
-        }
+        v = bang_bang(s.output(1, v), v);
         s.step(v, 0.0, 1e-3).unwrap();
         trace.push(s.output(1, v).to_bits());
     }

@@ -346,9 +346,9 @@ pub struct Fleet {
     pub lifted: u64,
 }
 
-/// `size` instances of brake `id` (the default design with D_m 0.1 % up), stepped in turn at 1 ms, each by the
-/// bang-bang master of [`Drive::Voltage`] at ±12 V, switching at ±0.01 mm (lift-off and
-/// re-contact), `rounds` steps each.
+/// `size` instances of brake `id` (the default design with D_m 0.1 % up), stepped in turn at
+/// 1 ms, each by the bang-bang master of [`Drive::Voltage`] at ±12 V, switching at ±0.01 mm
+/// (lift-off and re-contact), `rounds` steps each.
 pub fn fleet(
     calls: Calls,
     id: ModelId,

@@ -23,7 +23,7 @@ use crate::brake::parameters::{Pads, Parameters};
 use crate::brake::{ModelId, StateSpace};
 use crate::numerics::discretize::DiscretizeError;
 use crate::numerics::modal::{Modal, PROPAGATOR_TOLERANCE, Propagator};
-use crate::numerics::stepper::{DdState, Stepper};
+use crate::numerics::stepper::{DdState, Stepper, ladder};
 use crate::shared::{Registry, Shared};
 use std::fmt;
 
@@ -114,17 +114,16 @@ struct Mode {
 }
 
 /// The bits of a mode's A, B, C and D (its modal form's) and of a step size.
-type BoundKey = (Vec<u64>, u64);
+type BoundKey = (ladder::Key, u64);
 
 /// The bounds' factors of the prepared step sizes, shared as the step matrices are.
 static BOUNDS: Registry<BoundKey, Propagator> = Registry::new();
 
+/// The step matrices' key of A and B (`ladder::key_of`), with C's and D's bits: the modal
+/// form reads the output too.
 fn bound_key(ss: &StateSpace, h: f64) -> BoundKey {
-    let bits = [&ss.a, &ss.c]
-        .into_iter()
-        .flat_map(|m| std::iter::once(m.nrows() as u64).chain(m.iter().map(|v| v.to_bits())))
-        .chain(ss.b.iter().chain(ss.d.iter()).map(|v| v.to_bits()))
-        .collect();
+    let mut bits = ladder::key_of(&ss.a, &ss.b);
+    bits.extend(ss.c.iter().chain(ss.d.iter()).map(|v| v.to_bits()));
     (bits, h.to_bits())
 }
 

@@ -44,9 +44,9 @@ impl Ladder {
 
 /// The bits of n, A and B: two models share a ladder (and step matrices) only if these are
 /// equal.
-pub(super) type Key = Vec<u64>;
+pub(crate) type Key = Vec<u64>;
 
-pub(super) fn key_of(a: &DMatrix<f64>, b: &DVector<f64>) -> Key {
+pub(crate) fn key_of(a: &DMatrix<f64>, b: &DVector<f64>) -> Key {
     std::iter::once(a.nrows() as u64)
         .chain(a.iter().chain(b.iter()).map(|v| v.to_bits()))
         .collect()
